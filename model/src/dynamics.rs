@@ -1,0 +1,94 @@
+//! The shank's equation of motion about the moving knee (derivation in
+//! docs/model.md).
+//!
+//! With x forward, y up, angles from the downward vertical and positive
+//! counter-clockwise (forward), the knee K = H + l1 (sin theta_t, -cos theta_t)
+//! accelerates with
+//!
+//! ```text
+//! a_Kx = x_h'' + l1 (theta_t'' cos theta_t - theta_t'^2 sin theta_t)
+//! a_Ky = y_h'' + l1 (theta_t'' sin theta_t + theta_t'^2 cos theta_t)
+//! ```
+//!
+//! and the moment balance of the shank about K (Euler's equation about a moving
+//! point, I_K = I2 + m2 a2^2) is
+//!
+//! ```text
+//! I_K theta_s'' = -m2 a2 [ (g + a_Ky) sin theta_s + a_Kx cos theta_s ] - Q_k
+//! ```
+//!
+//! where `Q_k` is the flexion torque of the damper and the stop on the knee
+//! (theta_k = theta_t - theta_s, so a flexion torque turns the shank backward).
+
+use crate::damper::DamperForce;
+use crate::geometry::{damper_length, moment_arm};
+use crate::thigh::ThighInputs;
+use crate::SwingConfig;
+
+/// Everything the leg does at one instant. SI units; torques about the knee
+/// axis positive in the flexion direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KneeLoads {
+    /// Knee flexion theta_k = theta_t - theta_s, rad.
+    pub knee_angle: f64,
+    /// Knee flexion rate, rad/s.
+    pub knee_rate: f64,
+    /// Damper length x, m.
+    pub damper_length: f64,
+    /// Damper lengthening rate x', m/s.
+    pub damper_velocity: f64,
+    /// Damper axial force, N, positive in tension (pins pulled together).
+    pub damper_force: f64,
+    /// The damper's torque on the knee, N m, flexion positive.
+    pub knee_torque: f64,
+    /// Extension-stop force, N (>= 0).
+    pub stop_force: f64,
+    /// Power absorbed by the damper's dissipative part, W.
+    pub dissipated_power: f64,
+    /// Shank angular acceleration theta_s'', rad/s^2.
+    pub shank_angular_acceleration: f64,
+}
+
+/// Evaluates the loads and the shank's acceleration for a shank at
+/// `shank_angle` (rad) turning at `shank_velocity` (rad/s).
+pub fn knee_loads(
+    config: &SwingConfig,
+    thigh: &ThighInputs,
+    shank_angle: f64,
+    shank_velocity: f64,
+) -> KneeLoads {
+    let leg = &config.leg;
+    let knee_angle = thigh.angle - shank_angle;
+    let knee_rate = thigh.angular_velocity - shank_velocity;
+    let x = damper_length(leg, knee_angle);
+    let arm = moment_arm(leg, knee_angle);
+    let x_dot = -arm * knee_rate;
+    let DamperForce {
+        tension,
+        dissipated_power,
+    } = config
+        .damper
+        .force(config.convention, config.friction_velocity, x, x_dot);
+    let knee_torque = tension * arm;
+    let stop_force = config.stop.force(knee_angle, knee_rate);
+    let flexion_torque = knee_torque + stop_force * config.stop.lever_arm;
+
+    let (sin_t, cos_t) = thigh.angle.sin_cos();
+    let w2 = thigh.angular_velocity * thigh.angular_velocity;
+    let alpha = thigh.angular_acceleration;
+    let a_kx = thigh.hip_acceleration_x + leg.l1 * (alpha * cos_t - w2 * sin_t);
+    let a_ky = thigh.hip_acceleration_y + leg.l1 * (alpha * sin_t + w2 * cos_t);
+    let (sin_s, cos_s) = shank_angle.sin_cos();
+    let gravity_and_knee = -leg.m2 * leg.a2 * ((leg.g + a_ky) * sin_s + a_kx * cos_s);
+    KneeLoads {
+        knee_angle,
+        knee_rate,
+        damper_length: x,
+        damper_velocity: x_dot,
+        damper_force: tension,
+        knee_torque,
+        stop_force,
+        dissipated_power,
+        shank_angular_acceleration: (gravity_and_knee - flexion_torque) / leg.inertia_about_knee(),
+    }
+}

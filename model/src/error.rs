@@ -1,0 +1,34 @@
+//! The model's error type.
+
+use thiserror::Error;
+
+/// Everything the model can refuse or fail at. Messages name the quantity and
+/// the value so that a caller (the FMU's logger, the driver's one-line report)
+/// can pass them on unchanged.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError {
+    /// A parameter outside its physical range.
+    #[error("{name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// The parameter's name, as in the FMU's variable table.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What the valid range is.
+        reason: &'static str,
+    },
+    /// Tabulated samples that cannot be interpolated.
+    #[error("bad samples: {0}")]
+    BadSamples(String),
+    /// A step that is not positive and finite.
+    #[error("step size {0} s is invalid: it must be positive and finite")]
+    InvalidStep(f64),
+    /// The solution left the finite numbers (a blow-up).
+    #[error("the solution is no longer finite at t = {t} s ({what})")]
+    NotFinite {
+        /// Time at which it happened, s.
+        t: f64,
+        /// Which quantity went non-finite.
+        what: &'static str,
+    },
+}

@@ -1,0 +1,124 @@
+//! # swingknee-model: the swing phase of a single-axis prosthetic knee
+//!
+//! The amputee's swing leg as a two-link chain: the thigh moves as prescribed
+//! (measured or synthetic), the shank swings freely about a single-axis knee
+//! under gravity, the knee's acceleration, a damper between a thigh pin (offset
+//! `s`) and a shank pin (offset `b`), and an extension stop. Pure, safe Rust with
+//! no FMI types: the FMU (fmu/) and the driver (driver/) wrap this crate and hold
+//! no physics of their own.
+//!
+//! ## Units and conventions
+//! * SI throughout: m, kg, s, N, rad (degrees only for display, by callers).
+//! * World frame: x forward (direction of walking), y up; gravity along -y.
+//! * Segment angles are measured from the **downward vertical**, positive
+//!   **forward** (counter-clockwise seen from the subject's right side), as in
+//!   Winter's data (`data/PROVENANCE.md`): thigh theta_t, shank theta_s.
+//! * Knee flexion theta_k = theta_t - theta_s, positive flexed, 0 fully extended.
+//! * Damper force: axial, **positive in tension** (pins pulled together, flexing
+//!   the knee). Knee torques: positive in the **flexion** direction.
+//! * Time: seconds from toe-off.
+//!
+//! The derivation of the equation of motion and where it departs from the
+//! paper's Eqs. (2)-(5) are in `docs/model.md`; see [`dynamics`].
+//!
+//! ## Use
+//! ```
+//! use swingknee_model::{simulate, GaitTable, SwingConfig, Damper, MrDamper, swing_metrics, DEFAULT_WINDOW};
+//! let gait = GaitTable::winter();
+//! let config = SwingConfig { damper: Damper::Mr(MrDamper::TABLE_2), ..SwingConfig::default() };
+//! let trajectory = simulate(&config, &gait.thigh()?, gait.toe_off_state(), gait.end_time(), 1e-3)?;
+//! let m = swing_metrics(&trajectory, &gait.normal()?, DEFAULT_WINDOW)?;
+//! assert!(m.max_flexion.to_degrees() > 0.0);
+//! # Ok::<(), swingknee_model::ModelError>(())
+//! ```
+#![forbid(unsafe_code)]
+
+pub mod damper;
+pub mod dynamics;
+mod error;
+pub mod gait_data;
+pub mod geometry;
+pub mod harmonic;
+pub mod metrics;
+mod params;
+pub mod simulate;
+pub mod spline;
+pub mod stop;
+pub mod swing;
+pub mod thigh;
+
+pub use damper::{Damper, DamperForce, ForceConvention, HydraulicDamper, MrDamper};
+pub use dynamics::{knee_loads, KneeLoads};
+pub use error::ModelError;
+pub use gait_data::{GaitTable, NormalGait, WINTER_STRIDE_PERIOD};
+pub use harmonic::HarmonicFit;
+pub use metrics::{
+    normal_metrics, swing_metrics, NormalMetrics, SwingMetrics, Window, DEFAULT_WINDOW,
+};
+pub use params::LegParams;
+pub use simulate::{simulate, Sample, Trajectory};
+pub use stop::ExtensionStop;
+pub use swing::{FullExtension, ShankState, Swing, SwingEvents};
+pub use thigh::{
+    ExtrapolatedInputs, HarmonicThigh, SampledThigh, Scaled, ThighInputs, ThighMotion,
+};
+
+/// Default largest RK4 substep, s. Keeps the knee-angle error on Winter's swing
+/// far below 0.01 deg (tests/convergence.rs).
+pub const DEFAULT_MAX_SUBSTEP: f64 = 5e-4;
+
+/// Default output (communication) interval, s.
+pub const DEFAULT_OUTPUT_STEP: f64 = 1e-3;
+
+/// Everything about the leg and the knee that stays fixed during a swing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingConfig {
+    /// Geometry and inertia.
+    pub leg: LegParams,
+    /// The damper and its parameters.
+    pub damper: Damper,
+    /// How the damper formulas become a force (NOTES.md item 4).
+    pub convention: ForceConvention,
+    /// The extension stop.
+    pub stop: ExtensionStop,
+    /// Velocity scale of the smoothed friction sgn, m/s.
+    pub friction_velocity: f64,
+    /// Largest integrator substep, s.
+    pub max_substep: f64,
+}
+
+impl Default for SwingConfig {
+    /// The paper's leg, its Table 2 MR damper, the physical convention, the
+    /// default stop, friction scale and substep.
+    fn default() -> Self {
+        Self {
+            leg: LegParams::default(),
+            damper: Damper::Mr(MrDamper::TABLE_2),
+            convention: ForceConvention::Physical,
+            stop: ExtensionStop::default(),
+            friction_velocity: damper::DEFAULT_FRICTION_VELOCITY,
+            max_substep: DEFAULT_MAX_SUBSTEP,
+        }
+    }
+}
+
+impl SwingConfig {
+    /// Checks every parameter's physical range; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        self.leg.validate()?;
+        self.damper.validate()?;
+        self.stop.validate()?;
+        damper::validate_friction_velocity(self.friction_velocity)?;
+        params::positive("max_substep", self.max_substep)
+    }
+}
+
+/// Eq. (7) fitted to Winter's swing with w tied to Winter's stride, with the
+/// measured hip accelerations.
+pub fn winter_harmonic(gait: &GaitTable) -> Result<HarmonicThigh<SampledThigh>, ModelError> {
+    let w = 2.0 * std::f64::consts::PI / WINTER_STRIDE_PERIOD;
+    Ok(HarmonicThigh {
+        fit: HarmonicFit::fit(&gait.time, &gait.thigh_angle, w)?,
+        hip: gait.thigh()?,
+    })
+}

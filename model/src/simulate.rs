@@ -1,0 +1,97 @@
+//! Whole-trajectory convenience over [`Swing::step`].
+
+use crate::swing::{ShankState, Swing, SwingEvents};
+use crate::thigh::ThighMotion;
+use crate::{ModelError, SwingConfig};
+
+/// One output point. SI units; see [`crate::KneeLoads`] for the signs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time from toe-off, s.
+    pub t: f64,
+    /// Thigh angle, rad.
+    pub thigh_angle: f64,
+    /// Shank angle, rad.
+    pub shank_angle: f64,
+    /// Shank angular velocity, rad/s.
+    pub shank_angular_velocity: f64,
+    /// Knee flexion, rad.
+    pub knee_angle: f64,
+    /// Knee flexion rate, rad/s.
+    pub knee_rate: f64,
+    /// Damper length, m.
+    pub damper_length: f64,
+    /// Damper lengthening rate, m/s.
+    pub damper_velocity: f64,
+    /// Damper axial force, N, tension positive.
+    pub damper_force: f64,
+    /// Damper torque on the knee, N m, flexion positive.
+    pub knee_torque: f64,
+    /// Extension-stop force, N.
+    pub stop_force: f64,
+    /// Power absorbed by the damper's dissipative part, W.
+    pub dissipated_power: f64,
+}
+
+/// A simulated swing: samples at the output times and the events.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Output points, at `t0 + i * output_step` and at the end time.
+    pub samples: Vec<Sample>,
+    /// Peak flexion, first full extension, peak stop force.
+    pub events: SwingEvents,
+}
+
+/// Simulates from `initial` to `t_end` (s), recording every `output_step` (s).
+/// Each output interval is one [`Swing::step`], so an FMI master stepping at
+/// `output_step` gets the same numbers.
+pub fn simulate(
+    config: &SwingConfig,
+    thigh: &impl ThighMotion,
+    initial: ShankState,
+    t_end: f64,
+    output_step: f64,
+) -> Result<Trajectory, ModelError> {
+    if !(output_step.is_finite() && output_step > 0.0) {
+        return Err(ModelError::InvalidStep(output_step));
+    }
+    if !(t_end.is_finite() && t_end > initial.t) {
+        return Err(ModelError::InvalidParameter {
+            name: "stop time",
+            value: t_end,
+            reason: "must be finite and after the start time",
+        });
+    }
+    let mut swing = Swing::new(*config, initial)?;
+    let intervals = ((t_end - initial.t) / output_step * (1.0 - 1e-12)).ceil() as usize;
+    let mut samples = Vec::with_capacity(intervals + 1);
+    samples.push(sample(&swing, thigh));
+    for i in 1..=intervals {
+        let target = (initial.t + i as f64 * output_step).min(t_end);
+        swing.step(target - swing.state().t, thigh)?;
+        samples.push(sample(&swing, thigh));
+    }
+    Ok(Trajectory {
+        samples,
+        events: swing.events(),
+    })
+}
+
+fn sample(swing: &Swing, thigh: &impl ThighMotion) -> Sample {
+    let s = swing.state();
+    let l = swing.loads(thigh);
+    Sample {
+        t: s.t,
+        thigh_angle: l.knee_angle + s.shank_angle,
+        shank_angle: s.shank_angle,
+        shank_angular_velocity: s.shank_angular_velocity,
+        knee_angle: l.knee_angle,
+        knee_rate: l.knee_rate,
+        damper_length: l.damper_length,
+        damper_velocity: l.damper_velocity,
+        damper_force: l.damper_force,
+        knee_torque: l.knee_torque,
+        stop_force: l.stop_force,
+        dissipated_power: l.dissipated_power,
+    }
+}

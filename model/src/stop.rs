@@ -1,0 +1,78 @@
+//! The extension stop: a stiff, damped bumper that keeps the knee from
+//! hyperextending.
+//!
+//! A pad at lever arm `r` from the knee axis is compressed by `delta = -r theta_k`
+//! once the knee passes full extension (theta_k < 0), at the rate
+//! `delta' = -r theta_k'`. It pushes with `F = max(0, k delta + c delta')`
+//! (Kelvin-Voigt, never pulling), which is a flexion torque `F r` on the knee.
+//! The defaults make a torsional stiffness k r^2 = 5000 N m/rad (about 1.4 deg of
+//! penetration for a 3 rad/s impact of the paper's shank) and a damping ratio of
+//! about 0.45 at contact.
+
+use crate::params::{non_negative, positive};
+use crate::ModelError;
+
+/// Bumper parameters. SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExtensionStop {
+    /// Whether the bumper acts at all (off: the knee may hyperextend freely).
+    pub enabled: bool,
+    /// Pad stiffness k, N/m.
+    pub stiffness: f64,
+    /// Pad damping c, N s/m.
+    pub damping: f64,
+    /// Distance of the pad from the knee axis r, m.
+    pub lever_arm: f64,
+}
+
+impl Default for ExtensionStop {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            stiffness: 2.0e6,
+            damping: 1.5e4,
+            lever_arm: 0.05,
+        }
+    }
+}
+
+impl ExtensionStop {
+    /// Bumper force, N (>= 0), at knee flexion `knee_angle` (rad) and flexion rate
+    /// `knee_rate` (rad/s).
+    pub fn force(&self, knee_angle: f64, knee_rate: f64) -> f64 {
+        // Contact includes theta_k = 0 itself, so that a step starting exactly at
+        // the moment of contact sees the damping force at once.
+        if !self.enabled || knee_angle > 0.0 {
+            return 0.0;
+        }
+        let delta = -self.lever_arm * knee_angle;
+        let delta_rate = -self.lever_arm * knee_rate;
+        (self.stiffness * delta + self.damping * delta_rate).max(0.0)
+    }
+
+    /// Rejects non-physical values.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        non_negative("stop_stiffness", self.stiffness)?;
+        non_negative("stop_damping", self.damping)?;
+        positive("stop_lever_arm", self.lever_arm)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn acts_only_past_full_extension_and_never_pulls() {
+        let stop = ExtensionStop::default();
+        assert_eq!(stop.force(0.01, -3.0), 0.0);
+        assert!(stop.force(-0.01, -3.0) > 0.0);
+        // Separating fast: the damping would pull; the pad does not.
+        assert_eq!(stop.force(-1e-4, 10.0), 0.0);
+        let off = ExtensionStop {
+            enabled: false,
+            ..stop
+        };
+        assert_eq!(off.force(-0.1, -3.0), 0.0);
+    }
+}

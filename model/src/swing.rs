@@ -1,0 +1,283 @@
+//! The stepping API: a shank state advanced by fixed-step classical Runge-Kutta
+//! (RK4).
+//!
+//! Why RK4 with fixed substeps: the right-hand side is smooth between the rare
+//! kinks (spline knots of the thigh's acceleration, stop contact), cheap (one
+//! evaluation is a few dozen flops), and a fixed grid makes the answer depend
+//! only on the substep, not on who calls `step` or with which communication
+//! step: the FMU and `simulate` give bit-identical results on the same grid, and
+//! the state is three numbers (trivially saved and restored). A step `dt` is cut
+//! into `ceil(dt / max_substep)` equal substeps. Convergence (fourth order on
+//! smooth input) and the default substep's accuracy on Winter's swing are
+//! tested in `tests/convergence.rs`.
+
+use crate::dynamics::{knee_loads, KneeLoads};
+use crate::thigh::ThighMotion;
+use crate::{ExtensionStop, ModelError, SwingConfig};
+
+/// The shank's state: time from toe-off (s), angle (rad, from the downward
+/// vertical, positive forward), angular velocity (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShankState {
+    /// Time, s.
+    pub t: f64,
+    /// Shank angle theta_s, rad.
+    pub shank_angle: f64,
+    /// Shank angular velocity, rad/s.
+    pub shank_angular_velocity: f64,
+}
+
+/// What happened so far in the swing, tracked at substep resolution.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SwingEvents {
+    /// Largest knee flexion so far, rad, and when, s.
+    pub max_flexion: (f64, f64),
+    /// The first return to full extension (knee angle falls through 0).
+    pub full_extension: Option<FullExtension>,
+    /// Largest extension-stop force so far, N.
+    pub peak_stop_force: f64,
+}
+
+/// The knee's first return to full extension (linear interpolation within the
+/// substep where theta_k changes sign).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullExtension {
+    /// Time from toe-off, s.
+    pub t: f64,
+    /// Shank angular velocity at impact, rad/s.
+    pub shank_angular_velocity: f64,
+    /// Knee flexion rate at impact, rad/s (negative: extending).
+    pub knee_rate: f64,
+}
+
+/// A swing in progress: configuration, state and events.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Swing {
+    config: SwingConfig,
+    state: ShankState,
+    events: SwingEvents,
+}
+
+impl Swing {
+    /// Starts a swing at `initial` after validating `config`.
+    pub fn new(config: SwingConfig, initial: ShankState) -> Result<Self, ModelError> {
+        config.validate()?;
+        for (name, v) in [
+            ("t", initial.t),
+            ("shank_angle_start", initial.shank_angle),
+            (
+                "shank_angular_velocity_start",
+                initial.shank_angular_velocity,
+            ),
+        ] {
+            crate::params::finite(name, v)?;
+        }
+        Ok(Self {
+            config,
+            state: initial,
+            events: SwingEvents {
+                max_flexion: (f64::NEG_INFINITY, initial.t),
+                ..SwingEvents::default()
+            },
+        })
+    }
+
+    /// The current state.
+    pub fn state(&self) -> ShankState {
+        self.state
+    }
+
+    /// The events so far.
+    pub fn events(&self) -> SwingEvents {
+        self.events
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SwingConfig {
+        &self.config
+    }
+
+    /// Replaces state and events (restoring a saved swing).
+    pub fn restore(&mut self, state: ShankState, events: SwingEvents) {
+        self.state = state;
+        self.events = events;
+    }
+
+    /// The loads at the current state for the thigh motion `thigh`.
+    pub fn loads(&self, thigh: &impl ThighMotion) -> KneeLoads {
+        let s = self.state;
+        knee_loads(
+            &self.config,
+            &thigh.at(s.t),
+            s.shank_angle,
+            s.shank_angular_velocity,
+        )
+    }
+
+    /// Advances by `dt` seconds. On error the state is left as it was.
+    pub fn step(&mut self, dt: f64, thigh: &impl ThighMotion) -> Result<(), ModelError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ModelError::InvalidStep(dt));
+        }
+        let substeps = substep_count(dt, self.config.max_substep);
+        let h = dt / substeps as f64;
+        let (mut state, mut events) = (self.state, self.events);
+        let t0 = state.t;
+        let mut before = self.loads_at(&state, thigh);
+        track(&mut events, &state, &before, None);
+        for i in 0..substeps {
+            let previous = state;
+            state = self.substep(&state, h, thigh);
+            // Time from the start of the step, so that n substeps land on t0 + dt.
+            state.t = t0 + (i + 1) as f64 * h;
+            if !(state.shank_angle.is_finite() && state.shank_angular_velocity.is_finite()) {
+                return Err(ModelError::NotFinite {
+                    t: previous.t,
+                    what: "shank angle or velocity",
+                });
+            }
+            let after = self.loads_at(&state, thigh);
+            track(&mut events, &state, &after, Some((&previous, &before)));
+            before = after;
+        }
+        self.state = state;
+        self.events = events;
+        Ok(())
+    }
+
+    fn loads_at(&self, s: &ShankState, thigh: &impl ThighMotion) -> KneeLoads {
+        knee_loads(
+            &self.config,
+            &thigh.at(s.t),
+            s.shank_angle,
+            s.shank_angular_velocity,
+        )
+    }
+
+    /// One RK4 substep. When it carries the knee into the extension stop, the
+    /// moment of contact is located (regula falsi on the knee angle of a
+    /// stop-free RK4 step, which is smooth up to contact) and the substep is
+    /// redone in two pieces, so that the force jump of the stop's damping at
+    /// contact falls on a piece boundary instead of inside an RK4 step, where it
+    /// would cost the method its order (tests/reference.rs measures the result).
+    fn substep(&self, s: &ShankState, h: f64, thigh: &impl ThighMotion) -> ShankState {
+        let next = self.rk4(&self.config, s, h, thigh);
+        if !self.config.stop.enabled {
+            return next;
+        }
+        let knee = |q: &ShankState| thigh.at(q.t).angle - q.shank_angle;
+        let k0 = knee(s);
+        if !(k0 > 0.0 && knee(&next) <= 0.0) {
+            return next;
+        }
+        let free = SwingConfig {
+            stop: ExtensionStop {
+                enabled: false,
+                ..self.config.stop
+            },
+            ..self.config
+        };
+        let free_step = |tau: f64| self.rk4(&free, s, tau, thigh);
+        // Bracket [lo, hi] with knee(lo) > 0 >= knee(hi); Illinois regula falsi.
+        let (mut lo, mut hi) = ((0.0, k0), (h, knee(&free_step(h))));
+        if hi.1 > 0.0 {
+            return next;
+        }
+        let mut side = 0i8;
+        for _ in 0..50 {
+            if hi.0 - lo.0 <= 1e-13 * h.max(1e-3) {
+                break;
+            }
+            let tau = (hi.0 - hi.1 * (hi.0 - lo.0) / (hi.1 - lo.1)).clamp(lo.0, hi.0);
+            let g = knee(&free_step(tau));
+            if g > 0.0 {
+                lo = (tau, g);
+                if side == 1 {
+                    hi.1 *= 0.5;
+                }
+                side = 1;
+            } else {
+                hi = (tau, g);
+                if side == -1 {
+                    lo.1 *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        let contact = free_step(hi.0);
+        if hi.0 >= h {
+            return contact;
+        }
+        self.rk4(&self.config, &contact, h - hi.0, thigh)
+    }
+
+    fn rk4(
+        &self,
+        config: &SwingConfig,
+        s: &ShankState,
+        h: f64,
+        thigh: &impl ThighMotion,
+    ) -> ShankState {
+        let f = |t: f64, q: f64, w: f64| {
+            knee_loads(config, &thigh.at(t), q, w).shank_angular_acceleration
+        };
+        let (t, q, w) = (s.t, s.shank_angle, s.shank_angular_velocity);
+        let a1 = f(t, q, w);
+        let (q2, w2) = (q + 0.5 * h * w, w + 0.5 * h * a1);
+        let a2 = f(t + 0.5 * h, q2, w2);
+        let (q3, w3) = (q + 0.5 * h * w2, w + 0.5 * h * a2);
+        let a3 = f(t + 0.5 * h, q3, w3);
+        let (q4, w4) = (q + h * w3, w + h * a3);
+        let a4 = f(t + h, q4, w4);
+        ShankState {
+            t: t + h,
+            shank_angle: q + h / 6.0 * (w + 2.0 * w2 + 2.0 * w3 + w4),
+            shank_angular_velocity: w + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+        }
+    }
+}
+
+/// `ceil(dt / max_substep)`, forgiving the rounding of `dt` (1e-12 relative) so
+/// that, say, 1 ms at a 0.25 ms substep is 4 substeps and not 5.
+pub fn substep_count(dt: f64, max_substep: f64) -> u64 {
+    ((dt / max_substep) * (1.0 - 1e-12)).ceil().max(1.0) as u64
+}
+
+fn track(
+    events: &mut SwingEvents,
+    state: &ShankState,
+    loads: &KneeLoads,
+    previous: Option<(&ShankState, &KneeLoads)>,
+) {
+    if loads.knee_angle > events.max_flexion.0 {
+        events.max_flexion = (loads.knee_angle, state.t);
+    }
+    events.peak_stop_force = events.peak_stop_force.max(loads.stop_force);
+    if let (None, Some((p, pl))) = (events.full_extension, previous) {
+        if pl.knee_angle > 0.0 && loads.knee_angle <= 0.0 {
+            let f = pl.knee_angle / (pl.knee_angle - loads.knee_angle);
+            let lerp = |a: f64, b: f64| a + f * (b - a);
+            events.full_extension = Some(FullExtension {
+                t: lerp(p.t, state.t),
+                shank_angular_velocity: lerp(
+                    p.shank_angular_velocity,
+                    state.shank_angular_velocity,
+                ),
+                knee_rate: lerp(pl.knee_rate, loads.knee_rate),
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn substep_count_forgives_rounding() {
+        assert_eq!(substep_count(0.001, 0.00025), 4);
+        assert_eq!(substep_count(0.1 * 0.01, 0.00025), 4);
+        assert_eq!(substep_count(0.0010001, 0.00025), 5);
+        assert_eq!(substep_count(1e-9, 0.00025), 1);
+    }
+}

@@ -1,0 +1,19 @@
+//! Helpers shared by the integration tests: reading the reference CSVs.
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+
+/// A CSV of numbers from `model/tests/data/`, by column name.
+pub fn table(name: &str) -> HashMap<String, Vec<f64>> {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let mut reader = csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let headers: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let mut columns: HashMap<String, Vec<f64>> =
+        headers.iter().map(|h| (h.clone(), Vec::new())).collect();
+    for record in reader.records() {
+        for (h, v) in headers.iter().zip(record.unwrap().iter()) {
+            columns.get_mut(h).unwrap().push(v.parse().unwrap());
+        }
+    }
+    columns
+}

@@ -1,0 +1,134 @@
+//! Convergence of the integrator and of the smoothed friction.
+
+use swingknee_model::{
+    simulate, winter_harmonic, Damper, ExtensionStop, GaitTable, HarmonicThigh, MrDamper,
+    SwingConfig, ThighInputs, ThighMotion, Trajectory, DEFAULT_MAX_SUBSTEP,
+};
+
+fn run_every(
+    config: SwingConfig,
+    thigh: &impl ThighMotion,
+    t_end: f64,
+    output_step: f64,
+) -> Trajectory {
+    let gait = GaitTable::winter();
+    simulate(&config, thigh, gait.toe_off_state(), t_end, output_step).unwrap()
+}
+
+fn run(config: SwingConfig, thigh: &impl ThighMotion, t_end: f64) -> Trajectory {
+    run_every(config, thigh, t_end, 4e-3)
+}
+
+/// A hip that does not accelerate, so that every input is analytic.
+struct StillHip;
+impl ThighMotion for StillHip {
+    fn at(&self, _t: f64) -> ThighInputs {
+        ThighInputs::default()
+    }
+}
+
+fn max_knee_difference(a: &Trajectory, b: &Trajectory) -> f64 {
+    a.samples
+        .iter()
+        .zip(&b.samples)
+        .map(|(x, y)| (x.knee_angle - y.knee_angle).abs())
+        .fold(0.0, f64::max)
+}
+
+/// On an analytic thigh motion (Eq. (7), hip still) and a smooth damper,
+/// halving the substep divides the error by about 2^4.
+#[test]
+fn rk4_is_fourth_order_on_smooth_input() {
+    let thigh = HarmonicThigh {
+        fit: winter_harmonic(&GaitTable::winter()).unwrap().fit,
+        hip: StillHip,
+    };
+    let config = |h| SwingConfig {
+        damper: Damper::Mr(MrDamper {
+            c_o: 169.845,
+            f_c: 0.0,
+            f_o: -153.12,
+        }),
+        stop: ExtensionStop {
+            enabled: false,
+            ..ExtensionStop::default()
+        },
+        max_substep: h,
+        ..SwingConfig::default()
+    };
+    let every = 3.2e-2;
+    let reference = run_every(config(1e-4), &thigh, 0.256, every);
+    let errors: Vec<f64> = [1.6e-2, 8e-3, 4e-3, 2e-3]
+        .iter()
+        .map(|&h| max_knee_difference(&run_every(config(h), &thigh, 0.256, every), &reference))
+        .collect();
+    let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+    println!("errors {errors:?} rad, observed orders {orders:.2?}");
+    for order in &orders {
+        assert!((3.6..4.6).contains(order), "observed order {order}");
+    }
+}
+
+/// The default substep on the real data (spline kinks, friction, stop impact)
+/// against a 16 times finer one.
+#[test]
+fn default_substep_is_accurate_to_a_hundredth_of_a_degree() {
+    let gait = GaitTable::winter();
+    let thigh = gait.thigh().unwrap();
+    for damper in [
+        Damper::Mr(MrDamper::TABLE_2),
+        Damper::Mr(MrDamper {
+            c_o: 400.0,
+            f_c: 40.0,
+            f_o: -50.0,
+        }),
+    ] {
+        let config = SwingConfig {
+            damper,
+            ..SwingConfig::default()
+        };
+        let fine = SwingConfig {
+            max_substep: DEFAULT_MAX_SUBSTEP / 16.0,
+            ..config
+        };
+        let error = max_knee_difference(&run(config, &thigh, 0.386), &run(fine, &thigh, 0.386))
+            .to_degrees();
+        println!("{damper:?}: default substep error {error:.2e} deg");
+        assert!(error < 0.01, "{error} deg");
+    }
+}
+
+/// The smoothed sgn converges: as the friction velocity scale shrinks tenfold
+/// the trajectory moves less and less, and the default scale is within
+/// 0.05 deg of the sharpest one tried.
+#[test]
+fn smoothed_friction_converges_as_it_sharpens() {
+    let gait = GaitTable::winter();
+    let thigh = gait.thigh().unwrap();
+    let config = |v| SwingConfig {
+        damper: Damper::Mr(MrDamper {
+            c_o: 150.0,
+            f_c: 60.0,
+            f_o: -100.0,
+        }),
+        friction_velocity: v,
+        max_substep: 2.5e-5,
+        ..SwingConfig::default()
+    };
+    let scales = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5];
+    let runs: Vec<Trajectory> = scales
+        .iter()
+        .map(|&v| run(config(v), &thigh, 0.386))
+        .collect();
+    let steps: Vec<f64> = runs
+        .windows(2)
+        .map(|r| max_knee_difference(&r[0], &r[1]).to_degrees())
+        .collect();
+    println!("knee-angle change per tenfold sharpening (deg): {steps:?}");
+    for pair in steps.windows(2) {
+        assert!(pair[1] < 0.5 * pair[0], "not converging: {steps:?}");
+    }
+    let default_vs_sharpest = max_knee_difference(&runs[2], &runs[4]).to_degrees();
+    println!("default scale (1e-3 m/s) vs 1e-5 m/s: {default_vs_sharpest:.3e} deg");
+    assert!(default_vs_sharpest < 0.05);
+}

@@ -1,0 +1,488 @@
+//! The variable table: the FMU's whole FMI 2.0 interface as `const`-constructible data.
+//!
+//! The FMU crate declares one `static` [`ModelSpec`] and uses it twice: to dispatch
+//! `fmi2Get*`/`fmi2Set*` calls (by [`BaseType`] and value reference) and, through this
+//! crate, to generate `modelDescription.xml` and the GUID. Because both come from the
+//! same table, the XML cannot drift from the binary. Everything here is `&'static` data
+//! and plain scalars (no `String`, no `Vec`) so that a table can be written as a
+//! `static` item.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::rules;
+
+/// `Display` as the standard's spelling, for error messages.
+macro_rules! display_as_str {
+    ($($ty:ty),*) => {$(
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    )*};
+}
+
+display_as_str!(Causality, Variability, Initial, BaseType);
+
+/// FMI 2.0 `causality` of a variable (section 2.2.7, "causality").
+///
+/// Written to and read from the XML with the spelling of the standard, see
+/// [`Causality::as_str`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Causality {
+    /// "Independent parameter (a data value that is constant during the simulation and is
+    /// provided by the environment and cannot be used in connections)."
+    Parameter,
+    /// "A data value that is constant during the simulation and is computed during
+    /// initialization or when tunable parameters change."
+    CalculatedParameter,
+    /// "The variable value can be provided from another model or slave."
+    Input,
+    /// "The variable value can be used by another model or slave."
+    Output,
+    /// "Local variable that is calculated from other variables or is a continuous-time
+    /// state." Not meant to be used in connections.
+    Local,
+    /// "The independent variable (usually time)." At most one per FMU.
+    Independent,
+}
+
+impl Causality {
+    /// The attribute value used in `modelDescription.xml`, e.g. `"calculatedParameter"`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Parameter => "parameter",
+            Self::CalculatedParameter => "calculatedParameter",
+            Self::Input => "input",
+            Self::Output => "output",
+            Self::Local => "local",
+            Self::Independent => "independent",
+        }
+    }
+}
+
+/// FMI 2.0 `variability`: the time instants at which a variable may change its value
+/// (section 2.2.7, "variability").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Variability {
+    /// "The value of the variable never changes."
+    Constant,
+    /// "The value of the variable is fixed after initialization, in other words after
+    /// fmi2ExitInitializationMode was called the variable value does not change anymore."
+    Fixed,
+    /// "The value of the variable is constant between external events (ModelExchange) and
+    /// between Communication Points (Co-Simulation) due to changing variables with
+    /// causality = parameter or input and variability = tunable."
+    Tunable,
+    /// Co-Simulation: "the variable is from a real sampled data system and its value is only
+    /// changed at Communication Points (also inside the slave)."
+    Discrete,
+    /// "Only a variable of type = Real can be continuous." No restriction on value changes.
+    Continuous,
+}
+
+impl Variability {
+    /// The attribute value used in `modelDescription.xml`, e.g. `"tunable"`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Constant => "constant",
+            Self::Fixed => "fixed",
+            Self::Tunable => "tunable",
+            Self::Discrete => "discrete",
+            Self::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI 2.0 `initial`: how the variable is initialized (section 2.2.7, "initial").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Initial {
+    /// "The variable is initialized with the start value."
+    Exact,
+    /// "The variable is an iteration variable of an algebraic loop and the iteration at
+    /// initialization starts with the start value."
+    Approx,
+    /// "The variable is calculated from other variables during initialization. It is not
+    /// allowed to provide a start value."
+    Calculated,
+}
+
+impl Initial {
+    /// The attribute value used in `modelDescription.xml`, e.g. `"approx"`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Exact => "exact",
+            Self::Approx => "approx",
+            Self::Calculated => "calculated",
+        }
+    }
+}
+
+/// The FMI 2.0 base type of a variable, i.e. which `fmi2Get*`/`fmi2Set*` family serves it.
+///
+/// Value references are only unique per base type ("[valueReference] is unique for a
+/// particular base data type (Real, Integer/Enumeration, Boolean, String)", section
+/// 2.2.7), so a value reference identifies a variable only together with its base type.
+/// Enumerations are accessed with `fmi2GetInteger`/`fmi2SetInteger` and so share
+/// [`BaseType::Integer`]. This table has no String variables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BaseType {
+    /// `fmi2Real`: Real variables.
+    Real,
+    /// `fmi2Integer`: Integer and Enumeration variables.
+    Integer,
+    /// `fmi2Boolean`: Boolean variables.
+    Boolean,
+}
+
+impl BaseType {
+    /// The name of the base type as the standard spells it, e.g. `"Integer"`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Real => "Real",
+            Self::Integer => "Integer",
+            Self::Boolean => "Boolean",
+        }
+    }
+}
+
+/// The type element of a `ScalarVariable` and its type-specific attributes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VariableKind {
+    /// `<Real>`: a double-precision value.
+    Real {
+        /// `unit`: name of a [`UnitSpec`] of [`ModelSpec::units`]. "The variable values of
+        /// fmi2SetXXX and fmi2GetXXX are with respect to this unit."
+        unit: Option<&'static str>,
+        /// `displayUnit`: name of a [`DisplayUnitSpec`] of `unit`, the unit a tool should
+        /// show by default. Requires `unit`.
+        display_unit: Option<&'static str>,
+        /// `start`: "Value before initialization, if initial=exact or approx."
+        start: Option<f64>,
+        /// `min`: "max >= start >= min required."
+        min: Option<f64>,
+        /// `max`: "max >= start >= min required."
+        max: Option<f64>,
+    },
+    /// `<Integer>`: a 32-bit signed integer.
+    Integer {
+        /// `start`: "Value before initialization, if initial=exact or approx."
+        start: Option<i32>,
+        /// `min`: "max >= start >= min required."
+        min: Option<i32>,
+        /// `max`: "max >= start >= min required."
+        max: Option<i32>,
+    },
+    /// `<Boolean>`: a boolean.
+    Boolean {
+        /// `start`: "Value before initialization, if initial=exact or approx."
+        start: Option<bool>,
+    },
+    /// `<Enumeration>`: an integer restricted to the items of an enumeration type.
+    Enumeration {
+        /// `declaredType`: name of an [`EnumerationTypeSpec`] of
+        /// [`ModelSpec::enumeration_types`] (required by FMI 2.0 for enumerations).
+        type_name: &'static str,
+        /// `start`: the value of one of the type's items.
+        start: Option<i32>,
+    },
+}
+
+impl VariableKind {
+    /// The base type, i.e. the `fmi2Get*`/`fmi2Set*` family this variable is accessed with.
+    pub const fn base_type(&self) -> BaseType {
+        match self {
+            Self::Real { .. } => BaseType::Real,
+            Self::Integer { .. } | Self::Enumeration { .. } => BaseType::Integer,
+            Self::Boolean { .. } => BaseType::Boolean,
+        }
+    }
+
+    /// Whether a `start` value is given.
+    pub const fn has_start(&self) -> bool {
+        match self {
+            Self::Real { start, .. } => start.is_some(),
+            Self::Integer { start, .. } | Self::Enumeration { start, .. } => start.is_some(),
+            Self::Boolean { start } => start.is_some(),
+        }
+    }
+
+    /// The name of the type element, e.g. `"Enumeration"`.
+    pub const fn element_name(&self) -> &'static str {
+        match self {
+            Self::Real { .. } => "Real",
+            Self::Integer { .. } => "Integer",
+            Self::Boolean { .. } => "Boolean",
+            Self::Enumeration { .. } => "Enumeration",
+        }
+    }
+}
+
+/// One `ScalarVariable` of `ModelVariables`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VariableSpec {
+    /// `name`: unique among all variables. With `variableNamingConvention="flat"` any
+    /// Unicode string without carriage return, line feed or tab.
+    pub name: &'static str,
+    /// `valueReference`: the handle of the variable in `fmi2Get*`/`fmi2Set*` calls; unique
+    /// per [`BaseType`] in this table (FMI 2.0 would allow aliases sharing one; this table
+    /// does not).
+    pub value_reference: u32,
+    /// `description`: free text for users. Not part of the interface (not in the GUID).
+    pub description: &'static str,
+    /// `causality`.
+    pub causality: Causality,
+    /// `variability`.
+    pub variability: Variability,
+    /// `initial`; `None` means the default the standard derives from causality and
+    /// variability (see [`VariableSpec::effective_initial`]).
+    pub initial: Option<Initial>,
+    /// The type element and its attributes.
+    pub kind: VariableKind,
+}
+
+impl VariableSpec {
+    /// The `initial` in force: the explicit one, or else the default that FMI 2.0
+    /// section 2.2.7 derives from causality and variability ("If initial is not present,
+    /// it is defined by the table below based on causality and variability"). `None` for
+    /// inputs and the independent variable, which have no `initial`, and for combinations
+    /// the standard does not allow.
+    pub fn effective_initial(&self) -> Option<Initial> {
+        self.initial.or_else(|| {
+            rules::initial_choice(self.causality, self.variability)
+                .and_then(rules::InitialChoice::default_initial)
+        })
+    }
+}
+
+/// Exponents of the SI base units and the affine map of a unit (`<BaseUnit>`).
+///
+/// "BaseUnit_value = factor*Unit_value + offset" (fmi2Unit.xsd).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseUnitExponents {
+    /// Exponent of the SI base unit "kg".
+    pub kg: i32,
+    /// Exponent of the SI base unit "m".
+    pub m: i32,
+    /// Exponent of the SI base unit "s".
+    pub s: i32,
+    /// Exponent of the SI base unit "A".
+    pub a: i32,
+    /// Exponent of the SI base unit "K".
+    pub k: i32,
+    /// Exponent of the SI base unit "mol".
+    pub mol: i32,
+    /// Exponent of the SI base unit "cd".
+    pub cd: i32,
+    /// Exponent of the SI derived unit "rad".
+    pub rad: i32,
+    /// `factor` of the map to the base unit (FMI default 1).
+    pub factor: f64,
+    /// `offset` of the map to the base unit (FMI default 0).
+    pub offset: f64,
+}
+
+impl BaseUnitExponents {
+    /// Dimensionless, factor 1, offset 0: the starting point for `..BaseUnitExponents::ONE`.
+    pub const ONE: Self = Self {
+        kg: 0,
+        m: 0,
+        s: 0,
+        a: 0,
+        k: 0,
+        mol: 0,
+        cd: 0,
+        rad: 0,
+        factor: 1.0,
+        offset: 0.0,
+    };
+}
+
+/// A `<DisplayUnit>` of a unit: "DisplayUnit_value = factor*Unit_value + offset".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisplayUnitSpec {
+    /// `name`: unique among the display units of the same unit, e.g. `"deg"`.
+    pub name: &'static str,
+    /// `factor` (FMI default 1), e.g. 57.29577951308232 for rad → deg.
+    pub factor: f64,
+    /// `offset` (FMI default 0).
+    pub offset: f64,
+}
+
+/// A `<Unit>` of `UnitDefinitions`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnitSpec {
+    /// `name`: unique among all units, e.g. `"N.m"`; referenced by [`VariableKind::Real`].
+    pub name: &'static str,
+    /// The unit in SI base units.
+    pub base: BaseUnitExponents,
+    /// The display units a tool may offer for values in this unit.
+    pub display_units: &'static [DisplayUnitSpec],
+}
+
+/// An `<Item>` of an enumeration type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnumItemSpec {
+    /// `name`: unique within the enumeration.
+    pub name: &'static str,
+    /// `value`: "Must be a unique number in the same enumeration."
+    pub value: i32,
+    /// `description`: free text. Not part of the interface (not in the GUID).
+    pub description: &'static str,
+}
+
+/// A `<SimpleType>` of `TypeDefinitions` holding an `<Enumeration>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnumerationTypeSpec {
+    /// `name`: unique among the type definitions and different from every variable name.
+    pub name: &'static str,
+    /// The items; at least one.
+    pub items: &'static [EnumItemSpec],
+}
+
+/// `<DefaultExperiment>`: values an importer should use unless told otherwise.
+///
+/// Not part of the interface (not in the GUID): a changed default does not make an
+/// existing binary incompatible with the XML.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperimentSpec {
+    /// `startTime`: "Default start time of simulation."
+    pub start_time: Option<f64>,
+    /// `stopTime`: "Default stop time of simulation."
+    pub stop_time: Option<f64>,
+    /// `tolerance`: "Default relative integration tolerance."
+    pub tolerance: Option<f64>,
+    /// `stepSize`: for Co-Simulation the "preferred communicationStepSize".
+    pub step_size: Option<f64>,
+}
+
+/// Capability flags of `<CoSimulation>` (section 4.3.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CoSimulationCapabilities {
+    /// `needsExecutionTool`: "If true, a tool is needed to execute the model and the FMU
+    /// just contains the communication to this tool."
+    pub needs_execution_tool: bool,
+    /// `canHandleVariableCommunicationStepSize`: the slave accepts a different
+    /// `communicationStepSize` at each `fmi2DoStep`.
+    pub can_handle_variable_communication_step_size: bool,
+    /// `canInterpolateInputs`: the slave can interpolate inputs given with
+    /// `fmi2SetRealInputDerivatives`.
+    pub can_interpolate_inputs: bool,
+    /// `maxOutputDerivativeOrder`: the highest order of output derivatives
+    /// `fmi2GetRealOutputDerivatives` can deliver (0: none).
+    pub max_output_derivative_order: u32,
+    /// `canRunAsynchronuously` (sic, the standard's spelling): `fmi2DoStep` may return
+    /// `fmi2Pending` and finish in the background.
+    pub can_run_asynchronuously: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`: only one instance per process is allowed.
+    pub can_be_instantiated_only_once_per_process: bool,
+    /// `canNotUseMemoryManagementFunctions`: the FMU allocates on its own instead of with
+    /// the environment's `allocateMemory`/`freeMemory` callbacks.
+    pub can_not_use_memory_management_functions: bool,
+    /// `canGetAndSetFMUstate`: `fmi2GetFMUstate`/`fmi2SetFMUstate`/`fmi2FreeFMUstate` work.
+    pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate`: `fmi2SerializeFMUstate` and friends work.
+    pub can_serialize_fmu_state: bool,
+    /// `providesDirectionalDerivative`: `fmi2GetDirectionalDerivative` works.
+    pub provides_directional_derivative: bool,
+}
+
+/// The whole FMI 2.0 Co-Simulation interface of the FMU.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelSpec {
+    /// `modelName`: "Class name of FMU, e.g. A.B.C". Informational (not in the GUID).
+    pub model_name: &'static str,
+    /// `CoSimulation/@modelIdentifier`: a C identifier, the name of the shared library
+    /// and the prefix of the functions of a source FMU.
+    pub model_identifier: &'static str,
+    /// `description` of the model. Informational (not in the GUID).
+    pub description: &'static str,
+    /// `author`. Informational (not in the GUID).
+    pub author: &'static str,
+    /// `version` of the FMU, e.g. "1.4.1". Informational (not in the GUID).
+    pub version: &'static str,
+    /// `generationTool`. Informational (not in the GUID).
+    pub generation_tool: &'static str,
+    /// `UnitDefinitions`.
+    pub units: &'static [UnitSpec],
+    /// `TypeDefinitions` (only enumerations: Real and Integer variables carry their
+    /// attributes themselves).
+    pub enumeration_types: &'static [EnumerationTypeSpec],
+    /// `LogCategories` as `(name, description)`: the categories `fmi2SetDebugLogging`
+    /// accepts. The names are interface, the descriptions are not.
+    pub log_categories: &'static [(&'static str, &'static str)],
+    /// `DefaultExperiment`.
+    pub default_experiment: DefaultExperimentSpec,
+    /// `CoSimulation` capability flags.
+    pub capabilities: CoSimulationCapabilities,
+    /// `ModelVariables`, in order: the n-th entry has ScalarVariable index n + 1, the index
+    /// `ModelStructure` refers to.
+    pub variables: &'static [VariableSpec],
+    /// For each output (by name): the names of the variables it depends on. Every output
+    /// must appear exactly once.
+    ///
+    /// List every input, independent variable and variable with (effective)
+    /// `initial="exact"` (for example parameters) that the output depends on, directly or
+    /// via internal variables. Two FMI 2.0 lists are derived from it:
+    /// - `ModelStructure/Outputs`: only the inputs and the independent variable, since
+    ///   "the Knowns are inputs, continuous states and independent variable" at
+    ///   Communication Points (fmi2VariableDependency.xsd; this Co-Simulation FMU exposes
+    ///   no continuous states);
+    /// - `ModelStructure/InitialUnknowns` (for outputs with initial approx/calculated):
+    ///   the inputs, the independent variable and the variables with initial exact, since
+    ///   there "the Knowns are inputs, variables with initial=exact, and independent
+    ///   variable" (fmi2ModelDescription.xsd).
+    ///
+    /// An empty list means "depends on none of the knowns".
+    pub output_dependencies: &'static [(&'static str, &'static [&'static str])],
+}
+
+impl ModelSpec {
+    /// The variable that `fmi2Get*`/`fmi2Set*` of `base` type address with value
+    /// reference `vr`.
+    ///
+    /// Takes the base type as well as the value reference because FMI 2.0 value
+    /// references are only unique per base type. Linear search: tables are small, and an
+    /// FMU that needs faster dispatch can build its own index from
+    /// [`ModelSpec::variables`].
+    pub fn variable(&self, base: BaseType, vr: u32) -> Option<&VariableSpec> {
+        self.variables
+            .iter()
+            .find(|v| v.value_reference == vr && v.kind.base_type() == base)
+    }
+
+    /// The variable called `name`.
+    pub fn by_name(&self, name: &str) -> Option<&VariableSpec> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The 1-based ScalarVariable index of the variable called `name`, as used by
+    /// `ModelStructure`.
+    pub fn index_of(&self, name: &str) -> Option<u32> {
+        let position = self.variables.iter().position(|v| v.name == name)?;
+        u32::try_from(position + 1).ok()
+    }
+
+    /// The unit called `name`.
+    pub fn unit(&self, name: &str) -> Option<&UnitSpec> {
+        self.units.iter().find(|u| u.name == name)
+    }
+
+    /// The enumeration type called `name`.
+    pub fn enumeration_type(&self, name: &str) -> Option<&EnumerationTypeSpec> {
+        self.enumeration_types.iter().find(|t| t.name == name)
+    }
+
+    /// The dependency list [`ModelSpec::output_dependencies`] gives for `output`.
+    pub fn dependencies_of(&self, output: &str) -> Option<&'static [&'static str]> {
+        self.output_dependencies
+            .iter()
+            .find(|(name, _)| *name == output)
+            .map(|(_, deps)| *deps)
+    }
+}
