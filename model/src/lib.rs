@@ -36,6 +36,7 @@
 pub mod damper;
 pub mod dynamics;
 mod error;
+mod estimator;
 pub mod gait_data;
 pub mod geometry;
 pub mod harmonic;
@@ -50,6 +51,7 @@ pub mod thigh;
 pub use damper::{Damper, DamperForce, ForceConvention, HydraulicDamper, MrDamper};
 pub use dynamics::{knee_loads, KneeLoads};
 pub use error::ModelError;
+pub use estimator::AngleHistory;
 pub use gait_data::{GaitTable, NormalGait, WINTER_STRIDE_PERIOD};
 pub use harmonic::HarmonicFit;
 pub use metrics::{

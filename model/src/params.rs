@@ -23,22 +23,24 @@ pub struct LegParams {
 }
 
 impl Default for LegParams {
-    /// The paper's values: l1 = 0.314 m, m2 = 3.46 kg, a2 = 0.2576 m,
-    /// I2 = 0.108 kg m^2, s = 0.05 m, b = 0.202 m, g = 9.81 m/s^2.
     fn default() -> Self {
-        Self {
-            l1: 0.314,
-            m2: 3.46,
-            a2: 0.2576,
-            i2: 0.108,
-            s: 0.05,
-            b: 0.202,
-            g: 9.81,
-        }
+        Self::PAPER
     }
 }
 
 impl LegParams {
+    /// The paper's values: l1 = 0.314 m, m2 = 3.46 kg, a2 = 0.2576 m,
+    /// I2 = 0.108 kg m^2, s = 0.05 m, b = 0.202 m, g = 9.81 m/s^2.
+    pub const PAPER: Self = Self {
+        l1: 0.314,
+        m2: 3.46,
+        a2: 0.2576,
+        i2: 0.108,
+        s: 0.05,
+        b: 0.202,
+        g: 9.81,
+    };
+
     /// Shank moment of inertia about the knee, I2 + m2 a2^2, kg m^2.
     pub fn inertia_about_knee(&self) -> f64 {
         self.i2 + self.m2 * self.a2 * self.a2

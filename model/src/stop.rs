@@ -27,16 +27,19 @@ pub struct ExtensionStop {
 
 impl Default for ExtensionStop {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            stiffness: 2.0e6,
-            damping: 1.5e4,
-            lever_arm: 0.05,
-        }
+        Self::DEFAULT
     }
 }
 
 impl ExtensionStop {
+    /// k = 2e6 N/m, c = 1.5e4 N s/m, r = 0.05 m, enabled.
+    pub const DEFAULT: Self = Self {
+        enabled: true,
+        stiffness: 2.0e6,
+        damping: 1.5e4,
+        lever_arm: 0.05,
+    };
+
     /// Bumper force, N (>= 0), at knee flexion `knee_angle` (rad) and flexion rate
     /// `knee_rate` (rad/s).
     pub fn force(&self, knee_angle: f64, knee_rate: f64) -> f64 {

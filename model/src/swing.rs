@@ -97,6 +97,14 @@ impl Swing {
         &self.config
     }
 
+    /// Changes the configuration mid-swing (a tunable parameter changed between
+    /// steps); the state carries on. On error nothing changes.
+    pub fn reconfigure(&mut self, config: SwingConfig) -> Result<(), ModelError> {
+        config.validate()?;
+        self.config = config;
+        Ok(())
+    }
+
     /// Replaces state and events (restoring a saved swing).
     pub fn restore(&mut self, state: ShankState, events: SwingEvents) {
         self.state = state;

@@ -43,6 +43,12 @@ pub trait ThighMotion {
     fn at(&self, t: f64) -> ThighInputs;
 }
 
+impl<M: ThighMotion + ?Sized> ThighMotion for &M {
+    fn at(&self, t: f64) -> ThighInputs {
+        (**self).at(t)
+    }
+}
+
 /// Thigh angle and hip accelerations interpolated from samples with not-a-knot
 /// cubic splines (scipy's `CubicSpline` default). The angular velocity and
 /// acceleration are the angle spline's derivatives; beyond the samples the end

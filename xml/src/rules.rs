@@ -83,13 +83,6 @@ pub(crate) fn known_at_communication_points(v: &VariableSpec) -> bool {
     matches!(v.causality, Causality::Input | Causality::Independent)
 }
 
-/// Whether `v` is a known in Initialization Mode, i.e. may appear in the `dependencies`
-/// of `ModelStructure/InitialUnknowns`: "The Knowns are inputs, variables with
-/// initial=exact, and independent variable" (fmi2ModelDescription.xsd).
-pub(crate) fn known_in_initialization(v: &VariableSpec) -> bool {
-    known_at_communication_points(v) || v.effective_initial() == Some(Initial::Exact)
-}
-
 /// Whether `v` belongs in `ModelStructure/InitialUnknowns`: "all variables with (1)
 /// causality = output and (initial = approx or calculated), (2) causality =
 /// calculatedParameter, and (3) all continuous-time states and all state derivatives
@@ -131,7 +124,7 @@ mod tests {
     /// that a wrong arm in `initial_choice` shows up as a differing cell.
     #[test]
     fn combination_table_matches_the_standard() {
-        use InitialChoice::{Absent as D, ApproxOrCalculated as B, Any as C, Exact as A};
+        use InitialChoice::{Absent as D, Any as C, ApproxOrCalculated as B, Exact as A};
         let expected: [[Option<InitialChoice>; 6]; 5] = [
             [None, None, None, Some(A), Some(A), None],
             [Some(A), Some(B), None, None, Some(B), None],

@@ -46,7 +46,11 @@ pub struct FmiModelDescription {
     #[serde(rename = "@version", default, skip_serializing_if = "Option::is_none")]
     pub version: Option<String>,
     /// `copyright`.
-    #[serde(rename = "@copyright", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@copyright",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
     pub copyright: Option<String>,
     /// `license`.
     #[serde(rename = "@license", default, skip_serializing_if = "Option::is_none")]
@@ -485,7 +489,11 @@ pub struct RealType {
     )]
     pub nominal: Option<f64>,
     /// `unbounded`.
-    #[serde(rename = "@unbounded", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@unbounded",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
     pub unbounded: Option<bool>,
 }
 
@@ -617,7 +625,11 @@ pub struct ScalarVariable {
     )]
     pub description: Option<String>,
     /// `causality` (default `local`).
-    #[serde(rename = "@causality", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@causality",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
     pub causality: Option<Causality>,
     /// `variability` (default `continuous`).
     #[serde(
@@ -712,7 +724,11 @@ pub struct RealVariable {
     )]
     pub nominal: Option<f64>,
     /// `unbounded`.
-    #[serde(rename = "@unbounded", default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        rename = "@unbounded",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
     pub unbounded: Option<bool>,
     /// `start`: "Value before initialization, if initial=exact or approx."
     #[serde(

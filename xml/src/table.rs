@@ -125,7 +125,7 @@ impl Initial {
 
 /// The FMI 2.0 base type of a variable, i.e. which `fmi2Get*`/`fmi2Set*` family serves it.
 ///
-/// Value references are only unique per base type ("[valueReference] is unique for a
+/// Value references are only unique per base type (the value reference "is unique for a
 /// particular base data type (Real, Integer/Enumeration, Boolean, String)", section
 /// 2.2.7), so a value reference identifies a variable only together with its base type.
 /// Enumerations are accessed with `fmi2GetInteger`/`fmi2SetInteger` and so share
@@ -423,22 +423,16 @@ pub struct ModelSpec {
     /// `ModelVariables`, in order: the n-th entry has ScalarVariable index n + 1, the index
     /// `ModelStructure` refers to.
     pub variables: &'static [VariableSpec],
-    /// For each output (by name): the names of the variables it depends on. Every output
-    /// must appear exactly once.
+    /// For each output (by name): the inputs (and the independent variable, if any) it
+    /// depends on at Communication Points, directly or via internal variables. Every
+    /// output must appear exactly once; an empty list means "depends on none of the
+    /// knowns".
     ///
-    /// List every input, independent variable and variable with (effective)
-    /// `initial="exact"` (for example parameters) that the output depends on, directly or
-    /// via internal variables. Two FMI 2.0 lists are derived from it:
-    /// - `ModelStructure/Outputs`: only the inputs and the independent variable, since
-    ///   "the Knowns are inputs, continuous states and independent variable" at
-    ///   Communication Points (fmi2VariableDependency.xsd; this Co-Simulation FMU exposes
-    ///   no continuous states);
-    /// - `ModelStructure/InitialUnknowns` (for outputs with initial approx/calculated):
-    ///   the inputs, the independent variable and the variables with initial exact, since
-    ///   there "the Knowns are inputs, variables with initial=exact, and independent
-    ///   variable" (fmi2ModelDescription.xsd).
-    ///
-    /// An empty list means "depends on none of the knowns".
+    /// This becomes the `dependencies` of `ModelStructure/Outputs`, where "the Knowns are
+    /// inputs, continuous states and independent variable" (fmi2VariableDependency.xsd;
+    /// this Co-Simulation FMU exposes no continuous states), so parameters and other
+    /// variables cannot be listed. `ModelStructure/InitialUnknowns` is written without
+    /// `dependencies` ("depends on all Knowns"), which is always correct.
     pub output_dependencies: &'static [(&'static str, &'static [&'static str])],
 }
 

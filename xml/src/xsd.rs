@@ -89,6 +89,9 @@ mod tests {
             let back: f64 = text.parse().expect("parses");
             assert_eq!(back.to_bits(), value.to_bits(), "{value} → {text}");
         }
-        assert!(format_double(f64::NAN).parse::<f64>().expect("parses").is_nan());
+        assert!(format_double(f64::NAN)
+            .parse::<f64>()
+            .expect("parses")
+            .is_nan());
     }
 }

@@ -1,0 +1,422 @@
+//! One FMU instance: its values, its swing and what a step needs. No FFI here;
+//! `exports` turns these results into statuses and log messages.
+
+use swingknee_model::{
+    winter_harmonic, AngleHistory, ExtrapolatedInputs, GaitTable, HarmonicThigh, KneeLoads,
+    SampledThigh, Scaled, ShankState, Swing, ThighInputs, ThighMotion,
+};
+use swingknee_xml::{BaseType, Causality, Variability};
+
+use crate::logger::Logger;
+use crate::settings::{check_enumeration, DerivativeMode, Settings, ThighSource, Values};
+use crate::slot;
+use crate::state::State;
+use crate::variables::MODEL;
+
+/// A failed call: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    /// fmi2Discard: the step could not be completed; the instance is
+    /// unchanged and may be restored or stepped differently.
+    Discard(String),
+    /// fmi2Error: the call was refused; nothing was changed by it.
+    Error(String),
+}
+
+/// Result of an instance operation.
+pub type Outcome<T = ()> = Result<T, Failure>;
+
+fn error<T>(message: impl Into<String>) -> Outcome<T> {
+    Err(Failure::Error(message.into()))
+}
+
+/// The five thigh inputs in value-reference order.
+const INPUTS: [usize; 5] = [
+    slot!("thigh_angle"),
+    slot!("thigh_angular_velocity"),
+    slot!("thigh_angular_acceleration"),
+    slot!("hip_acceleration_x"),
+    slot!("hip_acceleration_y"),
+];
+
+/// The thigh motions built into the FMU, from its resources.
+pub struct Sources {
+    winter: SampledThigh,
+    harmonic: HarmonicThigh<SampledThigh>,
+}
+
+impl Sources {
+    /// Splines and Eq. (7) fit of a gait table.
+    pub fn new(gait: &GaitTable) -> Result<Self, String> {
+        let err = |e: swingknee_model::ModelError| e.to_string();
+        Ok(Self {
+            winter: gait.thigh().map_err(err)?,
+            harmonic: winter_harmonic(gait).map_err(err)?,
+        })
+    }
+}
+
+/// Everything that fmi2GetFMUstate saves and fmi2Reset restores.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Data {
+    /// The state machine.
+    pub state: State,
+    /// Variable values.
+    pub values: Values,
+    /// Their checked meaning, kept in step with `values`.
+    pub settings: Settings,
+    /// Input derivatives of order 1 and 2 (fmi2SetRealInputDerivatives), per input.
+    pub input_derivatives: [[f64; 2]; 5],
+    /// Whether the master gave derivatives of thigh_angle for the next step.
+    pub angle_derivatives_given: bool,
+    /// Communication-point thigh angles, for the estimator.
+    pub history: AngleHistory,
+    /// fmi2SetupExperiment's start time, s.
+    pub start_time: f64,
+    /// fmi2SetupExperiment's stop time, if defined, s.
+    pub stop_time: Option<f64>,
+    /// The current communication point, s.
+    pub time: f64,
+    /// The swing, from fmi2ExitInitializationMode on.
+    pub swing: Option<Swing>,
+}
+
+impl Data {
+    /// The state right after fmi2Instantiate.
+    pub fn initial() -> Self {
+        let values = Values::start();
+        Self {
+            state: State::Instantiated,
+            settings: values
+                .settings(0.0)
+                .expect("the table's start values are valid (tested)"),
+            values,
+            input_derivatives: [[0.0; 2]; 5],
+            angle_derivatives_given: false,
+            history: AngleHistory::default(),
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            swing: None,
+        }
+    }
+}
+
+/// An FMU instance.
+pub struct Instance {
+    /// Logging to the master.
+    pub logger: Logger,
+    /// Built-in thigh motions.
+    pub sources: Sources,
+    /// The saved-and-restored part.
+    pub data: Data,
+}
+
+/// The thigh motion for one step or one instant.
+enum Motion<'a> {
+    Inputs(ExtrapolatedInputs),
+    Winter(Scaled<&'a SampledThigh>),
+    Harmonic(Scaled<&'a HarmonicThigh<SampledThigh>>),
+}
+
+impl ThighMotion for Motion<'_> {
+    fn at(&self, t: f64) -> ThighInputs {
+        match self {
+            Motion::Inputs(m) => m.at(t),
+            Motion::Winter(m) => m.at(t),
+            Motion::Harmonic(m) => m.at(t),
+        }
+    }
+}
+
+impl Instance {
+    /// The motion implied by the settings, the inputs and their derivatives
+    /// at the current communication point (`history` includes its angle).
+    fn motion(&self, history: &AngleHistory) -> Motion<'_> {
+        let d = &self.data;
+        let s = &d.settings;
+        match s.source {
+            ThighSource::Winter => Motion::Winter(Scaled {
+                inner: &self.sources.winter,
+                amplitude: s.amplitude,
+                frequency: s.frequency,
+            }),
+            ThighSource::Harmonic => Motion::Harmonic(Scaled {
+                inner: &self.sources.harmonic,
+                amplitude: s.amplitude,
+                frequency: s.frequency,
+            }),
+            ThighSource::Inputs => {
+                let v = |i: usize| d.values.reals[INPUTS[i]];
+                let der = &d.input_derivatives;
+                let (angle, velocity, acceleration, jerk) = match s.derivatives {
+                    DerivativeMode::Inputs => (v(0), v(1), v(2), der[2][0]),
+                    DerivativeMode::Estimated if d.angle_derivatives_given => {
+                        (v(0), der[0][0], der[0][1], 0.0)
+                    }
+                    DerivativeMode::Estimated => {
+                        let (_, w, a) = history.estimate().unwrap_or((v(0), 0.0, 0.0));
+                        (v(0), w, a, 0.0)
+                    }
+                };
+                // A Taylor expansion about the communication point: the angle
+                // moves with its velocity and acceleration, so that the inputs
+                // stay consistent within the step.
+                Motion::Inputs(ExtrapolatedInputs {
+                    at_t0: ThighInputs {
+                        angle,
+                        angular_velocity: velocity,
+                        angular_acceleration: acceleration,
+                        hip_acceleration_x: v(3),
+                        hip_acceleration_y: v(4),
+                    },
+                    rate: ThighInputs {
+                        angle: velocity,
+                        angular_velocity: acceleration,
+                        angular_acceleration: jerk,
+                        hip_acceleration_x: der[3][0],
+                        hip_acceleration_y: der[4][0],
+                    },
+                    rate2: ThighInputs {
+                        angle: acceleration,
+                        angular_velocity: jerk,
+                        angular_acceleration: der[2][1],
+                        hip_acceleration_x: der[3][1],
+                        hip_acceleration_y: der[4][1],
+                    },
+                    t0: d.time,
+                })
+            }
+        }
+    }
+
+    /// The history with the current thigh_angle as its newest sample.
+    fn history_now(&self) -> AngleHistory {
+        let mut h = self.data.history;
+        h.push(self.data.time, self.data.values.reals[INPUTS[0]]);
+        h
+    }
+
+    /// The loads at the current communication point.
+    pub fn loads(&self) -> KneeLoads {
+        let d = &self.data;
+        let state = d.swing.as_ref().map_or(
+            ShankState {
+                t: d.time,
+                ..d.settings.initial
+            },
+            |s| s.state(),
+        );
+        let thigh = self.motion(&self.history_now()).at(d.time);
+        swingknee_model::knee_loads(
+            &d.settings.config,
+            &thigh,
+            state.shank_angle,
+            state.shank_angular_velocity,
+        )
+    }
+
+    /// The value of a Real variable (outputs computed from `loads`).
+    pub fn get_real(&self, value_reference: u32, loads: &mut Option<KneeLoads>) -> Outcome<f64> {
+        let Some(spec) = MODEL.variable(BaseType::Real, value_reference) else {
+            return error(format!(
+                "fmi2GetReal: unknown value reference {value_reference}"
+            ));
+        };
+        if spec.causality != Causality::Output {
+            return Ok(self.data.values.reals[value_reference as usize]);
+        }
+        let l = *loads.get_or_insert_with(|| self.loads());
+        let shank = self
+            .data
+            .swing
+            .as_ref()
+            .map_or(self.data.settings.initial, |s| s.state());
+        Ok(match spec.name {
+            "knee_angle" => l.knee_angle,
+            "shank_angle" => shank.shank_angle,
+            "shank_angular_velocity" => shank.shank_angular_velocity,
+            "damper_length" => l.damper_length,
+            "damper_velocity" => l.damper_velocity,
+            "damper_force" => l.damper_force,
+            "knee_torque" => l.knee_torque,
+            "stop_force" => l.stop_force,
+            other => return error(format!("fmi2GetReal: output {other} is not computed")),
+        })
+    }
+
+    /// Whether `spec` may be set in the current state (FMI 2.0 section 4.2.4).
+    fn check_settable(&self, spec: &swingknee_xml::VariableSpec, function: &str) -> Outcome {
+        let state = self.data.state;
+        let ok = match (spec.causality, spec.variability) {
+            (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => matches!(
+                state,
+                State::Instantiated | State::InitializationMode | State::StepComplete
+            ),
+            (Causality::Parameter, Variability::Fixed) => {
+                matches!(state, State::Instantiated | State::InitializationMode)
+            }
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            error(format!(
+                "{function}: {} ({} {}) cannot be set in state {state:?}",
+                spec.name,
+                spec.causality.as_str(),
+                spec.variability.as_str()
+            ))
+        }
+    }
+
+    /// Sets values all-or-nothing: checks every reference, state, value and
+    /// the resulting parameter set before changing anything.
+    pub fn set_values(
+        &mut self,
+        function: &str,
+        base: BaseType,
+        changes: &[(u32, f64)],
+    ) -> Outcome {
+        let mut values = self.data.values;
+        let mut parameters_changed = false;
+        for &(vr, value) in changes {
+            let Some(spec) = MODEL.variable(base, vr) else {
+                return error(format!("{function}: unknown value reference {vr}"));
+            };
+            self.check_settable(spec, function)?;
+            if !value.is_finite() {
+                return error(format!("{function}: {} = {value} is not finite", spec.name));
+            }
+            parameters_changed |= spec.causality == Causality::Parameter;
+            let i = vr as usize;
+            match base {
+                BaseType::Real => values.reals[i] = value,
+                BaseType::Integer => {
+                    let v = value as i32;
+                    check_enumeration(vr, v)
+                        .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
+                    values.integers[i] = v;
+                }
+                BaseType::Boolean => values.booleans[i] = value != 0.0,
+            }
+        }
+        if parameters_changed {
+            let settings = values
+                .settings(self.data.start_time)
+                .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
+            if let Some(swing) = self.data.swing.as_mut() {
+                swing
+                    .reconfigure(settings.config)
+                    .map_err(|e| Failure::Error(format!("{function}: {e}")))?;
+            }
+            self.data.settings = settings;
+        }
+        self.data.values = values;
+        Ok(())
+    }
+
+    /// fmi2SetRealInputDerivatives.
+    pub fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
+        let mut derivatives = self.data.input_derivatives;
+        let mut angle_given = self.data.angle_derivatives_given;
+        for &(vr, order, value) in changes {
+            let Some(input) = INPUTS.iter().position(|&i| i as u32 == vr) else {
+                return error(format!(
+                    "fmi2SetRealInputDerivatives: value reference {vr} is not a Real input"
+                ));
+            };
+            if !(1..=2).contains(&order) {
+                return error(format!(
+                    "fmi2SetRealInputDerivatives: order {order} is not supported (1 or 2)"
+                ));
+            }
+            if !value.is_finite() {
+                return error(format!(
+                    "fmi2SetRealInputDerivatives: derivative {order} of value reference {vr} = {value} is not finite"
+                ));
+            }
+            derivatives[input][order as usize - 1] = value;
+            angle_given |= input == 0;
+        }
+        self.data.input_derivatives = derivatives;
+        self.data.angle_derivatives_given = angle_given;
+        Ok(())
+    }
+
+    /// fmi2ExitInitializationMode: the swing starts.
+    pub fn start_swing(&mut self) -> Outcome {
+        let d = &mut self.data;
+        let settings = d.values.settings(d.start_time).map_err(Failure::Error)?;
+        let swing = Swing::new(settings.config, settings.initial)
+            .map_err(|e| Failure::Error(e.to_string()))?;
+        d.settings = settings;
+        d.swing = Some(swing);
+        d.time = d.start_time;
+        Ok(())
+    }
+
+    /// fmi2DoStep. On Discard the swing is left at the step's start.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
+        if !(h.is_finite() && h > 0.0) {
+            return error(format!(
+                "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
+            ));
+        }
+        let d = &self.data;
+        let tolerance = 1e-9 * d.time.abs().max(1.0);
+        if !t.is_finite() || (t - d.time).abs() > tolerance {
+            return error(format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} but the FMU is at t = {}",
+                d.time
+            ));
+        }
+        if let Some(stop) = d.stop_time {
+            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+                return error(format!(
+                    "fmi2DoStep: t + h = {} is past the stop time {stop}",
+                    t + h
+                ));
+            }
+        }
+        let history = self.history_now();
+        let motion = self.motion(&history);
+        let Some(mut swing) = d.swing.clone() else {
+            return error("fmi2DoStep: the swing has not been initialized");
+        };
+        let before = swing.events().full_extension;
+        let aligned = ShankState { t, ..swing.state() };
+        swing.restore(aligned, swing.events());
+        if let Err(e) = swing.step(h, &motion) {
+            return Err(Failure::Discard(format!("fmi2DoStep at t = {t}: {e}")));
+        }
+        let l = swingknee_model::knee_loads(
+            &d.settings.config,
+            &motion.at(t + h),
+            swing.state().shank_angle,
+            swing.state().shank_angular_velocity,
+        );
+        if ![l.knee_angle, l.damper_force, l.stop_force, l.knee_torque]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            return Err(Failure::Discard(format!(
+                "fmi2DoStep at t = {t}: the outputs are no longer finite"
+            )));
+        }
+        let event = match (before, swing.events().full_extension) {
+            (None, Some(e)) => Some(format!(
+                "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
+                e.t, e.shank_angular_velocity
+            )),
+            _ => None,
+        };
+        let d = &mut self.data;
+        d.history = history;
+        d.swing = Some(swing);
+        d.time = t + h;
+        d.input_derivatives = [[0.0; 2]; 5];
+        d.angle_derivatives_given = false;
+        Ok(event)
+    }
+}

@@ -1,0 +1,212 @@
+//! From the variables' values to the model's configuration, with the physical
+//! range checks: the one place that knows what each parameter means.
+
+use swingknee_model::{
+    Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
+    SwingConfig,
+};
+use swingknee_xml::{BaseType, VariableKind};
+
+use crate::slot;
+use crate::variables::{MODEL, N_BOOLEAN, N_INTEGER, N_REAL};
+
+/// Where the thigh motion comes from (`thigh_source`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ThighSource {
+    /// The five inputs.
+    Inputs,
+    /// Winter's samples, splined.
+    Winter,
+    /// Eq. (7) fitted to Winter's samples.
+    Harmonic,
+}
+
+/// How the thigh's velocity and acceleration are obtained (`thigh_derivatives`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DerivativeMode {
+    /// From the velocity and acceleration inputs.
+    Inputs,
+    /// Estimated from thigh_angle.
+    Estimated,
+}
+
+/// Everything the values mean, checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// The model's configuration.
+    pub config: SwingConfig,
+    /// The thigh source.
+    pub source: ThighSource,
+    /// The derivative mode.
+    pub derivatives: DerivativeMode,
+    /// A_s.
+    pub amplitude: f64,
+    /// F_s.
+    pub frequency: f64,
+    /// The shank's state at the start time.
+    pub initial: ShankState,
+}
+
+/// The values of all variables, indexed by value reference per base type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Values {
+    /// Reals.
+    pub reals: [f64; N_REAL],
+    /// Integers and enumerations.
+    pub integers: [i32; N_INTEGER],
+    /// Booleans.
+    pub booleans: [bool; N_BOOLEAN],
+}
+
+impl Values {
+    /// The table's start values.
+    pub fn start() -> Self {
+        Self {
+            reals: crate::variables::real_starts(),
+            integers: crate::variables::integer_starts(),
+            booleans: crate::variables::boolean_starts(),
+        }
+    }
+
+    /// The checked meaning of these values, or a message naming the first
+    /// variable out of its physical range and its value.
+    pub fn settings(&self, start_time: f64) -> Result<Settings, String> {
+        macro_rules! r {
+            ($name:literal) => {
+                self.reals[slot!($name)]
+            };
+        }
+        let mr = MrDamper {
+            c_o: r!("c_o"),
+            f_c: r!("f_c"),
+            f_o: r!("f_o"),
+        };
+        let hydraulic = HydraulicDamper {
+            k: r!("K"),
+            l_o: r!("l_o"),
+            c: r!("C"),
+        };
+        // Both dampers' parameters are checked, whichever acts, so that a bad
+        // value is reported when it is set rather than when the damper changes.
+        for d in [Damper::Mr(mr), Damper::Hydraulic(hydraulic)] {
+            d.validate().map_err(|e| e.to_string())?;
+        }
+        let damper = match self.integers[DAMPER] {
+            1 => Damper::Mr(mr),
+            _ => Damper::Hydraulic(hydraulic),
+        };
+        let convention = match self.integers[CONVENTION] {
+            1 => ForceConvention::Physical,
+            _ => ForceConvention::PaperLiteral,
+        };
+        let config = SwingConfig {
+            leg: LegParams {
+                l1: r!("l1"),
+                m2: r!("m2"),
+                a2: r!("a2"),
+                i2: r!("I2"),
+                s: r!("s"),
+                b: r!("b"),
+                g: r!("g"),
+            },
+            damper,
+            convention,
+            stop: ExtensionStop {
+                enabled: self.booleans[STOP_ENABLED],
+                stiffness: r!("stop_stiffness"),
+                damping: r!("stop_damping"),
+                lever_arm: r!("stop_lever_arm"),
+            },
+            friction_velocity: r!("friction_velocity"),
+            max_substep: r!("max_substep"),
+        };
+        config.validate().map_err(|e| e.to_string())?;
+        for (name, v) in [
+            ("amplitude_scale", r!("amplitude_scale")),
+            ("frequency_scale", r!("frequency_scale")),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} = {v} is invalid: must be finite and > 0"));
+            }
+        }
+        let source = match self.integers[SOURCE] {
+            1 => ThighSource::Inputs,
+            2 => ThighSource::Winter,
+            _ => ThighSource::Harmonic,
+        };
+        let derivatives = match self.integers[DERIVATIVES] {
+            1 => DerivativeMode::Inputs,
+            _ => DerivativeMode::Estimated,
+        };
+        Ok(Settings {
+            config,
+            source,
+            derivatives,
+            amplitude: r!("amplitude_scale"),
+            frequency: r!("frequency_scale"),
+            initial: ShankState {
+                t: start_time,
+                shank_angle: r!("shank_angle_start"),
+                shank_angular_velocity: r!("shank_angular_velocity_start"),
+            },
+        })
+    }
+}
+
+/// Checks that an Integer value is one of its enumeration's items.
+pub fn check_enumeration(value_reference: u32, value: i32) -> Result<(), String> {
+    let Some(spec) = MODEL.variable(BaseType::Integer, value_reference) else {
+        return Err(format!("unknown Integer value reference {value_reference}"));
+    };
+    if let VariableKind::Enumeration { type_name, .. } = spec.kind {
+        let items = MODEL
+            .enumeration_types
+            .iter()
+            .find(|t| t.name == type_name)
+            .map_or(&[][..], |t| t.items);
+        if !items.iter().any(|i| i.value == value) {
+            let valid: Vec<String> = items
+                .iter()
+                .map(|i| format!("{} = {}", i.value, i.name))
+                .collect();
+            return Err(format!(
+                "{} = {value} is invalid: must be one of {}",
+                spec.name,
+                valid.join(", ")
+            ));
+        }
+    }
+    Ok(())
+}
+
+const DAMPER: usize = slot!("damper");
+const CONVENTION: usize = slot!("force_convention");
+const SOURCE: usize = slot!("thigh_source");
+const DERIVATIVES: usize = slot!("thigh_derivatives");
+const STOP_ENABLED: usize = slot!("stop_enabled");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn start_values_are_valid_and_mean_the_papers_setup() {
+        let s = Values::start().settings(0.0).unwrap();
+        assert_eq!(s.config.damper, Damper::Mr(MrDamper::TABLE_2));
+        assert_eq!(s.source, ThighSource::Inputs);
+        assert_eq!(s.config, SwingConfig::default());
+    }
+
+    #[test]
+    fn out_of_range_values_are_named() {
+        let mut v = Values::start();
+        v.reals[slot!("m2")] = -1.0;
+        assert_eq!(
+            v.settings(0.0).unwrap_err(),
+            "m2 = -1 is invalid: must be finite and > 0"
+        );
+        assert!(check_enumeration(slot!("damper") as u32, 3)
+            .unwrap_err()
+            .contains("damper = 3 is invalid"));
+    }
+}

@@ -1,0 +1,448 @@
+//! The FMU's interface: one table of variables, the single source of truth for
+//! the value references, the get/set dispatch and modelDescription.xml (written
+//! from this table by `scripts/package`). Code refers to a variable by name
+//! through [`vr`], which is evaluated at compile time: a misspelt name does not
+//! compile, and no value reference is written twice.
+//!
+//! Real value references are contiguous from 0, so an instance keeps its Real
+//! values in one array indexed by value reference (likewise Integers and
+//! Booleans); `tests` check this.
+
+use swingknee_xml::{
+    BaseType, BaseUnitExponents, Causality, CoSimulationCapabilities, DefaultExperimentSpec,
+    DisplayUnitSpec, EnumItemSpec, EnumerationTypeSpec, ModelSpec, UnitSpec, Variability,
+    VariableKind, VariableSpec,
+};
+
+use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
+use swingknee_model::{ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP};
+
+// One table row per call keeps the table readable; the arguments are the
+// columns of the table.
+#[allow(clippy::too_many_arguments)]
+const fn real(
+    name: &'static str,
+    value_reference: u32,
+    causality: Causality,
+    variability: Variability,
+    unit: Option<&'static str>,
+    start: Option<f64>,
+    min: Option<f64>,
+    description: &'static str,
+) -> VariableSpec {
+    let display_unit = match unit {
+        Some(u) if str_eq(u, "rad") => Some("deg"),
+        Some(u) if str_eq(u, "rad/s") => Some("deg/s"),
+        Some(u) if str_eq(u, "rad/s2") => Some("deg/s2"),
+        _ => None,
+    };
+    VariableSpec {
+        name,
+        value_reference,
+        description,
+        causality,
+        variability,
+        initial: None,
+        kind: VariableKind::Real {
+            unit,
+            display_unit,
+            start,
+            min,
+            max: None,
+        },
+    }
+}
+
+const fn enumeration(
+    name: &'static str,
+    value_reference: u32,
+    type_name: &'static str,
+    start: i32,
+    description: &'static str,
+) -> VariableSpec {
+    VariableSpec {
+        name,
+        value_reference,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        kind: VariableKind::Enumeration {
+            type_name,
+            start: Some(start),
+        },
+    }
+}
+
+use Causality::{Input, Output, Parameter};
+use Variability::{Continuous, Fixed, Tunable};
+
+const LEG: LegParams = LegParams::PAPER;
+const STOP: ExtensionStop = ExtensionStop::DEFAULT;
+const MR: MrDamper = MrDamper::TABLE_2;
+const HYDRAULIC: HydraulicDamper = HydraulicDamper::TABLE_2;
+
+/// Every variable, in modelDescription order.
+pub const VARIABLES: &[VariableSpec] = &[
+    real("c_o", 0, Parameter, Tunable, Some("N.s/m"), Some(MR.c_o), Some(0.0), "MR damper (Bingham, Eq. 4): viscous damping coefficient"),
+    real("f_c", 1, Parameter, Tunable, Some("N"), Some(MR.f_c), Some(0.0), "MR damper: yield (friction) force, multiplies the smoothed sgn of the damper velocity"),
+    real("f_o", 2, Parameter, Tunable, Some("N"), Some(MR.f_o), None, "MR damper: force offset (accumulator); in the physical convention tension positive, so f_o < 0 pushes the pins apart"),
+    real("K", 3, Parameter, Tunable, Some("N/m"), Some(HYDRAULIC.k), Some(0.0), "Hydraulic damper (spring-damper, Eq. 5): spring stiffness"),
+    real("l_o", 4, Parameter, Tunable, Some("m"), Some(HYDRAULIC.l_o), Some(0.0), "Hydraulic damper: spring free length"),
+    real("C", 5, Parameter, Tunable, Some("N.s/m"), Some(HYDRAULIC.c), Some(0.0), "Hydraulic damper: damping coefficient"),
+    real("l1", 6, Parameter, Fixed, Some("m"), Some(LEG.l1), None, "Thigh length, hip to knee (> 0)"),
+    real("m2", 7, Parameter, Fixed, Some("kg"), Some(LEG.m2), None, "Shank-and-foot mass (> 0)"),
+    real("a2", 8, Parameter, Fixed, Some("m"), Some(LEG.a2), None, "Knee to shank centre of mass (> 0)"),
+    real("I2", 9, Parameter, Fixed, Some("kg.m2"), Some(LEG.i2), None, "Shank moment of inertia about its centre of mass (> 0)"),
+    real("s", 10, Parameter, Fixed, Some("m"), Some(LEG.s), None, "Damper thigh pin: offset posterior of the knee, perpendicular to the thigh (> 0)"),
+    real("b", 11, Parameter, Fixed, Some("m"), Some(LEG.b), None, "Damper shank pin: offset below the knee along the shank (> 0)"),
+    real("g", 12, Parameter, Fixed, Some("m/s2"), Some(LEG.g), Some(0.0), "Gravitational acceleration, along -y"),
+    real("stop_stiffness", 13, Parameter, Fixed, Some("N/m"), Some(STOP.stiffness), Some(0.0), "Extension stop: pad stiffness"),
+    real("stop_damping", 14, Parameter, Fixed, Some("N.s/m"), Some(STOP.damping), Some(0.0), "Extension stop: pad damping"),
+    real("stop_lever_arm", 15, Parameter, Fixed, Some("m"), Some(STOP.lever_arm), None, "Extension stop: pad distance from the knee axis (> 0)"),
+    real("friction_velocity", 16, Parameter, Fixed, Some("m/s"), Some(DEFAULT_FRICTION_VELOCITY), None, "Velocity scale of the smoothed friction sgn(v) = tanh(v / friction_velocity) (> 0)"),
+    real("max_substep", 17, Parameter, Fixed, Some("s"), Some(DEFAULT_MAX_SUBSTEP), None, "Largest internal RK4 substep; each communication step is cut into equal substeps no longer than this (> 0)"),
+    real("shank_angle_start", 18, Parameter, Fixed, Some("rad"), Some(-0.876155), None, "Shank angle at the start time (default: Winter's toe-off)"),
+    real("shank_angular_velocity_start", 19, Parameter, Fixed, Some("rad/s"), Some(-2.41), None, "Shank angular velocity at the start time (default: Winter's toe-off)"),
+    real("amplitude_scale", 20, Parameter, Fixed, None, Some(1.0), None, "Built-in thigh sources: amplitude scale A_s of the thigh angle (> 0)"),
+    real("frequency_scale", 21, Parameter, Fixed, None, Some(1.0), None, "Built-in thigh sources: frequency scale F_s, theta(t) = A_s theta0(F_s t) (> 0)"),
+    real("thigh_angle", 22, Input, Continuous, Some("rad"), Some(0.0), None, "Thigh angle from the downward vertical, positive forward (knee anterior of the hip)"),
+    real("thigh_angular_velocity", 23, Input, Continuous, Some("rad/s"), Some(0.0), None, "Thigh angular velocity (used when thigh_derivatives = inputs)"),
+    real("thigh_angular_acceleration", 24, Input, Continuous, Some("rad/s2"), Some(0.0), None, "Thigh angular acceleration (used when thigh_derivatives = inputs)"),
+    real("hip_acceleration_x", 25, Input, Continuous, Some("m/s2"), Some(0.0), None, "Hip horizontal acceleration, forward positive"),
+    real("hip_acceleration_y", 26, Input, Continuous, Some("m/s2"), Some(0.0), None, "Hip vertical acceleration, up positive"),
+    real("knee_angle", 27, Output, Continuous, Some("rad"), None, None, "Knee flexion, thigh_angle - shank_angle; 0 = full extension, positive flexed"),
+    real("shank_angle", 28, Output, Continuous, Some("rad"), None, None, "Shank angle from the downward vertical, positive forward"),
+    real("shank_angular_velocity", 29, Output, Continuous, Some("rad/s"), None, None, "Shank angular velocity, positive forward"),
+    real("damper_length", 30, Output, Continuous, Some("m"), None, None, "Damper length between its pins"),
+    real("damper_velocity", 31, Output, Continuous, Some("m/s"), None, None, "Damper lengthening rate"),
+    real("damper_force", 32, Output, Continuous, Some("N"), None, None, "Damper axial force, positive in tension (pins pulled together, flexing the knee)"),
+    real("knee_torque", 33, Output, Continuous, Some("N.m"), None, None, "The damper's torque about the knee, positive in the flexion direction"),
+    real("stop_force", 34, Output, Continuous, Some("N"), None, None, "Extension-stop pad force (>= 0)"),
+    enumeration("damper", 0, "DamperType", 1, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
+    enumeration("force_convention", 1, "ForceConvention", 1, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
+    enumeration("thigh_source", 2, "ThighSource", 1, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
+    enumeration("thigh_derivatives", 3, "ThighDerivatives", 1, "With thigh_source = inputs: 1 = use the velocity and acceleration inputs, 2 = estimate them from thigh_angle alone"),
+    VariableSpec {
+        name: "stop_enabled",
+        value_reference: 0,
+        description: "Whether the extension stop acts",
+        causality: Parameter,
+        variability: Fixed,
+        initial: None,
+        kind: VariableKind::Boolean {
+            start: Some(STOP.enabled),
+        },
+    },
+];
+
+const fn rad_base(rad: i32, s: i32) -> BaseUnitExponents {
+    BaseUnitExponents {
+        s,
+        rad,
+        ..BaseUnitExponents::ONE
+    }
+}
+
+const fn si(kg: i32, m: i32, s: i32) -> BaseUnitExponents {
+    BaseUnitExponents {
+        kg,
+        m,
+        s,
+        ..BaseUnitExponents::ONE
+    }
+}
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+const fn unit(name: &'static str, base: BaseUnitExponents) -> UnitSpec {
+    UnitSpec {
+        name,
+        base,
+        display_units: &[],
+    }
+}
+
+/// Units: SI, angles in rad with deg display units.
+pub const UNITS: &[UnitSpec] = &[
+    UnitSpec {
+        name: "rad",
+        base: rad_base(1, 0),
+        display_units: &[DisplayUnitSpec {
+            name: "deg",
+            factor: DEG,
+            offset: 0.0,
+        }],
+    },
+    UnitSpec {
+        name: "rad/s",
+        base: rad_base(1, -1),
+        display_units: &[DisplayUnitSpec {
+            name: "deg/s",
+            factor: DEG,
+            offset: 0.0,
+        }],
+    },
+    UnitSpec {
+        name: "rad/s2",
+        base: rad_base(1, -2),
+        display_units: &[DisplayUnitSpec {
+            name: "deg/s2",
+            factor: DEG,
+            offset: 0.0,
+        }],
+    },
+    unit("m", si(0, 1, 0)),
+    unit("m/s", si(0, 1, -1)),
+    unit("m/s2", si(0, 1, -2)),
+    unit("s", si(0, 0, 1)),
+    unit("kg", si(1, 0, 0)),
+    unit("kg.m2", si(1, 2, 0)),
+    unit("N", si(1, 1, -2)),
+    unit("N.m", si(1, 2, -2)),
+    unit("N/m", si(1, 0, -2)),
+    unit("N.s/m", si(1, 0, -1)),
+];
+
+const fn item(name: &'static str, value: i32, description: &'static str) -> EnumItemSpec {
+    EnumItemSpec {
+        name,
+        value,
+        description,
+    }
+}
+
+/// The enumeration types of the selector parameters.
+pub const ENUMERATIONS: &[EnumerationTypeSpec] = &[
+    EnumerationTypeSpec {
+        name: "DamperType",
+        items: &[
+            item("MR", 1, "Magnetorheological damper, Bingham model"),
+            item("hydraulic", 2, "Hydraulic spring-damper"),
+        ],
+    },
+    EnumerationTypeSpec {
+        name: "ForceConvention",
+        items: &[
+            item("physical", 1, "Damping always dissipates energy"),
+            item("paper_literal", 2, "The paper's Eq. (3)-(5) as printed"),
+        ],
+    },
+    EnumerationTypeSpec {
+        name: "ThighSource",
+        items: &[
+            item("inputs", 1, "The thigh_* and hip_* inputs"),
+            item(
+                "winter",
+                2,
+                "Winter's walking trial (resources/winter_swing.csv), not-a-knot splines",
+            ),
+            item(
+                "harmonic",
+                3,
+                "The paper's Eq. (7) fitted to Winter's thigh angle",
+            ),
+        ],
+    },
+    EnumerationTypeSpec {
+        name: "ThighDerivatives",
+        items: &[
+            item(
+                "inputs",
+                1,
+                "Thigh velocity and acceleration from the inputs",
+            ),
+            item(
+                "estimated",
+                2,
+                "Estimated from thigh_angle (its input derivatives, else its history)",
+            ),
+        ],
+    },
+];
+
+/// Log categories (FMI 2.0 recommended names plus `logCalls`).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logEvents", "Swing events: full extension, stop contact"),
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusDiscard", "Calls that return fmi2Discard"),
+    ("logStatusError", "Calls that return fmi2Error"),
+    ("logStatusFatal", "Calls that return fmi2Fatal"),
+    ("logCalls", "Every FMI function call"),
+    ("logAll", "All of the above"),
+];
+
+const LOADS_DEPEND_ON: &[&str] = &["thigh_angle", "thigh_angular_velocity"];
+
+/// The SwingKnee FMU's model description table.
+pub static MODEL: ModelSpec = ModelSpec {
+    model_name: "SwingKnee",
+    model_identifier: "SwingKnee",
+    description: "Swing phase of a single-axis prosthetic knee with an MR or hydraulic damper and an extension stop; thigh prescribed, shank free",
+    author: "SwingKnee developers",
+    version: env!("CARGO_PKG_VERSION"),
+    generation_tool: concat!("swingknee-fmu ", env!("CARGO_PKG_VERSION")),
+    units: UNITS,
+    enumeration_types: ENUMERATIONS,
+    log_categories: LOG_CATEGORIES,
+    default_experiment: DefaultExperimentSpec {
+        start_time: Some(0.0),
+        stop_time: Some(0.344),
+        tolerance: None,
+        step_size: Some(1e-3),
+    },
+    capabilities: CoSimulationCapabilities {
+        needs_execution_tool: false,
+        can_handle_variable_communication_step_size: true,
+        can_interpolate_inputs: true,
+        max_output_derivative_order: 0,
+        can_run_asynchronuously: false,
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: false,
+    },
+    variables: VARIABLES,
+    output_dependencies: &[
+        ("knee_angle", &["thigh_angle"]),
+        ("shank_angle", &[]),
+        ("shank_angular_velocity", &[]),
+        ("damper_length", &["thigh_angle"]),
+        ("damper_velocity", LOADS_DEPEND_ON),
+        ("damper_force", LOADS_DEPEND_ON),
+        ("knee_torque", LOADS_DEPEND_ON),
+        ("stop_force", LOADS_DEPEND_ON),
+    ],
+};
+
+const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The array index (= value reference) of the variable called `name`,
+/// evaluated at compile time: `slot!("c_o")`.
+#[macro_export]
+macro_rules! slot {
+    ($name:literal) => {
+        const { $crate::variables::vr($name) as usize }
+    };
+}
+
+/// The value reference of the variable called `name` (compile-time lookup:
+/// use it in `const` items so that an unknown name fails the build).
+pub const fn vr(name: &str) -> u32 {
+    let mut i = 0;
+    while i < VARIABLES.len() {
+        if str_eq(VARIABLES[i].name, name) {
+            return VARIABLES[i].value_reference;
+        }
+        i += 1;
+    }
+    panic!("no variable of that name in the table");
+}
+
+const fn count(base: BaseType) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < VARIABLES.len() {
+        if VARIABLES[i].kind.base_type() as u8 == base as u8 {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
+
+/// Number of Real variables (their value references are 0..N_REAL).
+pub const N_REAL: usize = count(BaseType::Real);
+/// Number of Integer and Enumeration variables.
+pub const N_INTEGER: usize = count(BaseType::Integer);
+/// Number of Boolean variables.
+pub const N_BOOLEAN: usize = count(BaseType::Boolean);
+
+/// Start values of one base type, indexed by value reference.
+pub fn real_starts() -> [f64; N_REAL] {
+    let mut out = [0.0; N_REAL];
+    for v in VARIABLES {
+        if let VariableKind::Real { start, .. } = v.kind {
+            out[v.value_reference as usize] = start.unwrap_or(0.0);
+        }
+    }
+    out
+}
+
+/// Integer and Enumeration start values, indexed by value reference.
+pub fn integer_starts() -> [i32; N_INTEGER] {
+    let mut out = [0; N_INTEGER];
+    for v in VARIABLES {
+        match v.kind {
+            VariableKind::Integer { start, .. } | VariableKind::Enumeration { start, .. } => {
+                out[v.value_reference as usize] = start.unwrap_or(0)
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Boolean start values, indexed by value reference.
+pub fn boolean_starts() -> [bool; N_BOOLEAN] {
+    let mut out = [false; N_BOOLEAN];
+    for v in VARIABLES {
+        if let VariableKind::Boolean { start } = v.kind {
+            out[v.value_reference as usize] = start.unwrap_or(false);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_is_valid_fmi() {
+        MODEL.validate().unwrap();
+    }
+
+    #[test]
+    fn value_references_are_contiguous_per_base_type() {
+        for (base, n) in [
+            (BaseType::Real, N_REAL),
+            (BaseType::Integer, N_INTEGER),
+            (BaseType::Boolean, N_BOOLEAN),
+        ] {
+            for vr in 0..n as u32 {
+                assert!(MODEL.variable(base, vr).is_some(), "{base:?} {vr} missing");
+            }
+        }
+    }
+
+    #[test]
+    fn starts_are_the_models_defaults() {
+        let starts = real_starts();
+        assert_eq!(starts[vr("c_o") as usize], 169.845);
+        assert_eq!(starts[vr("K") as usize], 816.508);
+        let toe_off = swingknee_model::GaitTable::winter().toe_off_state();
+        assert_eq!(
+            starts[vr("shank_angle_start") as usize],
+            toe_off.shank_angle
+        );
+        assert_eq!(
+            starts[vr("shank_angular_velocity_start") as usize],
+            toe_off.shank_angular_velocity
+        );
+    }
+}

@@ -1,0 +1,195 @@
+//! Prints a reference trajectory of [`swingknee_model::simulate`] as CSV on
+//! stdout: the numbers the FMU's tests (tests/, Python) compare against.
+//!
+//! ```text
+//! cargo run --release -p swingknee-model --example trajectory -- \
+//!     <mr|hydraulic> <physical|literal> <winter|harmonic> <t_end> <output_step> [--with-inputs]
+//! ```
+//!
+//! The damper has its Table 2 parameters, everything else the defaults of
+//! [`SwingConfig`], the initial state is Winter's toe-off frame and time starts
+//! at toe-off (0 s). Columns: `time,knee_angle,shank_angle,
+//! shank_angular_velocity,damper_length,damper_velocity,damper_force,
+//! knee_torque,stop_force` (SI units, the model's sign conventions), and with
+//! `--with-inputs` also the thigh motion the model used at each output time:
+//! `thigh_angle,thigh_angular_velocity,thigh_angular_acceleration,
+//! hip_acceleration_x,hip_acceleration_y` (named as the FMU's inputs). Floats
+//! are printed with `{:?}`, which parses back to the same bits.
+
+use std::fmt::Write as _;
+use std::process::ExitCode;
+
+use swingknee_model::{
+    simulate, winter_harmonic, Damper, ForceConvention, GaitTable, HydraulicDamper, MrDamper,
+    SwingConfig, ThighMotion,
+};
+
+/// The command line, for the usage message.
+const USAGE: &str = "usage: trajectory <mr|hydraulic> <physical|literal> <winter|harmonic> <t_end> <output_step> [--with-inputs]
+  damper      mr = MR damper (Table 2), hydraulic = hydraulic damper (Table 2)
+  convention  physical = damping dissipates, literal = the paper's Eq. (3)-(5) as printed
+  source      winter = Winter's thigh splines, harmonic = the Eq. (7) fit
+  t_end       end time, s from toe-off (> 0)
+  output_step output interval, s (> 0)
+  --with-inputs  also print the thigh inputs at each output time";
+
+/// The trajectory's columns.
+const HEADER: &str = "time,knee_angle,shank_angle,shank_angular_velocity,damper_length,damper_velocity,damper_force,knee_torque,stop_force";
+
+/// The extra columns of `--with-inputs`.
+const INPUT_HEADER: &str = "thigh_angle,thigh_angular_velocity,thigh_angular_acceleration,hip_acceleration_x,hip_acceleration_y";
+
+/// Where the thigh motion comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Source {
+    /// Winter's samples, not-a-knot splines.
+    Winter,
+    /// Eq. (7) fitted to Winter's thigh angle.
+    Harmonic,
+}
+
+/// The parsed command line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Args {
+    /// The damper and the force convention.
+    config: SwingConfig,
+    /// The thigh source.
+    source: Source,
+    /// End time, s.
+    t_end: f64,
+    /// Output interval, s.
+    output_step: f64,
+    /// Whether to print the thigh inputs too.
+    with_inputs: bool,
+}
+
+fn main() -> ExitCode {
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let args = match parse(&argv) {
+        Ok(args) => args,
+        Err(message) => {
+            eprintln!("trajectory: {message}\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&args) {
+        Ok(csv) => {
+            print!("{csv}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("trajectory: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Parses the positional arguments (without the program name).
+fn parse(argv: &[String]) -> Result<Args, String> {
+    let (positional, flags): (Vec<&String>, Vec<&String>) =
+        argv.iter().partition(|a| !a.starts_with("--"));
+    let mut with_inputs = false;
+    for flag in flags {
+        match flag.as_str() {
+            "--with-inputs" => with_inputs = true,
+            other => return Err(format!("unknown option '{other}'")),
+        }
+    }
+    let [damper, convention, source, t_end, output_step] = positional.as_slice() else {
+        return Err(format!("expected 5 arguments, got {}", positional.len()));
+    };
+    let damper = match damper.as_str() {
+        "mr" => Damper::Mr(MrDamper::TABLE_2),
+        "hydraulic" => Damper::Hydraulic(HydraulicDamper::TABLE_2),
+        other => return Err(format!("damper must be mr or hydraulic, not '{other}'")),
+    };
+    let convention = match convention.as_str() {
+        "physical" => ForceConvention::Physical,
+        "literal" => ForceConvention::PaperLiteral,
+        other => {
+            return Err(format!(
+                "convention must be physical or literal, not '{other}'"
+            ))
+        }
+    };
+    let source = match source.as_str() {
+        "winter" => Source::Winter,
+        "harmonic" => Source::Harmonic,
+        other => return Err(format!("source must be winter or harmonic, not '{other}'")),
+    };
+    let number = |name: &str, text: &str| -> Result<f64, String> {
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+            _ => Err(format!("{name} must be a positive number, not '{text}'")),
+        }
+    };
+    Ok(Args {
+        config: SwingConfig {
+            damper,
+            convention,
+            ..SwingConfig::default()
+        },
+        source,
+        t_end: number("t_end", t_end)?,
+        output_step: number("output_step", output_step)?,
+        with_inputs,
+    })
+}
+
+/// Simulates and formats the CSV.
+fn run(args: &Args) -> Result<String, Box<dyn std::error::Error>> {
+    let gait = GaitTable::winter();
+    match args.source {
+        Source::Winter => csv(args, &gait, &gait.thigh()?),
+        Source::Harmonic => csv(args, &gait, &winter_harmonic(&gait)?),
+    }
+}
+
+/// The CSV of one simulation with the thigh motion `thigh`.
+fn csv(
+    args: &Args,
+    gait: &GaitTable,
+    thigh: &impl ThighMotion,
+) -> Result<String, Box<dyn std::error::Error>> {
+    let trajectory = simulate(
+        &args.config,
+        thigh,
+        gait.toe_off_state(),
+        args.t_end,
+        args.output_step,
+    )?;
+    let mut out = String::from(HEADER);
+    if args.with_inputs {
+        write!(out, ",{INPUT_HEADER}")?;
+    }
+    out.push('\n');
+    for s in &trajectory.samples {
+        write!(
+            out,
+            "{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            s.t,
+            s.knee_angle,
+            s.shank_angle,
+            s.shank_angular_velocity,
+            s.damper_length,
+            s.damper_velocity,
+            s.damper_force,
+            s.knee_torque,
+            s.stop_force
+        )?;
+        if args.with_inputs {
+            let u = thigh.at(s.t);
+            write!(
+                out,
+                ",{:?},{:?},{:?},{:?},{:?}",
+                u.angle,
+                u.angular_velocity,
+                u.angular_acceleration,
+                u.hip_acceleration_x,
+                u.hip_acceleration_y
+            )?;
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}

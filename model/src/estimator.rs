@@ -1,0 +1,132 @@
+//! Thigh velocity and acceleration estimated from thigh-angle samples alone,
+//! for FMI masters that connect only the angle.
+//!
+//! A quadratic through the last three (time, angle) samples gives the angle,
+//! velocity and acceleration at the newest sample (exact for a quadratic;
+//! error O(h) in the acceleration and O(h^2) in the velocity for a smooth
+//! signal sampled every h). With two samples the velocity is their slope and
+//! the acceleration 0; with one, both are 0.
+
+use crate::thigh::ThighInputs;
+
+/// The last three distinct samples, oldest first.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AngleHistory {
+    samples: [(f64, f64); 3],
+    len: usize,
+}
+
+impl AngleHistory {
+    /// Records `angle` (rad) at time `t` (s). A sample at the same time as the
+    /// newest replaces it; an older one is ignored.
+    pub fn push(&mut self, t: f64, angle: f64) {
+        if self.len > 0 {
+            let newest = &mut self.samples[self.len - 1];
+            if t == newest.0 {
+                newest.1 = angle;
+                return;
+            }
+            if t < newest.0 {
+                return;
+            }
+        }
+        if self.len == 3 {
+            self.samples.rotate_left(1);
+            self.samples[2] = (t, angle);
+        } else {
+            self.samples[self.len] = (t, angle);
+            self.len += 1;
+        }
+    }
+
+    /// Forgets every sample.
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// The samples, oldest first.
+    pub fn samples(&self) -> &[(f64, f64)] {
+        &self.samples[..self.len]
+    }
+
+    /// Restores from samples (oldest first, at most three).
+    pub fn from_samples(samples: &[(f64, f64)]) -> Self {
+        let mut h = Self::default();
+        for &(t, a) in samples.iter().take(3) {
+            h.push(t, a);
+        }
+        h
+    }
+
+    /// Angle, velocity and acceleration at the newest sample, as
+    /// `(angle, angular_velocity, angular_acceleration)`; `None` when empty.
+    pub fn estimate(&self) -> Option<(f64, f64, f64)> {
+        match self.samples() {
+            [] => None,
+            [(_, a)] => Some((*a, 0.0, 0.0)),
+            [(t0, a0), (t1, a1)] => Some((*a1, (a1 - a0) / (t1 - t0), 0.0)),
+            [(t0, a0), (t1, a1), (t2, a2)] => {
+                // Newton form of the interpolating quadratic, derivatives at t2.
+                let d01 = (a1 - a0) / (t1 - t0);
+                let d12 = (a2 - a1) / (t2 - t1);
+                let curvature = 2.0 * (d12 - d01) / (t2 - t0);
+                Some((*a2, d12 + 0.5 * curvature * (t2 - t1), curvature))
+            }
+            _ => None,
+        }
+    }
+
+    /// `inputs` with its velocity and acceleration replaced by the estimate.
+    pub fn apply(&self, inputs: ThighInputs) -> ThighInputs {
+        match self.estimate() {
+            Some((_, v, a)) => ThighInputs {
+                angular_velocity: v,
+                angular_acceleration: a,
+                ..inputs
+            },
+            None => inputs,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_for_a_quadratic() {
+        let f = |t: f64| 0.3 - 2.0 * t + 4.0 * t * t;
+        let mut h = AngleHistory::default();
+        for t in [0.0, 0.001, 0.0025, 0.004] {
+            h.push(t, f(t));
+        }
+        let (a, v, acc) = h.estimate().unwrap();
+        assert!((a - f(0.004)).abs() < 1e-15);
+        assert!((v - (-2.0 + 8.0 * 0.004)).abs() < 1e-9);
+        assert!((acc - 8.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn second_order_velocity_on_a_sine() {
+        let err = |h: f64| {
+            let mut hist = AngleHistory::default();
+            for i in 0..3 {
+                let t = 0.1 + i as f64 * h;
+                hist.push(t, (6.0 * t).sin());
+            }
+            let t = 0.1 + 2.0 * h;
+            (hist.estimate().unwrap().1 - 6.0 * (6.0 * t).cos()).abs()
+        };
+        let order = (err(2e-3) / err(1e-3)).log2();
+        assert!((1.8..2.2).contains(&order), "order {order}");
+    }
+
+    #[test]
+    fn same_time_replaces_and_older_is_ignored() {
+        let mut h = AngleHistory::default();
+        h.push(0.0, 1.0);
+        h.push(0.0, 2.0);
+        h.push(-1.0, 5.0);
+        assert_eq!(h.samples(), &[(0.0, 2.0)]);
+    }
+}

@@ -1,0 +1,10 @@
+//! Integration tests of swingknee-xml, in one test binary so that the test table in
+//! `support` is shared without duplication.
+
+mod fmpy_check;
+mod guid;
+mod reference_fmu;
+mod round_trip;
+mod support;
+mod table;
+mod validate;
