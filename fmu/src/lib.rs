@@ -18,8 +18,8 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![allow(non_snake_case)]
 
-mod exports;
-mod ffi;
+pub mod exports;
+pub mod ffi;
 mod instance;
 mod logger;
 mod resources;

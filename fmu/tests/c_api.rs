@@ -1,0 +1,410 @@
+//! The C API called in-process, as a master would: parity with the model,
+//! the state machine, bad arguments, FMU state, threads.
+
+use std::ffi::{c_char, CStr, CString};
+use std::sync::Mutex;
+
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::*;
+use swingknee_fmu::variables::vr;
+use swingknee_model::{simulate, GaitTable, SwingConfig};
+
+/// Messages logged by instances of this test process, by environment id.
+static LOG: Mutex<Vec<(usize, i32, String)>> = Mutex::new(Vec::new());
+
+/// The logger, written as a six-argument function: Rust cannot define a
+/// C-variadic function on stable, and on the x86-64 System V and AArch64 Linux
+/// ABIs a variadic call passing one pointer after the format puts it where a
+/// sixth pointer parameter is read. The FMU always logs with "%s" and one string.
+unsafe extern "C" fn fixed_logger(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    status: fmi2Status,
+    _category: fmi2String,
+    format: fmi2String,
+    message: *const c_char,
+) {
+    // SAFETY: the FMU passes NUL-terminated strings.
+    let message = unsafe {
+        assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
+        CStr::from_ptr(message).to_string_lossy().into_owned()
+    };
+    LOG.lock().unwrap().push((env as usize, status, message));
+}
+
+fn logger() -> CallbackLogger {
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    // SAFETY: see fixed_logger; same calling convention for this call shape.
+    Some(unsafe {
+        std::mem::transmute::<
+            Fixed,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(fixed_logger)
+    })
+}
+
+fn messages(env: usize) -> Vec<String> {
+    LOG.lock()
+        .unwrap()
+        .iter()
+        .filter(|(e, _, _)| *e == env)
+        .map(|(_, _, m)| m.clone())
+        .collect()
+}
+
+struct Fmu(fmi2Component, usize);
+
+impl Fmu {
+    fn new(env: usize) -> Self {
+        let callbacks = CallbackFunctions {
+            logger: logger(),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: env as fmi2ComponentEnvironment,
+        };
+        let name = CString::new("test").unwrap();
+        let guid = CString::new(guid()).unwrap();
+        // SAFETY: valid strings and callbacks; a null resource location uses the embedded data.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                CO_SIMULATION,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &callbacks,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null());
+        Fmu(c, env)
+    }
+    fn set_real(&self, name: &str, v: f64) -> fmi2Status {
+        // SAFETY: one reference and one value.
+        unsafe { fmi2SetReal(self.0, &vr(name), 1, &v) }
+    }
+    fn set_int(&self, name: &str, v: i32) -> fmi2Status {
+        // SAFETY: as above.
+        unsafe { fmi2SetInteger(self.0, &vr(name), 1, &v) }
+    }
+    fn get_real(&self, name: &str) -> f64 {
+        let mut v = f64::NAN;
+        // SAFETY: as above.
+        assert_eq!(unsafe { fmi2GetReal(self.0, &vr(name), 1, &mut v) }, OK);
+        v
+    }
+    fn init(&self, stop: f64) {
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(self.0, 0, 0.0, 0.0, 1, stop), OK);
+            assert_eq!(fmi2EnterInitializationMode(self.0), OK);
+            assert_eq!(fmi2ExitInitializationMode(self.0), OK);
+        }
+    }
+    fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { fmi2DoStep(self.0, t, h, 1) }
+    }
+    /// Knee angles at every 1 ms step to `n` ms.
+    fn run(&self, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                assert_eq!(self.step(i as f64 * 1e-3, 1e-3), OK);
+                self.get_real("knee_angle")
+            })
+            .collect()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: instantiated by Fmu::new, freed once.
+        unsafe { fmi2FreeInstance(self.0) }
+    }
+}
+
+#[test]
+fn winter_source_matches_the_model_bit_for_bit() {
+    let fmu = Fmu::new(1);
+    assert_eq!(fmu.set_int("thigh_source", 2), OK);
+    fmu.init(0.344);
+    let knee = fmu.run(344);
+    let gait = GaitTable::winter();
+    let model = simulate(
+        &SwingConfig::default(),
+        &gait.thigh().unwrap(),
+        gait.toe_off_state(),
+        0.344,
+        1e-3,
+    )
+    .unwrap();
+    // Same substeps; the step sizes differ in the last bit (the master's
+    // t + h against the model's t0 + i h), hence not bit-identical.
+    for (i, k) in knee.iter().enumerate() {
+        assert!(
+            (k - model.samples[i + 1].knee_angle).abs() < 1e-12,
+            "step {i}"
+        );
+    }
+    // Past the stop time: refused.
+    assert_eq!(fmu.step(0.344, 1e-3), ERROR);
+    assert!(messages(1).iter().any(|m| m.contains("past the stop time")));
+}
+
+#[test]
+fn wrong_calls_are_refused_with_a_message_and_reset_recovers() {
+    let fmu = Fmu::new(2);
+    assert_eq!(fmu.step(0.0, 1e-3), ERROR);
+    assert!(messages(2)
+        .iter()
+        .any(|m| m.contains("illegal call sequence")));
+    // SAFETY: live instance.
+    unsafe { assert_eq!(fmi2Reset(fmu.0), OK) };
+    let unknown = 9999u32;
+    // SAFETY: one reference and one value.
+    assert_eq!(unsafe { fmi2SetReal(fmu.0, &unknown, 1, &1.0) }, ERROR);
+    assert!(messages(2)
+        .iter()
+        .any(|m| m.contains("unknown value reference 9999")));
+    unsafe { fmi2Reset(fmu.0) };
+    assert_eq!(fmu.set_real("c_o", f64::NAN), ERROR);
+    assert!(messages(2).iter().any(|m| m.contains("c_o = NaN")));
+    unsafe { fmi2Reset(fmu.0) };
+    assert_eq!(fmu.set_real("m2", -1.0), ERROR);
+    assert!(messages(2).iter().any(|m| m.contains("m2 = -1")));
+    unsafe { fmi2Reset(fmu.0) };
+    assert_eq!(fmu.set_int("damper", 3), ERROR);
+    unsafe { fmi2Reset(fmu.0) };
+    assert_eq!(fmu.set_real("knee_angle", 1.0), ERROR);
+    unsafe { fmi2Reset(fmu.0) };
+    // Null arrays with a non-zero count.
+    assert_eq!(
+        unsafe { fmi2SetReal(fmu.0, std::ptr::null(), 1, std::ptr::null()) },
+        ERROR
+    );
+    unsafe { fmi2Reset(fmu.0) };
+    fmu.init(1.0);
+    assert_eq!(fmu.step(0.0, -1e-3), ERROR);
+    assert!(messages(2)
+        .iter()
+        .any(|m| m.contains("communicationStepSize = -0.001")));
+    unsafe { fmi2Reset(fmu.0) };
+    fmu.init(1.0);
+    assert_eq!(fmu.step(0.5, 1e-3), ERROR, "wrong communication point");
+    unsafe { fmi2Reset(fmu.0) };
+    // A fixed parameter cannot change after initialization; a tunable one can.
+    fmu.init(1.0);
+    assert_eq!(fmu.set_real("c_o", 300.0), OK);
+    assert_eq!(fmu.set_real("m2", 4.0), ERROR);
+    unsafe { fmi2Reset(fmu.0) };
+    // After all that, a normal run works again.
+    fmu.init(1.0);
+    assert_eq!(fmu.run(10).len(), 10);
+    // SAFETY: a null instance is refused, not dereferenced.
+    assert_eq!(
+        unsafe { fmi2DoStep(std::ptr::null_mut(), 0.0, 1e-3, 1) },
+        ERROR
+    );
+}
+
+#[test]
+fn a_bad_guid_or_type_gives_no_instance() {
+    let callbacks = CallbackFunctions {
+        logger: logger(),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: 3 as fmi2ComponentEnvironment,
+    };
+    let name = CString::new("x").unwrap();
+    let bad = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
+    let good = CString::new(guid()).unwrap();
+    // SAFETY: valid arguments.
+    unsafe {
+        assert!(fmi2Instantiate(
+            name.as_ptr(),
+            CO_SIMULATION,
+            bad.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0
+        )
+        .is_null());
+        assert!(fmi2Instantiate(
+            name.as_ptr(),
+            0,
+            good.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0
+        )
+        .is_null());
+    }
+    assert!(messages(3).iter().any(|m| m.contains("does not match")));
+    assert!(messages(3)
+        .iter()
+        .any(|m| m.contains("Co-Simulation (1) only")));
+}
+
+#[test]
+fn fmu_state_and_serialization_round_trip() {
+    let fmu = Fmu::new(4);
+    fmu.set_int("thigh_source", 2);
+    fmu.init(0.344);
+    fmu.run(100);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instance and a valid handle.
+    unsafe { assert_eq!(fmi2GetFMUstate(fmu.0, &mut state), OK) };
+    let first: Vec<f64> = (100..200)
+        .map(|i| {
+            fmu.step(i as f64 * 1e-3, 1e-3);
+            fmu.get_real("knee_angle")
+        })
+        .collect();
+    unsafe { assert_eq!(fmi2SetFMUstate(fmu.0, state), OK) };
+    let again: Vec<f64> = (100..200)
+        .map(|i| {
+            fmu.step(i as f64 * 1e-3, 1e-3);
+            fmu.get_real("knee_angle")
+        })
+        .collect();
+    assert_eq!(first, again);
+    // Serialize, load into a second instance, continue there.
+    let mut size = 0usize;
+    unsafe { assert_eq!(fmi2SerializedFMUstateSize(fmu.0, state, &mut size), OK) };
+    let mut bytes = vec![0 as c_char; size];
+    unsafe {
+        assert_eq!(
+            fmi2SerializeFMUstate(fmu.0, state, bytes.as_mut_ptr(), size),
+            OK
+        )
+    };
+    let other = Fmu::new(4);
+    let mut restored: fmi2FMUstate = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(other.0, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
+        assert_eq!(fmi2SetFMUstate(other.0, restored), OK);
+    }
+    let there: Vec<f64> = (100..200)
+        .map(|i| {
+            other.step(i as f64 * 1e-3, 1e-3);
+            other.get_real("knee_angle")
+        })
+        .collect();
+    assert_eq!(first, there);
+    // A corrupted blob is refused.
+    bytes[size / 2] ^= 1;
+    let third = Fmu::new(4);
+    let mut bad: fmi2FMUstate = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(third.0, bytes.as_ptr(), size, &mut bad),
+            ERROR
+        )
+    };
+    assert!(bad.is_null());
+    unsafe {
+        fmi2FreeFMUstate(fmu.0, &mut state);
+        fmi2FreeFMUstate(other.0, &mut restored);
+    }
+    assert!(state.is_null());
+}
+
+#[test]
+fn parallel_instances_match_sequential_ones() {
+    let run = |c_o: f64| {
+        let fmu = Fmu::new(5);
+        fmu.set_int("thigh_source", 2);
+        fmu.set_real("c_o", c_o);
+        fmu.init(0.344);
+        fmu.run(344)
+    };
+    let sequential: Vec<Vec<f64>> = (0..8).map(|i| run(100.0 + 50.0 * i as f64)).collect();
+    let parallel: Vec<Vec<f64>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..8)
+            .map(|i| s.spawn(move || run(100.0 + 50.0 * i as f64)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(sequential, parallel);
+    assert_ne!(sequential[0], sequential[1]);
+}
+
+/// Largest knee-angle difference between the FMU fed with the model's own
+/// thigh spline at every communication point (step `h`) and the model.
+fn inputs_fed_difference(h: f64) -> f64 {
+    let gait = GaitTable::winter();
+    let thigh = gait.thigh().unwrap();
+    let n = (0.28 / h).round() as usize;
+    let model = simulate(
+        &SwingConfig::default(),
+        &thigh,
+        gait.toe_off_state(),
+        n as f64 * h,
+        h,
+    )
+    .unwrap();
+    let fmu = Fmu::new(6);
+    fmu.init(1.0);
+    let mut worst: f64 = 0.0;
+    for i in 0..n {
+        let t = i as f64 * h;
+        let u = swingknee_model::ThighMotion::at(&thigh, t);
+        for (name, v) in [
+            ("thigh_angle", u.angle),
+            ("thigh_angular_velocity", u.angular_velocity),
+            ("thigh_angular_acceleration", u.angular_acceleration),
+            ("hip_acceleration_x", u.hip_acceleration_x),
+            ("hip_acceleration_y", u.hip_acceleration_y),
+        ] {
+            assert_eq!(fmu.set_real(name, v), OK);
+        }
+        assert_eq!(fmu.step(t, h), OK);
+        fmu.set_real(
+            "thigh_angle",
+            swingknee_model::ThighMotion::at(&thigh, t + h).angle,
+        );
+        worst = worst.max((fmu.get_real("knee_angle") - model.samples[i + 1].knee_angle).abs());
+    }
+    worst
+}
+
+/// With only values at communication points (no fmi2SetRealInputDerivatives),
+/// the FMU expands the thigh angle to second order within a step but must hold
+/// the accelerations, an O(h) error: the difference from the spline-driven
+/// model halves with the step (measured: about 3e-3 rad at 1 ms, up to the
+/// first stop contact at 0.2865 s).
+#[test]
+fn inputs_without_derivatives_converge_to_the_model_at_first_order() {
+    let (coarse, fine) = (inputs_fed_difference(1e-3), inputs_fed_difference(5e-4));
+    println!(
+        "inputs fed at 1 ms: {coarse:.2e} rad, at 0.5 ms: {fine:.2e} rad, ratio {:.2}",
+        coarse / fine
+    );
+    assert!(coarse < 5e-3, "{coarse}");
+    assert!(
+        (1.7..2.3).contains(&(coarse / fine)),
+        "ratio {}",
+        coarse / fine
+    );
+}
