@@ -66,7 +66,7 @@ fn messages(env: usize) -> Vec<String> {
         .collect()
 }
 
-struct Fmu(fmi2Component, usize);
+struct Fmu(fmi2Component);
 
 impl Fmu {
     fn new(env: usize) -> Self {
@@ -92,7 +92,7 @@ impl Fmu {
             )
         };
         assert!(!c.is_null());
-        Fmu(c, env)
+        Fmu(c)
     }
     fn set_real(&self, name: &str, v: f64) -> fmi2Status {
         // SAFETY: one reference and one value.

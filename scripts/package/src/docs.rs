@@ -18,14 +18,20 @@ pub const TEMPLATE: &str = include_str!("../templates/index.html");
 /// The placeholders a template may use, and what each becomes.
 pub const PLACEHOLDERS: &[(&str, &str)] = &[
     ("model_name", "modelName"),
-    ("model_identifier", "modelIdentifier (the shared library's name)"),
+    (
+        "model_identifier",
+        "modelIdentifier (the shared library's name)",
+    ),
     ("description", "the model's description"),
     ("version", "the FMU's version"),
     ("guid", "the GUID of modelDescription.xml"),
     ("fmi_version", "the FMI version, 2.0"),
     ("default_experiment", "the DefaultExperiment, as a sentence"),
     ("variables", "the variables table"),
-    ("capabilities", "the Co-Simulation capability flags, as a list"),
+    (
+        "capabilities",
+        "the Co-Simulation capability flags, as a list",
+    ),
     ("log_categories", "the log categories, as a list"),
 ];
 
@@ -152,9 +158,7 @@ fn unit_cell(v: &VariableSpec) -> String {
 fn start_cell(spec: &ModelSpec, v: &VariableSpec) -> String {
     match v.kind {
         VariableKind::Real { start, .. } => start.map(real).unwrap_or_default(),
-        VariableKind::Integer { start, .. } => {
-            start.map(|s| s.to_string()).unwrap_or_default()
-        }
+        VariableKind::Integer { start, .. } => start.map(|s| s.to_string()).unwrap_or_default(),
         VariableKind::Boolean { start } => start.map(|s| s.to_string()).unwrap_or_default(),
         VariableKind::Enumeration { type_name, start } => match start {
             Some(s) => {
@@ -246,7 +250,10 @@ fn capabilities(spec: &ModelSpec) -> String {
             "maxOutputDerivativeOrder",
             c.max_output_derivative_order.to_string(),
         ),
-        ("canRunAsynchronuously", c.can_run_asynchronuously.to_string()),
+        (
+            "canRunAsynchronuously",
+            c.can_run_asynchronuously.to_string(),
+        ),
         (
             "canBeInstantiatedOnlyOncePerProcess",
             c.can_be_instantiated_only_once_per_process.to_string(),
@@ -255,8 +262,14 @@ fn capabilities(spec: &ModelSpec) -> String {
             "canNotUseMemoryManagementFunctions",
             c.can_not_use_memory_management_functions.to_string(),
         ),
-        ("canGetAndSetFMUstate", c.can_get_and_set_fmu_state.to_string()),
-        ("canSerializeFMUstate", c.can_serialize_fmu_state.to_string()),
+        (
+            "canGetAndSetFMUstate",
+            c.can_get_and_set_fmu_state.to_string(),
+        ),
+        (
+            "canSerializeFMUstate",
+            c.can_serialize_fmu_state.to_string(),
+        ),
         (
             "providesDirectionalDerivative",
             c.provides_directional_derivative.to_string(),

@@ -114,7 +114,11 @@ pub fn model_description_xml(spec: &ModelSpec) -> Result<String, PackageError> {
 
 /// All entries of the FMU, in archive order, with `library` as the shared library's
 /// bytes (checked to be an ELF file).
-pub fn entries(spec: &ModelSpec, library: Vec<u8>, library_path: &Path) -> Result<Vec<Entry>, PackageError> {
+pub fn entries(
+    spec: &ModelSpec,
+    library: Vec<u8>,
+    library_path: &Path,
+) -> Result<Vec<Entry>, PackageError> {
     if !library.starts_with(ELF_MAGIC) {
         return Err(PackageError::NotElf(library_path.to_owned()));
     }
@@ -146,7 +150,8 @@ pub fn write_archive<W: Write + Seek>(entries: &[Entry], writer: W) -> Result<W,
             .last_modified_time(DateTime::default())
             .unix_permissions(entry.mode);
         zip.start_file(entry.name.as_str(), options)?;
-        zip.write_all(&entry.data).map_err(zip::result::ZipError::Io)?;
+        zip.write_all(&entry.data)
+            .map_err(zip::result::ZipError::Io)?;
     }
     Ok(zip.finish()?)
 }
@@ -227,10 +232,18 @@ mod tests {
         );
         for i in 0..zip.len() {
             let file = zip.by_index(i).unwrap();
-            assert_eq!(file.compression(), CompressionMethod::Deflated, "{}", file.name());
+            assert_eq!(
+                file.compression(),
+                CompressionMethod::Deflated,
+                "{}",
+                file.name()
+            );
             assert!(!file.name().contains('\\'), "{}", file.name());
         }
-        assert_eq!(read(&mut zip, "binaries/linux64/SwingKnee.so"), fake_library());
+        assert_eq!(
+            read(&mut zip, "binaries/linux64/SwingKnee.so"),
+            fake_library()
+        );
         assert_eq!(
             read(&mut zip, WINTER_DATA_ENTRY),
             include_bytes!("../../../model/data/winter_swing.csv")
@@ -255,7 +268,11 @@ mod tests {
         let mut zip = archive();
         let html = String::from_utf8(read(&mut zip, DOCUMENTATION_ENTRY)).unwrap();
         for v in MODEL.variables {
-            assert!(html.contains(&format!("<code>{}</code>", v.name)), "{} missing", v.name);
+            assert!(
+                html.contains(&format!("<code>{}</code>", v.name)),
+                "{} missing",
+                v.name
+            );
         }
         assert!(html.contains(&swingknee_xml::guid(&MODEL)));
         assert!(!html.contains("{{"), "an unfilled placeholder");
@@ -264,16 +281,28 @@ mod tests {
     #[test]
     fn packaging_is_reproducible() {
         let entries = entries(&MODEL, fake_library(), Path::new("lib.so")).unwrap();
-        let a = write_archive(&entries, Cursor::new(Vec::new())).unwrap().into_inner();
-        let b = write_archive(&entries, Cursor::new(Vec::new())).unwrap().into_inner();
+        let a = write_archive(&entries, Cursor::new(Vec::new()))
+            .unwrap()
+            .into_inner();
+        let b = write_archive(&entries, Cursor::new(Vec::new()))
+            .unwrap()
+            .into_inner();
         assert_eq!(a, b);
     }
 
     #[test]
     fn a_file_that_is_not_a_shared_library_is_refused() {
-        let err = entries(&MODEL, b"!<arch>\n".to_vec(), Path::new("libswingknee_fmu.rlib"))
-            .unwrap_err();
-        assert!(err.to_string().contains("libswingknee_fmu.rlib is not an ELF"), "{err}");
+        let err = entries(
+            &MODEL,
+            b"!<arch>\n".to_vec(),
+            Path::new("libswingknee_fmu.rlib"),
+        )
+        .unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("libswingknee_fmu.rlib is not an ELF"),
+            "{err}"
+        );
     }
 
     #[test]
