@@ -138,7 +138,7 @@ fn type_cell(v: &VariableSpec) -> String {
     }
 }
 
-/// The unit column: unit and display unit.
+/// The unit column: the unit, and the display unit in parentheses.
 fn unit_cell(v: &VariableSpec) -> String {
     match v.kind {
         VariableKind::Real {
@@ -146,7 +146,7 @@ fn unit_cell(v: &VariableSpec) -> String {
             display_unit,
             ..
         } => match display_unit {
-            Some(d) => format!("{} (shown in {})", escape(unit), escape(d)),
+            Some(d) => format!("{} ({})", escape(unit), escape(d)),
             None => escape(unit),
         },
         VariableKind::Real { unit: None, .. } => "1".to_owned(),
@@ -216,7 +216,7 @@ fn description_cell(spec: &ModelSpec, v: &VariableSpec) -> String {
 /// The variables table, in modelDescription order.
 fn variables_table(spec: &ModelSpec) -> String {
     let mut html = String::from(
-        "<table class=\"variables\">\n<thead><tr><th>Name</th><th>Causality</th><th>Variability</th><th>Type</th><th>Unit</th><th>Start</th><th>Range</th><th>Description</th></tr></thead>\n<tbody>\n",
+        "<table class=\"variables\">\n<thead><tr><th>Name</th><th>Causality</th><th>Variability</th><th>Type</th><th>Unit (display unit)</th><th>Start</th><th>Range</th><th>Description</th></tr></thead>\n<tbody>\n",
     );
     for v in spec.variables {
         let _ = writeln!(
