@@ -8,7 +8,7 @@ use swingknee_model::{
 use swingknee_xml::{BaseType, Causality, Variability};
 
 use crate::logger::Logger;
-use crate::settings::{check_enumeration, DerivativeMode, Settings, ThighSource, Values};
+use crate::settings::{check_selector, DerivativeMode, Settings, ThighSource, Values};
 use crate::slot;
 use crate::state::State;
 use crate::variables::MODEL;
@@ -79,6 +79,10 @@ pub struct Data {
     pub time: f64,
     /// The swing, from fmi2ExitInitializationMode on.
     pub swing: Option<Swing>,
+    /// With thigh_source = inputs: the thigh motion the last step integrated
+    /// to, used for the outputs at its end until the master sets new inputs
+    /// (so that knee_angle is not computed from the previous point's angle).
+    pub held: Option<ThighInputs>,
 }
 
 impl Data {
@@ -98,6 +102,7 @@ impl Data {
             stop_time: None,
             time: 0.0,
             swing: None,
+            held: None,
         }
     }
 }
@@ -207,7 +212,10 @@ impl Instance {
             },
             |s| s.state(),
         );
-        let thigh = self.motion(&self.history_now()).at(d.time);
+        let thigh = match d.held {
+            Some(held) if d.settings.source == ThighSource::Inputs => held,
+            _ => self.motion(&self.history_now()).at(d.time),
+        };
         swingknee_model::knee_loads(
             &d.settings.config,
             &thigh,
@@ -280,6 +288,7 @@ impl Instance {
     ) -> Outcome {
         let mut values = self.data.values;
         let mut parameters_changed = false;
+        let mut inputs_changed = false;
         for &(vr, value) in changes {
             let Some(spec) = MODEL.variable(base, vr) else {
                 return error(format!("{function}: unknown value reference {vr}"));
@@ -289,12 +298,13 @@ impl Instance {
                 return error(format!("{function}: {} = {value} is not finite", spec.name));
             }
             parameters_changed |= spec.causality == Causality::Parameter;
+            inputs_changed |= spec.causality == Causality::Input;
             let i = vr as usize;
             match base {
                 BaseType::Real => values.reals[i] = value,
                 BaseType::Integer => {
                     let v = value as i32;
-                    check_enumeration(vr, v)
+                    check_selector(vr, v)
                         .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
                     values.integers[i] = v;
                 }
@@ -313,6 +323,9 @@ impl Instance {
             self.data.settings = settings;
         }
         self.data.values = values;
+        if inputs_changed {
+            self.data.held = None;
+        }
         Ok(())
     }
 
@@ -390,9 +403,10 @@ impl Instance {
         if let Err(e) = swing.step(h, &motion) {
             return Err(Failure::Discard(format!("fmi2DoStep at t = {t}: {e}")));
         }
+        let end = motion.at(t + h);
         let l = swingknee_model::knee_loads(
             &d.settings.config,
-            &motion.at(t + h),
+            &end,
             swing.state().shank_angle,
             swing.state().shank_angular_velocity,
         );
@@ -415,6 +429,7 @@ impl Instance {
         d.history = history;
         d.swing = Some(swing);
         d.time = t + h;
+        d.held = (d.settings.source == ThighSource::Inputs).then_some(end);
         d.input_derivatives = [[0.0; 2]; 5];
         d.angle_derivatives_given = false;
         Ok(event)

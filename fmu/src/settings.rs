@@ -153,26 +153,17 @@ impl Values {
     }
 }
 
-/// Checks that an Integer value is one of its enumeration's items.
-pub fn check_enumeration(value_reference: u32, value: i32) -> Result<(), String> {
+/// Checks that a selector's value is within its declared min and max.
+pub fn check_selector(value_reference: u32, value: i32) -> Result<(), String> {
     let Some(spec) = MODEL.variable(BaseType::Integer, value_reference) else {
         return Err(format!("unknown Integer value reference {value_reference}"));
     };
-    if let VariableKind::Enumeration { type_name, .. } = spec.kind {
-        let items = MODEL
-            .enumeration_types
-            .iter()
-            .find(|t| t.name == type_name)
-            .map_or(&[][..], |t| t.items);
-        if !items.iter().any(|i| i.value == value) {
-            let valid: Vec<String> = items
-                .iter()
-                .map(|i| format!("{} = {}", i.value, i.name))
-                .collect();
+    if let VariableKind::Integer { min, max, .. } = spec.kind {
+        let (lo, hi) = (min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX));
+        if !(lo..=hi).contains(&value) {
             return Err(format!(
-                "{} = {value} is invalid: must be one of {}",
-                spec.name,
-                valid.join(", ")
+                "{} = {value} is invalid: must be from {lo} to {hi} ({})",
+                spec.name, spec.description
             ));
         }
     }
@@ -205,7 +196,7 @@ mod tests {
             v.settings(0.0).unwrap_err(),
             "m2 = -1 is invalid: must be finite and > 0"
         );
-        assert!(check_enumeration(slot!("damper") as u32, 3)
+        assert!(check_selector(slot!("damper") as u32, 3)
             .unwrap_err()
             .contains("damper = 3 is invalid"));
     }

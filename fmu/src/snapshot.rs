@@ -6,7 +6,7 @@
 //! the GUID (u32 length + bytes), the payload, and a CRC-32 of all that
 //! precedes it. A truncated, corrupted, foreign or future blob is refused.
 
-use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents};
+use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents, ThighInputs};
 
 use crate::instance::Data;
 use crate::settings::Values;
@@ -65,6 +65,21 @@ pub fn serialize(data: &Data, guid: &str) -> Vec<u8> {
                         w.f64(v);
                     }
                 }
+            }
+        }
+    }
+    match data.held {
+        None => w.u8(0),
+        Some(u) => {
+            w.u8(1);
+            for v in [
+                u.angle,
+                u.angular_velocity,
+                u.angular_acceleration,
+                u.hip_acceleration_x,
+                u.hip_acceleration_y,
+            ] {
+                w.f64(v);
             }
         }
     }
@@ -164,6 +179,17 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
         }
         other => return Err(format!("bad swing flag {other}")),
     };
+    let held = match r.u8()? {
+        0 => None,
+        1 => Some(ThighInputs {
+            angle: r.f64()?,
+            angular_velocity: r.f64()?,
+            angular_acceleration: r.f64()?,
+            hip_acceleration_x: r.f64()?,
+            hip_acceleration_y: r.f64()?,
+        }),
+        other => return Err(format!("bad held-inputs flag {other}")),
+    };
     if r.at != body.len() {
         return Err(format!("{} unexpected trailing bytes", body.len() - r.at));
     }
@@ -178,6 +204,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
         stop_time,
         time,
         swing,
+        held,
     })
 }
 

@@ -10,8 +10,7 @@
 
 use swingknee_xml::{
     BaseType, BaseUnitExponents, Causality, CoSimulationCapabilities, DefaultExperimentSpec,
-    DisplayUnitSpec, EnumItemSpec, EnumerationTypeSpec, ModelSpec, UnitSpec, Variability,
-    VariableKind, VariableSpec,
+    DisplayUnitSpec, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec,
 };
 
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
@@ -53,11 +52,15 @@ const fn real(
     }
 }
 
-const fn enumeration(
+/// A selector parameter. Declared as an Integer with min/max rather than an
+/// Enumeration: OSP's libcosim (libcosimpy 0.0.6) ignores FMI 2.0
+/// Enumeration variables, so an enumeration could not be set there. The
+/// values and their meaning are in the description.
+const fn selector(
     name: &'static str,
     value_reference: u32,
-    type_name: &'static str,
     start: i32,
+    max: i32,
     description: &'static str,
 ) -> VariableSpec {
     VariableSpec {
@@ -67,9 +70,10 @@ const fn enumeration(
         causality: Causality::Parameter,
         variability: Variability::Fixed,
         initial: None,
-        kind: VariableKind::Enumeration {
-            type_name,
+        kind: VariableKind::Integer {
             start: Some(start),
+            min: Some(1),
+            max: Some(max),
         },
     }
 }
@@ -119,10 +123,10 @@ pub const VARIABLES: &[VariableSpec] = &[
     real("damper_force", 32, Output, Continuous, Some("N"), None, None, "Damper axial force, positive in tension (pins pulled together, flexing the knee)"),
     real("knee_torque", 33, Output, Continuous, Some("N.m"), None, None, "The damper's torque about the knee, positive in the flexion direction"),
     real("stop_force", 34, Output, Continuous, Some("N"), None, None, "Extension-stop pad force (>= 0)"),
-    enumeration("damper", 0, "DamperType", 1, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
-    enumeration("force_convention", 1, "ForceConvention", 1, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
-    enumeration("thigh_source", 2, "ThighSource", 1, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
-    enumeration("thigh_derivatives", 3, "ThighDerivatives", 1, "With thigh_source = inputs: 1 = use the velocity and acceleration inputs, 2 = estimate them from thigh_angle alone"),
+    selector("damper", 0, 1, 2, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
+    selector("force_convention", 1, 1, 2, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
+    selector("thigh_source", 2, 1, 3, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
+    selector("thigh_derivatives", 3, 1, 2, "With thigh_source = inputs: 1 = use the velocity and acceleration inputs, 2 = estimate them from thigh_angle alone"),
     VariableSpec {
         name: "stop_enabled",
         value_reference: 0,
@@ -204,63 +208,6 @@ pub const UNITS: &[UnitSpec] = &[
     unit("N.s/m", si(1, 0, -1)),
 ];
 
-const fn item(name: &'static str, value: i32, description: &'static str) -> EnumItemSpec {
-    EnumItemSpec {
-        name,
-        value,
-        description,
-    }
-}
-
-/// The enumeration types of the selector parameters.
-pub const ENUMERATIONS: &[EnumerationTypeSpec] = &[
-    EnumerationTypeSpec {
-        name: "DamperType",
-        items: &[
-            item("MR", 1, "Magnetorheological damper, Bingham model"),
-            item("hydraulic", 2, "Hydraulic spring-damper"),
-        ],
-    },
-    EnumerationTypeSpec {
-        name: "ForceConvention",
-        items: &[
-            item("physical", 1, "Damping always dissipates energy"),
-            item("paper_literal", 2, "The paper's Eq. (3)-(5) as printed"),
-        ],
-    },
-    EnumerationTypeSpec {
-        name: "ThighSource",
-        items: &[
-            item("inputs", 1, "The thigh_* and hip_* inputs"),
-            item(
-                "winter",
-                2,
-                "Winter's walking trial (resources/winter_swing.csv), not-a-knot splines",
-            ),
-            item(
-                "harmonic",
-                3,
-                "The paper's Eq. (7) fitted to Winter's thigh angle",
-            ),
-        ],
-    },
-    EnumerationTypeSpec {
-        name: "ThighDerivatives",
-        items: &[
-            item(
-                "inputs",
-                1,
-                "Thigh velocity and acceleration from the inputs",
-            ),
-            item(
-                "estimated",
-                2,
-                "Estimated from thigh_angle (its input derivatives, else its history)",
-            ),
-        ],
-    },
-];
-
 /// Log categories (FMI 2.0 recommended names plus `logCalls`).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logEvents", "Swing events: full extension, stop contact"),
@@ -283,7 +230,7 @@ pub static MODEL: ModelSpec = ModelSpec {
     version: env!("CARGO_PKG_VERSION"),
     generation_tool: concat!("swingknee-fmu ", env!("CARGO_PKG_VERSION")),
     units: UNITS,
-    enumeration_types: ENUMERATIONS,
+    enumeration_types: &[],
     log_categories: LOG_CATEGORIES,
     default_experiment: DefaultExperimentSpec {
         start_time: Some(0.0),

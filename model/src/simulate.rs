@@ -1,6 +1,6 @@
 //! Whole-trajectory convenience over [`Swing::step`].
 
-use crate::swing::{ShankState, Swing, SwingEvents};
+use crate::swing::{FullExtension, ShankState, Swing, SwingEvents};
 use crate::thigh::ThighMotion;
 use crate::{ModelError, SwingConfig};
 
@@ -40,6 +40,41 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     /// Peak flexion, first full extension, peak stop force.
     pub events: SwingEvents,
+}
+
+impl Trajectory {
+    /// A trajectory from output samples alone (say, read from an FMU), its
+    /// events found on the samples: the largest sampled flexion, the first
+    /// fall of the knee angle through 0 (times and shank velocity linearly
+    /// interpolated), the largest sampled stop force.
+    pub fn from_samples(samples: Vec<Sample>) -> Self {
+        let mut events = SwingEvents {
+            max_flexion: (f64::NEG_INFINITY, samples.first().map_or(0.0, |s| s.t)),
+            ..SwingEvents::default()
+        };
+        for (i, s) in samples.iter().enumerate() {
+            if s.knee_angle > events.max_flexion.0 {
+                events.max_flexion = (s.knee_angle, s.t);
+            }
+            events.peak_stop_force = events.peak_stop_force.max(s.stop_force);
+            if let (None, Some(p)) = (events.full_extension, i.checked_sub(1).map(|j| &samples[j]))
+            {
+                if p.knee_angle > 0.0 && s.knee_angle <= 0.0 {
+                    let f = p.knee_angle / (p.knee_angle - s.knee_angle);
+                    let lerp = |a: f64, b: f64| a + f * (b - a);
+                    events.full_extension = Some(FullExtension {
+                        t: lerp(p.t, s.t),
+                        shank_angular_velocity: lerp(
+                            p.shank_angular_velocity,
+                            s.shank_angular_velocity,
+                        ),
+                        knee_rate: lerp(p.knee_rate, s.knee_rate),
+                    });
+                }
+            }
+        }
+        Self { samples, events }
+    }
 }
 
 /// Simulates from `initial` to `t_end` (s), recording every `output_step` (s).

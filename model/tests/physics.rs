@@ -180,3 +180,25 @@ fn the_stop_keeps_the_knee_from_hyperextending() {
     assert!(least(&without).to_degrees() < -10.0);
     assert_eq!(without.events.peak_stop_force, 0.0);
 }
+
+#[test]
+fn events_from_samples_agree_with_the_integrators_events() {
+    let gait = GaitTable::winter();
+    let t = simulate(
+        &SwingConfig::default(),
+        &gait.thigh().unwrap(),
+        gait.toe_off_state(),
+        gait.end_time(),
+        1e-3,
+    )
+    .unwrap();
+    let from = swingknee_model::Trajectory::from_samples(t.samples.clone()).events;
+    let (a, b) = (
+        t.events.full_extension.unwrap(),
+        from.full_extension.unwrap(),
+    );
+    assert!((a.t - b.t).abs() < 1e-5, "{} vs {}", a.t, b.t);
+    assert!((t.events.max_flexion.0 - from.max_flexion.0).abs() < 1e-5);
+    assert!(from.peak_stop_force <= t.events.peak_stop_force);
+    assert!(from.peak_stop_force > 0.9 * t.events.peak_stop_force);
+}

@@ -316,16 +316,14 @@ mod tests {
     }
 
     #[test]
-    fn enumerations_list_their_items_and_starts_name_them() {
+    fn selectors_show_their_range_and_meaning() {
         let html = index_html(&MODEL).unwrap();
         let row = html
             .lines()
             .find(|l| l.starts_with("<tr id=\"var-thigh_source\""))
             .expect("a thigh_source row");
-        assert!(row.contains("<td>1 (inputs)</td>"), "{row}");
-        for item in ["inputs", "winter", "harmonic"] {
-            assert!(row.contains(&format!("<code>{item}</code>")), "{row}");
-        }
+        assert!(row.contains("<td>1 &le; x &le; 3</td>"), "{row}");
+        assert!(row.contains("2 = built-in Winter data"), "{row}");
         let row = html
             .lines()
             .find(|l| l.starts_with("<tr id=\"var-c_o\""))
