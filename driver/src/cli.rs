@@ -1,0 +1,323 @@
+//! Command-line arguments (clap) and their parsing into the library's types.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use swingknee_model::{ForceConvention, Window};
+
+use crate::case::{DamperKind, DamperParams};
+use crate::DriverError;
+
+/// Identify and evaluate swing-phase dampers of a single-axis prosthetic knee
+/// by stepping the SwingKnee FMU. Defaults reproduce the paper's study on
+/// Winter's embedded walking data.
+#[derive(Debug, Parser)]
+#[command(name = "swingknee", version, about)]
+pub struct Cli {
+    /// The SwingKnee FMU to load.
+    #[arg(long, global = true, default_value = "target/fmu/SwingKnee.fmu")]
+    pub fmu: PathBuf,
+    /// Machine-readable output (JSON) on stdout instead of tables.
+    #[arg(long, global = true)]
+    pub json: bool,
+    /// Output folder for CSV files, plots and reports.
+    #[arg(long, global = true, default_value = "out")]
+    pub out: PathBuf,
+    /// A gait file with the columns of model/data/winter_swing.csv (default:
+    /// the embedded Winter data).
+    #[arg(long, global = true)]
+    pub data: Option<PathBuf>,
+    /// Worker threads (0: one per core).
+    #[arg(long, global = true, default_value_t = 0)]
+    pub threads: usize,
+    /// Force convention: physical (damping dissipates) or literal (the
+    /// paper's equations as printed).
+    #[arg(long, global = true, value_enum, default_value_t = Convention::Physical)]
+    pub convention: Convention,
+    /// The window of Eq. (6) and of the error metrics, START:END in s.
+    #[arg(long, global = true, default_value = "0:0.344")]
+    pub window: String,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The force convention, as a flag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Convention {
+    /// Damping always dissipates energy.
+    Physical,
+    /// The paper's Eq. (3)-(5) as printed.
+    Literal,
+}
+
+impl From<Convention> for ForceConvention {
+    fn from(c: Convention) -> Self {
+        match c {
+            Convention::Physical => ForceConvention::Physical,
+            Convention::Literal => ForceConvention::PaperLiteral,
+        }
+    }
+}
+
+/// Which dampers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DamperChoice {
+    /// The MR damper.
+    Mr,
+    /// The hydraulic damper.
+    Hydraulic,
+    /// Both.
+    Both,
+}
+
+impl DamperChoice {
+    /// The kinds chosen.
+    pub fn kinds(self) -> Vec<DamperKind> {
+        match self {
+            DamperChoice::Mr => vec![DamperKind::Mr],
+            DamperChoice::Hydraulic => vec![DamperKind::Hydraulic],
+            DamperChoice::Both => vec![DamperKind::Mr, DamperKind::Hydraulic],
+        }
+    }
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Fit damper parameters to normal gait (bounded differential evolution).
+    Fit(FitArgs),
+    /// Metrics and plots of given parameters (default: the paper's Table 2).
+    Evaluate(EvaluateArgs),
+    /// Fitted parameters held fixed while the thigh motion of Eq. (7) is
+    /// scaled in amplitude and frequency.
+    Robustness(RobustnessArgs),
+    /// The whole study: fit both dampers, evaluate Table 2, robustness; writes
+    /// the tables and plots to --out and the report to --report.
+    Study(StudyArgs),
+}
+
+/// Options of the fit.
+#[derive(Debug, Clone, Args)]
+pub struct FitArgs {
+    /// Which damper(s).
+    #[arg(long, value_enum, default_value_t = DamperChoice::Both)]
+    pub damper: DamperChoice,
+    /// Parameter bounds, e.g. "c_o=0:1000,f_c=0:200" (others: Table 1).
+    #[arg(long)]
+    pub bounds: Option<String>,
+    /// Random seed (the same seed gives the same result, bit for bit).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Population size (default 15 per parameter, 45).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Largest number of generations.
+    #[arg(long, default_value_t = 200)]
+    pub generations: usize,
+    /// Largest number of swings to simulate (caps the generations).
+    #[arg(long)]
+    pub budget: Option<usize>,
+    /// Polish the best point with a bounded pattern search.
+    #[arg(long)]
+    pub polish: bool,
+}
+
+/// Options of evaluate.
+#[derive(Debug, Clone, Args)]
+pub struct EvaluateArgs {
+    /// Which damper(s).
+    #[arg(long, value_enum, default_value_t = DamperChoice::Both)]
+    pub damper: DamperChoice,
+    /// MR parameters "c_o=...,f_c=...,f_o=..." (default: Table 2).
+    #[arg(long)]
+    pub mr: Option<String>,
+    /// Hydraulic parameters "K=...,l_o=...,C=..." (default: Table 2).
+    #[arg(long)]
+    pub hydraulic: Option<String>,
+}
+
+/// Options of robustness.
+#[derive(Debug, Clone, Args)]
+pub struct RobustnessArgs {
+    /// Which damper(s).
+    #[arg(long, value_enum, default_value_t = DamperChoice::Both)]
+    pub damper: DamperChoice,
+    /// MR parameters (default: the fit in --out/fit.json, else Table 2).
+    #[arg(long)]
+    pub mr: Option<String>,
+    /// Hydraulic parameters (default: the fit in --out/fit.json, else Table 2).
+    #[arg(long)]
+    pub hydraulic: Option<String>,
+    /// Amplitude scales LOW:HIGH:STEP.
+    #[arg(long, default_value = "0.5:1.2:0.05")]
+    pub amplitudes: String,
+    /// Frequency scales LOW:HIGH:STEP.
+    #[arg(long, default_value = "0.5:1.2:0.05")]
+    pub frequencies: String,
+}
+
+/// Options of the study.
+#[derive(Debug, Clone, Args)]
+pub struct StudyArgs {
+    /// The fit's options.
+    #[command(flatten)]
+    pub fit: FitArgs,
+    /// Where to write the Markdown report (its figures go beside it).
+    #[arg(long, default_value = "docs/study.md")]
+    pub report: PathBuf,
+    /// Amplitude scales LOW:HIGH:STEP.
+    #[arg(long, default_value = "0.5:1.2:0.05")]
+    pub amplitudes: String,
+    /// Frequency scales LOW:HIGH:STEP.
+    #[arg(long, default_value = "0.5:1.2:0.05")]
+    pub frequencies: String,
+}
+
+/// "A:B" as a window.
+pub fn parse_window(text: &str) -> Result<Window, DriverError> {
+    let bad = || {
+        DriverError::Usage(format!(
+            "--window {text:?} must be START:END in seconds, e.g. 0:0.344"
+        ))
+    };
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    let (start, end): (f64, f64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if !(start.is_finite() && end.is_finite() && start < end) {
+        return Err(bad());
+    }
+    Ok(Window { start, end })
+}
+
+/// "LOW:HIGH:STEP".
+pub fn parse_range(flag: &str, text: &str) -> Result<(f64, f64, f64), DriverError> {
+    let bad = || {
+        DriverError::Usage(format!(
+            "{flag} {text:?} must be LOW:HIGH:STEP, e.g. 0.5:1.2:0.05"
+        ))
+    };
+    let parts: Vec<f64> = text
+        .split(':')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    match parts[..] {
+        [lo, hi, step] => Ok((lo, hi, step)),
+        _ => Err(bad()),
+    }
+}
+
+/// "name=value,..." for `kind`, missing names from `defaults`.
+pub fn parse_params(
+    kind: DamperKind,
+    text: &str,
+    defaults: [f64; 3],
+) -> Result<DamperParams, DriverError> {
+    let names = kind.parameter_names();
+    let mut values = defaults;
+    for item in text.split(',').filter(|s| !s.trim().is_empty()) {
+        let (name, value) = item.split_once('=').ok_or_else(|| {
+            DriverError::Usage(format!(
+                "{item:?} must be NAME=VALUE with NAME one of {}",
+                names.join(", ")
+            ))
+        })?;
+        let i = names
+            .iter()
+            .position(|n| *n == name.trim())
+            .ok_or_else(|| {
+                DriverError::Usage(format!(
+                    "unknown {} parameter {:?}: use {}",
+                    kind.label(),
+                    name.trim(),
+                    names.join(", ")
+                ))
+            })?;
+        values[i] = value
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                DriverError::Usage(format!("{name} = {value:?} is not a finite number"))
+            })?;
+    }
+    Ok(DamperParams::new(kind, values))
+}
+
+/// "name=lo:hi,..." over Table 1's bounds.
+pub fn parse_bounds(kind: DamperKind, text: Option<&str>) -> Result<[(f64, f64); 3], DriverError> {
+    let names = kind.parameter_names();
+    let mut bounds = kind.table_1_bounds();
+    for item in text
+        .unwrap_or("")
+        .split(',')
+        .filter(|s| !s.trim().is_empty())
+    {
+        let bad = || {
+            DriverError::Usage(format!(
+                "--bounds item {item:?} must be NAME=LOW:HIGH, e.g. c_o=0:1000"
+            ))
+        };
+        let (name, range) = item.split_once('=').ok_or_else(bad)?;
+        let Some(i) = names.iter().position(|n| *n == name.trim()) else {
+            // A name of the other damper: not for this one.
+            let other = [DamperKind::Mr, DamperKind::Hydraulic]
+                .iter()
+                .any(|k| k.parameter_names().contains(&name.trim()));
+            if other {
+                continue;
+            }
+            return Err(DriverError::Usage(format!(
+                "--bounds: unknown parameter {:?} (MR: c_o, f_c, f_o; hydraulic: K, l_o, C)",
+                name.trim()
+            )));
+        };
+        let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
+        let (lo, hi): (f64, f64) = (
+            lo.trim().parse().map_err(|_| bad())?,
+            hi.trim().parse().map_err(|_| bad())?,
+        );
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(DriverError::Usage(format!(
+                "--bounds {name}={lo}:{hi}: the low bound must be below the high one"
+            )));
+        }
+        bounds[i] = (lo, hi);
+    }
+    Ok(bounds)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_and_refuses() {
+        assert_eq!(parse_window("0:0.344").unwrap().end, 0.344);
+        assert!(parse_window("0.3:0.1").is_err());
+        let b = parse_bounds(DamperKind::Mr, Some("c_o=10:20,K=1:2")).unwrap();
+        assert_eq!(b[0], (10.0, 20.0));
+        assert_eq!(b[1], (0.0, 200.0));
+        assert!(parse_bounds(DamperKind::Mr, Some("c_o=20:10"))
+            .unwrap_err()
+            .to_string()
+            .contains("low bound"));
+        assert!(parse_bounds(DamperKind::Mr, Some("x=1:2")).is_err());
+        let p = parse_params(
+            DamperKind::Hydraulic,
+            "K=900",
+            DamperKind::Hydraulic.table_2(),
+        )
+        .unwrap();
+        assert_eq!(p.values()[0], 900.0);
+        assert!(parse_params(DamperKind::Mr, "c_o=NaN", [0.0; 3]).is_err());
+        assert_eq!(
+            parse_range("--amplitudes", "0.5:1.2:0.05").unwrap(),
+            (0.5, 1.2, 0.05)
+        );
+    }
+}

@@ -1,0 +1,29 @@
+//! # swingknee: the driver
+//!
+//! Identifies and evaluates prosthetic-knee damper designs by stepping the
+//! SwingKnee FMU, so that what is optimised is exactly what users import
+//! elsewhere. It owns the FMU import (`fmu`, on the `fmi` crate), parallel
+//! evaluation (`evaluator`, rayon with one instance per thread), differential
+//! evolution (`de`), the fit, evaluate and robustness studies, the plots
+//! (`plots`, plotters) and the reports. The physics stays in
+//! `swingknee-model`, of which the driver only uses the pure metric code and
+//! the gait data.
+
+pub mod app;
+pub mod case;
+pub mod cli;
+pub mod de;
+pub mod error;
+pub mod evaluator;
+pub mod figures;
+pub mod fit;
+pub mod fmu;
+pub mod markdown;
+pub mod output;
+pub mod plots;
+pub mod report;
+pub mod robustness;
+pub mod runner;
+pub mod study;
+
+pub use error::DriverError;

@@ -1,0 +1,65 @@
+//! Where swings are simulated: through the FMU (the driver's purpose) or, to
+//! show that the FMU path adds no error, by the model in-process.
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use swingknee_model::{
+    simulate, winter_harmonic, GaitTable, Scaled, SwingConfig, ThighMotion, Trajectory,
+};
+
+use crate::case::{SwingCase, ThighChoice};
+use crate::evaluator::Evaluator;
+use crate::DriverError;
+
+/// Simulates batches of swings.
+pub trait Runner: Sync {
+    /// One result per case, in order.
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>>;
+}
+
+impl Runner for Evaluator {
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>> {
+        Evaluator::run_all(self, cases)
+    }
+}
+
+/// The model called directly (no FMU), for cross-checks.
+pub struct ModelRunner {
+    /// The data the FMU's built-in sources stand for.
+    pub gait: Arc<GaitTable>,
+}
+
+impl ModelRunner {
+    fn run(&self, case: &SwingCase) -> Result<Trajectory, DriverError> {
+        let config = SwingConfig {
+            damper: case.damper.to_model(),
+            convention: case.convention,
+            ..SwingConfig::default()
+        };
+        let go = |thigh: &dyn ThighMotion| {
+            simulate(&config, &thigh, case.initial, case.t_end, case.step)
+        };
+        Ok(match &case.thigh {
+            ThighChoice::Winter {
+                amplitude,
+                frequency,
+            } => go(&Scaled::new(self.gait.thigh()?, *amplitude, *frequency)?),
+            ThighChoice::Harmonic {
+                amplitude,
+                frequency,
+            } => go(&Scaled::new(
+                winter_harmonic(&self.gait)?,
+                *amplitude,
+                *frequency,
+            )?),
+            ThighChoice::Table(gait) => go(&gait.thigh()?),
+        }?)
+    }
+}
+
+impl Runner for ModelRunner {
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>> {
+        cases.par_iter().map(|c| self.run(c)).collect()
+    }
+}

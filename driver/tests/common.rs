@@ -1,0 +1,40 @@
+//! Shared by the driver's integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// The FMU packaged by `scripts/build-fmu` (run before `cargo test` by
+/// `scripts/test`).
+pub fn fmu() -> PathBuf {
+    let path = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../target/fmu/SwingKnee.fmu"
+    ));
+    assert!(
+        path.exists(),
+        "{} is missing: run `bash scripts/build-fmu` first",
+        path.display()
+    );
+    path
+}
+
+/// A fresh, empty folder for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swingknee-driver-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `swingknee` with `args` (after `--fmu` and `--out`).
+pub fn swingknee(out: &std::path::Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swingknee"))
+        .arg("--fmu")
+        .arg(fmu())
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .output()
+        .unwrap()
+}

@@ -1,0 +1,57 @@
+//! The FMU path adds no error: a fit through the FMU and the same fit (same
+//! seed) evaluating the model in-process agree to the integrator's tolerance.
+
+mod common;
+
+use std::sync::Arc;
+
+use swingknee_driver::case::DamperKind;
+use swingknee_driver::de::DeConfig;
+use swingknee_driver::evaluator::Evaluator;
+use swingknee_driver::fit::{fit, FitOptions};
+use swingknee_driver::fmu::FmuFile;
+use swingknee_driver::runner::ModelRunner;
+use swingknee_driver::study::Study;
+use swingknee_model::{ForceConvention, DEFAULT_WINDOW};
+
+#[test]
+fn fits_through_the_fmu_and_through_the_model_agree() {
+    let study = Study::new(None, DEFAULT_WINDOW).unwrap();
+    let fmu = FmuFile::open(&common::fmu()).unwrap();
+    let through_fmu = Evaluator::new(&fmu, 2).unwrap();
+    let in_process = ModelRunner {
+        gait: Arc::clone(&study.gait),
+    };
+    for kind in [DamperKind::Mr, DamperKind::Hydraulic] {
+        let mut de = DeConfig::for_dim(3);
+        de.seed = 7;
+        de.generations = 15;
+        de.tolerance = None;
+        let options = FitOptions {
+            kind,
+            bounds: kind.table_1_bounds(),
+            convention: ForceConvention::Physical,
+            de,
+            polish: false,
+        };
+        let a = fit(&study, &through_fmu, &options, |_, _| {}).unwrap();
+        let b = fit(&study, &in_process, &options, |_, _| {}).unwrap();
+        let (pa, pb) = (a.best.case.damper.values(), b.best.case.damper.values());
+        let (ra, rb) = (a.best.metrics.objective, b.best.metrics.objective);
+        println!("{kind:?}: FMU {pa:?} R = {ra:e}; model {pb:?} R = {rb:e}");
+        for (x, y) in pa.iter().zip(pb) {
+            assert!((x - y).abs() <= 1e-9 * (1.0 + y.abs()), "{x} vs {y}");
+        }
+        assert!((ra - rb).abs() <= 1e-9 * rb, "{ra} vs {rb}");
+        let worst = a
+            .best
+            .trajectory
+            .samples
+            .iter()
+            .zip(&b.best.trajectory.samples)
+            .map(|(x, y)| (x.knee_angle - y.knee_angle).abs())
+            .fold(0.0, f64::max);
+        println!("{kind:?}: max knee-angle difference between the two best swings {worst:e} rad");
+        assert!(worst < 1e-9);
+    }
+}
