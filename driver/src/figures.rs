@@ -57,10 +57,6 @@ pub fn knee_and_force(
     study: &Study,
     scored: &[Scored],
 ) -> Result<(), DriverError> {
-    let t_end = scored
-        .iter()
-        .map(|s| s.case.t_end)
-        .fold(study.heel_contact(), f64::max);
     let mut knee = vec![normal_series(study, study.heel_contact())];
     let mut force = Vec::new();
     for (i, s) in scored.iter().enumerate() {
@@ -86,7 +82,7 @@ pub fn knee_and_force(
     ];
     let panels = [
         LinePlot {
-            title,
+            title: "Knee flexion",
             x_label: "time from toe-off (s)",
             y_label: "knee flexion (deg)",
             series: &knee,
@@ -102,7 +98,6 @@ pub fn knee_and_force(
             vlines: &vlines,
         },
     ];
-    let _ = t_end;
     plots::stacked_line_plots(&stem(out, &format!("{name}_knee")), title, &panels)
         .map_err(plot_error)?;
     Ok(())

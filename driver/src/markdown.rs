@@ -63,8 +63,15 @@ pub fn study(
     let fits = context.fit_all(&fit_args)?;
     let mut wide = Vec::new();
     for f in &fits {
-        if let Some(bounds) = widened(f) {
-            wide.push(context.fit_one(f.options.kind, bounds, &fit_args)?);
+        // Widen and refit while the optimum sits on a widenable bound, at
+        // most three times (each round doubles the range).
+        let mut last = f.clone();
+        for _ in 0..3 {
+            let Some(bounds) = widened(&last) else { break };
+            last = context.fit_one(f.options.kind, bounds, &fit_args)?;
+        }
+        if last.options.bounds != f.options.bounds {
+            wide.push(last);
         }
     }
     context.write_fits(out, &fits)?;
@@ -143,7 +150,9 @@ fn figure_names(grids: &[Grid]) -> Vec<String> {
 }
 
 fn pct(v: Option<f64>) -> String {
-    v.map_or("no scale".into(), |v| format!("{:.0} %", v * 100.0))
+    v.map_or("none (not acceptable even unscaled)".into(), |v| {
+        format!("{:.0} %", v * 100.0)
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -200,7 +209,7 @@ fn markdown(
     }
     let _ = writeln!(md, "{para}\n");
     if !wide.is_empty() {
-        let _ = writeln!(md, "### With wider bounds\n\nWhere an optimum sat on a bound that is not a physical limit, the fit was repeated with that bound moved out by the range's width (lower bounds of damping, stiffness, lengths and yield force stay at 0).\n\n{}", report::table_2(wide));
+        let _ = writeln!(md, "### With wider bounds\n\nWhere an optimum sat on a bound that is not a physical limit, the fit was repeated with that bound moved out by the range's width, up to three times while the optimum stayed on a bound (lower bounds of damping, stiffness, lengths and yield force stay at 0).\n\n{}", report::table_2(wide));
         for w in wide {
             let base = fits.iter().find(|f| f.options.kind == w.options.kind);
             if let Some(b) = base {
