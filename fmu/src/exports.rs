@@ -5,7 +5,7 @@
 //! `catch_unwind` so that no panic crosses the C boundary, and the mapping of
 //! the outcome to a status with a message through the logger. fmi2Error
 //! leaves the instance Terminated (only get, reset, FMU state and free
-//! remain), fmi2Discard leaves it StepFailed, a panic leaves it Fatal.
+//! remain), fmi2Discard from fmi2DoStep leaves it StepFailed, a panic leaves it Fatal.
 
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -67,7 +67,12 @@ unsafe fn guard(
         }
         Ok(Err(Failure::Discard(message))) => {
             instance.logger.status(DISCARD, &message);
-            instance.data.state = State::StepFailed;
+            // Only a discarded step enters stepFailed (FMI 2.0 section 4.2.4);
+            // fmi2Get*Status also answer fmi2Discard ("status not
+            // available"), which leaves the state as it was.
+            if function == "fmi2DoStep" {
+                instance.data.state = State::StepFailed;
+            }
             DISCARD
         }
         Err(panic) => {

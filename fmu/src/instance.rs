@@ -30,6 +30,10 @@ fn error<T>(message: impl Into<String>) -> Outcome<T> {
     Err(Failure::Error(message.into()))
 }
 
+/// The most RK4 substeps one fmi2DoStep may take (about a second of work; a
+/// 1 s step at the default 0.5 ms substep takes 2000).
+pub const MAX_SUBSTEPS_PER_STEP: u64 = 10_000_000;
+
 /// The five thigh inputs in value-reference order.
 const INPUTS: [usize; 5] = [
     slot!("thigh_angle"),
@@ -240,7 +244,7 @@ impl Instance {
             .swing
             .as_ref()
             .map_or(self.data.settings.initial, |s| s.state());
-        Ok(match spec.name {
+        let value = match spec.name {
             "knee_angle" => l.knee_angle,
             "shank_angle" => shank.shank_angle,
             "shank_angular_velocity" => shank.shank_angular_velocity,
@@ -250,7 +254,16 @@ impl Instance {
             "knee_torque" => l.knee_torque,
             "stop_force" => l.stop_force,
             other => return error(format!("fmi2GetReal: output {other} is not computed")),
-        })
+        };
+        // Finite inputs far out of range (say thigh_angular_velocity = 1e308)
+        // can overflow the loads: refuse rather than return inf or NaN.
+        if !value.is_finite() {
+            return error(format!(
+                "fmi2GetReal: output {} = {value} is not finite at t = {} (inputs out of range?)",
+                spec.name, self.data.time
+            ));
+        }
+        Ok(value)
     }
 
     /// Whether `spec` may be set in the current state (FMI 2.0 section 4.2.4).
@@ -391,6 +404,15 @@ impl Instance {
                     t + h
                 ));
             }
+        }
+        // A finite but huge step (or a tiny max_substep) would loop for
+        // ceil(h / max_substep) substeps, up to u64::MAX: refuse it up front.
+        let substeps = swingknee_model::swing::substep_count(h, d.settings.config.max_substep);
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(Failure::Discard(format!(
+                "fmi2DoStep at t = {t}: h = {h} s would take {substeps} RK4 substeps of at most max_substep = {} s (the limit is {MAX_SUBSTEPS_PER_STEP}): take smaller communication steps",
+                d.settings.config.max_substep
+            )));
         }
         let history = self.history_now();
         let motion = self.motion(&history);

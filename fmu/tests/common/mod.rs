@@ -1,0 +1,155 @@
+//! Shared by the hardening tests: an in-process master with a logger that
+//! records, per thread, the status and message of every log call.
+#![allow(dead_code)]
+
+use std::cell::RefCell;
+use std::ffi::{c_char, CStr, CString};
+
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::*;
+use swingknee_fmu::variables::vr;
+
+thread_local! {
+    /// (status, message) of every message logged on this thread.
+    pub static LOG: RefCell<Vec<(i32, String)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The logger as a six-argument function (see fmu/tests/c_api.rs: the FMU
+/// always logs with "%s" and one string, which the x86-64 System V and
+/// AArch64 ABIs pass where a sixth pointer parameter is read).
+unsafe extern "C" fn fixed_logger(
+    _env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    status: fmi2Status,
+    _category: fmi2String,
+    format: fmi2String,
+    message: *const c_char,
+) {
+    // SAFETY: the FMU passes NUL-terminated strings.
+    let message = unsafe {
+        assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
+        CStr::from_ptr(message).to_string_lossy().into_owned()
+    };
+    LOG.with(|l| l.borrow_mut().push((status, message)));
+}
+
+/// The recording logger, typed as the FMI variadic callback.
+pub fn logger() -> CallbackLogger {
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    // SAFETY: see fixed_logger.
+    Some(unsafe {
+        std::mem::transmute::<
+            Fixed,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(fixed_logger)
+    })
+}
+
+/// Number of messages logged on this thread so far.
+pub fn log_len() -> usize {
+    LOG.with(|l| l.borrow().len())
+}
+
+/// Messages logged on this thread since index `from`, with their status.
+pub fn log_since(from: usize) -> Vec<(i32, String)> {
+    LOG.with(|l| l.borrow()[from..].to_vec())
+}
+
+/// Forgets this thread's messages.
+pub fn log_clear() {
+    LOG.with(|l| l.borrow_mut().clear());
+}
+
+/// An instance, freed on drop.
+pub struct Fmu(pub fmi2Component);
+
+// SAFETY: an instance may move between threads (FMI: one thread at a time).
+unsafe impl Send for Fmu {}
+
+impl Fmu {
+    /// A Co-Simulation instance with the embedded gait data and the recording
+    /// logger (`log` false: no logger at all).
+    pub fn new(log: bool) -> Self {
+        let callbacks = CallbackFunctions {
+            logger: if log { logger() } else { None },
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        };
+        let name = CString::new("hard").unwrap();
+        let guid = CString::new(guid()).unwrap();
+        // SAFETY: valid strings and callbacks.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                CO_SIMULATION,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &callbacks,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null());
+        Fmu(c)
+    }
+    pub fn set_real(&self, name: &str, v: f64) -> fmi2Status {
+        // SAFETY: one reference and one value.
+        unsafe { fmi2SetReal(self.0, &vr(name), 1, &v) }
+    }
+    pub fn set_int(&self, name: &str, v: i32) -> fmi2Status {
+        // SAFETY: as above.
+        unsafe { fmi2SetInteger(self.0, &vr(name), 1, &v) }
+    }
+    pub fn get_real(&self, name: &str) -> (fmi2Status, f64) {
+        let mut v = f64::NAN;
+        // SAFETY: as above.
+        let s = unsafe { fmi2GetReal(self.0, &vr(name), 1, &mut v) };
+        (s, v)
+    }
+    /// All eight outputs (value references 27..=34).
+    pub fn outputs(&self) -> (fmi2Status, [f64; 8]) {
+        let refs: Vec<u32> = (27..=34).collect();
+        let mut v = [f64::NAN; 8];
+        // SAFETY: eight references and eight values.
+        let s = unsafe { fmi2GetReal(self.0, refs.as_ptr(), 8, v.as_mut_ptr()) };
+        (s, v)
+    }
+    pub fn init(&self, stop: Option<f64>) {
+        // SAFETY: live instance.
+        unsafe {
+            assert_eq!(
+                fmi2SetupExperiment(self.0, 0, 0.0, 0.0, stop.is_some() as i32, stop.unwrap_or(0.0)),
+                OK
+            );
+            assert_eq!(fmi2EnterInitializationMode(self.0), OK);
+            assert_eq!(fmi2ExitInitializationMode(self.0), OK);
+        }
+    }
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { fmi2DoStep(self.0, t, h, 1) }
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: instantiated by Fmu::new, freed once.
+        unsafe { fmi2FreeInstance(self.0) }
+    }
+}

@@ -1,0 +1,686 @@
+//! Call-sequence fuzzing of the C API, in-process: random sequences of FMI
+//! calls with random (often hostile) arguments, in every state, checked after
+//! every call against a reference model of the FMI 2.0 Co-Simulation state
+//! machine written here from the standard's state table (section 4.2.4), not
+//! from fmu/src/state.rs. Checked after every call: the status is the one the
+//! standard (and, where it leaves the choice to the FMU, the documented
+//! behaviour) prescribes for that state and those arguments; a Discard or
+//! Error comes with a logged message; outputs read with fmi2OK are finite;
+//! nothing panics (fmi2Fatal is never returned, the test process never aborts).
+//!
+//! `PROPTEST_CASES=20000 cargo test --release -p swingknee-fmu --test fuzz_sequences`
+//! for a long run; the default is a few seconds.
+
+mod common;
+
+use std::ffi::{c_char, CString};
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+
+use common::*;
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::*;
+
+// ---------------------------------------------------------------- the reference model
+
+/// The FMI 2.0 Co-Simulation states an instance of this FMU can be in
+/// (stepInProgress and stepCanceled need asynchronous steps; the standard's
+/// `error` state is entered on fmi2Error and allows the same calls as
+/// `terminated` apart from fmi2Get*Status, which this FMU also accepts there:
+/// the model folds them, see docs/reliability.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum S {
+    Instantiated,
+    Init,
+    StepComplete,
+    StepFailed,
+    Terminated,
+}
+use S::*;
+
+/// The FMI functions, by their row in the standard's state table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum F {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    Get,
+    Set,
+    FmuState,
+    DirectionalDerivative,
+    SetInputDerivatives,
+    GetOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+}
+
+/// Whether the standard allows `f` in `s` (a transcription of the table).
+fn allowed(f: F, s: S) -> bool {
+    match f {
+        F::SetDebugLogging | F::Reset | F::FmuState => true,
+        F::SetupExperiment | F::EnterInit => s == Instantiated,
+        F::ExitInit => s == Init,
+        F::Terminate => matches!(s, StepComplete | StepFailed),
+        F::Get | F::DirectionalDerivative => s != Instantiated,
+        F::Set | F::SetInputDerivatives => matches!(s, Instantiated | Init | StepComplete),
+        F::GetOutputDerivatives | F::GetStatus => matches!(s, StepComplete | StepFailed | Terminated),
+        F::DoStep => s == StepComplete,
+        F::CancelStep => false, // stepInProgress only
+    }
+}
+
+/// What the reference model knows about an instance (and a saved state).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Model {
+    s: S,
+    start: f64,
+    time: f64,
+    stop: Option<f64>,
+}
+
+impl Model {
+    fn initial() -> Self {
+        Model { s: Instantiated, start: 0.0, time: 0.0, stop: None }
+    }
+}
+
+/// The statuses a call may return.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Expect {
+    Exactly(fmi2Status),
+    /// fmi2OK, or fmi2Error for a value the FMU may judge out of range.
+    OkOrError,
+    /// fmi2OK, or fmi2Discard when the step cannot be done numerically.
+    OkOrDiscard,
+    /// fmi2GetReal: fmi2OK, or fmi2Error saying an output is not finite
+    /// (finite inputs far out of range can overflow the loads).
+    OkOrNotFinite,
+}
+
+fn worst(a: Expect, b: Expect) -> Expect {
+    use Expect::*;
+    match (a, b) {
+        (Exactly(ERROR), _) | (_, Exactly(ERROR)) => Exactly(ERROR),
+        (OkOrError, _) | (_, OkOrError) => OkOrError,
+        (x, _) => x,
+    }
+}
+
+// ---------------------------------------------------------------- the calls
+
+/// A Real value, tagged with whether the FMU must accept it for a parameter.
+#[derive(Debug, Clone, Copy)]
+enum Value {
+    /// The start value scaled by 0.5 .. 2 (a plausible setting).
+    Plausible(f64),
+    /// Finite but maybe out of physical range: -1, 0, 1e300, MAX, MIN_POSITIVE...
+    Odd(f64),
+    NonFinite(f64),
+}
+
+impl Value {
+    fn get(self, vr: u32) -> f64 {
+        match self {
+            Value::Plausible(k) => start(vr) * k,
+            Value::Odd(v) | Value::NonFinite(v) => v,
+        }
+    }
+}
+
+fn start(vr: u32) -> f64 {
+    swingknee_fmu::variables::real_starts()
+        .get(vr as usize)
+        .copied()
+        .unwrap_or(1.0)
+}
+
+fn value() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        6 => (0.5f64..2.0).prop_map(Value::Plausible),
+        2 => prop_oneof![
+            Just(-1.0), Just(0.0), Just(1e300), Just(-1e300), Just(f64::MAX),
+            Just(f64::MIN_POSITIVE), Just(1e-300), Just(1e6), Just(-1e4),
+        ].prop_map(Value::Odd),
+        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)]
+            .prop_map(Value::NonFinite),
+    ]
+}
+
+/// Value references: mostly valid, sometimes unknown.
+fn real_vr() -> impl Strategy<Value = u32> {
+    prop_oneof![10 => 0u32..35, 1 => 35u32..40, 1 => Just(u32::MAX)]
+}
+
+/// How a step's currentCommunicationPoint relates to the FMU's time.
+#[derive(Debug, Clone, Copy)]
+enum Point {
+    Right,
+    Off(f64),
+}
+
+#[derive(Debug, Clone)]
+enum Call {
+    SetDebugLogging { on: bool, categories: Vec<Option<&'static str>>, null_array: bool },
+    SetupExperiment { start: f64, stop: Option<f64> },
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    SetReal { changes: Vec<(u32, Value)>, null: u8 },
+    SetInteger { changes: Vec<(u32, i32)> },
+    SetBoolean { changes: Vec<(u32, i32)> },
+    SetString { n: usize },
+    GetReal { refs: Vec<u32>, null: u8 },
+    GetInteger { refs: Vec<u32> },
+    GetBoolean { refs: Vec<u32> },
+    GetString { n: usize },
+    DoStep { point: Point, h: f64 },
+    CancelStep,
+    GetStatus { which: u8, kind: i32, null: bool },
+    GetFmuState { slot: usize, null: bool },
+    SetFmuState { slot: usize },
+    FreeFmuState { slot: usize },
+    Serialize { slot: usize, size_delta: i8, blob: Blob, into: usize, null_size: bool },
+    SetInputDerivatives { vr: u32, order: i32, value: f64, null: bool },
+    DirectionalDerivative,
+    GetOutputDerivatives,
+}
+
+/// What happens to a serialized blob before it is read back.
+#[derive(Debug, Clone)]
+enum Blob {
+    Intact,
+    Truncated(usize),
+    Flipped(usize, u8),
+    Random(Vec<u8>),
+}
+
+fn call() -> impl Strategy<Value = Call> {
+    let categories = prop::collection::vec(
+        prop_oneof![
+            Just(Some("logEvents")), Just(Some("logCalls")), Just(Some("logAll")),
+            Just(Some("logStatusError")), Just(Some("bogus")), Just(None),
+        ],
+        0..3,
+    );
+    let time = prop_oneof![
+        Just(0.0), Just(0.1), -1.0f64..1.0, Just(f64::NAN), Just(f64::INFINITY), Just(1e300),
+    ];
+    let h = prop_oneof![
+        8 => Just(1e-3), 2 => Just(5e-4), 2 => Just(1e-9), 1 => Just(1.0), 2 => 1e-6f64..0.02,
+        1 => Just(0.0), 1 => Just(-1e-3), 1 => Just(f64::NAN), 1 => Just(f64::INFINITY),
+        1 => Just(1e300), 1 => Just(f64::MIN_POSITIVE),
+    ];
+    let point = prop_oneof![
+        8 => Just(Point::Right),
+        1 => prop_oneof![Just(1e-3), Just(-0.5), Just(f64::NAN), Just(f64::INFINITY)].prop_map(Point::Off),
+    ];
+    let int_vr = prop_oneof![8 => 0u32..4, 1 => 4u32..6, 1 => Just(u32::MAX)];
+    let int_val = prop_oneof![8 => 1i32..4, 1 => Just(0), 1 => Just(-7), 1 => Just(i32::MAX), 1 => Just(i32::MIN)];
+    let blob = prop_oneof![
+        4 => Just(Blob::Intact),
+        1 => (0usize..2000).prop_map(Blob::Truncated),
+        2 => (0usize..2000, 1u8..=255).prop_map(|(i, x)| Blob::Flipped(i, x)),
+        1 => prop::collection::vec(any::<u8>(), 0..600).prop_map(Blob::Random),
+    ];
+    prop_oneof![
+        1 => (any::<bool>(), categories, prop::bool::weighted(0.1))
+            .prop_map(|(on, categories, null_array)| Call::SetDebugLogging { on, categories, null_array }),
+        3 => (time.clone(), prop::option::weighted(0.6, prop_oneof![Just(0.344), Just(1.0), Just(0.05), time]))
+            .prop_map(|(start, stop)| Call::SetupExperiment { start, stop }),
+        4 => Just(Call::EnterInit),
+        4 => Just(Call::ExitInit),
+        1 => Just(Call::Terminate),
+        1 => Just(Call::Reset),
+        6 => (prop::collection::vec((real_vr(), value()), 0..4), prop_oneof![8 => Just(0u8), 1 => Just(1u8), 1 => Just(2u8)])
+            .prop_map(|(changes, null)| Call::SetReal { changes, null }),
+        3 => prop::collection::vec((int_vr.clone(), int_val.clone()), 0..3).prop_map(|changes| Call::SetInteger { changes }),
+        1 => prop::collection::vec((0u32..3, any::<i32>()), 0..2).prop_map(|changes| Call::SetBoolean { changes }),
+        1 => (0usize..2).prop_map(|n| Call::SetString { n }),
+        6 => (prop::collection::vec(real_vr(), 0..10), prop_oneof![8 => Just(0u8), 1 => Just(1u8), 1 => Just(2u8)])
+            .prop_map(|(refs, null)| Call::GetReal { refs, null }),
+        1 => prop::collection::vec(int_vr, 0..3).prop_map(|refs| Call::GetInteger { refs }),
+        1 => prop::collection::vec(0u32..3, 0..3).prop_map(|refs| Call::GetBoolean { refs }),
+        1 => (0usize..2).prop_map(|n| Call::GetString { n }),
+        14 => (point, h).prop_map(|(point, h)| Call::DoStep { point, h }),
+        1 => Just(Call::CancelStep),
+        2 => (0u8..5, -1i32..5, prop::bool::weighted(0.1)).prop_map(|(which, kind, null)| Call::GetStatus { which, kind, null }),
+        2 => (0usize..3, prop::bool::weighted(0.1)).prop_map(|(slot, null)| Call::GetFmuState { slot, null }),
+        2 => (0usize..3).prop_map(|slot| Call::SetFmuState { slot }),
+        1 => (0usize..3).prop_map(|slot| Call::FreeFmuState { slot }),
+        2 => (0usize..3, prop_oneof![8 => Just(0i8), 1 => Just(-1i8), 1 => Just(1i8)], blob, 0usize..3, prop::bool::weighted(0.05))
+            .prop_map(|(slot, size_delta, blob, into, null_size)| Call::Serialize { slot, size_delta, blob, into, null_size }),
+        2 => (prop_oneof![8 => 22u32..27, 1 => 0u32..22, 1 => 27u32..40], prop_oneof![8 => 1i32..3, 1 => Just(0), 1 => Just(3)],
+              prop_oneof![8 => -10.0f64..10.0, 1 => Just(f64::NAN), 1 => Just(1e300)], prop::bool::weighted(0.05))
+            .prop_map(|(vr, order, value, null)| Call::SetInputDerivatives { vr, order, value, null }),
+        1 => Just(Call::DirectionalDerivative),
+        1 => Just(Call::GetOutputDerivatives),
+    ]
+}
+
+// ---------------------------------------------------------------- the driver
+
+/// One instance under test, its reference model and its saved states.
+struct Harness {
+    fmu: Fmu,
+    model: Model,
+    slots: [(fmi2FMUstate, Option<Model>); 3],
+    calls: usize,
+    /// Whether the instance has a logger (else messages are not checked).
+    logged: bool,
+}
+
+impl Drop for Harness {
+    fn drop(&mut self) {
+        for (h, _) in self.slots.iter_mut() {
+            // SAFETY: handles from this instance or null.
+            unsafe { fmi2FreeFMUstate(self.fmu.0, h) };
+        }
+    }
+}
+
+impl Harness {
+    /// Checks one C call's status against `expect` (or Error when `f` is
+    /// not allowed in the current state), its message, and applies the
+    /// reference model's transition for an Error. Returns the status.
+    fn check(&mut self, f: F, expect: Expect, what: &str, status: fmi2Status, log_from: usize) -> Result<fmi2Status, TestCaseError> {
+        self.calls += 1;
+        let expect = if allowed(f, self.model.s) { expect } else { Expect::Exactly(ERROR) };
+        prop_assert_ne!(status, FATAL, "{} returned fmi2Fatal in {:?}", what, self.model.s);
+        let ok = match expect {
+            Expect::Exactly(x) => status == x,
+            Expect::OkOrError => status == OK || status == ERROR,
+            Expect::OkOrDiscard => status == OK || status == DISCARD,
+            Expect::OkOrNotFinite => {
+                status == OK
+                    || (status == ERROR
+                        && (!self.logged || log_since(log_from).iter().any(|(_, m)| m.contains("is not finite"))))
+            }
+        };
+        prop_assert!(ok, "{}: status {} in {:?}, expected {:?}; log {:?}", what, status, self.model.s, expect, log_since(log_from));
+        if status != OK && self.logged {
+            let said = log_since(log_from).iter().any(|(s, m)| *s == status && !m.is_empty());
+            prop_assert!(said, "{}: status {} without a message", what, status);
+        }
+        if status == ERROR {
+            self.model.s = Terminated;
+        }
+        Ok(status)
+    }
+
+    fn run(&mut self, c: &Call) -> Result<(), TestCaseError> {
+        let i = self.fmu.0;
+        let from = log_len();
+        let what = format!("{c:?}");
+        let m = self.model;
+        // SAFETY (all calls below): `i` is live; every pointer is null or
+        // points to as many elements as the count passed with it.
+        unsafe {
+            match c {
+                Call::SetDebugLogging { on, categories, null_array } => {
+                    let owned: Vec<Option<CString>> = categories.iter().map(|c| c.map(|s| CString::new(s).unwrap())).collect();
+                    let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ref().map_or(std::ptr::null(), |s| s.as_ptr())).collect();
+                    let bad = categories.iter().any(|c| matches!(c, None | Some("bogus")));
+                    let null = *null_array && !ptrs.is_empty();
+                    let p = if null { std::ptr::null() } else { ptrs.as_ptr() };
+                    let st = fmi2SetDebugLogging(i, *on as i32, ptrs.len(), p);
+                    let e = Expect::Exactly(if bad || null { ERROR } else { OK });
+                    self.check(F::SetDebugLogging, e, &what, st, from)?;
+                }
+                Call::SetupExperiment { start, stop } => {
+                    let st = fmi2SetupExperiment(i, 0, 0.0, *start, stop.is_some() as i32, stop.unwrap_or(f64::NAN));
+                    let bad = !start.is_finite() || stop.is_some_and(|s| !(s.is_finite() && s >= *start));
+                    if self.check(F::SetupExperiment, Expect::Exactly(if bad { ERROR } else { OK }), &what, st, from)? == OK {
+                        self.model = Model { s: Instantiated, start: *start, time: *start, stop: *stop };
+                    }
+                }
+                Call::EnterInit => {
+                    if self.check(F::EnterInit, Expect::Exactly(OK), &what, fmi2EnterInitializationMode(i), from)? == OK {
+                        self.model.s = Init;
+                    }
+                }
+                Call::ExitInit => {
+                    if self.check(F::ExitInit, Expect::Exactly(OK), &what, fmi2ExitInitializationMode(i), from)? == OK {
+                        self.model.s = StepComplete;
+                        self.model.time = self.model.start;
+                    }
+                }
+                Call::Terminate => {
+                    if self.check(F::Terminate, Expect::Exactly(OK), &what, fmi2Terminate(i), from)? == OK {
+                        self.model.s = Terminated;
+                    }
+                }
+                Call::Reset => {
+                    if self.check(F::Reset, Expect::Exactly(OK), &what, fmi2Reset(i), from)? == OK {
+                        self.model = Model::initial();
+                    }
+                }
+                Call::SetReal { changes, null } => {
+                    let refs: Vec<u32> = changes.iter().map(|c| c.0).collect();
+                    let vals: Vec<f64> = changes.iter().map(|&(r, v)| v.get(r)).collect();
+                    let n = refs.len();
+                    let (pr, pv) = (
+                        if *null == 1 { std::ptr::null() } else { refs.as_ptr() },
+                        if *null == 2 { std::ptr::null() } else { vals.as_ptr() },
+                    );
+                    let mut e = Expect::Exactly(OK);
+                    if n > 0 && *null != 0 {
+                        e = Expect::Exactly(ERROR);
+                    }
+                    for &(r, v) in changes {
+                        e = worst(e, set_real_expect(m.s, r, v));
+                    }
+                    self.check(F::Set, e, &what, fmi2SetReal(i, pr, n, pv), from)?;
+                }
+                Call::SetInteger { changes } => {
+                    let refs: Vec<u32> = changes.iter().map(|c| c.0).collect();
+                    let vals: Vec<i32> = changes.iter().map(|c| c.1).collect();
+                    let max = [2, 2, 3, 2];
+                    let mut e = Expect::Exactly(OK);
+                    for &(r, v) in changes {
+                        // All four selectors are fixed parameters.
+                        let fine = (r as usize) < 4 && (1..=max[r as usize]).contains(&v) && matches!(m.s, Instantiated | Init);
+                        e = worst(e, Expect::Exactly(if fine { OK } else { ERROR }));
+                    }
+                    self.check(F::Set, e, &what, fmi2SetInteger(i, refs.as_ptr(), refs.len(), vals.as_ptr()), from)?;
+                }
+                Call::SetBoolean { changes } => {
+                    let refs: Vec<u32> = changes.iter().map(|c| c.0).collect();
+                    let vals: Vec<i32> = changes.iter().map(|c| c.1).collect();
+                    let fine = changes.iter().all(|&(r, _)| r == 0) && (changes.is_empty() || matches!(m.s, Instantiated | Init));
+                    let e = Expect::Exactly(if fine { OK } else { ERROR });
+                    self.check(F::Set, e, &what, fmi2SetBoolean(i, refs.as_ptr(), refs.len(), vals.as_ptr()), from)?;
+                }
+                Call::SetString { n } => {
+                    let refs = [0u32];
+                    let vals = [c"x".as_ptr()];
+                    let e = Expect::Exactly(if *n == 0 { OK } else { ERROR });
+                    self.check(F::Set, e, &what, fmi2SetString(i, refs.as_ptr(), *n, vals.as_ptr()), from)?;
+                }
+                Call::GetReal { refs, null } => {
+                    let n = refs.len();
+                    let mut out = vec![f64::NAN; n];
+                    let (pr, pv) = (
+                        if *null == 1 { std::ptr::null() } else { refs.as_ptr() },
+                        if *null == 2 { std::ptr::null_mut() } else { out.as_mut_ptr() },
+                    );
+                    let bad = (n > 0 && *null != 0) || refs.iter().any(|&r| r >= 35);
+                    let st = fmi2GetReal(i, pr, n, pv);
+                    let e = if bad { Expect::Exactly(ERROR) } else { Expect::OkOrNotFinite };
+                    if self.check(F::Get, e, &what, st, from)? == OK {
+                        for (r, v) in refs.iter().zip(&out) {
+                            prop_assert!(v.is_finite(), "fmi2GetReal gave {} = {} with fmi2OK in {:?}", r, v, m.s);
+                        }
+                    }
+                }
+                Call::GetInteger { refs } => {
+                    let mut out = vec![0; refs.len()];
+                    let bad = refs.iter().any(|&r| r >= 4);
+                    let st = fmi2GetInteger(i, refs.as_ptr(), refs.len(), out.as_mut_ptr());
+                    self.check(F::Get, Expect::Exactly(if bad { ERROR } else { OK }), &what, st, from)?;
+                }
+                Call::GetBoolean { refs } => {
+                    let mut out = vec![0; refs.len()];
+                    let bad = refs.iter().any(|&r| r >= 1);
+                    let st = fmi2GetBoolean(i, refs.as_ptr(), refs.len(), out.as_mut_ptr());
+                    self.check(F::Get, Expect::Exactly(if bad { ERROR } else { OK }), &what, st, from)?;
+                }
+                Call::GetString { n } => {
+                    let refs = [0u32];
+                    let mut out = [std::ptr::null::<c_char>()];
+                    let e = Expect::Exactly(if *n == 0 { OK } else { ERROR });
+                    self.check(F::Get, e, &what, fmi2GetString(i, refs.as_ptr(), *n, out.as_mut_ptr()), from)?;
+                }
+                Call::DoStep { point, h } => {
+                    let t = match point {
+                        Point::Right => m.time,
+                        Point::Off(d) => m.time + d,
+                    };
+                    let bad_h = !(h.is_finite() && *h > 0.0);
+                    let bad_t = matches!(point, Point::Off(_));
+                    let past = m.stop.is_some_and(|s| t + h > s + 1e-9 * s.abs().max(1.0));
+                    let e = if bad_h || bad_t || past { Expect::Exactly(ERROR) } else { Expect::OkOrDiscard };
+                    let st = self.check(F::DoStep, e, &what, fmi2DoStep(i, t, *h, 1), from)?;
+                    if st == OK {
+                        self.model.time = t + h;
+                    } else if st == DISCARD {
+                        self.model.s = StepFailed;
+                    }
+                }
+                Call::CancelStep => {
+                    self.check(F::CancelStep, Expect::Exactly(ERROR), &what, fmi2CancelStep(i), from)?;
+                }
+                Call::GetStatus { which, kind, null } => {
+                    let (st, e) = match which {
+                        0 => {
+                            let mut v = -1;
+                            let p = if *null { std::ptr::null_mut() } else { &mut v as *mut _ };
+                            let st = fmi2GetStatus(i, *kind, p);
+                            let e = if *kind != DO_STEP_STATUS { DISCARD } else if *null { ERROR } else { OK };
+                            if st == OK {
+                                prop_assert_eq!(v, OK);
+                            }
+                            (st, e)
+                        }
+                        1 => {
+                            let mut v = f64::NAN;
+                            let p = if *null { std::ptr::null_mut() } else { &mut v as *mut _ };
+                            let st = fmi2GetRealStatus(i, *kind, p);
+                            let e = if *kind != LAST_SUCCESSFUL_TIME { DISCARD } else if *null { ERROR } else { OK };
+                            if st == OK {
+                                prop_assert_eq!(v, m.time, "fmi2LastSuccessfulTime");
+                            }
+                            (st, e)
+                        }
+                        2 => {
+                            let mut v = 0;
+                            (fmi2GetIntegerStatus(i, *kind, &mut v), DISCARD)
+                        }
+                        3 => {
+                            let mut v = -1;
+                            let p = if *null { std::ptr::null_mut() } else { &mut v as *mut _ };
+                            let st = fmi2GetBooleanStatus(i, *kind, p);
+                            let e = if *kind != TERMINATED { DISCARD } else if *null { ERROR } else { OK };
+                            if st == OK {
+                                prop_assert_eq!(v, 0);
+                            }
+                            (st, e)
+                        }
+                        _ => {
+                            let mut v = std::ptr::null();
+                            (fmi2GetStringStatus(i, *kind, &mut v), DISCARD)
+                        }
+                    };
+                    self.check(F::GetStatus, Expect::Exactly(e), &what, st, from)?;
+                }
+                Call::GetFmuState { slot, null } => {
+                    let p = if *null { std::ptr::null_mut() } else { &mut self.slots[*slot].0 as *mut _ };
+                    let st = fmi2GetFMUstate(i, p);
+                    if self.check(F::FmuState, Expect::Exactly(if *null { ERROR } else { OK }), &what, st, from)? == OK {
+                        self.slots[*slot].1 = Some(m);
+                    }
+                }
+                Call::SetFmuState { slot } => {
+                    let (h, saved) = self.slots[*slot];
+                    let st = fmi2SetFMUstate(i, h);
+                    if self.check(F::FmuState, Expect::Exactly(if h.is_null() { ERROR } else { OK }), &what, st, from)? == OK {
+                        self.model = saved.expect("a live handle has a model");
+                    }
+                }
+                Call::FreeFmuState { slot } => {
+                    let st = fmi2FreeFMUstate(i, &mut self.slots[*slot].0);
+                    if self.check(F::FmuState, Expect::Exactly(OK), &what, st, from)? == OK {
+                        prop_assert!(self.slots[*slot].0.is_null());
+                        self.slots[*slot].1 = None;
+                    }
+                }
+                Call::Serialize { slot, size_delta, blob, into, null_size } => {
+                    let (h, saved) = self.slots[*slot];
+                    let mut size = 0usize;
+                    let p = if *null_size { std::ptr::null_mut() } else { &mut size as *mut _ };
+                    let st = fmi2SerializedFMUstateSize(i, h, p);
+                    let e = if h.is_null() || *null_size { ERROR } else { OK };
+                    if self.check(F::FmuState, Expect::Exactly(e), &what, st, from)? != OK {
+                        return Ok(());
+                    }
+                    let given = (size as isize + *size_delta as isize).max(0) as usize;
+                    let mut bytes = vec![0 as c_char; given.max(1)];
+                    let from = log_len();
+                    let st = fmi2SerializeFMUstate(i, h, bytes.as_mut_ptr(), given);
+                    let e = if *size_delta != 0 { ERROR } else { OK };
+                    if self.check(F::FmuState, Expect::Exactly(e), &what, st, from)? != OK {
+                        return Ok(());
+                    }
+                    let mut bytes: Vec<u8> = bytes.iter().map(|&b| b as u8).collect();
+                    let intact = match blob {
+                        Blob::Intact => true,
+                        Blob::Truncated(n) => {
+                            bytes.truncate(n % size);
+                            false
+                        }
+                        Blob::Flipped(at, x) => {
+                            bytes[at % size] ^= x;
+                            false
+                        }
+                        Blob::Random(r) => {
+                            bytes = r.clone();
+                            false
+                        }
+                    };
+                    let from = log_len();
+                    let st = fmi2DeSerializeFMUstate(i, bytes.as_ptr() as *const c_char, bytes.len(), &mut self.slots[*into].0);
+                    let e = if intact { OK } else { ERROR };
+                    if self.check(F::FmuState, Expect::Exactly(e), &what, st, from)? == OK {
+                        self.slots[*into].1 = saved;
+                    }
+                }
+                Call::SetInputDerivatives { vr, order, value, null } => {
+                    let fine = (22..27).contains(vr) && (1..=2).contains(order) && value.is_finite() && !null;
+                    let p = if *null { std::ptr::null() } else { value as *const f64 };
+                    let st = fmi2SetRealInputDerivatives(i, vr, 1, order, p);
+                    self.check(F::SetInputDerivatives, Expect::Exactly(if fine { OK } else { ERROR }), &what, st, from)?;
+                }
+                Call::DirectionalDerivative => {
+                    let st = fmi2GetDirectionalDerivative(i, std::ptr::null(), 0, std::ptr::null(), 0, std::ptr::null(), std::ptr::null_mut());
+                    self.check(F::DirectionalDerivative, Expect::Exactly(ERROR), &what, st, from)?;
+                }
+                Call::GetOutputDerivatives => {
+                    let st = fmi2GetRealOutputDerivatives(i, std::ptr::null(), 0, std::ptr::null(), std::ptr::null_mut());
+                    self.check(F::GetOutputDerivatives, Expect::Exactly(ERROR), &what, st, from)?;
+                }
+            }
+        }
+        // Whatever happened, the outputs readable in this state are finite.
+        if allowed(F::Get, self.model.s) {
+            let from = log_len();
+            let (st, v) = self.fmu.outputs();
+            if self.check(F::Get, Expect::OkOrNotFinite, "outputs after the call", st, from)? == OK {
+                prop_assert!(v.iter().all(|x| x.is_finite()), "outputs {:?} after {} in {:?}", v, what, self.model.s);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The status fmi2SetReal owes for one (reference, value) in state `s`.
+fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
+    use Expect::*;
+    let settable = match r {
+        0..=5 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
+        6..=21 => matches!(s, Instantiated | Init),              // fixed parameters
+        22..=26 => matches!(s, Instantiated | Init | StepComplete), // inputs
+        _ => false,                                              // outputs, unknown
+    };
+    if !settable {
+        return Exactly(ERROR);
+    }
+    match v {
+        Value::NonFinite(_) => Exactly(ERROR),
+        Value::Plausible(_) => Exactly(OK),
+        Value::Odd(_) if (22..=26).contains(&r) => Exactly(OK),
+        Value::Odd(_) => OkOrError,
+    }
+}
+
+fn sequence() -> impl Strategy<Value = Vec<Call>> {
+    prop::collection::vec(call(), 1..60)
+}
+
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+}
+
+#[test]
+fn random_call_sequences_follow_the_state_machine() {
+    let mut runner = TestRunner::new(Config { cases: cases(300), failure_persistence: None, ..Config::default() });
+    let total = std::cell::Cell::new(0usize);
+    runner
+        .run(&(sequence(), any::<bool>()), |(calls, log)| {
+            log_clear();
+            let mut h = Harness {
+                fmu: Fmu::new(log),
+                model: Model::initial(),
+                slots: [(std::ptr::null_mut(), None); 3],
+                calls: 0,
+                logged: log,
+            };
+            for c in &calls {
+                h.run(c)?;
+            }
+            total.set(total.get() + h.calls);
+            Ok(())
+        })
+        .unwrap();
+    println!("fuzzed {} sequences, {} checked calls", runner.config().cases, total.get());
+}
+
+/// fmi2Instantiate with random arguments: an instance exactly when they are
+/// valid, never a crash.
+#[test]
+fn random_instantiate_arguments() {
+    let mut runner = TestRunner::new(Config { cases: cases(200), failure_persistence: None, ..Config::default() });
+    let name = prop_oneof![Just(Some("a")), Just(Some("")), Just(None)];
+    let guid_arg = prop_oneof![Just(0u8), Just(1u8), Just(2u8)];
+    let location = prop_oneof![
+        Just(None), Just(Some("")), Just(Some("file:///nonexistent/dir")), Just(Some("not a uri")),
+        Just(Some("http://example.invalid/")), Just(Some("file:///tmp")),
+    ];
+    runner
+        .run(&(name, -1i32..3, guid_arg, location, any::<bool>(), any::<bool>()), |(name, kind, g, location, null_callbacks, logging)| {
+            let name_c = name.map(|s| CString::new(s).unwrap());
+            let guid_c = match g {
+                0 => Some(CString::new(guid()).unwrap()),
+                1 => Some(CString::new("{bad}").unwrap()),
+                _ => None,
+            };
+            let loc_c = location.map(|s| CString::new(s).unwrap());
+            let callbacks = CallbackFunctions {
+                logger: logger(),
+                allocate_memory: None,
+                free_memory: None,
+                step_finished: None,
+                component_environment: std::ptr::null_mut(),
+            };
+            let p = |c: &Option<CString>| c.as_ref().map_or(std::ptr::null(), |s| s.as_ptr());
+            // SAFETY: strings null or NUL-terminated, callbacks null or valid.
+            let c = unsafe {
+                fmi2Instantiate(
+                    p(&name_c), kind, p(&guid_c), p(&loc_c),
+                    if null_callbacks { std::ptr::null() } else { &callbacks },
+                    0, logging as i32,
+                )
+            };
+            let valid = name == Some("a") && kind == CO_SIMULATION && g == 0 && !null_callbacks
+                && matches!(location, None | Some(""));
+            prop_assert_eq!(!c.is_null(), valid, "{:?} {} {} {:?}", name, kind, g, location);
+            // SAFETY: null or live.
+            unsafe { fmi2FreeInstance(c) };
+            Ok(())
+        })
+        .unwrap();
+}
