@@ -1,149 +1,44 @@
 //! The C API called in-process, as a master would: parity with the model,
 //! the state machine, bad arguments, FMU state, threads.
 
-use std::ffi::{c_char, CStr, CString};
-use std::sync::Mutex;
+use std::ffi::{c_char, CString};
 
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
-use swingknee_fmu::variables::vr;
 use swingknee_model::{simulate, GaitTable, SwingConfig};
 
-/// Messages logged by instances of this test process, by environment id.
-static LOG: Mutex<Vec<(usize, i32, String)>> = Mutex::new(Vec::new());
+mod common;
 
-/// The logger, written as a six-argument function: Rust cannot define a
-/// C-variadic function on stable, and on the x86-64 System V and AArch64 Linux
-/// ABIs a variadic call passing one pointer after the format puts it where a
-/// sixth pointer parameter is read. The FMU always logs with "%s" and one string.
-unsafe extern "C" fn fixed_logger(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    format: fmi2String,
-    message: *const c_char,
-) {
-    // SAFETY: the FMU passes NUL-terminated strings.
-    let message = unsafe {
-        assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
-        CStr::from_ptr(message).to_string_lossy().into_owned()
-    };
-    LOG.lock().unwrap().push((env as usize, status, message));
+use common::*;
+
+/// Every message logged on this thread (each test runs on its own thread).
+fn messages() -> Vec<String> {
+    log_since(0).into_iter().map(|(_, m)| m).collect()
 }
 
-fn logger() -> CallbackLogger {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    // SAFETY: see fixed_logger; same calling convention for this call shape.
-    Some(unsafe {
-        std::mem::transmute::<
-            Fixed,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(fixed_logger)
-    })
+/// The value of a Real variable, asserting fmi2OK.
+fn real(fmu: &Fmu, name: &str) -> f64 {
+    let (status, v) = fmu.get_real(name);
+    assert_eq!(status, OK, "fmi2GetReal({name})");
+    v
 }
 
-fn messages(env: usize) -> Vec<String> {
-    LOG.lock()
-        .unwrap()
-        .iter()
-        .filter(|(e, _, _)| *e == env)
-        .map(|(_, _, m)| m.clone())
+/// Knee angles at every 1 ms step to `n` ms.
+fn run(fmu: &Fmu, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| {
+            assert_eq!(fmu.step(i as f64 * 1e-3, 1e-3), OK);
+            real(fmu, "knee_angle")
+        })
         .collect()
-}
-
-struct Fmu(fmi2Component);
-
-impl Fmu {
-    fn new(env: usize) -> Self {
-        let callbacks = CallbackFunctions {
-            logger: logger(),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: env as fmi2ComponentEnvironment,
-        };
-        let name = CString::new("test").unwrap();
-        let guid = CString::new(guid()).unwrap();
-        // SAFETY: valid strings and callbacks; a null resource location uses the embedded data.
-        let c = unsafe {
-            fmi2Instantiate(
-                name.as_ptr(),
-                CO_SIMULATION,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &callbacks,
-                0,
-                0,
-            )
-        };
-        assert!(!c.is_null());
-        Fmu(c)
-    }
-    fn set_real(&self, name: &str, v: f64) -> fmi2Status {
-        // SAFETY: one reference and one value.
-        unsafe { fmi2SetReal(self.0, &vr(name), 1, &v) }
-    }
-    fn set_int(&self, name: &str, v: i32) -> fmi2Status {
-        // SAFETY: as above.
-        unsafe { fmi2SetInteger(self.0, &vr(name), 1, &v) }
-    }
-    fn get_real(&self, name: &str) -> f64 {
-        let mut v = f64::NAN;
-        // SAFETY: as above.
-        assert_eq!(unsafe { fmi2GetReal(self.0, &vr(name), 1, &mut v) }, OK);
-        v
-    }
-    fn init(&self, stop: f64) {
-        // SAFETY: live instance.
-        unsafe {
-            assert_eq!(fmi2SetupExperiment(self.0, 0, 0.0, 0.0, 1, stop), OK);
-            assert_eq!(fmi2EnterInitializationMode(self.0), OK);
-            assert_eq!(fmi2ExitInitializationMode(self.0), OK);
-        }
-    }
-    fn step(&self, t: f64, h: f64) -> fmi2Status {
-        // SAFETY: live instance.
-        unsafe { fmi2DoStep(self.0, t, h, 1) }
-    }
-    /// Knee angles at every 1 ms step to `n` ms.
-    fn run(&self, n: usize) -> Vec<f64> {
-        (0..n)
-            .map(|i| {
-                assert_eq!(self.step(i as f64 * 1e-3, 1e-3), OK);
-                self.get_real("knee_angle")
-            })
-            .collect()
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: instantiated by Fmu::new, freed once.
-        unsafe { fmi2FreeInstance(self.0) }
-    }
 }
 
 #[test]
 fn winter_source_matches_the_model_bit_for_bit() {
-    let fmu = Fmu::new(1);
+    let fmu = Fmu::new(true);
     assert_eq!(fmu.set_int("thigh_source", 2), OK);
-    fmu.init(0.344);
-    let knee = fmu.run(344);
+    fmu.init(Some(0.344));
+    let knee = run(&fmu, 344);
     let gait = GaitTable::winter();
     let model = simulate(
         &SwingConfig::default(),
@@ -163,14 +58,14 @@ fn winter_source_matches_the_model_bit_for_bit() {
     }
     // Past the stop time: refused.
     assert_eq!(fmu.step(0.344, 1e-3), ERROR);
-    assert!(messages(1).iter().any(|m| m.contains("past the stop time")));
+    assert!(messages().iter().any(|m| m.contains("past the stop time")));
 }
 
 #[test]
 fn wrong_calls_are_refused_with_a_message_and_reset_recovers() {
-    let fmu = Fmu::new(2);
+    let fmu = Fmu::new(true);
     assert_eq!(fmu.step(0.0, 1e-3), ERROR);
-    assert!(messages(2)
+    assert!(messages()
         .iter()
         .any(|m| m.contains("illegal call sequence")));
     // SAFETY: live instance.
@@ -178,15 +73,15 @@ fn wrong_calls_are_refused_with_a_message_and_reset_recovers() {
     let unknown = 9999u32;
     // SAFETY: one reference and one value.
     assert_eq!(unsafe { fmi2SetReal(fmu.0, &unknown, 1, &1.0) }, ERROR);
-    assert!(messages(2)
+    assert!(messages()
         .iter()
         .any(|m| m.contains("unknown value reference 9999")));
     unsafe { fmi2Reset(fmu.0) };
     assert_eq!(fmu.set_real("c_o", f64::NAN), ERROR);
-    assert!(messages(2).iter().any(|m| m.contains("c_o = NaN")));
+    assert!(messages().iter().any(|m| m.contains("c_o = NaN")));
     unsafe { fmi2Reset(fmu.0) };
     assert_eq!(fmu.set_real("m2", -1.0), ERROR);
-    assert!(messages(2).iter().any(|m| m.contains("m2 = -1")));
+    assert!(messages().iter().any(|m| m.contains("m2 = -1")));
     unsafe { fmi2Reset(fmu.0) };
     assert_eq!(fmu.set_int("damper", 3), ERROR);
     unsafe { fmi2Reset(fmu.0) };
@@ -198,23 +93,23 @@ fn wrong_calls_are_refused_with_a_message_and_reset_recovers() {
         ERROR
     );
     unsafe { fmi2Reset(fmu.0) };
-    fmu.init(1.0);
+    fmu.init(Some(1.0));
     assert_eq!(fmu.step(0.0, -1e-3), ERROR);
-    assert!(messages(2)
+    assert!(messages()
         .iter()
         .any(|m| m.contains("communicationStepSize = -0.001")));
     unsafe { fmi2Reset(fmu.0) };
-    fmu.init(1.0);
+    fmu.init(Some(1.0));
     assert_eq!(fmu.step(0.5, 1e-3), ERROR, "wrong communication point");
     unsafe { fmi2Reset(fmu.0) };
     // A fixed parameter cannot change after initialization; a tunable one can.
-    fmu.init(1.0);
+    fmu.init(Some(1.0));
     assert_eq!(fmu.set_real("c_o", 300.0), OK);
     assert_eq!(fmu.set_real("m2", 4.0), ERROR);
     unsafe { fmi2Reset(fmu.0) };
     // After all that, a normal run works again.
-    fmu.init(1.0);
-    assert_eq!(fmu.run(10).len(), 10);
+    fmu.init(Some(1.0));
+    assert_eq!(run(&fmu, 10).len(), 10);
     // SAFETY: a null instance is refused, not dereferenced.
     assert_eq!(
         unsafe { fmi2DoStep(std::ptr::null_mut(), 0.0, 1e-3, 1) },
@@ -257,32 +152,32 @@ fn a_bad_guid_or_type_gives_no_instance() {
         )
         .is_null());
     }
-    assert!(messages(3).iter().any(|m| m.contains("does not match")));
-    assert!(messages(3)
+    assert!(messages().iter().any(|m| m.contains("does not match")));
+    assert!(messages()
         .iter()
         .any(|m| m.contains("Co-Simulation (1) only")));
 }
 
 #[test]
 fn fmu_state_and_serialization_round_trip() {
-    let fmu = Fmu::new(4);
+    let fmu = Fmu::new(true);
     fmu.set_int("thigh_source", 2);
-    fmu.init(0.344);
-    fmu.run(100);
+    fmu.init(Some(0.344));
+    run(&fmu, 100);
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: live instance and a valid handle.
     unsafe { assert_eq!(fmi2GetFMUstate(fmu.0, &mut state), OK) };
     let first: Vec<f64> = (100..200)
         .map(|i| {
             fmu.step(i as f64 * 1e-3, 1e-3);
-            fmu.get_real("knee_angle")
+            real(&fmu, "knee_angle")
         })
         .collect();
     unsafe { assert_eq!(fmi2SetFMUstate(fmu.0, state), OK) };
     let again: Vec<f64> = (100..200)
         .map(|i| {
             fmu.step(i as f64 * 1e-3, 1e-3);
-            fmu.get_real("knee_angle")
+            real(&fmu, "knee_angle")
         })
         .collect();
     assert_eq!(first, again);
@@ -296,7 +191,7 @@ fn fmu_state_and_serialization_round_trip() {
             OK
         )
     };
-    let other = Fmu::new(4);
+    let other = Fmu::new(true);
     let mut restored: fmi2FMUstate = std::ptr::null_mut();
     unsafe {
         assert_eq!(
@@ -308,13 +203,13 @@ fn fmu_state_and_serialization_round_trip() {
     let there: Vec<f64> = (100..200)
         .map(|i| {
             other.step(i as f64 * 1e-3, 1e-3);
-            other.get_real("knee_angle")
+            real(&other, "knee_angle")
         })
         .collect();
     assert_eq!(first, there);
     // A corrupted blob is refused.
     bytes[size / 2] ^= 1;
-    let third = Fmu::new(4);
+    let third = Fmu::new(true);
     let mut bad: fmi2FMUstate = std::ptr::null_mut();
     unsafe {
         assert_eq!(
@@ -333,11 +228,11 @@ fn fmu_state_and_serialization_round_trip() {
 #[test]
 fn parallel_instances_match_sequential_ones() {
     let run = |c_o: f64| {
-        let fmu = Fmu::new(5);
+        let fmu = Fmu::new(true);
         fmu.set_int("thigh_source", 2);
         fmu.set_real("c_o", c_o);
-        fmu.init(0.344);
-        fmu.run(344)
+        fmu.init(Some(0.344));
+        run(&fmu, 344)
     };
     let sequential: Vec<Vec<f64>> = (0..8).map(|i| run(100.0 + 50.0 * i as f64)).collect();
     let parallel: Vec<Vec<f64>> = std::thread::scope(|s| {
@@ -364,8 +259,8 @@ fn inputs_fed_difference(h: f64) -> f64 {
         h,
     )
     .unwrap();
-    let fmu = Fmu::new(6);
-    fmu.init(1.0);
+    let fmu = Fmu::new(true);
+    fmu.init(Some(1.0));
     let mut worst: f64 = 0.0;
     for i in 0..n {
         let t = i as f64 * h;
@@ -384,7 +279,7 @@ fn inputs_fed_difference(h: f64) -> f64 {
             "thigh_angle",
             swingknee_model::ThighMotion::at(&thigh, t + h).angle,
         );
-        worst = worst.max((fmu.get_real("knee_angle") - model.samples[i + 1].knee_angle).abs());
+        worst = worst.max((real(&fmu, "knee_angle") - model.samples[i + 1].knee_angle).abs());
     }
     worst
 }

@@ -12,7 +12,10 @@ use swingknee_fmu::ffi::*;
 const THREADS: usize = 8;
 
 fn per_thread() -> usize {
-    std::env::var("SK_INSTANCES").ok().and_then(|s| s.parse().ok()).unwrap_or(6)
+    std::env::var("SK_INSTANCES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(6)
 }
 
 /// Instance `k`'s settings: both dampers, all three thigh sources.
@@ -60,7 +63,10 @@ fn round_trip(f: &Fmu) {
         let mut bytes = vec![0 as std::ffi::c_char; size];
         assert_eq!(fmi2SerializeFMUstate(f.0, s, bytes.as_mut_ptr(), size), OK);
         let mut back: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(f.0, bytes.as_ptr(), size, &mut back), OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(f.0, bytes.as_ptr(), size, &mut back),
+            OK
+        );
         assert_eq!(fmi2SetFMUstate(f.0, back), OK);
         assert_eq!(fmi2FreeFMUstate(f.0, &mut back), OK);
         assert_eq!(fmi2FreeFMUstate(f.0, &mut s), OK);
@@ -70,14 +76,25 @@ fn round_trip(f: &Fmu) {
 #[test]
 fn eight_threads_of_interleaved_instances_match_a_sequential_run() {
     let n = per_thread();
-    let groups: Vec<Vec<usize>> = (0..THREADS).map(|t| (0..n).map(|j| t * n + j).collect()).collect();
+    let groups: Vec<Vec<usize>> = (0..THREADS)
+        .map(|t| (0..n).map(|j| t * n + j).collect())
+        .collect();
     let sequential: Vec<Vec<Vec<u64>>> = groups.iter().map(|g| run_together(g)).collect();
     let parallel: Vec<Vec<Vec<u64>>> = std::thread::scope(|s| {
-        let handles: Vec<_> = groups.iter().map(|g| s.spawn(move || run_together(g))).collect();
+        let handles: Vec<_> = groups
+            .iter()
+            .map(|g| s.spawn(move || run_together(g)))
+            .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    assert!(sequential == parallel, "a parallel run differs from the sequential one");
+    assert!(
+        sequential == parallel,
+        "a parallel run differs from the sequential one"
+    );
     // The settings differ, so the runs do too (the comparison is not vacuous).
     assert_ne!(sequential[0][0], sequential[0][1]);
-    println!("{} instances x 344 steps x 8 outputs, bitwise equal", THREADS * n);
+    println!(
+        "{} instances x 344 steps x 8 outputs, bitwise equal",
+        THREADS * n
+    );
 }

@@ -68,7 +68,9 @@ fn allowed(f: F, s: S) -> bool {
         F::Terminate => matches!(s, StepComplete | StepFailed),
         F::Get | F::DirectionalDerivative => s != Instantiated,
         F::Set | F::SetInputDerivatives => matches!(s, Instantiated | Init | StepComplete),
-        F::GetOutputDerivatives | F::GetStatus => matches!(s, StepComplete | StepFailed | Terminated),
+        F::GetOutputDerivatives | F::GetStatus => {
+            matches!(s, StepComplete | StepFailed | Terminated)
+        }
         F::DoStep => s == StepComplete,
         F::CancelStep => false, // stepInProgress only
     }
@@ -85,7 +87,12 @@ struct Model {
 
 impl Model {
     fn initial() -> Self {
-        Model { s: Instantiated, start: 0.0, time: 0.0, stop: None }
+        Model {
+            s: Instantiated,
+            start: 0.0,
+            time: 0.0,
+            stop: None,
+        }
     }
 }
 
@@ -165,28 +172,78 @@ enum Point {
 
 #[derive(Debug, Clone)]
 enum Call {
-    SetDebugLogging { on: bool, categories: Vec<Option<&'static str>>, null_array: bool },
-    SetupExperiment { start: f64, stop: Option<f64> },
+    SetDebugLogging {
+        on: bool,
+        categories: Vec<Option<&'static str>>,
+        null_array: bool,
+    },
+    SetupExperiment {
+        start: f64,
+        stop: Option<f64>,
+    },
     EnterInit,
     ExitInit,
     Terminate,
     Reset,
-    SetReal { changes: Vec<(u32, Value)>, null: u8 },
-    SetInteger { changes: Vec<(u32, i32)> },
-    SetBoolean { changes: Vec<(u32, i32)> },
-    SetString { n: usize },
-    GetReal { refs: Vec<u32>, null: u8 },
-    GetInteger { refs: Vec<u32> },
-    GetBoolean { refs: Vec<u32> },
-    GetString { n: usize },
-    DoStep { point: Point, h: f64 },
+    SetReal {
+        changes: Vec<(u32, Value)>,
+        null: u8,
+    },
+    SetInteger {
+        changes: Vec<(u32, i32)>,
+    },
+    SetBoolean {
+        changes: Vec<(u32, i32)>,
+    },
+    SetString {
+        n: usize,
+    },
+    GetReal {
+        refs: Vec<u32>,
+        null: u8,
+    },
+    GetInteger {
+        refs: Vec<u32>,
+    },
+    GetBoolean {
+        refs: Vec<u32>,
+    },
+    GetString {
+        n: usize,
+    },
+    DoStep {
+        point: Point,
+        h: f64,
+    },
     CancelStep,
-    GetStatus { which: u8, kind: i32, null: bool },
-    GetFmuState { slot: usize, null: bool },
-    SetFmuState { slot: usize },
-    FreeFmuState { slot: usize },
-    Serialize { slot: usize, size_delta: i8, blob: Blob, into: usize, null_size: bool },
-    SetInputDerivatives { vr: u32, order: i32, value: f64, null: bool },
+    GetStatus {
+        which: u8,
+        kind: i32,
+        null: bool,
+    },
+    GetFmuState {
+        slot: usize,
+        null: bool,
+    },
+    SetFmuState {
+        slot: usize,
+    },
+    FreeFmuState {
+        slot: usize,
+    },
+    Serialize {
+        slot: usize,
+        size_delta: i8,
+        blob: Blob,
+        into: usize,
+        null_size: bool,
+    },
+    SetInputDerivatives {
+        vr: u32,
+        order: i32,
+        value: f64,
+        null: bool,
+    },
     DirectionalDerivative,
     GetOutputDerivatives,
 }
@@ -203,13 +260,22 @@ enum Blob {
 fn call() -> impl Strategy<Value = Call> {
     let categories = prop::collection::vec(
         prop_oneof![
-            Just(Some("logEvents")), Just(Some("logCalls")), Just(Some("logAll")),
-            Just(Some("logStatusError")), Just(Some("bogus")), Just(None),
+            Just(Some("logEvents")),
+            Just(Some("logCalls")),
+            Just(Some("logAll")),
+            Just(Some("logStatusError")),
+            Just(Some("bogus")),
+            Just(None),
         ],
         0..3,
     );
     let time = prop_oneof![
-        Just(0.0), Just(0.1), -1.0f64..1.0, Just(f64::NAN), Just(f64::INFINITY), Just(1e300),
+        Just(0.0),
+        Just(0.1),
+        -1.0f64..1.0,
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(1e300),
     ];
     let h = prop_oneof![
         8 => Just(1e-3), 2 => Just(5e-4), 2 => Just(1e-9), 1 => Just(1.0), 2 => 1e-6f64..0.02,
@@ -288,10 +354,27 @@ impl Harness {
     /// Checks one C call's status against `expect` (or Error when `f` is
     /// not allowed in the current state), its message, and applies the
     /// reference model's transition for an Error. Returns the status.
-    fn check(&mut self, f: F, expect: Expect, what: &str, status: fmi2Status, log_from: usize) -> Result<fmi2Status, TestCaseError> {
+    fn check(
+        &mut self,
+        f: F,
+        expect: Expect,
+        what: &str,
+        status: fmi2Status,
+        log_from: usize,
+    ) -> Result<fmi2Status, TestCaseError> {
         self.calls += 1;
-        let expect = if allowed(f, self.model.s) { expect } else { Expect::Exactly(ERROR) };
-        prop_assert_ne!(status, FATAL, "{} returned fmi2Fatal in {:?}", what, self.model.s);
+        let expect = if allowed(f, self.model.s) {
+            expect
+        } else {
+            Expect::Exactly(ERROR)
+        };
+        prop_assert_ne!(
+            status,
+            FATAL,
+            "{} returned fmi2Fatal in {:?}",
+            what,
+            self.model.s
+        );
         let ok = match expect {
             Expect::Exactly(x) => status == x,
             Expect::OkOrError => status == OK || status == ERROR,
@@ -299,12 +382,25 @@ impl Harness {
             Expect::OkOrNotFinite => {
                 status == OK
                     || (status == ERROR
-                        && (!self.logged || log_since(log_from).iter().any(|(_, m)| m.contains("is not finite"))))
+                        && (!self.logged
+                            || log_since(log_from)
+                                .iter()
+                                .any(|(_, m)| m.contains("is not finite"))))
             }
         };
-        prop_assert!(ok, "{}: status {} in {:?}, expected {:?}; log {:?}", what, status, self.model.s, expect, log_since(log_from));
+        prop_assert!(
+            ok,
+            "{}: status {} in {:?}, expected {:?}; log {:?}",
+            what,
+            status,
+            self.model.s,
+            expect,
+            log_since(log_from)
+        );
         if status != OK && self.logged {
-            let said = log_since(log_from).iter().any(|(s, m)| *s == status && !m.is_empty());
+            let said = log_since(log_from)
+                .iter()
+                .any(|(s, m)| *s == status && !m.is_empty());
             prop_assert!(said, "{}: status {} without a message", what, status);
         }
         if status == ERROR {
@@ -322,36 +418,91 @@ impl Harness {
         // points to as many elements as the count passed with it.
         unsafe {
             match c {
-                Call::SetDebugLogging { on, categories, null_array } => {
-                    let owned: Vec<Option<CString>> = categories.iter().map(|c| c.map(|s| CString::new(s).unwrap())).collect();
-                    let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ref().map_or(std::ptr::null(), |s| s.as_ptr())).collect();
+                Call::SetDebugLogging {
+                    on,
+                    categories,
+                    null_array,
+                } => {
+                    let owned: Vec<Option<CString>> = categories
+                        .iter()
+                        .map(|c| c.map(|s| CString::new(s).unwrap()))
+                        .collect();
+                    let ptrs: Vec<fmi2String> = owned
+                        .iter()
+                        .map(|c| c.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()))
+                        .collect();
                     let bad = categories.iter().any(|c| matches!(c, None | Some("bogus")));
                     let null = *null_array && !ptrs.is_empty();
-                    let p = if null { std::ptr::null() } else { ptrs.as_ptr() };
+                    let p = if null {
+                        std::ptr::null()
+                    } else {
+                        ptrs.as_ptr()
+                    };
                     let st = fmi2SetDebugLogging(i, *on as i32, ptrs.len(), p);
                     let e = Expect::Exactly(if bad || null { ERROR } else { OK });
                     self.check(F::SetDebugLogging, e, &what, st, from)?;
                 }
                 Call::SetupExperiment { start, stop } => {
-                    let st = fmi2SetupExperiment(i, 0, 0.0, *start, stop.is_some() as i32, stop.unwrap_or(f64::NAN));
-                    let bad = !start.is_finite() || stop.is_some_and(|s| !(s.is_finite() && s >= *start));
-                    if self.check(F::SetupExperiment, Expect::Exactly(if bad { ERROR } else { OK }), &what, st, from)? == OK {
-                        self.model = Model { s: Instantiated, start: *start, time: *start, stop: *stop };
+                    let st = fmi2SetupExperiment(
+                        i,
+                        0,
+                        0.0,
+                        *start,
+                        stop.is_some() as i32,
+                        stop.unwrap_or(f64::NAN),
+                    );
+                    let bad =
+                        !start.is_finite() || stop.is_some_and(|s| !(s.is_finite() && s >= *start));
+                    if self.check(
+                        F::SetupExperiment,
+                        Expect::Exactly(if bad { ERROR } else { OK }),
+                        &what,
+                        st,
+                        from,
+                    )? == OK
+                    {
+                        self.model = Model {
+                            s: Instantiated,
+                            start: *start,
+                            time: *start,
+                            stop: *stop,
+                        };
                     }
                 }
                 Call::EnterInit => {
-                    if self.check(F::EnterInit, Expect::Exactly(OK), &what, fmi2EnterInitializationMode(i), from)? == OK {
+                    if self.check(
+                        F::EnterInit,
+                        Expect::Exactly(OK),
+                        &what,
+                        fmi2EnterInitializationMode(i),
+                        from,
+                    )? == OK
+                    {
                         self.model.s = Init;
                     }
                 }
                 Call::ExitInit => {
-                    if self.check(F::ExitInit, Expect::Exactly(OK), &what, fmi2ExitInitializationMode(i), from)? == OK {
+                    if self.check(
+                        F::ExitInit,
+                        Expect::Exactly(OK),
+                        &what,
+                        fmi2ExitInitializationMode(i),
+                        from,
+                    )? == OK
+                    {
                         self.model.s = StepComplete;
                         self.model.time = self.model.start;
                     }
                 }
                 Call::Terminate => {
-                    if self.check(F::Terminate, Expect::Exactly(OK), &what, fmi2Terminate(i), from)? == OK {
+                    if self.check(
+                        F::Terminate,
+                        Expect::Exactly(OK),
+                        &what,
+                        fmi2Terminate(i),
+                        from,
+                    )? == OK
+                    {
                         self.model.s = Terminated;
                     }
                 }
@@ -365,8 +516,16 @@ impl Harness {
                     let vals: Vec<f64> = changes.iter().map(|&(r, v)| v.get(r)).collect();
                     let n = refs.len();
                     let (pr, pv) = (
-                        if *null == 1 { std::ptr::null() } else { refs.as_ptr() },
-                        if *null == 2 { std::ptr::null() } else { vals.as_ptr() },
+                        if *null == 1 {
+                            std::ptr::null()
+                        } else {
+                            refs.as_ptr()
+                        },
+                        if *null == 2 {
+                            std::ptr::null()
+                        } else {
+                            vals.as_ptr()
+                        },
                     );
                     let mut e = Expect::Exactly(OK);
                     if n > 0 && *null != 0 {
@@ -384,37 +543,76 @@ impl Harness {
                     let mut e = Expect::Exactly(OK);
                     for &(r, v) in changes {
                         // All four selectors are fixed parameters.
-                        let fine = (r as usize) < 4 && (1..=max[r as usize]).contains(&v) && matches!(m.s, Instantiated | Init);
+                        let fine = (r as usize) < 4
+                            && (1..=max[r as usize]).contains(&v)
+                            && matches!(m.s, Instantiated | Init);
                         e = worst(e, Expect::Exactly(if fine { OK } else { ERROR }));
                     }
-                    self.check(F::Set, e, &what, fmi2SetInteger(i, refs.as_ptr(), refs.len(), vals.as_ptr()), from)?;
+                    self.check(
+                        F::Set,
+                        e,
+                        &what,
+                        fmi2SetInteger(i, refs.as_ptr(), refs.len(), vals.as_ptr()),
+                        from,
+                    )?;
                 }
                 Call::SetBoolean { changes } => {
                     let refs: Vec<u32> = changes.iter().map(|c| c.0).collect();
                     let vals: Vec<i32> = changes.iter().map(|c| c.1).collect();
-                    let fine = changes.iter().all(|&(r, _)| r == 0) && (changes.is_empty() || matches!(m.s, Instantiated | Init));
+                    let fine = changes.iter().all(|&(r, _)| r == 0)
+                        && (changes.is_empty() || matches!(m.s, Instantiated | Init));
                     let e = Expect::Exactly(if fine { OK } else { ERROR });
-                    self.check(F::Set, e, &what, fmi2SetBoolean(i, refs.as_ptr(), refs.len(), vals.as_ptr()), from)?;
+                    self.check(
+                        F::Set,
+                        e,
+                        &what,
+                        fmi2SetBoolean(i, refs.as_ptr(), refs.len(), vals.as_ptr()),
+                        from,
+                    )?;
                 }
                 Call::SetString { n } => {
                     let refs = [0u32];
                     let vals = [c"x".as_ptr()];
                     let e = Expect::Exactly(if *n == 0 { OK } else { ERROR });
-                    self.check(F::Set, e, &what, fmi2SetString(i, refs.as_ptr(), *n, vals.as_ptr()), from)?;
+                    self.check(
+                        F::Set,
+                        e,
+                        &what,
+                        fmi2SetString(i, refs.as_ptr(), *n, vals.as_ptr()),
+                        from,
+                    )?;
                 }
                 Call::GetReal { refs, null } => {
                     let n = refs.len();
                     let mut out = vec![f64::NAN; n];
                     let (pr, pv) = (
-                        if *null == 1 { std::ptr::null() } else { refs.as_ptr() },
-                        if *null == 2 { std::ptr::null_mut() } else { out.as_mut_ptr() },
+                        if *null == 1 {
+                            std::ptr::null()
+                        } else {
+                            refs.as_ptr()
+                        },
+                        if *null == 2 {
+                            std::ptr::null_mut()
+                        } else {
+                            out.as_mut_ptr()
+                        },
                     );
                     let bad = (n > 0 && *null != 0) || refs.iter().any(|&r| r >= 35);
                     let st = fmi2GetReal(i, pr, n, pv);
-                    let e = if bad { Expect::Exactly(ERROR) } else { Expect::OkOrNotFinite };
+                    let e = if bad {
+                        Expect::Exactly(ERROR)
+                    } else {
+                        Expect::OkOrNotFinite
+                    };
                     if self.check(F::Get, e, &what, st, from)? == OK {
                         for (r, v) in refs.iter().zip(&out) {
-                            prop_assert!(v.is_finite(), "fmi2GetReal gave {} = {} with fmi2OK in {:?}", r, v, m.s);
+                            prop_assert!(
+                                v.is_finite(),
+                                "fmi2GetReal gave {} = {} with fmi2OK in {:?}",
+                                r,
+                                v,
+                                m.s
+                            );
                         }
                     }
                 }
@@ -422,19 +620,37 @@ impl Harness {
                     let mut out = vec![0; refs.len()];
                     let bad = refs.iter().any(|&r| r >= 4);
                     let st = fmi2GetInteger(i, refs.as_ptr(), refs.len(), out.as_mut_ptr());
-                    self.check(F::Get, Expect::Exactly(if bad { ERROR } else { OK }), &what, st, from)?;
+                    self.check(
+                        F::Get,
+                        Expect::Exactly(if bad { ERROR } else { OK }),
+                        &what,
+                        st,
+                        from,
+                    )?;
                 }
                 Call::GetBoolean { refs } => {
                     let mut out = vec![0; refs.len()];
                     let bad = refs.iter().any(|&r| r >= 1);
                     let st = fmi2GetBoolean(i, refs.as_ptr(), refs.len(), out.as_mut_ptr());
-                    self.check(F::Get, Expect::Exactly(if bad { ERROR } else { OK }), &what, st, from)?;
+                    self.check(
+                        F::Get,
+                        Expect::Exactly(if bad { ERROR } else { OK }),
+                        &what,
+                        st,
+                        from,
+                    )?;
                 }
                 Call::GetString { n } => {
                     let refs = [0u32];
                     let mut out = [std::ptr::null::<c_char>()];
                     let e = Expect::Exactly(if *n == 0 { OK } else { ERROR });
-                    self.check(F::Get, e, &what, fmi2GetString(i, refs.as_ptr(), *n, out.as_mut_ptr()), from)?;
+                    self.check(
+                        F::Get,
+                        e,
+                        &what,
+                        fmi2GetString(i, refs.as_ptr(), *n, out.as_mut_ptr()),
+                        from,
+                    )?;
                 }
                 Call::DoStep { point, h } => {
                     let t = match point {
@@ -444,7 +660,11 @@ impl Harness {
                     let bad_h = !(h.is_finite() && *h > 0.0);
                     let bad_t = matches!(point, Point::Off(_));
                     let past = m.stop.is_some_and(|s| t + h > s + 1e-9 * s.abs().max(1.0));
-                    let e = if bad_h || bad_t || past { Expect::Exactly(ERROR) } else { Expect::OkOrDiscard };
+                    let e = if bad_h || bad_t || past {
+                        Expect::Exactly(ERROR)
+                    } else {
+                        Expect::OkOrDiscard
+                    };
                     let st = self.check(F::DoStep, e, &what, fmi2DoStep(i, t, *h, 1), from)?;
                     if st == OK {
                         self.model.time = t + h;
@@ -453,15 +673,31 @@ impl Harness {
                     }
                 }
                 Call::CancelStep => {
-                    self.check(F::CancelStep, Expect::Exactly(ERROR), &what, fmi2CancelStep(i), from)?;
+                    self.check(
+                        F::CancelStep,
+                        Expect::Exactly(ERROR),
+                        &what,
+                        fmi2CancelStep(i),
+                        from,
+                    )?;
                 }
                 Call::GetStatus { which, kind, null } => {
                     let (st, e) = match which {
                         0 => {
                             let mut v = -1;
-                            let p = if *null { std::ptr::null_mut() } else { &mut v as *mut _ };
+                            let p = if *null {
+                                std::ptr::null_mut()
+                            } else {
+                                &mut v as *mut _
+                            };
                             let st = fmi2GetStatus(i, *kind, p);
-                            let e = if *kind != DO_STEP_STATUS { DISCARD } else if *null { ERROR } else { OK };
+                            let e = if *kind != DO_STEP_STATUS {
+                                DISCARD
+                            } else if *null {
+                                ERROR
+                            } else {
+                                OK
+                            };
                             if st == OK {
                                 prop_assert_eq!(v, OK);
                             }
@@ -469,9 +705,19 @@ impl Harness {
                         }
                         1 => {
                             let mut v = f64::NAN;
-                            let p = if *null { std::ptr::null_mut() } else { &mut v as *mut _ };
+                            let p = if *null {
+                                std::ptr::null_mut()
+                            } else {
+                                &mut v as *mut _
+                            };
                             let st = fmi2GetRealStatus(i, *kind, p);
-                            let e = if *kind != LAST_SUCCESSFUL_TIME { DISCARD } else if *null { ERROR } else { OK };
+                            let e = if *kind != LAST_SUCCESSFUL_TIME {
+                                DISCARD
+                            } else if *null {
+                                ERROR
+                            } else {
+                                OK
+                            };
                             if st == OK {
                                 prop_assert_eq!(v, m.time, "fmi2LastSuccessfulTime");
                             }
@@ -483,9 +729,19 @@ impl Harness {
                         }
                         3 => {
                             let mut v = -1;
-                            let p = if *null { std::ptr::null_mut() } else { &mut v as *mut _ };
+                            let p = if *null {
+                                std::ptr::null_mut()
+                            } else {
+                                &mut v as *mut _
+                            };
                             let st = fmi2GetBooleanStatus(i, *kind, p);
-                            let e = if *kind != TERMINATED { DISCARD } else if *null { ERROR } else { OK };
+                            let e = if *kind != TERMINATED {
+                                DISCARD
+                            } else if *null {
+                                ERROR
+                            } else {
+                                OK
+                            };
                             if st == OK {
                                 prop_assert_eq!(v, 0);
                             }
@@ -499,16 +755,34 @@ impl Harness {
                     self.check(F::GetStatus, Expect::Exactly(e), &what, st, from)?;
                 }
                 Call::GetFmuState { slot, null } => {
-                    let p = if *null { std::ptr::null_mut() } else { &mut self.slots[*slot].0 as *mut _ };
+                    let p = if *null {
+                        std::ptr::null_mut()
+                    } else {
+                        &mut self.slots[*slot].0 as *mut _
+                    };
                     let st = fmi2GetFMUstate(i, p);
-                    if self.check(F::FmuState, Expect::Exactly(if *null { ERROR } else { OK }), &what, st, from)? == OK {
+                    if self.check(
+                        F::FmuState,
+                        Expect::Exactly(if *null { ERROR } else { OK }),
+                        &what,
+                        st,
+                        from,
+                    )? == OK
+                    {
                         self.slots[*slot].1 = Some(m);
                     }
                 }
                 Call::SetFmuState { slot } => {
                     let (h, saved) = self.slots[*slot];
                     let st = fmi2SetFMUstate(i, h);
-                    if self.check(F::FmuState, Expect::Exactly(if h.is_null() { ERROR } else { OK }), &what, st, from)? == OK {
+                    if self.check(
+                        F::FmuState,
+                        Expect::Exactly(if h.is_null() { ERROR } else { OK }),
+                        &what,
+                        st,
+                        from,
+                    )? == OK
+                    {
                         self.model = saved.expect("a live handle has a model");
                     }
                 }
@@ -519,10 +793,20 @@ impl Harness {
                         self.slots[*slot].1 = None;
                     }
                 }
-                Call::Serialize { slot, size_delta, blob, into, null_size } => {
+                Call::Serialize {
+                    slot,
+                    size_delta,
+                    blob,
+                    into,
+                    null_size,
+                } => {
                     let (h, saved) = self.slots[*slot];
                     let mut size = 0usize;
-                    let p = if *null_size { std::ptr::null_mut() } else { &mut size as *mut _ };
+                    let p = if *null_size {
+                        std::ptr::null_mut()
+                    } else {
+                        &mut size as *mut _
+                    };
                     let st = fmi2SerializedFMUstateSize(i, h, p);
                     let e = if h.is_null() || *null_size { ERROR } else { OK };
                     if self.check(F::FmuState, Expect::Exactly(e), &what, st, from)? != OK {
@@ -553,25 +837,74 @@ impl Harness {
                         }
                     };
                     let from = log_len();
-                    let st = fmi2DeSerializeFMUstate(i, bytes.as_ptr() as *const c_char, bytes.len(), &mut self.slots[*into].0);
+                    let st = fmi2DeSerializeFMUstate(
+                        i,
+                        bytes.as_ptr() as *const c_char,
+                        bytes.len(),
+                        &mut self.slots[*into].0,
+                    );
                     let e = if intact { OK } else { ERROR };
                     if self.check(F::FmuState, Expect::Exactly(e), &what, st, from)? == OK {
                         self.slots[*into].1 = saved;
                     }
                 }
-                Call::SetInputDerivatives { vr, order, value, null } => {
-                    let fine = (22..27).contains(vr) && (1..=2).contains(order) && value.is_finite() && !null;
-                    let p = if *null { std::ptr::null() } else { value as *const f64 };
+                Call::SetInputDerivatives {
+                    vr,
+                    order,
+                    value,
+                    null,
+                } => {
+                    let fine = (22..27).contains(vr)
+                        && (1..=2).contains(order)
+                        && value.is_finite()
+                        && !null;
+                    let p = if *null {
+                        std::ptr::null()
+                    } else {
+                        value as *const f64
+                    };
                     let st = fmi2SetRealInputDerivatives(i, vr, 1, order, p);
-                    self.check(F::SetInputDerivatives, Expect::Exactly(if fine { OK } else { ERROR }), &what, st, from)?;
+                    self.check(
+                        F::SetInputDerivatives,
+                        Expect::Exactly(if fine { OK } else { ERROR }),
+                        &what,
+                        st,
+                        from,
+                    )?;
                 }
                 Call::DirectionalDerivative => {
-                    let st = fmi2GetDirectionalDerivative(i, std::ptr::null(), 0, std::ptr::null(), 0, std::ptr::null(), std::ptr::null_mut());
-                    self.check(F::DirectionalDerivative, Expect::Exactly(ERROR), &what, st, from)?;
+                    let st = fmi2GetDirectionalDerivative(
+                        i,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null(),
+                        std::ptr::null_mut(),
+                    );
+                    self.check(
+                        F::DirectionalDerivative,
+                        Expect::Exactly(ERROR),
+                        &what,
+                        st,
+                        from,
+                    )?;
                 }
                 Call::GetOutputDerivatives => {
-                    let st = fmi2GetRealOutputDerivatives(i, std::ptr::null(), 0, std::ptr::null(), std::ptr::null_mut());
-                    self.check(F::GetOutputDerivatives, Expect::Exactly(ERROR), &what, st, from)?;
+                    let st = fmi2GetRealOutputDerivatives(
+                        i,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null(),
+                        std::ptr::null_mut(),
+                    );
+                    self.check(
+                        F::GetOutputDerivatives,
+                        Expect::Exactly(ERROR),
+                        &what,
+                        st,
+                        from,
+                    )?;
                 }
             }
         }
@@ -579,8 +912,21 @@ impl Harness {
         if allowed(F::Get, self.model.s) {
             let from = log_len();
             let (st, v) = self.fmu.outputs();
-            if self.check(F::Get, Expect::OkOrNotFinite, "outputs after the call", st, from)? == OK {
-                prop_assert!(v.iter().all(|x| x.is_finite()), "outputs {:?} after {} in {:?}", v, what, self.model.s);
+            if self.check(
+                F::Get,
+                Expect::OkOrNotFinite,
+                "outputs after the call",
+                st,
+                from,
+            )? == OK
+            {
+                prop_assert!(
+                    v.iter().all(|x| x.is_finite()),
+                    "outputs {:?} after {} in {:?}",
+                    v,
+                    what,
+                    self.model.s
+                );
             }
         }
         Ok(())
@@ -592,9 +938,9 @@ fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
     use Expect::*;
     let settable = match r {
         0..=5 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
-        6..=21 => matches!(s, Instantiated | Init),              // fixed parameters
+        6..=21 => matches!(s, Instantiated | Init),               // fixed parameters
         22..=26 => matches!(s, Instantiated | Init | StepComplete), // inputs
-        _ => false,                                              // outputs, unknown
+        _ => false,                                               // outputs, unknown
     };
     if !settable {
         return Exactly(ERROR);
@@ -612,12 +958,19 @@ fn sequence() -> impl Strategy<Value = Vec<Call>> {
 }
 
 fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
 }
 
 #[test]
 fn random_call_sequences_follow_the_state_machine() {
-    let mut runner = TestRunner::new(Config { cases: cases(300), failure_persistence: None, ..Config::default() });
+    let mut runner = TestRunner::new(Config {
+        cases: cases(300),
+        failure_persistence: None,
+        ..Config::default()
+    });
     let total = std::cell::Cell::new(0usize);
     runner
         .run(&(sequence(), any::<bool>()), |(calls, log)| {
@@ -636,51 +989,92 @@ fn random_call_sequences_follow_the_state_machine() {
             Ok(())
         })
         .unwrap();
-    println!("fuzzed {} sequences, {} checked calls", runner.config().cases, total.get());
+    println!(
+        "fuzzed {} sequences, {} checked calls",
+        runner.config().cases,
+        total.get()
+    );
 }
 
 /// fmi2Instantiate with random arguments: an instance exactly when they are
 /// valid, never a crash.
 #[test]
 fn random_instantiate_arguments() {
-    let mut runner = TestRunner::new(Config { cases: cases(200), failure_persistence: None, ..Config::default() });
+    let mut runner = TestRunner::new(Config {
+        cases: cases(200),
+        failure_persistence: None,
+        ..Config::default()
+    });
     let name = prop_oneof![Just(Some("a")), Just(Some("")), Just(None)];
     let guid_arg = prop_oneof![Just(0u8), Just(1u8), Just(2u8)];
     let location = prop_oneof![
-        Just(None), Just(Some("")), Just(Some("file:///nonexistent/dir")), Just(Some("not a uri")),
-        Just(Some("http://example.invalid/")), Just(Some("file:///tmp")),
+        Just(None),
+        Just(Some("")),
+        Just(Some("file:///nonexistent/dir")),
+        Just(Some("not a uri")),
+        Just(Some("http://example.invalid/")),
+        Just(Some("file:///tmp")),
     ];
     runner
-        .run(&(name, -1i32..3, guid_arg, location, any::<bool>(), any::<bool>()), |(name, kind, g, location, null_callbacks, logging)| {
-            let name_c = name.map(|s| CString::new(s).unwrap());
-            let guid_c = match g {
-                0 => Some(CString::new(guid()).unwrap()),
-                1 => Some(CString::new("{bad}").unwrap()),
-                _ => None,
-            };
-            let loc_c = location.map(|s| CString::new(s).unwrap());
-            let callbacks = CallbackFunctions {
-                logger: logger(),
-                allocate_memory: None,
-                free_memory: None,
-                step_finished: None,
-                component_environment: std::ptr::null_mut(),
-            };
-            let p = |c: &Option<CString>| c.as_ref().map_or(std::ptr::null(), |s| s.as_ptr());
-            // SAFETY: strings null or NUL-terminated, callbacks null or valid.
-            let c = unsafe {
-                fmi2Instantiate(
-                    p(&name_c), kind, p(&guid_c), p(&loc_c),
-                    if null_callbacks { std::ptr::null() } else { &callbacks },
-                    0, logging as i32,
-                )
-            };
-            let valid = name == Some("a") && kind == CO_SIMULATION && g == 0 && !null_callbacks
-                && matches!(location, None | Some(""));
-            prop_assert_eq!(!c.is_null(), valid, "{:?} {} {} {:?}", name, kind, g, location);
-            // SAFETY: null or live.
-            unsafe { fmi2FreeInstance(c) };
-            Ok(())
-        })
+        .run(
+            &(
+                name,
+                -1i32..3,
+                guid_arg,
+                location,
+                any::<bool>(),
+                any::<bool>(),
+            ),
+            |(name, kind, g, location, null_callbacks, logging)| {
+                let name_c = name.map(|s| CString::new(s).unwrap());
+                let guid_c = match g {
+                    0 => Some(CString::new(guid()).unwrap()),
+                    1 => Some(CString::new("{bad}").unwrap()),
+                    _ => None,
+                };
+                let loc_c = location.map(|s| CString::new(s).unwrap());
+                let callbacks = CallbackFunctions {
+                    logger: logger(),
+                    allocate_memory: None,
+                    free_memory: None,
+                    step_finished: None,
+                    component_environment: std::ptr::null_mut(),
+                };
+                let p = |c: &Option<CString>| c.as_ref().map_or(std::ptr::null(), |s| s.as_ptr());
+                // SAFETY: strings null or NUL-terminated, callbacks null or valid.
+                let c = unsafe {
+                    fmi2Instantiate(
+                        p(&name_c),
+                        kind,
+                        p(&guid_c),
+                        p(&loc_c),
+                        if null_callbacks {
+                            std::ptr::null()
+                        } else {
+                            &callbacks
+                        },
+                        0,
+                        logging as i32,
+                    )
+                };
+                let valid = name == Some("a")
+                    && kind == CO_SIMULATION
+                    && g == 0
+                    && !null_callbacks
+                    && matches!(location, None | Some(""));
+                prop_assert_eq!(
+                    !c.is_null(),
+                    valid,
+                    "{:?} {} {} {:?}",
+                    name,
+                    kind,
+                    g,
+                    location
+                );
+                // SAFETY: null or live.
+                unsafe { fmi2FreeInstance(c) };
+                Ok(())
+            },
+        )
         .unwrap();
 }

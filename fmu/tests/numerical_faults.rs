@@ -23,14 +23,22 @@ struct Run {
 /// checks after every step that OK means finite outputs and that a non-OK
 /// status has a message.
 fn run(fmu: &Fmu, h: f64, n: usize, mut inputs: impl FnMut(usize, &Fmu)) -> Run {
-    let mut r = Run { ok_steps: 0, stopped: None, max_abs_output: 0.0, max_abs_shank_velocity: 0.0 };
+    let mut r = Run {
+        ok_steps: 0,
+        stopped: None,
+        max_abs_output: 0.0,
+        max_abs_shank_velocity: 0.0,
+    };
     for k in 0..n {
         inputs(k, fmu);
         let from = log_len();
         let st = fmu.step(k as f64 * h, h);
         if st != OK {
             let said = log_since(from);
-            assert!(said.iter().any(|(s, m)| *s == st && !m.is_empty()), "status {st} without a message");
+            assert!(
+                said.iter().any(|(s, m)| *s == st && !m.is_empty()),
+                "status {st} without a message"
+            );
             r.stopped = Some((st, said.last().unwrap().1.clone()));
             // The outputs stay finite at the last good point.
             let (s, v) = fmu.outputs();
@@ -40,7 +48,10 @@ fn run(fmu: &Fmu, h: f64, n: usize, mut inputs: impl FnMut(usize, &Fmu)) -> Run 
         }
         let (s, v) = fmu.outputs();
         assert_eq!(s, OK);
-        assert!(v.iter().all(|x| x.is_finite()), "fmi2OK with non-finite outputs {v:?} at step {k}");
+        assert!(
+            v.iter().all(|x| x.is_finite()),
+            "fmi2OK with non-finite outputs {v:?} at step {k}"
+        );
         r.ok_steps += 1;
         r.max_abs_output = v.iter().fold(r.max_abs_output, |m, x| m.max(x.abs()));
         r.max_abs_shank_velocity = r.max_abs_shank_velocity.max(v[2].abs());
@@ -64,11 +75,19 @@ fn extreme_legal_parameters_give_finite_outputs_or_a_discard() {
     for (label, params, damper) in [
         ("c_o = 1e6 N s/m (MR)", vec![("c_o", 1e6)], 1),
         ("f_c = 1e4 N (MR)", vec![("f_c", 1e4)], 1),
-        ("c_o = 1e6, f_c = 1e4 (MR)", vec![("c_o", 1e6), ("f_c", 1e4)], 1),
+        (
+            "c_o = 1e6, f_c = 1e4 (MR)",
+            vec![("c_o", 1e6), ("f_c", 1e4)],
+            1,
+        ),
         ("K = 1e6 N/m (hydraulic)", vec![("K", 1e6)], 2),
         ("C = 1e6 N s/m (hydraulic)", vec![("C", 1e6)], 2),
         ("c_o = 1e4 N s/m (MR)", vec![("c_o", 1e4)], 1),
-        ("c_o = 0, f_c = 0 (free shank)", vec![("c_o", 0.0), ("f_c", 0.0)], 1),
+        (
+            "c_o = 0, f_c = 0 (free shank)",
+            vec![("c_o", 0.0), ("f_c", 0.0)],
+            1,
+        ),
     ] {
         let fmu = winter(&params, damper);
         let r = run(&fmu, 1e-3, 344, |_, _| {});
@@ -118,7 +137,13 @@ fn huge_and_tiny_steps() {
     let fmu = winter(&[], 1);
     let from = log_len();
     assert_eq!(fmu.step(0.0, 1e6), DISCARD);
-    assert!(log_since(from).iter().any(|(_, m)| m.contains("RK4 substeps")), "{:?}", log_since(from));
+    assert!(
+        log_since(from)
+            .iter()
+            .any(|(_, m)| m.contains("RK4 substeps")),
+        "{:?}",
+        log_since(from)
+    );
     // ... and the instance can go on with a sane step after fmi2SetFMUstate or
     // is left in StepFailed, where fmi2Terminate and fmi2Reset work.
     // SAFETY: live instance.
@@ -154,11 +179,19 @@ fn jumping_and_huge_inputs() {
         assert_eq!(fmu.set_real("thigh_angular_velocity", v), OK);
         let from = log_len();
         let (s, out) = fmu.outputs();
-        println!("thigh_angular_velocity = {v:e}: status {s}, outputs {out:?}, log {:?}", log_since(from));
-        assert!(s != OK || out.iter().all(|x| x.is_finite()), "fmi2OK with {out:?}");
+        println!(
+            "thigh_angular_velocity = {v:e}: status {s}, outputs {out:?}, log {:?}",
+            log_since(from)
+        );
+        assert!(
+            s != OK || out.iter().all(|x| x.is_finite()),
+            "fmi2OK with {out:?}"
+        );
         if s != OK {
             assert_eq!(s, ERROR);
-            assert!(log_since(from).iter().any(|(_, m)| m.contains("is not finite")));
+            assert!(log_since(from)
+                .iter()
+                .any(|(_, m)| m.contains("is not finite")));
         }
     }
 }

@@ -134,7 +134,14 @@ impl Fmu {
         // SAFETY: live instance.
         unsafe {
             assert_eq!(
-                fmi2SetupExperiment(self.0, 0, 0.0, 0.0, stop.is_some() as i32, stop.unwrap_or(0.0)),
+                fmi2SetupExperiment(
+                    self.0,
+                    0,
+                    0.0,
+                    0.0,
+                    stop.is_some() as i32,
+                    stop.unwrap_or(0.0)
+                ),
                 OK
             );
             assert_eq!(fmi2EnterInitializationMode(self.0), OK);
