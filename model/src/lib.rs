@@ -40,6 +40,7 @@ mod estimator;
 pub mod gait_data;
 pub mod geometry;
 pub mod harmonic;
+pub mod loads;
 pub mod metrics;
 mod params;
 pub mod simulate;
