@@ -1,9 +1,10 @@
 //! One FMU instance: its values, its swing and what a step needs. No FFI here;
 //! `exports` turns these results into statuses and log messages.
 
+use swingknee_model::loads::{limb_loads, LimbLoads};
 use swingknee_model::{
-    winter_harmonic, AngleHistory, ExtrapolatedInputs, GaitTable, HarmonicThigh, KneeLoads,
-    SampledThigh, Scaled, ShankState, Swing, ThighInputs, ThighMotion,
+    winter_harmonic, AngleHistory, ExtrapolatedInputs, GaitTable, HarmonicThigh, SampledThigh,
+    Scaled, ShankState, Swing, ThighInputs, ThighMotion,
 };
 use swingknee_xml::{BaseType, Causality, Variability};
 
@@ -207,7 +208,7 @@ impl Instance {
     }
 
     /// The loads at the current communication point.
-    pub fn loads(&self) -> KneeLoads {
+    pub fn loads(&self) -> LimbLoads {
         let d = &self.data;
         let state = d.swing.as_ref().map_or(
             ShankState {
@@ -220,8 +221,9 @@ impl Instance {
             Some(held) if d.settings.source == ThighSource::Inputs => held,
             _ => self.motion(&self.history_now()).at(d.time),
         };
-        swingknee_model::knee_loads(
+        limb_loads(
             &d.settings.config,
+            &d.settings.thigh,
             &thigh,
             state.shank_angle,
             state.shank_angular_velocity,
@@ -229,7 +231,7 @@ impl Instance {
     }
 
     /// The value of a Real variable (outputs computed from `loads`).
-    pub fn get_real(&self, value_reference: u32, loads: &mut Option<KneeLoads>) -> Outcome<f64> {
+    pub fn get_real(&self, value_reference: u32, loads: &mut Option<LimbLoads>) -> Outcome<f64> {
         let Some(spec) = MODEL.variable(BaseType::Real, value_reference) else {
             return error(format!(
                 "fmi2GetReal: unknown value reference {value_reference}"
@@ -238,7 +240,8 @@ impl Instance {
         if spec.causality != Causality::Output {
             return Ok(self.data.values.reals[value_reference as usize]);
         }
-        let l = *loads.get_or_insert_with(|| self.loads());
+        let limb = *loads.get_or_insert_with(|| self.loads());
+        let l = limb.knee;
         let shank = self
             .data
             .swing
@@ -253,6 +256,10 @@ impl Instance {
             "damper_force" => l.damper_force,
             "knee_torque" => l.knee_torque,
             "stop_force" => l.stop_force,
+            "knee_force_x" => limb.knee_force_x,
+            "knee_force_y" => limb.knee_force_y,
+            "knee_moment_on_thigh" => limb.knee_moment_on_thigh,
+            "hip_torque" => limb.hip_torque,
             other => return error(format!("fmi2GetReal: output {other} is not computed")),
         };
         // Finite inputs far out of range (say thigh_angular_velocity = 1e308)

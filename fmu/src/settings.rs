@@ -1,6 +1,7 @@
 //! From the variables' values to the model's configuration, with the physical
 //! range checks: the one place that knows what each parameter means.
 
+use swingknee_model::loads::ThighParams;
 use swingknee_model::{
     Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
     SwingConfig,
@@ -35,6 +36,8 @@ pub enum DerivativeMode {
 pub struct Settings {
     /// The model's configuration.
     pub config: SwingConfig,
+    /// The thigh's mass properties (for the hip torque).
+    pub thigh: ThighParams,
     /// The thigh source.
     pub source: ThighSource,
     /// The derivative mode.
@@ -121,6 +124,24 @@ impl Values {
             max_substep: r!("max_substep"),
         };
         config.validate().map_err(|e| e.to_string())?;
+        let thigh = ThighParams {
+            m1: r!("m1"),
+            a1: r!("a1"),
+            i1: r!("I1"),
+        };
+        for (name, v, positive) in [
+            ("m1", thigh.m1, true),
+            ("a1", thigh.a1, false),
+            ("I1", thigh.i1, true),
+        ] {
+            let ok = v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
+            if !ok {
+                let rule = if positive { "> 0" } else { ">= 0" };
+                return Err(format!(
+                    "{name} = {v} is invalid: must be finite and {rule}"
+                ));
+            }
+        }
         for (name, v) in [
             ("amplitude_scale", r!("amplitude_scale")),
             ("frequency_scale", r!("frequency_scale")),
@@ -140,6 +161,7 @@ impl Values {
         };
         Ok(Settings {
             config,
+            thigh,
             source,
             derivatives,
             amplitude: r!("amplitude_scale"),

@@ -14,6 +14,7 @@ use swingknee_xml::{
 };
 
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
+use swingknee_model::loads::ThighParams;
 use swingknee_model::{ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP};
 
 // One table row per call keeps the table readable; the arguments are the
@@ -83,6 +84,7 @@ use Variability::{Continuous, Fixed, Tunable};
 
 const LEG: LegParams = LegParams::PAPER;
 const STOP: ExtensionStop = ExtensionStop::DEFAULT;
+const THIGH: ThighParams = ThighParams::PAPER;
 const MR: MrDamper = MrDamper::TABLE_2;
 const HYDRAULIC: HydraulicDamper = HydraulicDamper::TABLE_2;
 
@@ -123,6 +125,13 @@ pub const VARIABLES: &[VariableSpec] = &[
     real("damper_force", 32, Output, Continuous, Some("N"), None, None, "Damper axial force, positive in tension (pins pulled together, flexing the knee)"),
     real("knee_torque", 33, Output, Continuous, Some("N.m"), None, None, "The damper's torque about the knee, positive in the flexion direction"),
     real("stop_force", 34, Output, Continuous, Some("N"), None, None, "Extension-stop pad force (>= 0)"),
+    real("m1", 35, Parameter, Fixed, Some("kg"), Some(THIGH.m1), None, "Thigh mass, for hip_torque only (> 0)"),
+    real("a1", 36, Parameter, Fixed, Some("m"), Some(THIGH.a1), Some(0.0), "Hip to thigh centre of mass, for hip_torque only"),
+    real("I1", 37, Parameter, Fixed, Some("kg.m2"), Some(THIGH.i1), None, "Thigh moment of inertia about its centre of mass, for hip_torque only (> 0)"),
+    real("knee_force_x", 38, Output, Continuous, Some("N"), None, None, "Knee joint's force on the thigh, world frame, forward positive"),
+    real("knee_force_y", 39, Output, Continuous, Some("N"), None, None, "Knee joint's force on the thigh, world frame, up positive"),
+    real("knee_moment_on_thigh", 40, Output, Continuous, Some("N.m"), None, None, "Moment of the damper and the extension stop on the thigh about the knee, counter-clockwise seen from the right (thigh-forward) positive"),
+    real("hip_torque", 41, Output, Continuous, Some("N.m"), None, None, "Hip torque that moves the thigh as prescribed (first row of the paper's Eq. 1), counter-clockwise (hip flexion) positive"),
     selector("damper", 0, 1, 2, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
     selector("force_convention", 1, 1, 2, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
     selector("thigh_source", 2, 1, 3, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
@@ -220,6 +229,13 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 const LOADS_DEPEND_ON: &[&str] = &["thigh_angle", "thigh_angular_velocity"];
+const ALL_INPUTS: &[&str] = &[
+    "thigh_angle",
+    "thigh_angular_velocity",
+    "thigh_angular_acceleration",
+    "hip_acceleration_x",
+    "hip_acceleration_y",
+];
 
 /// The SwingKnee FMU's model description table.
 pub static MODEL: ModelSpec = ModelSpec {
@@ -260,6 +276,10 @@ pub static MODEL: ModelSpec = ModelSpec {
         ("damper_force", LOADS_DEPEND_ON),
         ("knee_torque", LOADS_DEPEND_ON),
         ("stop_force", LOADS_DEPEND_ON),
+        ("knee_force_x", ALL_INPUTS),
+        ("knee_force_y", ALL_INPUTS),
+        ("knee_moment_on_thigh", LOADS_DEPEND_ON),
+        ("hip_torque", ALL_INPUTS),
     ],
 };
 

@@ -303,3 +303,48 @@ fn inputs_without_derivatives_converge_to_the_model_at_first_order() {
         coarse / fine
     );
 }
+
+#[test]
+fn limb_load_outputs_are_the_models() {
+    use swingknee_model::loads::{limb_loads, ThighParams};
+    use swingknee_model::{Scaled, ThighMotion};
+    let fmu = Fmu::new(true);
+    assert_eq!(fmu.set_int("thigh_source", 2), OK);
+    fmu.init(Some(0.344));
+    let gait = GaitTable::winter();
+    let thigh = Scaled::new(gait.thigh().unwrap(), 1.0, 1.0).unwrap();
+    for i in 0..200 {
+        assert_eq!(fmu.step(i as f64 * 1e-3, 1e-3), OK);
+    }
+    let t = 0.2;
+    let (shank, omega) = (
+        real(&fmu, "shank_angle"),
+        real(&fmu, "shank_angular_velocity"),
+    );
+    let expected = limb_loads(
+        &SwingConfig::default(),
+        &ThighParams::PAPER,
+        &thigh.at(t),
+        shank,
+        omega,
+    );
+    for (name, value) in [
+        ("knee_force_x", expected.knee_force_x),
+        ("knee_force_y", expected.knee_force_y),
+        ("knee_moment_on_thigh", expected.knee_moment_on_thigh),
+        ("hip_torque", expected.hip_torque),
+    ] {
+        let got = real(&fmu, name);
+        assert!(
+            (got - value).abs() <= 1e-12 * (1.0 + value.abs()),
+            "{name}: {got} vs {value}"
+        );
+    }
+    // A heavier thigh needs more hip torque to follow the same motion
+    // (fixed parameters, so on a fresh instance).
+    let heavy = Fmu::new(true);
+    assert_eq!(heavy.set_int("thigh_source", 2), OK);
+    assert_eq!(heavy.set_real("m1", 8.0), OK);
+    assert_eq!(heavy.set_real("I1", -1.0), ERROR);
+    assert!(messages().iter().any(|m| m.contains("I1 = -1")));
+}

@@ -160,7 +160,7 @@ fn value() -> impl Strategy<Value = Value> {
 
 /// Value references: mostly valid, sometimes unknown.
 fn real_vr() -> impl Strategy<Value = u32> {
-    prop_oneof![10 => 0u32..35, 1 => 35u32..40, 1 => Just(u32::MAX)]
+    prop_oneof![10 => 0u32..42, 1 => 42u32..47, 1 => Just(u32::MAX)]
 }
 
 /// How a step's currentCommunicationPoint relates to the FMU's time.
@@ -597,7 +597,7 @@ impl Harness {
                             out.as_mut_ptr()
                         },
                     );
-                    let bad = (n > 0 && *null != 0) || refs.iter().any(|&r| r >= 35);
+                    let bad = (n > 0 && *null != 0) || refs.iter().any(|&r| r >= 42);
                     let st = fmi2GetReal(i, pr, n, pv);
                     let e = if bad {
                         Expect::Exactly(ERROR)
@@ -938,7 +938,7 @@ fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
     use Expect::*;
     let settable = match r {
         0..=5 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
-        6..=21 => matches!(s, Instantiated | Init),               // fixed parameters
+        6..=21 | 35..=37 => matches!(s, Instantiated | Init),     // fixed parameters
         22..=26 => matches!(s, Instantiated | Init | StepComplete), // inputs
         _ => false,                                               // outputs, unknown
     };

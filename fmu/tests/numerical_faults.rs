@@ -172,10 +172,11 @@ fn jumping_and_huge_inputs() {
         });
         println!("{label}: {r:?}");
     }
-    // Finite inputs of any size are accepted; the outputs are then checked.
-    let fmu = Fmu::new(true);
-    fmu.init(None);
+    // Finite inputs of any size are accepted; the outputs are then checked
+    // (on a fresh instance each: an fmi2Error ends the previous one).
     for v in [1e300, f64::MAX] {
+        let fmu = Fmu::new(true);
+        fmu.init(None);
         assert_eq!(fmu.set_real("thigh_angular_velocity", v), OK);
         let from = log_len();
         let (s, out) = fmu.outputs();

@@ -122,12 +122,12 @@ impl Fmu {
         let s = unsafe { fmi2GetReal(self.0, &vr(name), 1, &mut v) };
         (s, v)
     }
-    /// All eight outputs (value references 27..=34).
-    pub fn outputs(&self) -> (fmi2Status, [f64; 8]) {
-        let refs: Vec<u32> = (27..=34).collect();
-        let mut v = [f64::NAN; 8];
-        // SAFETY: eight references and eight values.
-        let s = unsafe { fmi2GetReal(self.0, refs.as_ptr(), 8, v.as_mut_ptr()) };
+    /// All twelve outputs (value references 27..=34 and 38..=41).
+    pub fn outputs(&self) -> (fmi2Status, [f64; 12]) {
+        let refs: Vec<u32> = (27..=34).chain(38..=41).collect();
+        let mut v = [f64::NAN; 12];
+        // SAFETY: twelve references and twelve values.
+        let s = unsafe { fmi2GetReal(self.0, refs.as_ptr(), 12, v.as_mut_ptr()) };
         (s, v)
     }
     pub fn init(&self, stop: Option<f64>) {
