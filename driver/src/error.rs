@@ -61,6 +61,9 @@ pub enum DriverError {
         /// What the OS said.
         reason: String,
     },
+    /// A figure could not be drawn or written.
+    #[error("cannot draw a figure: {0} (check that --out is writable and has space)")]
+    Plot(String),
     /// A simulation did not complete.
     #[error("the simulation failed: {0}")]
     Model(#[from] swingknee_model::ModelError),

@@ -14,7 +14,7 @@ fn stem(out: &mut Output, name: &str) -> std::path::PathBuf {
 }
 
 fn plot_error(e: plots::PlotError) -> DriverError {
-    DriverError::Usage(format!("cannot draw a figure: {e}"))
+    DriverError::Plot(e.to_string())
 }
 
 /// The normal knee angle (deg) every `STEP` from 0 to `t_end`.
