@@ -5,6 +5,7 @@ use std::ffi::{c_char, CString};
 
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
+use swingknee_fmu::variables::vr;
 use swingknee_model::{simulate, GaitTable, SwingConfig};
 
 mod common;
@@ -247,7 +248,7 @@ fn parallel_instances_match_sequential_ones() {
 
 /// Largest knee-angle difference between the FMU fed with the model's own
 /// thigh spline at every communication point (step `h`) and the model.
-fn inputs_fed_difference(h: f64) -> f64 {
+fn inputs_fed_difference(h: f64, with_derivatives: bool) -> f64 {
     let gait = GaitTable::winter();
     let thigh = gait.thigh().unwrap();
     let n = (0.28 / h).round() as usize;
@@ -274,6 +275,38 @@ fn inputs_fed_difference(h: f64) -> f64 {
         ] {
             assert_eq!(fmu.set_real(name, v), OK);
         }
+        if with_derivatives {
+            // First derivatives of the three accelerations (central
+            // differences of the splines' exact values), for the step.
+            let d = 1e-6;
+            let (a, b) = (
+                swingknee_model::ThighMotion::at(&thigh, t + d),
+                swingknee_model::ThighMotion::at(&thigh, t - d),
+            );
+            let rate = |x: f64, y: f64| (x - y) / (2.0 * d);
+            let refs = [
+                vr("thigh_angular_acceleration"),
+                vr("hip_acceleration_x"),
+                vr("hip_acceleration_y"),
+            ];
+            let values = [
+                rate(a.angular_acceleration, b.angular_acceleration),
+                rate(a.hip_acceleration_x, b.hip_acceleration_x),
+                rate(a.hip_acceleration_y, b.hip_acceleration_y),
+            ];
+            let orders = [1; 3];
+            // SAFETY: three references, orders and values.
+            let status = unsafe {
+                fmi2SetRealInputDerivatives(
+                    fmu.0,
+                    refs.as_ptr(),
+                    3,
+                    orders.as_ptr(),
+                    values.as_ptr(),
+                )
+            };
+            assert_eq!(status, OK);
+        }
         assert_eq!(fmu.step(t, h), OK);
         fmu.set_real(
             "thigh_angle",
@@ -291,7 +324,10 @@ fn inputs_fed_difference(h: f64) -> f64 {
 /// first stop contact at 0.2865 s).
 #[test]
 fn inputs_without_derivatives_converge_to_the_model_at_first_order() {
-    let (coarse, fine) = (inputs_fed_difference(1e-3), inputs_fed_difference(5e-4));
+    let (coarse, fine) = (
+        inputs_fed_difference(1e-3, false),
+        inputs_fed_difference(5e-4, false),
+    );
     println!(
         "inputs fed at 1 ms: {coarse:.2e} rad, at 0.5 ms: {fine:.2e} rad, ratio {:.2}",
         coarse / fine
@@ -347,4 +383,18 @@ fn limb_load_outputs_are_the_models() {
     assert_eq!(heavy.set_real("m1", 8.0), OK);
     assert_eq!(heavy.set_real("I1", -1.0), ERROR);
     assert!(messages().iter().any(|m| m.contains("I1 = -1")));
+}
+
+/// canInterpolateInputs: the derivatives given by fmi2SetRealInputDerivatives
+/// are used within the step, so the held-acceleration error above shrinks
+/// (measured: from 3.1e-3 to 2.6e-4 rad at 1 ms; what remains is the
+/// accelerations' second derivatives, not given, and the spline's jerk jumps).
+#[test]
+fn input_derivatives_are_used_within_the_step() {
+    let (held, interpolated) = (
+        inputs_fed_difference(1e-3, false),
+        inputs_fed_difference(1e-3, true),
+    );
+    println!("inputs at 1 ms: held {held:.2e} rad, with derivatives {interpolated:.2e} rad");
+    assert!(interpolated < 0.2 * held, "{interpolated} vs {held}");
 }
