@@ -157,6 +157,15 @@ const OUTPUTS: [&str; 7] = [
     "stop_force",
 ];
 
+/// The thigh inputs, in the order [`FmuInstance::set_inputs`] writes them.
+const INPUTS: [&str; 5] = [
+    "thigh_angle",
+    "thigh_angular_velocity",
+    "thigh_angular_acceleration",
+    "hip_acceleration_x",
+    "hip_acceleration_y",
+];
+
 impl FmuInstance {
     /// Simulates `case` and returns its samples (one per communication
     /// point). The first case of a configuration initialises the instance and
@@ -184,19 +193,22 @@ impl FmuInstance {
             ThighChoice::Table(gait) => Some(gait.thigh()?),
             _ => None,
         };
+        // Value references looked up once per swing, not once per step.
+        let outputs = OUTPUTS.map(|n| self.vrs.of(n));
+        let inputs = INPUTS.map(|n| self.vrs.of(n));
         let mut t = 0.0;
         if let Some(thigh) = &table {
-            self.set_inputs(thigh, t)?;
+            self.set_inputs(&inputs, thigh, t)?;
         }
-        samples.push(self.sample(t)?);
+        samples.push(self.sample(&outputs, t)?);
         for i in 1..=n {
             let next = (i as f64 * case.step).min(case.t_end);
             check("fmi2DoStep", self.inner.do_step(t, next - t, true))?;
             t = next;
             if let Some(thigh) = &table {
-                self.set_inputs(thigh, t)?;
+                self.set_inputs(&inputs, thigh, t)?;
             }
-            samples.push(self.sample(t)?);
+            samples.push(self.sample(&outputs, t)?);
         }
         Ok(Trajectory::from_samples(samples))
     }
@@ -271,16 +283,13 @@ impl FmuInstance {
         Ok(())
     }
 
-    fn set_inputs(&mut self, thigh: &impl ThighMotion, t: f64) -> Result<(), DriverError> {
+    fn set_inputs(
+        &mut self,
+        refs: &[u32; 5],
+        thigh: &impl ThighMotion,
+        t: f64,
+    ) -> Result<(), DriverError> {
         let u = thigh.at(t);
-        let v = self.vrs;
-        let refs = [
-            v.of("thigh_angle"),
-            v.of("thigh_angular_velocity"),
-            v.of("thigh_angular_acceleration"),
-            v.of("hip_acceleration_x"),
-            v.of("hip_acceleration_y"),
-        ];
         let values = [
             u.angle,
             u.angular_velocity,
@@ -288,13 +297,12 @@ impl FmuInstance {
             u.hip_acceleration_x,
             u.hip_acceleration_y,
         ];
-        check("fmi2SetReal", self.inner.set_real(&refs, &values))
+        check("fmi2SetReal", self.inner.set_real(refs, &values))
     }
 
-    fn sample(&mut self, t: f64) -> Result<Sample, DriverError> {
-        let refs = OUTPUTS.map(|n| self.vrs.of(n));
+    fn sample(&mut self, refs: &[u32; 7], t: f64) -> Result<Sample, DriverError> {
         let mut out = [0.0; 7];
-        check("fmi2GetReal", self.inner.get_real(&refs, &mut out))?;
+        check("fmi2GetReal", self.inner.get_real(refs, &mut out))?;
         let [knee_angle, shank_angle, shank_angular_velocity, damper_length, damper_velocity, damper_force, stop_force] =
             out;
         Ok(Sample {

@@ -21,7 +21,7 @@
 //! (theta_k = theta_t - theta_s, so a flexion torque turns the shank backward).
 
 use crate::damper::DamperForce;
-use crate::geometry::{damper_length, moment_arm};
+use crate::geometry::damper_length;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
 
@@ -51,6 +51,7 @@ pub struct KneeLoads {
 
 /// Evaluates the loads and the shank's acceleration for a shank at
 /// `shank_angle` (rad) turning at `shank_velocity` (rad/s).
+#[inline]
 pub fn knee_loads(
     config: &SwingConfig,
     thigh: &ThighInputs,
@@ -61,7 +62,8 @@ pub fn knee_loads(
     let knee_angle = thigh.angle - shank_angle;
     let knee_rate = thigh.angular_velocity - shank_velocity;
     let x = damper_length(leg, knee_angle);
-    let arm = moment_arm(leg, knee_angle);
+    // = moment_arm(leg, knee_angle), without computing x a second time.
+    let arm = leg.s * leg.b * knee_angle.cos() / x;
     let x_dot = -arm * knee_rate;
     let DamperForce {
         tension,

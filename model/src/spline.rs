@@ -102,8 +102,22 @@ impl CubicSpline {
 
     /// Value, first and second derivative at `x`.
     pub fn evaluate(&self, x: f64) -> [f64; 3] {
+        self.evaluate_piece(self.interval(x), x)
+    }
+
+    /// The index of the piece that covers `x` (the first or last piece
+    /// outside the knots). Splines on the same knots share it, so that a
+    /// caller evaluating several of them at one `x` searches once.
+    #[inline]
+    pub fn interval(&self, x: f64) -> usize {
         let last = self.coefficients.len() - 1;
-        let i = self.knots.partition_point(|&k| k <= x).clamp(1, last + 1) - 1;
+        self.knots.partition_point(|&k| k <= x).clamp(1, last + 1) - 1
+    }
+
+    /// [`Self::evaluate`] on piece `i` (from [`Self::interval`] of this
+    /// spline or of one with the same knots).
+    #[inline]
+    pub fn evaluate_piece(&self, i: usize, x: f64) -> [f64; 3] {
         let u = x - self.knots[i];
         let [a, b, c, d] = self.coefficients[i];
         [
@@ -111,6 +125,20 @@ impl CubicSpline {
             b + u * (2.0 * c + 3.0 * d * u),
             2.0 * c + 6.0 * d * u,
         ]
+    }
+
+    /// Only the value at `x` on piece `i` (the first entry of
+    /// [`Self::evaluate_piece`], same arithmetic).
+    #[inline]
+    pub fn value_piece(&self, i: usize, x: f64) -> f64 {
+        let u = x - self.knots[i];
+        let [a, b, c, d] = self.coefficients[i];
+        a + u * (b + u * (c + u * d))
+    }
+
+    /// Whether `other` has the same knots (bit for bit).
+    pub fn same_knots(&self, other: &Self) -> bool {
+        self.knots == other.knots
     }
 
     /// The first and last knot.

@@ -12,7 +12,7 @@
 //! tested in `tests/convergence.rs`.
 
 use crate::dynamics::{knee_loads, KneeLoads};
-use crate::thigh::ThighMotion;
+use crate::thigh::{ThighInputs, ThighMotion};
 use crate::{ExtensionStop, ModelError, SwingConfig};
 
 /// The shank's state: time from toe-off (s), angle (rad, from the downward
@@ -131,11 +131,20 @@ impl Swing {
         let h = dt / substeps as f64;
         let (mut state, mut events) = (self.state, self.events);
         let t0 = state.t;
-        let mut before = self.loads_at(&state, thigh);
+        // The thigh at the current state's time, shared by the event tracking,
+        // the first RK4 stage and the stop check (one evaluation, not three).
+        let mut u = thigh.at(state.t);
+        let mut before = knee_loads(
+            &self.config,
+            &u,
+            state.shank_angle,
+            state.shank_angular_velocity,
+        );
         track(&mut events, &state, &before, None);
         for i in 0..substeps {
             let previous = state;
-            state = self.substep(&state, h, thigh);
+            let (next, (t_end, u_end)) = self.substep(&state, h, &u, thigh);
+            state = next;
             // Time from the start of the step, so that n substeps land on t0 + dt.
             state.t = t0 + (i + 1) as f64 * h;
             if !(state.shank_angle.is_finite() && state.shank_angular_velocity.is_finite()) {
@@ -144,7 +153,18 @@ impl Swing {
                     what: "shank angle or velocity",
                 });
             }
-            let after = self.loads_at(&state, thigh);
+            // Reuse the last stage's thigh when it was taken at this very time.
+            u = if t_end == state.t {
+                u_end
+            } else {
+                thigh.at(state.t)
+            };
+            let after = knee_loads(
+                &self.config,
+                &u,
+                state.shank_angle,
+                state.shank_angular_velocity,
+            );
             track(&mut events, &state, &after, Some((&previous, &before)));
             before = after;
         }
@@ -153,30 +173,33 @@ impl Swing {
         Ok(())
     }
 
-    fn loads_at(&self, s: &ShankState, thigh: &impl ThighMotion) -> KneeLoads {
-        knee_loads(
-            &self.config,
-            &thigh.at(s.t),
-            s.shank_angle,
-            s.shank_angular_velocity,
-        )
-    }
-
     /// One RK4 substep. When it carries the knee into the extension stop, the
     /// moment of contact is located (regula falsi on the knee angle of a
     /// stop-free RK4 step, which is smooth up to contact) and the substep is
     /// redone in two pieces, so that the force jump of the stop's damping at
     /// contact falls on a piece boundary instead of inside an RK4 step, where it
     /// would cost the method its order (tests/reference.rs measures the result).
-    fn substep(&self, s: &ShankState, h: f64, thigh: &impl ThighMotion) -> ShankState {
-        let next = self.rk4(&self.config, s, h, thigh);
+    ///
+    /// `u0` is the thigh at `s.t`; returned with the new state is the thigh at
+    /// the time it was last evaluated (the new state's time unless contact
+    /// was located).
+    fn substep(
+        &self,
+        s: &ShankState,
+        h: f64,
+        u0: &ThighInputs,
+        thigh: &impl ThighMotion,
+    ) -> (ShankState, (f64, ThighInputs)) {
+        let (next, u1) = self.rk4_from(&self.config, s, h, u0, thigh);
+        let end = (next.t, u1);
         if !self.config.stop.enabled {
-            return next;
+            return (next, end);
         }
         let knee = |q: &ShankState| thigh.at(q.t).angle - q.shank_angle;
-        let k0 = knee(s);
-        if !(k0 > 0.0 && knee(&next) <= 0.0) {
-            return next;
+        // u0 and u1 are the thigh at s.t and next.t.
+        let k0 = u0.angle - s.shank_angle;
+        if !(k0 > 0.0 && u1.angle - next.shank_angle <= 0.0) {
+            return (next, end);
         }
         let free = SwingConfig {
             stop: ExtensionStop {
@@ -189,7 +212,7 @@ impl Swing {
         // Bracket [lo, hi] with knee(lo) > 0 >= knee(hi); Illinois regula falsi.
         let (mut lo, mut hi) = ((0.0, k0), (h, knee(&free_step(h))));
         if hi.1 > 0.0 {
-            return next;
+            return (next, end);
         }
         let mut side = 0i8;
         for _ in 0..50 {
@@ -213,10 +236,12 @@ impl Swing {
             }
         }
         let contact = free_step(hi.0);
-        if hi.0 >= h {
-            return contact;
-        }
-        self.rk4(&self.config, &contact, h - hi.0, thigh)
+        let last = if hi.0 >= h {
+            contact
+        } else {
+            self.rk4(&self.config, &contact, h - hi.0, thigh)
+        };
+        (last, (last.t, thigh.at(last.t)))
     }
 
     fn rk4(
@@ -226,22 +251,42 @@ impl Swing {
         h: f64,
         thigh: &impl ThighMotion,
     ) -> ShankState {
-        let f = |t: f64, q: f64, w: f64| {
-            knee_loads(config, &thigh.at(t), q, w).shank_angular_acceleration
+        self.rk4_from(config, s, h, &thigh.at(s.t), thigh).0
+    }
+
+    /// One RK4 step from `s`, with `u0` the thigh at `s.t`; also returns the
+    /// thigh at `s.t + h` (the last stage's). The two middle stages share the
+    /// thigh at `s.t + h / 2`: the motion is evaluated three times, not four.
+    #[inline]
+    fn rk4_from(
+        &self,
+        config: &SwingConfig,
+        s: &ShankState,
+        h: f64,
+        u0: &ThighInputs,
+        thigh: &impl ThighMotion,
+    ) -> (ShankState, ThighInputs) {
+        let f = |u: &ThighInputs, q: f64, w: f64| {
+            knee_loads(config, u, q, w).shank_angular_acceleration
         };
         let (t, q, w) = (s.t, s.shank_angle, s.shank_angular_velocity);
-        let a1 = f(t, q, w);
+        let um = thigh.at(t + 0.5 * h);
+        let u1 = thigh.at(t + h);
+        let a1 = f(u0, q, w);
         let (q2, w2) = (q + 0.5 * h * w, w + 0.5 * h * a1);
-        let a2 = f(t + 0.5 * h, q2, w2);
+        let a2 = f(&um, q2, w2);
         let (q3, w3) = (q + 0.5 * h * w2, w + 0.5 * h * a2);
-        let a3 = f(t + 0.5 * h, q3, w3);
+        let a3 = f(&um, q3, w3);
         let (q4, w4) = (q + h * w3, w + h * a3);
-        let a4 = f(t + h, q4, w4);
-        ShankState {
-            t: t + h,
-            shank_angle: q + h / 6.0 * (w + 2.0 * w2 + 2.0 * w3 + w4),
-            shank_angular_velocity: w + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
-        }
+        let a4 = f(&u1, q4, w4);
+        (
+            ShankState {
+                t: t + h,
+                shank_angle: q + h / 6.0 * (w + 2.0 * w2 + 2.0 * w3 + w4),
+                shank_angular_velocity: w + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+            },
+            u1,
+        )
     }
 }
 

@@ -83,14 +83,17 @@ impl SampledThigh {
 }
 
 impl ThighMotion for SampledThigh {
+    #[inline]
     fn at(&self, t: f64) -> ThighInputs {
-        let [angle, angular_velocity, angular_acceleration] = self.angle.evaluate(t);
+        // The three splines share their knots (one time column): one search.
+        let i = self.angle.interval(t);
+        let [angle, angular_velocity, angular_acceleration] = self.angle.evaluate_piece(i, t);
         ThighInputs {
             angle,
             angular_velocity,
             angular_acceleration,
-            hip_acceleration_x: self.hip_x.evaluate(t)[0],
-            hip_acceleration_y: self.hip_y.evaluate(t)[0],
+            hip_acceleration_x: self.hip_x.value_piece(i, t),
+            hip_acceleration_y: self.hip_y.value_piece(i, t),
         }
     }
 }

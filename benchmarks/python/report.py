@@ -1,0 +1,204 @@
+"""Turns the JSON lines of scripts/bench's measurements into one table (stdout)
+and docs/performance.md (with the machine and the date)."""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+GOALS = {"overhead": 1.10, "fit_2": 0.5, "vs_numpy": 500.0, "vs_fmpy": 100.0}
+
+
+def load(path):
+    return [json.loads(line) for line in Path(path).read_text().splitlines()
+            if line.startswith("{")]
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def version(cmd):
+    try:
+        return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def us(s):
+    return f"{s * 1e6:.1f} µs"
+
+
+def secs(s):
+    return f"{s:.3f} s" if s < 10 else f"{s:.1f} s"
+
+
+def ok(met: bool) -> str:
+    return "met" if met else "**missed**"
+
+
+def build(rust, python, smoke):
+    def one(name, **kw):
+        for r in rust + python:
+            if r["name"] == name and all(r.get(k) == v for k, v in kw.items()):
+                return r
+        raise KeyError(f"{name} {kw}")
+
+    direct = one("swing_direct", step=1e-3)
+    fmu = one("swing_fmu", step=1e-3)
+    fmu01 = one("swing_fmu", step=1e-4)
+    fit1, fit2 = one("fit_mr", threads=1), one("fit_mr", threads=2)
+    swings = fit1["swings"]
+    npy, fpy = one("py_fit_scipy_numpy"), one("py_fit_scipy_fmpy")
+    npy_scaled = npy["per_swing_s"] * swings
+    fpy_scaled = fpy["per_swing_s"] * swings
+    overhead = fmu["median_s"] / direct["median_s"]
+    budget = f"population {fit1['population']}, {fit1['generations']} generations + initial, {swings} swings"
+
+    lines = []
+    add = lines.append
+    add(f"MR fit budget: {budget}; Table 1 bounds; physical convention; no polish; seed 1.")
+    add("")
+    add("| Measurement | Time (median) | Rate | Ratio | Goal |")
+    add("|---|---|---|---|---|")
+    add(f"| One swing, 0-0.344 s at 1 ms ({direct['steps']} steps), model/ direct | "
+        f"{us(direct['median_s'])} | | 1 | |")
+    add(f"| Same swing through the FMU (driver FMI layer, one instance, state restored) | "
+        f"{us(fmu['median_s'])} | | FMU / direct = {overhead:.3f} | <= {GOALS['overhead']:.2f}: {ok(overhead <= GOALS['overhead'])} |")
+    add(f"| fmi2DoStep + fmi2GetReal per communication step, 1 ms | "
+        f"{us(fmu['median_s'] / fmu['steps'])} | | | |")
+    add(f"| fmi2DoStep + fmi2GetReal per communication step, 0.1 ms | "
+        f"{us(fmu01['median_s'] / fmu01['steps'])} | | | |")
+    for f in (fit1, fit2):
+        goal = (f"< {GOALS['fit_2']} s: {ok(f['median_s'] < GOALS['fit_2'])}" if f is fit2 else "")
+        add(f"| MR fit through the FMU (SwingKnee driver), {f['threads']} thread{'s' if f['threads'] > 1 else ''} | "
+            f"{secs(f['median_s'])} | {f['swings'] / f['median_s']:,.0f} swings/s | | {goal} |")
+    for label, r, scaled, key in [
+        ("scipy differential_evolution + NumPy/SciPy model, 1 process", npy, npy_scaled, "vs_numpy"),
+        ("scipy differential_evolution + fmpy-driven FMU loop, 1 process", fpy, fpy_scaled, "vs_fmpy"),
+    ]:
+        r1, r2 = scaled / fit1["median_s"], scaled / fit2["median_s"]
+        add(f"| {label} (measured on {r['swings']} swings, scaled to {swings}) | "
+            f"{secs(scaled)} | {1 / r['per_swing_s']:,.0f} swings/s | "
+            f"SwingKnee {r1:,.0f}x faster on 1 thread, {r2:,.0f}x on 2 | "
+            f">= {GOALS[key]:.0f}x: {ok(r2 >= GOALS[key])} |")
+    sw_np, sw_fp = one("py_swing_numpy"), one("py_swing_fmpy")
+    add(f"| One swing (0.344 s, 1 ms) in the NumPy/SciPy model | {us(sw_np['median_s'])} | | "
+        f"{sw_np['median_s'] / direct['median_s']:,.0f}x model/ direct | |")
+    add(f"| One swing (0.344 s, 1 ms) stepped with fmpy | {us(sw_fp['median_s'])} | | "
+        f"{sw_fp['median_s'] / fmu['median_s']:,.0f}x driver FMI layer | |")
+    main = "\n".join(lines)
+
+    lines = ["| Communication step | Steps | model/ direct | Through the FMU | FMU / direct | FMU per step |",
+             "|---|---|---|---|---|---|"]
+    for d in sorted((r for r in rust if r["name"] == "swing_direct"), key=lambda r: r["steps"]):
+        f = one("swing_fmu", step=d["step"])
+        lines.append(f"| {d['step'] * 1e3:g} ms | {d['steps']} | {us(d['median_s'])} | {us(f['median_s'])} | "
+                     f"{f['median_s'] / d['median_s']:.3f} | {us(f['median_s'] / f['steps'])} |")
+    steps = "\n".join(lines)
+
+    lines = ["| Generations (+ initial) | Swings | Fit time, 2 threads | Swings/s | Time per swing |",
+             "|---|---|---|---|---|"]
+    for b in sorted((r for r in rust if r["name"] == "fit_budget"), key=lambda r: r["swings"]):
+        lines.append(f"| {b['generations']} | {b['swings']} | {secs(b['median_s'])} | "
+                     f"{b['swings'] / b['median_s']:,.0f} | {us(b['median_s'] / b['swings'])} |")
+    budgets = "\n".join(lines)
+    return main, steps, budgets
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rust", required=True)
+    ap.add_argument("--python", required=True)
+    ap.add_argument("--out")
+    ap.add_argument("--smoke", action="store_true")
+    a = ap.parse_args()
+    main_table, steps, budgets = build(load(a.rust), load(a.python), a.smoke)
+    print(("SMOKE RUN (tiny budgets, single runs: not measurements)\n\n" if a.smoke else "")
+          + main_table + "\n\n" + steps + "\n\n" + budgets)
+    if not a.out:
+        return
+    import numpy
+    import scipy
+    import fmpy
+    machine = (f"{os.cpu_count()} logical cores ({len(os.sched_getaffinity(0))} available), "
+               f"{cpu_model()}; {platform.system()} {platform.release()}")
+    now = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    text = f"""# Performance
+
+Generated by `bash scripts/bench` on {now}; do not edit by hand.
+
+* Machine: {machine}
+* Toolchain: {version(["rustc", "--version"])}; Python {platform.python_version()}, NumPy {numpy.__version__}, SciPy {scipy.__version__}, fmpy {fmpy.__version__}
+* Every time is the median of several runs in this one session (one swing:
+  7 runs of 200 swings each; Rust fits: 5 runs; Python fits: 3 runs; budget
+  sweep: 3 runs).
+
+## SwingKnee against the alternatives
+
+{main_table}
+
+How the alternatives are set up (`benchmarks/python/`):
+
+* **scipy + NumPy**: `swing_numpy.py` is the same model written in Python
+  (shank equation, damper laws, extension stop with contact location, RK4
+  with the 0.5 ms substep, scipy `CubicSpline` of Winter's data); its knee
+  trajectory matches model/ within 1e-6 rad (`test_swing_numpy.py`, run by
+  `scripts/bench`). The time-only thigh terms are evaluated once, vectorised,
+  on the fixed RK4 grid and the per-candidate loop uses plain Python floats:
+  the fast way to write it in Python, not a straw man.
+  `scipy.optimize.differential_evolution(popsize=10, tol=0, atol=0,
+  polish=False, seed=1)` over 3 parameters is the same population of 30.
+* **scipy + fmpy**: the same DE over `fmpy.fmi2.FMU2Slave` stepping
+  `SwingKnee.fmu` (one instance, `fmi2Reset` and initialisation per
+  candidate, the same seven outputs read per step as the Rust driver).
+* The Python fits run a smaller budget (see the row) and are scaled per swing
+  to the Rust budget; each Python swing costs the same whatever the
+  parameters, so the scaling is linear (see the budget table below for the
+  Rust side). The Python fits run in one process; SwingKnee's ratio is given
+  for both 1 thread (like for like) and 2 threads (what the user gets).
+* SwingKnee's fit is `swingknee_driver::fit::fit` through the FMU with the
+  rayon evaluator, one FMU instance per thread, its state saved after
+  initialisation and restored per candidate.
+
+## Cost against the number of communication steps
+
+One swing, toe-off to 0.344 s, Table 2 MR damper. Each communication step
+is cut into ceil(step / 0.5 ms) RK4 substeps, so below 0.5 ms every step is
+one shorter substep and the integration work grows with the step count.
+
+{steps}
+
+## Fit time against the budget
+
+MR fit through the FMU, population 30, 2 threads.
+
+{budgets}
+
+## Reproducing
+
+```sh
+bash scripts/bench              # this page
+bash scripts/bench --smoke      # seconds: every measurement once, tiny budgets
+bash scripts/bench --criterion  # also the criterion benches
+cargo bench -p swingknee-model --bench swing    # criterion: one swing direct
+cargo bench -p swingknee-driver --bench fmu     # criterion: one swing via FMU, one DE generation
+```
+"""
+    Path(a.out).write_text(text)
+    print(f"\nwrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,52 @@
+"""The NumPy/SciPy benchmark model gives the same knee trajectory as model/
+(within 1e-6 rad), so that timing it against SwingKnee compares like with like.
+
+The model's trajectory comes from model/examples/trajectory.rs (built with
+cargo, or read from $SWINGKNEE_CARGO_TARGET_DIR's example binary when given).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import swing_numpy as sn  # noqa: E402
+
+TOLERANCE = 1e-6  # rad
+
+
+def model_trajectory(damper: str, convention: str, t_end: float) -> np.ndarray:
+    cmd = ["cargo", "run", "--release", "-q", "-p", "swingknee-model", "--example",
+           "trajectory", "--", damper, convention, "winter", repr(t_end), "0.001"]
+    text = subprocess.run(cmd, cwd=sn.ROOT, check=True, capture_output=True, text=True,
+                          env=os.environ).stdout
+    return np.genfromtxt(io.StringIO(text), delimiter=",", names=True)
+
+
+@pytest.mark.parametrize("damper,convention", [("mr", "physical"), ("mr", "literal"),
+                                               ("hydraulic", "physical")])
+@pytest.mark.parametrize("t_end", [0.344, 0.3861])
+def test_knee_trajectory_matches_the_model(damper, convention, t_end):
+    ref = model_trajectory(damper, convention, t_end)
+    swing = sn.Swing(t_end=t_end, damper=damper, convention=convention)
+    params = sn.MR_TABLE_2 if damper == "mr" else sn.HYDRAULIC_TABLE_2
+    shank = swing.run(params)
+    assert len(shank) == len(ref)
+    assert np.max(np.abs(np.array(swing.sample_times) - ref["time"])) < 1e-15
+    err = np.max(np.abs(swing.knee(shank) - ref["knee_angle"]))
+    assert err < TOLERANCE, f"knee differs by {err:.3e} rad"
+
+
+def test_objective_matches_the_table_2_value():
+    """Eq. (6) of the Table 2 MR damper is finite and small (a sanity check on
+    the scoring that the scipy fit minimises)."""
+    swing = sn.Swing()
+    value = swing.objective(swing.run(sn.MR_TABLE_2))
+    assert np.isfinite(value) and 0.0 < value < 1.0

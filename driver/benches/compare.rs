@@ -1,0 +1,183 @@
+//! The Rust side of `scripts/bench` (not a criterion bench: a plain program,
+//! `harness = false`). Prints one JSON object per line on stdout, each
+//! `{"name": ..., "median_s": ..., "runs": [...], ...}`, with medians of
+//! several timed runs. `--smoke` runs every measurement once on a tiny budget.
+//!
+//! ```text
+//! cargo bench -p swingknee-driver --bench compare -- [--smoke] [--fmu PATH]
+//! ```
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use swingknee_driver::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use swingknee_driver::de::DeConfig;
+use swingknee_driver::evaluator::Evaluator;
+use swingknee_driver::fit::{fit, FitOptions};
+use swingknee_driver::fmu::FmuFile;
+use swingknee_driver::study::Study;
+use swingknee_model::{simulate, ForceConvention, GaitTable, SwingConfig, DEFAULT_WINDOW};
+
+/// One swing of the issue: toe-off to the end of the metric window.
+const SWING_END: f64 = 0.344;
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Times `f` (which does `per_call` units of work) `repeats` times; median
+/// seconds per unit.
+fn time_per(repeats: usize, per_call: usize, mut f: impl FnMut()) -> (f64, Vec<f64>) {
+    f(); // warm-up
+    let mut runs: Vec<f64> = (0..repeats)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64() / per_call as f64
+        })
+        .collect();
+    let m = median(&mut runs.clone());
+    runs.sort_by(f64::total_cmp);
+    (m, runs)
+}
+
+fn emit(name: &str, median_s: f64, runs: &[f64], extra: &str) {
+    let runs: Vec<String> = runs.iter().map(|r| format!("{r:e}")).collect();
+    println!(
+        "{{\"name\": \"{name}\", \"median_s\": {median_s:e}, \"runs\": [{}]{extra}}}",
+        runs.join(", ")
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let smoke = args.iter().any(|a| a == "--smoke");
+    let fmu_path = args
+        .iter()
+        .position(|a| a == "--fmu")
+        .and_then(|i| args.get(i + 1))
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/SwingKnee.fmu")
+        });
+    let fmu = FmuFile::open(&fmu_path).unwrap_or_else(|e| {
+        eprintln!("compare: {e} (build it with bash scripts/build-fmu)");
+        std::process::exit(1)
+    });
+    let (repeats, batch): (usize, usize) = if smoke { (1, 2) } else { (7, 200) };
+
+    // 1. One swing, direct and through the FMU, at several communication steps.
+    let gait = GaitTable::winter();
+    let thigh = gait.thigh().expect("Winter's data splines");
+    let config = SwingConfig::default();
+    let mut instance = fmu.instance().expect("an FMU instance");
+    for step in [4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4] {
+        let steps = ((SWING_END / step) * (1.0 - 1e-12)).ceil() as usize;
+        let n = if step < 1e-3 {
+            batch.div_ceil(4)
+        } else {
+            batch
+        };
+        let (direct, runs) = time_per(repeats, n, || {
+            for _ in 0..n {
+                let t = simulate(&config, &thigh, gait.toe_off_state(), SWING_END, step)
+                    .expect("the swing runs");
+                std::hint::black_box(t);
+            }
+        });
+        let extra = format!(", \"step\": {step:e}, \"steps\": {steps}");
+        emit("swing_direct", direct, &runs, &extra);
+        let case = SwingCase {
+            damper: DamperParams::new(DamperKind::Mr, DamperKind::Mr.table_2()),
+            convention: ForceConvention::Physical,
+            thigh: ThighChoice::Winter {
+                amplitude: 1.0,
+                frequency: 1.0,
+            },
+            initial: gait.toe_off_state(),
+            t_end: SWING_END,
+            step,
+        };
+        let (via_fmu, runs) = time_per(repeats, n, || {
+            for _ in 0..n {
+                std::hint::black_box(instance.run(&case).expect("the FMU swing runs"));
+            }
+        });
+        emit("swing_fmu", via_fmu, &runs, &extra);
+    }
+
+    // 2. The fixed-budget MR fit through the FMU, on 1 and 2 threads, and
+    // 4. its time against the budget.
+    let study = Study::new(None, DEFAULT_WINDOW).expect("the study");
+    let run_fit = |threads: usize, population: usize, generations: usize| {
+        let evaluator = Evaluator::new(&fmu, threads).expect("the evaluator");
+        let kind = DamperKind::Mr;
+        let mut de = DeConfig::for_dim(3);
+        de.population = population;
+        de.generations = generations;
+        de.tolerance = None;
+        de.seed = 1;
+        let options = FitOptions {
+            kind,
+            bounds: kind.table_1_bounds(),
+            convention: ForceConvention::Physical,
+            de,
+            polish: false,
+        };
+        let t = Instant::now();
+        let f = fit(&study, &evaluator, &options, |_, _| {}).expect("the fit runs");
+        (
+            t.elapsed().as_secs_f64(),
+            f.evaluations,
+            f.best.metrics.objective,
+        )
+    };
+    let (population, generations) = if smoke { (5, 2) } else { (30, 99) };
+    let fit_repeats = if smoke { 1 } else { 5 };
+    for threads in [1, 2] {
+        let mut runs = Vec::new();
+        let mut swings = 0;
+        let mut objective = 0.0;
+        for _ in 0..fit_repeats {
+            let (s, n, o) = run_fit(threads, population, generations);
+            runs.push(s);
+            (swings, objective) = (n, o);
+        }
+        let m = median(&mut runs);
+        emit(
+            "fit_mr",
+            m,
+            &runs,
+            &format!(
+                ", \"threads\": {threads}, \"population\": {population}, \"generations\": {generations}, \"swings\": {swings}, \"objective\": {objective:e}"
+            ),
+        );
+    }
+    let budgets: &[usize] = if smoke {
+        &[1]
+    } else {
+        &[4, 9, 24, 49, 99, 199]
+    };
+    for &g in budgets {
+        let mut runs = Vec::new();
+        let mut swings = 0;
+        for _ in 0..fit_repeats.min(3) {
+            let (s, n, _) = run_fit(2, population, g);
+            runs.push(s);
+            swings = n;
+        }
+        let m = median(&mut runs);
+        emit(
+            "fit_budget",
+            m,
+            &runs,
+            &format!(", \"threads\": 2, \"population\": {population}, \"generations\": {g}, \"swings\": {swings}"),
+        );
+    }
+}
