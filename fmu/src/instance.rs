@@ -414,11 +414,11 @@ impl Instance {
         }
         // A finite but huge step (or a tiny max_substep) would loop for
         // ceil(h / max_substep) substeps, up to u64::MAX: refuse it up front.
-        let substeps = swingknee_model::swing::substep_count(h, d.settings.config.max_substep);
+        let substep = d.settings.config.effective_substep();
+        let substeps = swingknee_model::swing::substep_count(h, substep);
         if substeps > MAX_SUBSTEPS_PER_STEP {
             return Err(Failure::Discard(format!(
-                "fmi2DoStep at t = {t}: h = {h} s would take {substeps} RK4 substeps of at most max_substep = {} s (the limit is {MAX_SUBSTEPS_PER_STEP}): take smaller communication steps",
-                d.settings.config.max_substep
+                "fmi2DoStep at t = {t}: h = {h} s would take {substeps} RK4 substeps of {substep} s (the limit is {MAX_SUBSTEPS_PER_STEP}): take smaller communication steps"
             )));
         }
         let history = self.history_now();

@@ -114,6 +114,49 @@ impl SwingConfig {
         damper::validate_friction_velocity(self.friction_velocity)?;
         params::positive("max_substep", self.max_substep)
     }
+
+    /// The substep actually used: `max_substep`, or less where the damper or
+    /// the stop is so stiff that fixed-step RK4 would be unstable at it.
+    ///
+    /// Linearised about any state, the shank is a damped oscillator with rate
+    /// `lambda = (c r^2 + c_stop r_b^2) / I_K` and frequency
+    /// `omega = sqrt((k r^2 + k_stop r_b^2) / I_K)`, where `c` is the damper's
+    /// largest viscous slope (MR: c_o + f_c / friction_velocity, the steepest
+    /// slope of the smoothed friction; hydraulic: C), `k` its stiffness
+    /// (hydraulic K), and `r <= s b / |b - s|` bounds the moment arm over all
+    /// knee angles. RK4's stability region reaches 2.78 on the negative real
+    /// axis and 2.83 on the imaginary one, so `h <= 2.5 / (lambda + omega)`
+    /// keeps every mode inside it. For the paper's parameters and all of
+    /// Table 1's ranges this exceeds the 0.5 ms default, which is then used
+    /// unchanged; stiff settings (c_o = 1e6 N s/m, f_c = 1e4 N) get more
+    /// substeps instead of a blow-up (`tests/convergence.rs`).
+    pub fn effective_substep(&self) -> f64 {
+        let leg = &self.leg;
+        let r = leg.s * leg.b / (leg.b - leg.s).abs().max(1e-6 * leg.b);
+        let (damping, stiffness) = match self.damper {
+            Damper::None => (0.0, 0.0),
+            Damper::Mr(m) => (m.c_o + m.f_c / self.friction_velocity, 0.0),
+            Damper::Hydraulic(h) => (h.c, h.k),
+        };
+        let (stop_damping, stop_stiffness) = if self.stop.enabled {
+            let r_b = self.stop.lever_arm;
+            (
+                self.stop.damping * r_b * r_b,
+                self.stop.stiffness * r_b * r_b,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let inertia = leg.inertia_about_knee();
+        let lambda = (damping * r * r + stop_damping) / inertia;
+        let omega = ((stiffness * r * r + stop_stiffness) / inertia).sqrt();
+        let stable = 2.5 / (lambda + omega);
+        if stable.is_finite() {
+            self.max_substep.min(stable)
+        } else {
+            self.max_substep
+        }
+    }
 }
 
 /// Eq. (7) fitted to Winter's swing with w tied to Winter's stride, with the

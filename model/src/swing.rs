@@ -7,7 +7,8 @@
 //! only on the substep, not on who calls `step` or with which communication
 //! step: the FMU and `simulate` give bit-identical results on the same grid, and
 //! the state is three numbers (trivially saved and restored). A step `dt` is cut
-//! into `ceil(dt / max_substep)` equal substeps. Convergence (fourth order on
+//! into `ceil(dt / h)` equal substeps, h = `SwingConfig::effective_substep`
+//! (`max_substep` unless a stiff damper needs less for stability). Convergence (fourth order on
 //! smooth input) and the default substep's accuracy on Winter's swing are
 //! tested in `tests/convergence.rs`.
 
@@ -127,7 +128,7 @@ impl Swing {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(ModelError::InvalidStep(dt));
         }
-        let substeps = substep_count(dt, self.config.max_substep);
+        let substeps = substep_count(dt, self.config.effective_substep());
         let h = dt / substeps as f64;
         let (mut state, mut events) = (self.state, self.events);
         let t0 = state.t;

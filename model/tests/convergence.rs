@@ -132,3 +132,80 @@ fn smoothed_friction_converges_as_it_sharpens() {
     println!("default scale (1e-3 m/s) vs 1e-5 m/s: {default_vs_sharpest:.3e} deg");
     assert!(default_vs_sharpest < 0.05);
 }
+
+/// Stiff dampers get a stable substep: with c_o = 1e6 N s/m (or f_c = 1e4 N)
+/// the default run agrees with one at a 20 times smaller substep, in the knee
+/// angle and in the damper force, where plain 0.5 ms substeps made the force
+/// saw-tooth to 2e5 N (docs/reliability.md).
+#[test]
+fn stiff_dampers_stay_stable() {
+    let gait = GaitTable::winter();
+    let thigh = gait.thigh().unwrap();
+    for damper in [
+        Damper::Mr(MrDamper {
+            c_o: 1e6,
+            f_c: 2.0,
+            f_o: -150.0,
+        }),
+        Damper::Mr(MrDamper {
+            c_o: 1e6,
+            f_c: 1e4,
+            f_o: 0.0,
+        }),
+        Damper::Mr(MrDamper {
+            c_o: 170.0,
+            f_c: 1e4,
+            f_o: -150.0,
+        }),
+    ] {
+        let config = SwingConfig {
+            damper,
+            ..SwingConfig::default()
+        };
+        assert!(config.effective_substep() < config.max_substep);
+        let fine = SwingConfig {
+            max_substep: config.effective_substep() / 20.0,
+            ..config
+        };
+        let (a, b) = (run(config, &thigh, 0.344), run(fine, &thigh, 0.344));
+        let knee = max_knee_difference(&a, &b).to_degrees();
+        let force = a
+            .samples
+            .iter()
+            .zip(&b.samples)
+            .map(|(x, y)| (x.damper_force - y.damper_force).abs())
+            .fold(0.0, f64::max);
+        let peak = b
+            .samples
+            .iter()
+            .map(|x| x.damper_force.abs())
+            .fold(0.0, f64::max);
+        let shank = a
+            .samples
+            .iter()
+            .map(|x| x.shank_angular_velocity.abs())
+            .fold(0.0, f64::max);
+        println!(
+            "{damper:?}: substep {:.2e} s, knee diff {knee:.2e} deg, force diff {force:.2e} N of peak {peak:.0} N, max shank {shank:.2} rad/s",
+            config.effective_substep()
+        );
+        assert!(knee < 0.01, "{knee} deg");
+        assert!(force < 0.02 * peak + 1.0, "{force} N");
+        assert!(shank < 20.0, "{shank} rad/s");
+    }
+    // The paper's parameters and Table 1's corners keep the default substep.
+    for damper in [
+        Damper::Mr(MrDamper::TABLE_2),
+        Damper::Mr(MrDamper {
+            c_o: 1000.0,
+            f_c: 200.0,
+            f_o: 250.0,
+        }),
+    ] {
+        let config = SwingConfig {
+            damper,
+            ..SwingConfig::default()
+        };
+        assert_eq!(config.effective_substep(), config.max_substep);
+    }
+}
