@@ -88,6 +88,10 @@ pub struct Data {
     /// to, used for the outputs at its end until the master sets new inputs
     /// (so that knee_angle is not computed from the previous point's angle).
     pub held: Option<ThighInputs>,
+    /// The loads at the current communication point, computed by fmi2DoStep
+    /// (which checks them) and kept for fmi2GetReal until any value or input
+    /// derivative changes.
+    pub outputs: Option<LimbLoads>,
 }
 
 impl Data {
@@ -108,6 +112,7 @@ impl Data {
             time: 0.0,
             swing: None,
             held: None,
+            outputs: None,
         }
     }
 }
@@ -240,7 +245,7 @@ impl Instance {
         if spec.causality != Causality::Output {
             return Ok(self.data.values.reals[value_reference as usize]);
         }
-        let limb = *loads.get_or_insert_with(|| self.loads());
+        let limb = *loads.get_or_insert_with(|| self.data.outputs.unwrap_or_else(|| self.loads()));
         let l = limb.knee;
         let shank = self
             .data
@@ -343,6 +348,7 @@ impl Instance {
             self.data.settings = settings;
         }
         self.data.values = values;
+        self.data.outputs = None;
         if inputs_changed {
             self.data.held = None;
         }
@@ -374,6 +380,7 @@ impl Instance {
         }
         self.data.input_derivatives = derivatives;
         self.data.angle_derivatives_given = angle_given;
+        self.data.outputs = None;
         Ok(())
     }
 
@@ -433,15 +440,25 @@ impl Instance {
             return Err(Failure::Discard(format!("fmi2DoStep at t = {t}: {e}")));
         }
         let end = motion.at(t + h);
-        let l = swingknee_model::knee_loads(
+        let limb = limb_loads(
             &d.settings.config,
+            &d.settings.thigh,
             &end,
             swing.state().shank_angle,
             swing.state().shank_angular_velocity,
         );
-        if ![l.knee_angle, l.damper_force, l.stop_force, l.knee_torque]
-            .iter()
-            .all(|v| v.is_finite())
+        let l = limb.knee;
+        if ![
+            l.knee_angle,
+            l.damper_force,
+            l.stop_force,
+            l.knee_torque,
+            limb.hip_torque,
+            limb.knee_force_x,
+            limb.knee_force_y,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
         {
             return Err(Failure::Discard(format!(
                 "fmi2DoStep at t = {t}: the outputs are no longer finite"
@@ -459,6 +476,7 @@ impl Instance {
         d.swing = Some(swing);
         d.time = t + h;
         d.held = (d.settings.source == ThighSource::Inputs).then_some(end);
+        d.outputs = Some(limb);
         d.input_derivatives = [[0.0; 2]; 5];
         d.angle_derivatives_given = false;
         Ok(event)

@@ -205,6 +205,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
         time,
         swing,
         held,
+        outputs: None,
     })
 }
 
