@@ -149,6 +149,13 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 println!("report: {}", args.report.display());
             }
         }
+        Command::Explore(args) => {
+            let explorer = crate::explore::Explorer::new(&context, &cli.out);
+            crate::explore::serve(&explorer, args.port, |url| {
+                println!("swingknee explore: serving {url} (Ctrl-C to stop)");
+                let _ = std::io::Write::flush(&mut std::io::stdout());
+            })?;
+        }
     }
     Ok(())
 }

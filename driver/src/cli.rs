@@ -95,6 +95,9 @@ pub enum Command {
     /// The whole study: fit both dampers, evaluate Table 2, robustness; writes
     /// the tables and plots to --out and the report to --report.
     Study(StudyArgs),
+    /// A local web page (127.0.0.1) to move a damper's parameters and see
+    /// the swing, its metrics and the verdict, simulated through the FMU.
+    Explore(crate::explore::ExploreArgs),
 }
 
 /// Options of the fit.

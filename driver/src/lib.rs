@@ -15,6 +15,7 @@ pub mod cli;
 pub mod de;
 pub mod error;
 pub mod evaluator;
+pub mod explore;
 pub mod figures;
 pub mod fit;
 pub mod fmu;

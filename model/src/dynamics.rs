@@ -21,7 +21,7 @@
 //! (theta_k = theta_t - theta_s, so a flexion torque turns the shank backward).
 
 use crate::damper::DamperForce;
-use crate::geometry::damper_length;
+use crate::geometry::length_and_arm;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
 
@@ -61,9 +61,14 @@ pub fn knee_loads(
     let leg = &config.leg;
     let knee_angle = thigh.angle - shank_angle;
     let knee_rate = thigh.angular_velocity - shank_velocity;
-    let x = damper_length(leg, knee_angle);
-    // = moment_arm(leg, knee_angle), without computing x a second time.
-    let arm = leg.s * leg.b * knee_angle.cos() / x;
+    let (sin_t, cos_t) = thigh.angle.sin_cos();
+    let (sin_s, cos_s) = shank_angle.sin_cos();
+    // sin and cos of theta_k = theta_t - theta_s from those of the segments.
+    let (x, arm) = length_and_arm(
+        leg,
+        sin_t * cos_s - cos_t * sin_s,
+        cos_t * cos_s + sin_t * sin_s,
+    );
     let x_dot = -arm * knee_rate;
     let DamperForce {
         tension,
@@ -75,12 +80,10 @@ pub fn knee_loads(
     let stop_force = config.stop.force(knee_angle, knee_rate);
     let flexion_torque = knee_torque + stop_force * config.stop.lever_arm;
 
-    let (sin_t, cos_t) = thigh.angle.sin_cos();
     let w2 = thigh.angular_velocity * thigh.angular_velocity;
     let alpha = thigh.angular_acceleration;
     let a_kx = thigh.hip_acceleration_x + leg.l1 * (alpha * cos_t - w2 * sin_t);
     let a_ky = thigh.hip_acceleration_y + leg.l1 * (alpha * sin_t + w2 * cos_t);
-    let (sin_s, cos_s) = shank_angle.sin_cos();
     let gravity_and_knee = -leg.m2 * leg.a2 * ((leg.g + a_ky) * sin_s + a_kx * cos_s);
     KneeLoads {
         knee_angle,

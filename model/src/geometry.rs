@@ -17,12 +17,21 @@ use crate::LegParams;
 
 /// Damper length x, m, at knee flexion `knee_angle` (rad).
 pub fn damper_length(leg: &LegParams, knee_angle: f64) -> f64 {
-    (leg.s * leg.s + leg.b * leg.b - 2.0 * leg.s * leg.b * knee_angle.sin()).sqrt()
+    length_and_arm(leg, knee_angle.sin(), knee_angle.cos()).0
 }
 
 /// Moment arm `-dx/dtheta_k`, m, at knee flexion `knee_angle` (rad).
 pub fn moment_arm(leg: &LegParams, knee_angle: f64) -> f64 {
-    leg.s * leg.b * knee_angle.cos() / damper_length(leg, knee_angle)
+    length_and_arm(leg, knee_angle.sin(), knee_angle.cos()).1
+}
+
+/// Damper length x and moment arm, m, from the sine and cosine of the knee
+/// angle (the dynamics has them from the segment angles without calling
+/// sin and cos again).
+#[inline]
+pub fn length_and_arm(leg: &LegParams, sin_knee: f64, cos_knee: f64) -> (f64, f64) {
+    let x = (leg.s * leg.s + leg.b * leg.b - 2.0 * leg.s * leg.b * sin_knee).sqrt();
+    (x, leg.s * leg.b * cos_knee / x)
 }
 
 #[cfg(test)]

@@ -135,12 +135,7 @@ impl Swing {
         // The thigh at the current state's time, shared by the event tracking,
         // the first RK4 stage and the stop check (one evaluation, not three).
         let mut u = thigh.at(state.t);
-        let mut before = knee_loads(
-            &self.config,
-            &u,
-            state.shank_angle,
-            state.shank_angular_velocity,
-        );
+        let mut before = KneeState::at(&self.config, &u, &state);
         track(&mut events, &state, &before, None);
         for i in 0..substeps {
             let previous = state;
@@ -160,12 +155,7 @@ impl Swing {
             } else {
                 thigh.at(state.t)
             };
-            let after = knee_loads(
-                &self.config,
-                &u,
-                state.shank_angle,
-                state.shank_angular_velocity,
-            );
+            let after = KneeState::at(&self.config, &u, &state);
             track(&mut events, &state, &after, Some((&previous, &before)));
             before = after;
         }
@@ -297,19 +287,40 @@ pub fn substep_count(dt: f64, max_substep: f64) -> u64 {
     ((dt / max_substep) * (1.0 - 1e-12)).ceil().max(1.0) as u64
 }
 
+/// What the event tracking needs at a substep boundary: a few subtractions
+/// instead of the full loads.
+#[derive(Debug, Clone, Copy)]
+struct KneeState {
+    angle: f64,
+    rate: f64,
+    stop_force: f64,
+}
+
+impl KneeState {
+    fn at(config: &SwingConfig, thigh: &ThighInputs, s: &ShankState) -> Self {
+        let angle = thigh.angle - s.shank_angle;
+        let rate = thigh.angular_velocity - s.shank_angular_velocity;
+        Self {
+            angle,
+            rate,
+            stop_force: config.stop.force(angle, rate),
+        }
+    }
+}
+
 fn track(
     events: &mut SwingEvents,
     state: &ShankState,
-    loads: &KneeLoads,
-    previous: Option<(&ShankState, &KneeLoads)>,
+    knee: &KneeState,
+    previous: Option<(&ShankState, &KneeState)>,
 ) {
-    if loads.knee_angle > events.max_flexion.0 {
-        events.max_flexion = (loads.knee_angle, state.t);
+    if knee.angle > events.max_flexion.0 {
+        events.max_flexion = (knee.angle, state.t);
     }
-    events.peak_stop_force = events.peak_stop_force.max(loads.stop_force);
-    if let (None, Some((p, pl))) = (events.full_extension, previous) {
-        if pl.knee_angle > 0.0 && loads.knee_angle <= 0.0 {
-            let f = pl.knee_angle / (pl.knee_angle - loads.knee_angle);
+    events.peak_stop_force = events.peak_stop_force.max(knee.stop_force);
+    if let (None, Some((p, pk))) = (events.full_extension, previous) {
+        if pk.angle > 0.0 && knee.angle <= 0.0 {
+            let f = pk.angle / (pk.angle - knee.angle);
             let lerp = |a: f64, b: f64| a + f * (b - a);
             events.full_extension = Some(FullExtension {
                 t: lerp(p.t, state.t),
@@ -317,7 +328,7 @@ fn track(
                     p.shank_angular_velocity,
                     state.shank_angular_velocity,
                 ),
-                knee_rate: lerp(pl.knee_rate, loads.knee_rate),
+                knee_rate: lerp(pk.rate, knee.rate),
             });
         }
     }

@@ -1,0 +1,238 @@
+"""`swingknee explore` in a real browser: headless Chromium (Debian's `chromium`
+and `chromium-driver` packages) driven by selenium. Starts the explorer on a free
+port, moves a slider, checks the plot and the metrics against a direct GET of the
+JSON endpoint, measures the time from slider to redrawn plot, and saves the
+screenshot docs/explore.png (the README's picture)."""
+
+import ast
+import json
+import queue
+import shutil
+import statistics
+import subprocess
+import threading
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMEDRIVER = Path("/usr/bin/chromedriver")
+INSTALL = (
+    "dpkg -s chromium chromium-driver >/dev/null 2>&1 || "
+    "(apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver)"
+)
+# The fit of docs/study.md, as a previous `swingknee fit` would leave it.
+FIT = {"c_o": 923.42164, "f_c": 0.0, "f_o": -97.043426}
+
+
+def _require_browser():
+    missing = [str(p) for p in (CHROMIUM, CHROMEDRIVER) if not (p.exists() or shutil.which(p.name))]
+    if missing:
+        pytest.fail(
+            f"the browser test needs {' and '.join(missing)} (Debian packages chromium, "
+            f"chromium-driver); install them with:\n    {INSTALL}",
+            pytrace=False,
+        )
+
+
+@pytest.fixture(scope="module")
+def explorer(fmu_path, tmp_path_factory):
+    """A running `swingknee explore --port 0`: (base URL, its --out folder)."""
+    out = tmp_path_factory.mktemp("explore-out")
+    (out / "fit.json").write_text(json.dumps({"fits": [{"damper": "mr", "parameters": FIT}]}))
+    command = [
+        "cargo", "run", "--release", "-q", "-p", "swingknee-driver", "--",
+        "--fmu", fmu_path, "--out", str(out), "explore", "--port", "0",
+    ]
+    proc = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lines = queue.Queue()
+    threading.Thread(target=lambda: [lines.put(l) for l in proc.stdout], daemon=True).start()
+    try:
+        try:
+            line = lines.get(timeout=1200)  # the first `cargo run --release` may compile
+        except queue.Empty:
+            pytest.fail("swingknee explore printed no URL within 20 min", pytrace=False)
+        if "http://" not in line:
+            proc.kill()
+            pytest.fail(f"no URL in {line!r}; stderr: {proc.stderr.read()}", pytrace=False)
+        url = line[line.index("http://"):].split()[0]
+        yield url, out
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def _get(url):
+    try:
+        with urllib.request.urlopen(url, timeout=30) as r:
+            return r.status, json.loads(r.read())
+    except urllib.error.HTTPError as e:
+        return e.code, json.loads(e.read())
+
+
+@pytest.fixture(scope="module")
+def browser():
+    _require_browser()
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = str(CHROMIUM)
+    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update",
+                 "--disable-sync", "--window-size=1400,980", "--force-device-scale-factor=1"):
+        options.add_argument(flag)
+    import tempfile
+    profile = tempfile.mkdtemp(prefix="swingknee-chromium-")
+    options.add_argument(f"--user-data-dir={profile}")
+    driver = webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=options)
+    driver.set_script_timeout(30)
+    try:
+        yield driver
+    finally:
+        driver.quit()
+        shutil.rmtree(profile, ignore_errors=True)
+
+
+def _wait(driver, script, timeout=20.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = driver.execute_script(script)
+        if value:
+            return value
+        time.sleep(0.01)
+    raise AssertionError(f"timed out waiting for: {script}\nlast error: "
+                         f"{driver.execute_script('return window.explore && window.explore.lastError')}")
+
+
+MOVE = """
+const [id, value] = arguments;
+const el = document.getElementById(id);
+el.value = value;
+el.dispatchEvent(new Event('input', {bubbles: true}));
+return window.explore.inputSeq;
+"""
+
+
+def _move(driver, element, value):
+    """Sets a control, fires its input event, waits for the swing to be painted."""
+    seq = driver.execute_script(MOVE, element, str(value))
+    _wait(driver, f"return window.explore.paintedSeq >= {seq} || (window.explore.lastError && window.explore.lastError.seq >= {seq})")
+    return seq
+
+
+def _table(driver):
+    return driver.execute_script(
+        "return Object.fromEntries([...document.querySelectorAll('#metrics td[id]')]"
+        ".map(td => [td.id.slice(2), JSON.parse(td.dataset.value)]))")
+
+
+def test_explorer_in_chromium(explorer, browser, capsys):
+    url, _ = explorer
+    driver = browser
+    driver.get(url)
+    _wait(driver, "return window.explore && window.explore.paintedSeq >= 1")
+    first = driver.execute_script("return window.explore.lastResult")
+    canvas_before = driver.execute_script("return document.getElementById('knee-plot').toDataURL()")
+    assert first["damper"] == "mr" and first["parameters"]["c_o"] == 169.845  # Table 2 to start
+
+    # Move the c_o slider: the plot and the metrics become the server's values.
+    _move(driver, "p0-range", 600)
+    state = driver.execute_script("return window.explore")
+    result = state["lastResult"]
+    assert result["parameters"]["c_o"] == 600.0
+    status, direct = _get(url + "api/simulate?" + state["lastQuery"])
+    assert status == 200
+    assert result["knee_deg"] == direct["knee_deg"]
+    assert result["damper_force"] == direct["damper_force"]
+    assert result["metrics"] == direct["metrics"]
+    assert result["knee_deg"] != first["knee_deg"]
+    table = _table(driver)
+    assert table == {k: direct["metrics"][k] for k in table}
+    assert len(table) == 8
+    assert driver.execute_script("return document.getElementById('verdict').dataset.acceptable") == \
+        str(direct["acceptable"]).lower()
+    assert driver.execute_script("return document.getElementById('knee-plot').toDataURL()") != canvas_before
+
+    # Slider -> redrawn plot, over many moves.
+    drawn, painted = [], []
+    for i in range(30):
+        _move(driver, "p0-range", 200 + 20 * i)
+        drawn.append(driver.execute_script("return window.explore.lastLatencyMs"))
+        painted.append(driver.execute_script("return window.explore.lastPaintLatencyMs"))
+    with capsys.disabled():
+        print(f"\nexplore: slider -> plot redrawn: median {statistics.median(drawn):.1f} ms, "
+              f"max {max(drawn):.1f} ms; -> next frame painted: median {statistics.median(painted):.1f} ms, "
+              f"max {max(painted):.1f} ms (30 moves)")
+    assert statistics.median(painted) < 100, painted
+
+    # Bad values: a clear message, the last plot kept, and recovery.
+    draws = driver.execute_script("return window.explore.draws")
+    _move(driver, "p0-value", "1e12")
+    error = driver.find_element("id", "error")
+    assert error.is_displayed() and "out of range" in error.text, error.text
+    assert driver.execute_script("return window.explore.draws") == draws
+    assert driver.execute_script("return window.explore.lastResult") is not None
+    _move(driver, "p0-value", "")
+    assert "not a number" in driver.find_element("id", "error").text
+    _move(driver, "p0-value", "300")
+    assert not driver.find_element("id", "error").is_displayed()
+    assert driver.execute_script("return window.explore.lastResult.parameters.c_o") == 300.0
+
+    # Widen: the slider's range doubles about its centre (c_o stays >= 0).
+    driver.find_element("id", "widen").click()
+    assert float(driver.execute_script("return document.getElementById('p0-range').min")) == 0.0
+    assert float(driver.execute_script("return document.getElementById('p0-range').max")) == 1500.0
+    assert float(driver.execute_script("return document.getElementById('p2-range').min")) == -575.0
+
+    # Table 2, the last fit, and the copy buttons.
+    def clicked(button):
+        seq = driver.execute_script("return window.explore.inputSeq")
+        driver.find_element("id", button).click()
+        _wait(driver, f"return window.explore.paintedSeq > {seq}")
+        return driver.execute_script("return window.explore.lastResult")
+
+    assert clicked("load-table2")["parameters"] == {"c_o": 169.845, "f_c": 2.124, "f_o": -153.12}
+    fit = clicked("load-fit")
+    assert fit["parameters"] == FIT
+    assert fit["acceptable"] is True, fit["reason"]
+    driver.find_element("id", "copy-cli").click()
+    cli = driver.find_element("id", "copied").get_attribute("value")
+    assert cli == "swingknee evaluate --damper mr --mr c_o=923.42164,f_c=0,f_o=-97.043426"
+    driver.find_element("id", "copy-fmpy").click()
+    start = ast.literal_eval(driver.find_element("id", "copied").get_attribute("value"))
+    assert start == {"thigh_source": 2, "damper": 1, "force_convention": 1,
+                     "amplitude_scale": 1.0, "frequency_scale": 1.0, **FIT}
+
+    # The hydraulic damper and the Eq. (7) thigh with scaling.
+    driver.execute_script("const s = document.getElementById('damper'); s.value = 'hydraulic';"
+                          "s.dispatchEvent(new Event('change'));")
+    _wait(driver, "return window.explore.lastResult.damper === 'hydraulic'")
+    assert driver.find_element("css selector", "label[for=p0-value] .name").text == "K"
+    driver.execute_script("const s = document.getElementById('source'); s.value = 'harmonic';"
+                          "s.dispatchEvent(new Event('change'));")
+    _wait(driver, "return window.explore.lastResult.source === 'harmonic'")
+    _move(driver, "frequency-range", "0.85")
+    r = driver.execute_script("return window.explore.lastResult")
+    assert r["frequency"] == 0.85 and abs(r["heel_contact_s"] - 0.3861 / 0.85) < 1e-3
+
+    # The screenshot of the README: the fitted MR damper on Winter's thigh.
+    driver.execute_script("const s = document.getElementById('damper'); s.value = 'mr';"
+                          "s.dispatchEvent(new Event('change'));")
+    driver.execute_script("const s = document.getElementById('source'); s.value = 'winter';"
+                          "s.dispatchEvent(new Event('change'));")
+    _move(driver, "frequency-range", "1")
+    clicked("load-fit")
+    driver.find_element("id", "reset-bounds").click()
+    driver.find_element("id", "copy-cli").click()
+    height = driver.execute_script("return document.documentElement.scrollHeight")
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                           {"width": 1400, "height": height, "deviceScaleFactor": 1, "mobile": False})
+    time.sleep(0.3)  # the resize redraws the plots at the new width
+    assert driver.execute_script("return window.explore.lastResult.source") == "winter"
+    driver.save_screenshot(str(ROOT / "docs" / "explore.png"))
+    assert (ROOT / "docs" / "explore.png").stat().st_size > 10_000
