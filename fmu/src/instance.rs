@@ -35,6 +35,19 @@ fn error<T>(message: impl Into<String>) -> Outcome<T> {
 /// 1 s step at the default 0.5 ms substep takes 2000).
 pub const MAX_SUBSTEPS_PER_STEP: u64 = 10_000_000;
 
+const KNEE_ANGLE: usize = slot!("knee_angle");
+const SHANK_ANGLE: usize = slot!("shank_angle");
+const SHANK_ANGULAR_VELOCITY: usize = slot!("shank_angular_velocity");
+const DAMPER_LENGTH: usize = slot!("damper_length");
+const DAMPER_VELOCITY: usize = slot!("damper_velocity");
+const DAMPER_FORCE: usize = slot!("damper_force");
+const KNEE_TORQUE: usize = slot!("knee_torque");
+const STOP_FORCE: usize = slot!("stop_force");
+const KNEE_FORCE_X: usize = slot!("knee_force_x");
+const KNEE_FORCE_Y: usize = slot!("knee_force_y");
+const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
+const HIP_TORQUE: usize = slot!("hip_torque");
+
 /// The five thigh inputs in value-reference order.
 const INPUTS: [usize; 5] = [
     slot!("thigh_angle"),
@@ -237,7 +250,7 @@ impl Instance {
 
     /// The value of a Real variable (outputs computed from `loads`).
     pub fn get_real(&self, value_reference: u32, loads: &mut Option<LimbLoads>) -> Outcome<f64> {
-        let Some(spec) = MODEL.variable(BaseType::Real, value_reference) else {
+        let Some(spec) = crate::variables::real_variable(value_reference) else {
             return error(format!(
                 "fmi2GetReal: unknown value reference {value_reference}"
             ));
@@ -252,20 +265,20 @@ impl Instance {
             .swing
             .as_ref()
             .map_or(self.data.settings.initial, |s| s.state());
-        let value = match spec.name {
-            "knee_angle" => l.knee_angle,
-            "shank_angle" => shank.shank_angle,
-            "shank_angular_velocity" => shank.shank_angular_velocity,
-            "damper_length" => l.damper_length,
-            "damper_velocity" => l.damper_velocity,
-            "damper_force" => l.damper_force,
-            "knee_torque" => l.knee_torque,
-            "stop_force" => l.stop_force,
-            "knee_force_x" => limb.knee_force_x,
-            "knee_force_y" => limb.knee_force_y,
-            "knee_moment_on_thigh" => limb.knee_moment_on_thigh,
-            "hip_torque" => limb.hip_torque,
-            other => return error(format!("fmi2GetReal: output {other} is not computed")),
+        let value = match value_reference as usize {
+            KNEE_ANGLE => l.knee_angle,
+            SHANK_ANGLE => shank.shank_angle,
+            SHANK_ANGULAR_VELOCITY => shank.shank_angular_velocity,
+            DAMPER_LENGTH => l.damper_length,
+            DAMPER_VELOCITY => l.damper_velocity,
+            DAMPER_FORCE => l.damper_force,
+            KNEE_TORQUE => l.knee_torque,
+            STOP_FORCE => l.stop_force,
+            KNEE_FORCE_X => limb.knee_force_x,
+            KNEE_FORCE_Y => limb.knee_force_y,
+            KNEE_MOMENT_ON_THIGH => limb.knee_moment_on_thigh,
+            HIP_TORQUE => limb.hip_torque,
+            _ => return error(format!("fmi2GetReal: output {} is not computed", spec.name)),
         };
         // Finite inputs far out of range (say thigh_angular_velocity = 1e308)
         // can overflow the loads: refuse rather than return inf or NaN.
@@ -315,7 +328,11 @@ impl Instance {
         let mut parameters_changed = false;
         let mut inputs_changed = false;
         for &(vr, value) in changes {
-            let Some(spec) = MODEL.variable(base, vr) else {
+            let spec = match base {
+                BaseType::Real => crate::variables::real_variable(vr),
+                _ => MODEL.variable(base, vr),
+            };
+            let Some(spec) = spec else {
                 return error(format!("{function}: unknown value reference {vr}"));
             };
             self.check_settable(spec, function)?;

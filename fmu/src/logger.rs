@@ -79,8 +79,10 @@ impl Logger {
     }
 
     /// A debug message in `category`, sent only when that category is on.
+    /// (Called on every FMI call for `logCalls`: with everything off, the
+    /// usual case, it returns before comparing any names.)
     pub fn debug(&self, category: &str, message: &str) {
-        if self.is_on(category) {
+        if self.enabled.iter().any(|&on| on) && self.is_on(category) {
             self.send(ffi::OK, category, message);
         }
     }

@@ -339,6 +339,27 @@ pub const N_INTEGER: usize = count(BaseType::Integer);
 /// Number of Boolean variables.
 pub const N_BOOLEAN: usize = count(BaseType::Boolean);
 
+/// For each Real value reference, the index of its row in [`VARIABLES`]
+/// (built at compile time), so that fmi2Get/SetReal find a variable without
+/// searching the table.
+const REAL_ROWS: [usize; N_REAL] = {
+    let mut rows = [usize::MAX; N_REAL];
+    let mut i = 0;
+    while i < VARIABLES.len() {
+        if let VariableKind::Real { .. } = VARIABLES[i].kind {
+            rows[VARIABLES[i].value_reference as usize] = i;
+        }
+        i += 1;
+    }
+    rows
+};
+
+/// The Real variable with value reference `vr`, if any.
+#[inline]
+pub fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
+    REAL_ROWS.get(vr as usize).map(|&row| &VARIABLES[row])
+}
+
 /// Start values of one base type, indexed by value reference.
 pub fn real_starts() -> [f64; N_REAL] {
     let mut out = [0.0; N_REAL];
@@ -382,6 +403,14 @@ mod tests {
     #[test]
     fn the_table_is_valid_fmi() {
         MODEL.validate().unwrap();
+    }
+
+    #[test]
+    fn the_real_index_finds_every_real() {
+        for vr in 0..N_REAL as u32 {
+            assert_eq!(real_variable(vr), MODEL.variable(BaseType::Real, vr));
+        }
+        assert!(real_variable(N_REAL as u32).is_none());
     }
 
     #[test]

@@ -70,11 +70,18 @@ pub fn swing_metrics(
             reason: "the window must lie inside the simulated time",
         });
     }
-    let knee_err = |x: &Sample| x.knee_angle - normal.knee(x.t)[0];
-    let shank_err = |x: &Sample| x.shank_angle - normal.shank(x.t)[0];
+    // The normal trajectory once per sample (not once per integral and end).
+    let knee_err: Vec<f64> = s
+        .iter()
+        .map(|x| x.knee_angle - normal.knee(x.t)[0])
+        .collect();
+    let shank_err: Vec<f64> = s
+        .iter()
+        .map(|x| x.shank_angle - normal.shank(x.t)[0])
+        .collect();
     let length = window.end - window.start;
-    let square = integrate(s, window, |x| knee_err(x).powi(2));
-    let abs = integrate(s, window, |x| knee_err(x).abs());
+    let square = integrate(s, window, |i| knee_err[i].powi(2));
+    let abs = integrate(s, window, |i| knee_err[i].abs());
     let e = trajectory.events;
     Ok(SwingMetrics {
         max_flexion: e.max_flexion.0,
@@ -85,20 +92,21 @@ pub fn swing_metrics(
         peak_stop_force: e.peak_stop_force,
         rms_error: (square / length).sqrt(),
         mean_abs_error: abs / length,
-        objective: integrate(s, window, |x| shank_err(x).powi(2)),
+        objective: integrate(s, window, |i| shank_err[i].powi(2)),
     })
 }
 
-/// Trapezoidal integral of `f` over the samples within `window`.
-fn integrate(s: &[Sample], window: Window, f: impl Fn(&Sample) -> f64) -> f64 {
+/// Trapezoidal integral over the samples within `window` of `f(i)`, the
+/// integrand at sample `i`.
+fn integrate(s: &[Sample], window: Window, f: impl Fn(usize) -> f64) -> f64 {
     let mut total = 0.0;
-    for pair in s.windows(2) {
+    for (i, pair) in s.windows(2).enumerate() {
         let (a, b) = (&pair[0], &pair[1]);
         let (lo, hi) = (a.t.max(window.start), b.t.min(window.end));
         if hi <= lo {
             continue;
         }
-        let (fa, fb) = (f(a), f(b));
+        let (fa, fb) = (f(i), f(i + 1));
         let at = |t: f64| fa + (fb - fa) * (t - a.t) / (b.t - a.t);
         total += 0.5 * (at(lo) + at(hi)) * (hi - lo);
     }
