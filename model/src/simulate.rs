@@ -1,6 +1,6 @@
 //! Whole-trajectory convenience over [`Swing::step`].
 
-use crate::swing::{FullExtension, ShankState, Swing, SwingEvents};
+use crate::swing::{EventPoint, ShankState, Swing, SwingEvents};
 use crate::thigh::ThighMotion;
 use crate::{ModelError, SwingConfig};
 
@@ -52,26 +52,16 @@ impl Trajectory {
             max_flexion: (f64::NEG_INFINITY, samples.first().map_or(0.0, |s| s.t)),
             ..SwingEvents::default()
         };
+        let point = |s: &Sample| EventPoint {
+            t: s.t,
+            knee_angle: s.knee_angle,
+            knee_rate: s.knee_rate,
+            shank_angular_velocity: s.shank_angular_velocity,
+            stop_force: s.stop_force,
+        };
         for (i, s) in samples.iter().enumerate() {
-            if s.knee_angle > events.max_flexion.0 {
-                events.max_flexion = (s.knee_angle, s.t);
-            }
-            events.peak_stop_force = events.peak_stop_force.max(s.stop_force);
-            if let (None, Some(p)) = (events.full_extension, i.checked_sub(1).map(|j| &samples[j]))
-            {
-                if p.knee_angle > 0.0 && s.knee_angle <= 0.0 {
-                    let f = p.knee_angle / (p.knee_angle - s.knee_angle);
-                    let lerp = |a: f64, b: f64| a + f * (b - a);
-                    events.full_extension = Some(FullExtension {
-                        t: lerp(p.t, s.t),
-                        shank_angular_velocity: lerp(
-                            p.shank_angular_velocity,
-                            s.shank_angular_velocity,
-                        ),
-                        knee_rate: lerp(p.knee_rate, s.knee_rate),
-                    });
-                }
-            }
+            let previous = i.checked_sub(1).map(|j| point(&samples[j]));
+            events.record(&point(s), previous.as_ref());
         }
         Self { samples, events }
     }

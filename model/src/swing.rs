@@ -135,8 +135,8 @@ impl Swing {
         // The thigh at the current state's time, shared by the event tracking,
         // the first RK4 stage and the stop check (one evaluation, not three).
         let mut u = thigh.at(state.t);
-        let mut before = KneeState::at(&self.config, &u, &state);
-        track(&mut events, &state, &before, None);
+        let mut before = EventPoint::at(&self.config, &u, &state);
+        events.record(&before, None);
         for i in 0..substeps {
             let previous = state;
             let (next, (t_end, u_end)) = self.substep(&state, h, &u, thigh);
@@ -155,8 +155,8 @@ impl Swing {
             } else {
                 thigh.at(state.t)
             };
-            let after = KneeState::at(&self.config, &u, &state);
-            track(&mut events, &state, &after, Some((&previous, &before)));
+            let after = EventPoint::at(&self.config, &u, &state);
+            events.record(&after, Some(&before));
             before = after;
         }
         self.state = state;
@@ -287,49 +287,52 @@ pub fn substep_count(dt: f64, max_substep: f64) -> u64 {
     ((dt / max_substep) * (1.0 - 1e-12)).ceil().max(1.0) as u64
 }
 
-/// What the event tracking needs at a substep boundary: a few subtractions
-/// instead of the full loads.
+/// One instant as the event tracking sees it.
 #[derive(Debug, Clone, Copy)]
-struct KneeState {
-    angle: f64,
-    rate: f64,
-    stop_force: f64,
+pub(crate) struct EventPoint {
+    pub(crate) t: f64,
+    pub(crate) knee_angle: f64,
+    pub(crate) knee_rate: f64,
+    pub(crate) shank_angular_velocity: f64,
+    pub(crate) stop_force: f64,
 }
 
-impl KneeState {
+impl EventPoint {
+    /// At state `s` under the thigh `thigh` (a few subtractions, not the
+    /// full loads).
     fn at(config: &SwingConfig, thigh: &ThighInputs, s: &ShankState) -> Self {
-        let angle = thigh.angle - s.shank_angle;
-        let rate = thigh.angular_velocity - s.shank_angular_velocity;
+        let knee_angle = thigh.angle - s.shank_angle;
+        let knee_rate = thigh.angular_velocity - s.shank_angular_velocity;
         Self {
-            angle,
-            rate,
-            stop_force: config.stop.force(angle, rate),
+            t: s.t,
+            knee_angle,
+            knee_rate,
+            shank_angular_velocity: s.shank_angular_velocity,
+            stop_force: config.stop.force(knee_angle, knee_rate),
         }
     }
 }
 
-fn track(
-    events: &mut SwingEvents,
-    state: &ShankState,
-    knee: &KneeState,
-    previous: Option<(&ShankState, &KneeState)>,
-) {
-    if knee.angle > events.max_flexion.0 {
-        events.max_flexion = (knee.angle, state.t);
-    }
-    events.peak_stop_force = events.peak_stop_force.max(knee.stop_force);
-    if let (None, Some((p, pk))) = (events.full_extension, previous) {
-        if pk.angle > 0.0 && knee.angle <= 0.0 {
-            let f = pk.angle / (pk.angle - knee.angle);
-            let lerp = |a: f64, b: f64| a + f * (b - a);
-            events.full_extension = Some(FullExtension {
-                t: lerp(p.t, state.t),
-                shank_angular_velocity: lerp(
-                    p.shank_angular_velocity,
-                    state.shank_angular_velocity,
-                ),
-                knee_rate: lerp(pk.rate, knee.rate),
-            });
+impl SwingEvents {
+    /// Updates the events with `now`, `previous` being the instant before it.
+    pub(crate) fn record(&mut self, now: &EventPoint, previous: Option<&EventPoint>) {
+        if now.knee_angle > self.max_flexion.0 {
+            self.max_flexion = (now.knee_angle, now.t);
+        }
+        self.peak_stop_force = self.peak_stop_force.max(now.stop_force);
+        if let (None, Some(p)) = (self.full_extension, previous) {
+            if p.knee_angle > 0.0 && now.knee_angle <= 0.0 {
+                let f = p.knee_angle / (p.knee_angle - now.knee_angle);
+                let lerp = |a: f64, b: f64| a + f * (b - a);
+                self.full_extension = Some(FullExtension {
+                    t: lerp(p.t, now.t),
+                    shank_angular_velocity: lerp(
+                        p.shank_angular_velocity,
+                        now.shank_angular_velocity,
+                    ),
+                    knee_rate: lerp(p.knee_rate, now.knee_rate),
+                });
+            }
         }
     }
 }
