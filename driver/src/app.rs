@@ -58,19 +58,7 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
         }
         Command::Evaluate(args) => {
             let mut out = Output::create(&cli.out)?;
-            let dampers = args
-                .damper
-                .kinds()
-                .into_iter()
-                .map(|k| {
-                    given_params(
-                        k,
-                        args.mr.as_deref(),
-                        args.hydraulic.as_deref(),
-                        k.table_2(),
-                    )
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let dampers = args.dampers.params(DamperKind::table_2)?;
             let scored = context.evaluate(&dampers)?;
             for s in &scored {
                 out.write(
@@ -111,19 +99,14 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
         Command::Robustness(args) => {
             let mut out = Output::create(&cli.out)?;
             let previous = previous_fits(&cli.out.join("fit.json"));
-            let dampers = args
-                .damper
-                .kinds()
-                .into_iter()
-                .map(|k| {
-                    let default = previous
-                        .iter()
-                        .find(|(kind, _)| *kind == k)
-                        .map_or(k.table_2(), |(_, p)| *p);
-                    given_params(k, args.mr.as_deref(), args.hydraulic.as_deref(), default)
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            let grids = context.robustness(&dampers, &args.amplitudes, &args.frequencies)?;
+            let dampers = args.dampers.params(|k| {
+                previous
+                    .iter()
+                    .find(|(kind, _)| *kind == k)
+                    .map_or(k.table_2(), |(_, p)| *p)
+            })?;
+            let grids =
+                context.robustness(&dampers, &args.grid.amplitudes, &args.grid.frequencies)?;
             context.write_grids(&mut out, &grids)?;
             let written = out.commit()?;
             if cli.json {
@@ -338,20 +321,6 @@ impl Context<'_> {
         }
         Ok(())
     }
-}
-
-/// Parameters from the flag of `kind`, defaulting to `default`.
-fn given_params(
-    kind: DamperKind,
-    mr: Option<&str>,
-    hydraulic: Option<&str>,
-    default: [f64; 3],
-) -> Result<DamperParams, DriverError> {
-    let text = match kind {
-        DamperKind::Mr => mr,
-        DamperKind::Hydraulic => hydraulic,
-    };
-    cli::parse_params(kind, text.unwrap_or(""), default)
 }
 
 /// Fitted parameters from an earlier `fit` (missing or unreadable: none).

@@ -126,38 +126,70 @@ pub struct FitArgs {
     pub polish: bool,
 }
 
-/// Options of evaluate.
+/// Which dampers, with which parameters (evaluate and robustness).
 #[derive(Debug, Clone, Args)]
-pub struct EvaluateArgs {
+pub struct DamperArgs {
     /// Which damper(s).
     #[arg(long, value_enum, default_value_t = DamperChoice::Both)]
     pub damper: DamperChoice,
-    /// MR parameters "c_o=...,f_c=...,f_o=..." (default: Table 2).
+    /// MR parameters "c_o=...,f_c=...,f_o=..." (default: Table 2; for
+    /// robustness, the fit in --out/fit.json if there is one).
     #[arg(long)]
     pub mr: Option<String>,
-    /// Hydraulic parameters "K=...,l_o=...,C=..." (default: Table 2).
+    /// Hydraulic parameters "K=...,l_o=...,C=..." (default as for --mr).
     #[arg(long)]
     pub hydraulic: Option<String>,
 }
 
-/// Options of robustness.
+impl DamperArgs {
+    /// The chosen dampers' parameters: from --mr / --hydraulic, the rest
+    /// from `default` of each damper kind.
+    pub fn params(
+        &self,
+        default: impl Fn(DamperKind) -> [f64; 3],
+    ) -> Result<Vec<DamperParams>, DriverError> {
+        self.damper
+            .kinds()
+            .into_iter()
+            .map(|kind| {
+                let text = match kind {
+                    DamperKind::Mr => self.mr.as_deref(),
+                    DamperKind::Hydraulic => self.hydraulic.as_deref(),
+                };
+                parse_params(kind, text.unwrap_or(""), default(kind))
+            })
+            .collect()
+    }
+}
+
+/// The amplitude x frequency grid of the robustness study.
 #[derive(Debug, Clone, Args)]
-pub struct RobustnessArgs {
-    /// Which damper(s).
-    #[arg(long, value_enum, default_value_t = DamperChoice::Both)]
-    pub damper: DamperChoice,
-    /// MR parameters (default: the fit in --out/fit.json, else Table 2).
-    #[arg(long)]
-    pub mr: Option<String>,
-    /// Hydraulic parameters (default: the fit in --out/fit.json, else Table 2).
-    #[arg(long)]
-    pub hydraulic: Option<String>,
+pub struct GridArgs {
     /// Amplitude scales LOW:HIGH:STEP.
     #[arg(long, default_value = "0.5:1.2:0.05")]
     pub amplitudes: String,
     /// Frequency scales LOW:HIGH:STEP.
     #[arg(long, default_value = "0.5:1.2:0.05")]
     pub frequencies: String,
+}
+
+/// Options of evaluate.
+#[derive(Debug, Clone, Args)]
+pub struct EvaluateArgs {
+    /// The dampers.
+    #[command(flatten)]
+    pub dampers: DamperArgs,
+}
+
+/// Options of robustness.
+#[derive(Debug, Clone, Args)]
+pub struct RobustnessArgs {
+    /// The dampers.
+    #[command(flatten)]
+    pub dampers: DamperArgs,
+    /// The grid.
+    #[command(flatten)]
+    pub grid: GridArgs,
 }
 
 /// Options of the study.
@@ -169,12 +201,9 @@ pub struct StudyArgs {
     /// Where to write the Markdown report (its figures go beside it).
     #[arg(long, default_value = "docs/study.md")]
     pub report: PathBuf,
-    /// Amplitude scales LOW:HIGH:STEP.
-    #[arg(long, default_value = "0.5:1.2:0.05")]
-    pub amplitudes: String,
-    /// Frequency scales LOW:HIGH:STEP.
-    #[arg(long, default_value = "0.5:1.2:0.05")]
-    pub frequencies: String,
+    /// The robustness grid.
+    #[command(flatten)]
+    pub grid: GridArgs,
 }
 
 /// "A:B" as a window.

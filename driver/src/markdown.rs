@@ -96,7 +96,7 @@ pub fn study(
         &literal,
     )?;
     let fitted: Vec<DamperParams> = fits.iter().map(|f| f.best.case.damper).collect();
-    let grids = context.robustness(&fitted, &args.amplitudes, &args.frequencies)?;
+    let grids = context.robustness(&fitted, &args.grid.amplitudes, &args.grid.frequencies)?;
     context.write_grids(out, &grids)?;
     let seconds = started.elapsed().as_secs_f64();
 
