@@ -398,3 +398,36 @@ fn input_derivatives_are_used_within_the_step() {
     println!("inputs at 1 ms: held {held:.2e} rad, with derivatives {interpolated:.2e} rad");
     assert!(interpolated < 0.2 * held, "{interpolated} vs {held}");
 }
+
+/// Any communication step gives the model's answer within the integrator's
+/// tolerance (0.01 deg): the FMU cuts each step into the model's substeps.
+#[test]
+fn communication_step_size_does_not_change_the_answer() {
+    let gait = GaitTable::winter();
+    let model = simulate(
+        &SwingConfig::default(),
+        &gait.thigh().unwrap(),
+        gait.toe_off_state(),
+        0.34,
+        1e-3,
+    )
+    .unwrap();
+    for (h, per_5_ms) in [(2.5e-3, 2usize), (0.3125e-3, 16), (5e-3, 1)] {
+        let fmu = Fmu::new(true);
+        assert_eq!(fmu.set_int("thigh_source", 2), OK);
+        fmu.init(Some(0.34));
+        let mut worst: f64 = 0.0;
+        for i in 0..(68 * per_5_ms) {
+            assert_eq!(fmu.step(i as f64 * h, h), OK);
+            if (i + 1) % per_5_ms == 0 {
+                let k = (i + 1) / per_5_ms * 5;
+                worst = worst.max((real(&fmu, "knee_angle") - model.samples[k].knee_angle).abs());
+            }
+        }
+        println!(
+            "communication step {h} s: max knee difference from the model at 1 ms {:.2e} deg",
+            worst.to_degrees()
+        );
+        assert!(worst.to_degrees() < 0.01, "{h}: {worst}");
+    }
+}
