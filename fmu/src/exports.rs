@@ -406,7 +406,7 @@ pub unsafe extern "C" fn fmi2GetReal(
         guard(c, "fmi2GetReal", state::GET, |i| {
             let refs = slice(vr, nvr, "fmi2GetReal: vr")?;
             let out = slice_mut(value, nvr, "fmi2GetReal: value")?;
-            let mut loads = None;
+            let mut loads = crate::instance::OutputCache::default();
             let mut values = Vec::with_capacity(nvr);
             for &r in refs {
                 values.push(i.get_real(r, &mut loads)?);

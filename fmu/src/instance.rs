@@ -3,8 +3,8 @@
 
 use swingknee_model::loads::{limb_loads, LimbLoads};
 use swingknee_model::{
-    winter_harmonic, AngleHistory, ExtrapolatedInputs, GaitTable, HarmonicThigh, SampledThigh,
-    Scaled, ShankState, Swing, ThighInputs, ThighMotion,
+    winter_harmonic, AngleHistory, ExtrapolatedInputs, GaitTable, HarmonicThigh, KneeLoads,
+    SampledThigh, Scaled, ShankState, Swing, ThighInputs, ThighMotion,
 };
 use swingknee_xml::{BaseType, Causality, Variability};
 
@@ -47,6 +47,13 @@ const KNEE_FORCE_X: usize = slot!("knee_force_x");
 const KNEE_FORCE_Y: usize = slot!("knee_force_y");
 const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
 const HIP_TORQUE: usize = slot!("hip_torque");
+
+/// What one fmi2GetReal call has computed so far of the outputs.
+#[derive(Debug, Default)]
+pub struct OutputCache {
+    knee: Option<KneeLoads>,
+    limb: Option<LimbLoads>,
+}
 
 /// The five thigh inputs in value-reference order.
 const INPUTS: [usize; 5] = [
@@ -101,10 +108,10 @@ pub struct Data {
     /// to, used for the outputs at its end until the master sets new inputs
     /// (so that knee_angle is not computed from the previous point's angle).
     pub held: Option<ThighInputs>,
-    /// The loads at the current communication point, computed by fmi2DoStep
-    /// (which checks them) and kept for fmi2GetReal until any value or input
-    /// derivative changes.
-    pub outputs: Option<LimbLoads>,
+    /// The knee-level loads at the current communication point, computed by
+    /// fmi2DoStep (which checks them) and kept for fmi2GetReal until any value
+    /// or input derivative changes. (The limb loads are computed when asked for.)
+    pub outputs: Option<KneeLoads>,
 }
 
 impl Data {
@@ -157,67 +164,74 @@ impl ThighMotion for Motion<'_> {
     }
 }
 
+/// The motion implied by the settings, the inputs and their derivatives at
+/// the current communication point (`history` includes its angle); borrows
+/// only `sources`, so that the caller may change `data` meanwhile.
+fn motion<'a>(sources: &'a Sources, data: &Data, history: &AngleHistory) -> Motion<'a> {
+    let d = data;
+    let s = &d.settings;
+
+    match s.source {
+        ThighSource::Winter => Motion::Winter(Scaled {
+            inner: &sources.winter,
+            amplitude: s.amplitude,
+            frequency: s.frequency,
+        }),
+        ThighSource::Harmonic => Motion::Harmonic(Scaled {
+            inner: &sources.harmonic,
+            amplitude: s.amplitude,
+            frequency: s.frequency,
+        }),
+        ThighSource::Inputs => {
+            let v = |i: usize| d.values.reals[INPUTS[i]];
+            let der = &d.input_derivatives;
+            let (angle, velocity, acceleration, jerk) = match s.derivatives {
+                DerivativeMode::Inputs => (v(0), v(1), v(2), der[2][0]),
+                DerivativeMode::Estimated if d.angle_derivatives_given => {
+                    (v(0), der[0][0], der[0][1], 0.0)
+                }
+                DerivativeMode::Estimated => {
+                    let (_, w, a) = history.estimate().unwrap_or((v(0), 0.0, 0.0));
+                    (v(0), w, a, 0.0)
+                }
+            };
+            // A Taylor expansion about the communication point: the angle
+            // moves with its velocity and acceleration, so that the inputs
+            // stay consistent within the step.
+            Motion::Inputs(ExtrapolatedInputs {
+                at_t0: ThighInputs {
+                    angle,
+                    angular_velocity: velocity,
+                    angular_acceleration: acceleration,
+                    hip_acceleration_x: v(3),
+                    hip_acceleration_y: v(4),
+                },
+                rate: ThighInputs {
+                    angle: velocity,
+                    angular_velocity: acceleration,
+                    angular_acceleration: jerk,
+                    hip_acceleration_x: der[3][0],
+                    hip_acceleration_y: der[4][0],
+                },
+                rate2: ThighInputs {
+                    angle: acceleration,
+                    angular_velocity: jerk,
+                    angular_acceleration: der[2][1],
+                    hip_acceleration_x: der[3][1],
+                    hip_acceleration_y: der[4][1],
+                },
+                t0: d.time,
+            })
+        }
+    }
+}
+
 impl Instance {
     /// The motion implied by the settings, the inputs and their derivatives
     /// at the current communication point (`history` includes its angle).
     fn motion(&self, history: &AngleHistory) -> Motion<'_> {
-        let d = &self.data;
-        let s = &d.settings;
-        match s.source {
-            ThighSource::Winter => Motion::Winter(Scaled {
-                inner: &self.sources.winter,
-                amplitude: s.amplitude,
-                frequency: s.frequency,
-            }),
-            ThighSource::Harmonic => Motion::Harmonic(Scaled {
-                inner: &self.sources.harmonic,
-                amplitude: s.amplitude,
-                frequency: s.frequency,
-            }),
-            ThighSource::Inputs => {
-                let v = |i: usize| d.values.reals[INPUTS[i]];
-                let der = &d.input_derivatives;
-                let (angle, velocity, acceleration, jerk) = match s.derivatives {
-                    DerivativeMode::Inputs => (v(0), v(1), v(2), der[2][0]),
-                    DerivativeMode::Estimated if d.angle_derivatives_given => {
-                        (v(0), der[0][0], der[0][1], 0.0)
-                    }
-                    DerivativeMode::Estimated => {
-                        let (_, w, a) = history.estimate().unwrap_or((v(0), 0.0, 0.0));
-                        (v(0), w, a, 0.0)
-                    }
-                };
-                // A Taylor expansion about the communication point: the angle
-                // moves with its velocity and acceleration, so that the inputs
-                // stay consistent within the step.
-                Motion::Inputs(ExtrapolatedInputs {
-                    at_t0: ThighInputs {
-                        angle,
-                        angular_velocity: velocity,
-                        angular_acceleration: acceleration,
-                        hip_acceleration_x: v(3),
-                        hip_acceleration_y: v(4),
-                    },
-                    rate: ThighInputs {
-                        angle: velocity,
-                        angular_velocity: acceleration,
-                        angular_acceleration: jerk,
-                        hip_acceleration_x: der[3][0],
-                        hip_acceleration_y: der[4][0],
-                    },
-                    rate2: ThighInputs {
-                        angle: acceleration,
-                        angular_velocity: jerk,
-                        angular_acceleration: der[2][1],
-                        hip_acceleration_x: der[3][1],
-                        hip_acceleration_y: der[4][1],
-                    },
-                    t0: d.time,
-                })
-            }
-        }
+        motion(&self.sources, &self.data, history)
     }
-
     /// The history with the current thigh_angle as its newest sample.
     fn history_now(&self) -> AngleHistory {
         let mut h = self.data.history;
@@ -248,8 +262,9 @@ impl Instance {
         )
     }
 
-    /// The value of a Real variable (outputs computed from `loads`).
-    pub fn get_real(&self, value_reference: u32, loads: &mut Option<LimbLoads>) -> Outcome<f64> {
+    /// The value of a Real variable; `cache` holds what one fmi2GetReal call
+    /// has computed so far.
+    pub fn get_real(&self, value_reference: u32, cache: &mut OutputCache) -> Outcome<f64> {
         let Some(spec) = crate::variables::real_variable(value_reference) else {
             return error(format!(
                 "fmi2GetReal: unknown value reference {value_reference}"
@@ -258,26 +273,32 @@ impl Instance {
         if spec.causality != Causality::Output {
             return Ok(self.data.values.reals[value_reference as usize]);
         }
-        let limb = *loads.get_or_insert_with(|| self.data.outputs.unwrap_or_else(|| self.loads()));
-        let l = limb.knee;
         let shank = self
             .data
             .swing
             .as_ref()
             .map_or(self.data.settings.initial, |s| s.state());
+        let knee = |cache: &mut OutputCache| {
+            *cache.knee.get_or_insert_with(|| {
+                self.data
+                    .outputs
+                    .unwrap_or_else(|| cache.limb.get_or_insert_with(|| self.loads()).knee)
+            })
+        };
+        let limb = |cache: &mut OutputCache| *cache.limb.get_or_insert_with(|| self.loads());
         let value = match value_reference as usize {
-            KNEE_ANGLE => l.knee_angle,
+            KNEE_ANGLE => knee(cache).knee_angle,
             SHANK_ANGLE => shank.shank_angle,
             SHANK_ANGULAR_VELOCITY => shank.shank_angular_velocity,
-            DAMPER_LENGTH => l.damper_length,
-            DAMPER_VELOCITY => l.damper_velocity,
-            DAMPER_FORCE => l.damper_force,
-            KNEE_TORQUE => l.knee_torque,
-            STOP_FORCE => l.stop_force,
-            KNEE_FORCE_X => limb.knee_force_x,
-            KNEE_FORCE_Y => limb.knee_force_y,
-            KNEE_MOMENT_ON_THIGH => limb.knee_moment_on_thigh,
-            HIP_TORQUE => limb.hip_torque,
+            DAMPER_LENGTH => knee(cache).damper_length,
+            DAMPER_VELOCITY => knee(cache).damper_velocity,
+            DAMPER_FORCE => knee(cache).damper_force,
+            KNEE_TORQUE => knee(cache).knee_torque,
+            STOP_FORCE => knee(cache).stop_force,
+            KNEE_FORCE_X => limb(cache).knee_force_x,
+            KNEE_FORCE_Y => limb(cache).knee_force_y,
+            KNEE_MOMENT_ON_THIGH => limb(cache).knee_moment_on_thigh,
+            HIP_TORQUE => limb(cache).hip_torque,
             _ => return error(format!("fmi2GetReal: output {} is not computed", spec.name)),
         };
         // Finite inputs far out of range (say thigh_angular_velocity = 1e308)
@@ -446,37 +467,34 @@ impl Instance {
             )));
         }
         let history = self.history_now();
-        let motion = self.motion(&history);
-        let Some(mut swing) = d.swing.clone() else {
+        let Instance { sources, data, .. } = self;
+        let motion = motion(sources, data, &history);
+        let Some(swing) = data.swing.as_mut() else {
             return error("fmi2DoStep: the swing has not been initialized");
         };
         let before = swing.events().full_extension;
+        // Swing::step changes nothing when it fails; a Discard for non-finite
+        // outputs puts back what it changed.
+        let saved = (swing.state(), swing.events());
+        // The time is aligned to the master's communication point (they agree
+        // to 1e-9 s).
         let aligned = ShankState { t, ..swing.state() };
         swing.restore(aligned, swing.events());
         if let Err(e) = swing.step(h, &motion) {
             return Err(Failure::Discard(format!("fmi2DoStep at t = {t}: {e}")));
         }
         let end = motion.at(t + h);
-        let limb = limb_loads(
-            &d.settings.config,
-            &d.settings.thigh,
+        let l = swingknee_model::knee_loads(
+            &data.settings.config,
             &end,
             swing.state().shank_angle,
             swing.state().shank_angular_velocity,
         );
-        let l = limb.knee;
-        if ![
-            l.knee_angle,
-            l.damper_force,
-            l.stop_force,
-            l.knee_torque,
-            limb.hip_torque,
-            limb.knee_force_x,
-            limb.knee_force_y,
-        ]
-        .iter()
-        .all(|v| v.is_finite())
+        if ![l.knee_angle, l.damper_force, l.stop_force, l.knee_torque]
+            .iter()
+            .all(|v| v.is_finite())
         {
+            swing.restore(saved.0, saved.1);
             return Err(Failure::Discard(format!(
                 "fmi2DoStep at t = {t}: the outputs are no longer finite"
             )));
@@ -488,12 +506,11 @@ impl Instance {
             )),
             _ => None,
         };
-        let d = &mut self.data;
+        let d = data;
         d.history = history;
-        d.swing = Some(swing);
         d.time = t + h;
         d.held = (d.settings.source == ThighSource::Inputs).then_some(end);
-        d.outputs = Some(limb);
+        d.outputs = Some(l);
         d.input_derivatives = [[0.0; 2]; 5];
         d.angle_derivatives_given = false;
         Ok(event)
