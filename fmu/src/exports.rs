@@ -1,4 +1,5 @@
-//! The 34 functions of the FMI 2.0 Co-Simulation API.
+//! The 34 functions of the FMI 2.0 Co-Simulation API, over whichever model
+//! [`crate::models`] gave the instance.
 //!
 //! Every function goes through [`guard`]: a null-instance check, the state
 //! mask of FMI 2.0 section 4.2.4 ("illegal call sequence" otherwise),
@@ -9,22 +10,21 @@
 
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::OnceLock;
 
 use swingknee_model::GaitTable;
 use swingknee_xml::BaseType;
 
 use crate::ffi::*;
-use crate::instance::{Data, Failure, Instance, Outcome, Sources};
 use crate::logger::Logger;
-use crate::snapshot;
+use crate::slave::{Failure, Outcome, Saved, Slave};
 use crate::state::{self, Mask, State};
-use crate::variables::MODEL;
 
-/// The GUID of this build's interface (a hash of the variable table).
-pub fn guid() -> &'static str {
-    static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| swingknee_xml::guid(&MODEL))
+/// What an fmi2Component points to.
+struct Instance {
+    /// Logging to the master.
+    logger: Logger,
+    /// The model.
+    slave: Box<dyn Slave>,
 }
 
 /// Runs `body` on the instance behind `c` if its state allows `function`.
@@ -45,7 +45,7 @@ unsafe fn guard(
     // other thread is using.
     let instance = unsafe { &mut *(c as *mut Instance) };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let state = instance.data.state;
+        let state = instance.slave.state();
         if !allowed.allows(state) {
             return Err(Failure::Error(format!(
                 "{function}: illegal call sequence (the instance is in state {state:?})"
@@ -60,8 +60,8 @@ unsafe fn guard(
         Ok(Ok(status)) => status,
         Ok(Err(Failure::Error(message))) => {
             instance.logger.status(ERROR, &message);
-            if instance.data.state != State::Fatal {
-                instance.data.state = State::Terminated;
+            if instance.slave.state() != State::Fatal {
+                instance.slave.set_state(State::Terminated);
             }
             ERROR
         }
@@ -71,7 +71,7 @@ unsafe fn guard(
             // fmi2Get*Status also answer fmi2Discard ("status not
             // available"), which leaves the state as it was.
             if function == "fmi2DoStep" {
-                instance.data.state = State::StepFailed;
+                instance.slave.set_state(State::StepFailed);
             }
             DISCARD
         }
@@ -81,7 +81,7 @@ unsafe fn guard(
                 .map(|s| s.to_string())
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".into());
-            instance.data.state = State::Fatal;
+            instance.slave.set_state(State::Fatal);
             instance
                 .logger
                 .status(FATAL, &format!("{function}: internal error: {what}"));
@@ -175,10 +175,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         )
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
+        let model = given_guid.as_deref().and_then(crate::models::by_guid);
         let logger = Logger::new(
             callbacks.logger,
             callbacks.component_environment,
             name.as_deref().unwrap_or("SwingKnee"),
+            model.map_or(&[], |m| m.spec.log_categories),
             logging_on != 0,
         );
         let refuse = |message: String| {
@@ -193,13 +195,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 "fmuType = {fmu_type}: this FMU supports Co-Simulation (1) only"
             ));
         }
-        if given_guid.as_deref() != Some(guid()) {
+        let Some(model) = model else {
+            let known: Vec<String> = crate::models::MODELS
+                .iter()
+                .map(|m| format!("{} {}", m.spec.model_identifier, (m.guid)()))
+                .collect();
             return refuse(format!(
-                "GUID {:?} does not match this binary's {} (modelDescription.xml and binary from different builds?)",
+                "GUID {:?} is none of this binary's ({}): modelDescription.xml and binary from different builds?",
                 given_guid.as_deref().unwrap_or("(null)"),
-                guid()
+                known.join(", ")
             ));
-        }
+        };
         let gait = match location.as_deref() {
             None | Some("") => {
                 logger.status(
@@ -213,15 +219,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 Err(e) => return refuse(e),
             },
         };
-        let sources = match Sources::new(&gait) {
-            Ok(s) => s,
-            Err(e) => return refuse(format!("the gait data cannot be used: {e}")),
-        };
-        Some(Box::new(Instance {
-            logger,
-            sources,
-            data: Data::initial(),
-        }))
+        match (model.instantiate)(&gait) {
+            Ok(slave) => Some(Box::new(Instance { logger, slave })),
+            Err(e) => refuse(e),
+        }
     }));
     match result {
         Ok(Some(instance)) => Box::into_raw(instance) as fmi2Component,
@@ -310,9 +311,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
                     )));
                     }
                 }
-                i.data.start_time = start_time;
-                i.data.time = start_time;
-                i.data.stop_time = stop;
+                i.slave.setup_experiment(start_time, stop);
                 Ok(OK)
             },
         )
@@ -332,7 +331,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
             "fmi2EnterInitializationMode",
             state::BEFORE_INITIALIZATION,
             |i| {
-                i.data.state = State::InitializationMode;
+                i.slave.set_state(State::InitializationMode);
                 Ok(OK)
             },
         )
@@ -352,8 +351,8 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
             "fmi2ExitInitializationMode",
             state::INITIALIZATION,
             |i| {
-                i.start_swing()?;
-                i.data.state = State::StepComplete;
+                i.slave.exit_initialization()?;
+                i.slave.set_state(State::StepComplete);
                 Ok(OK)
             },
         )
@@ -369,7 +368,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         guard(c, "fmi2Terminate", state::TERMINATE, |i| {
-            i.data.state = State::Terminated;
+            i.slave.set_state(State::Terminated);
             Ok(OK)
         })
     }
@@ -384,7 +383,7 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         guard(c, "fmi2Reset", state::ANY_BUT_FATAL, |i| {
-            i.data = Data::initial();
+            i.slave.reset();
             Ok(OK)
         })
     }
@@ -406,12 +405,7 @@ pub unsafe extern "C" fn fmi2GetReal(
         guard(c, "fmi2GetReal", state::GET, |i| {
             let refs = slice(vr, nvr, "fmi2GetReal: vr")?;
             let out = slice_mut(value, nvr, "fmi2GetReal: value")?;
-            let mut loads = crate::instance::OutputCache::default();
-            let mut values = Vec::with_capacity(nvr);
-            for &r in refs {
-                values.push(i.get_real(r, &mut loads)?);
-            }
-            out.copy_from_slice(&values);
+            i.slave.get_reals(refs, out)?;
             Ok(OK)
         })
     }
@@ -433,9 +427,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
         guard(c, "fmi2GetInteger", state::GET, |i| {
             let refs = slice(vr, nvr, "fmi2GetInteger: vr")?;
             let out = slice_mut(value, nvr, "fmi2GetInteger: value")?;
-            let values = read(refs, BaseType::Integer, "fmi2GetInteger", |r| {
-                i.data.values.integers[r]
-            })?;
+            let values = read(refs, "fmi2GetInteger", |r| i.slave.get_integer(r))?;
             out.copy_from_slice(&values);
             Ok(OK)
         })
@@ -458,8 +450,8 @@ pub unsafe extern "C" fn fmi2GetBoolean(
         guard(c, "fmi2GetBoolean", state::GET, |i| {
             let refs = slice(vr, nvr, "fmi2GetBoolean: vr")?;
             let out = slice_mut(value, nvr, "fmi2GetBoolean: value")?;
-            let values = read(refs, BaseType::Boolean, "fmi2GetBoolean", |r| {
-                i.data.values.booleans[r] as fmi2Boolean
+            let values = read(refs, "fmi2GetBoolean", |r| {
+                i.slave.get_boolean(r).map(fmi2Boolean::from)
             })?;
             out.copy_from_slice(&values);
             Ok(OK)
@@ -467,18 +459,15 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     }
 }
 
+/// The values of `refs`, all or none (an unknown reference is an error).
 fn read<T>(
     refs: &[fmi2ValueReference],
-    base: BaseType,
     function: &str,
-    get: impl Fn(usize) -> T,
+    get: impl Fn(u32) -> Option<T>,
 ) -> Outcome<Vec<T>> {
     refs.iter()
-        .map(|&r| match MODEL.variable(base, r) {
-            Some(_) => Ok(get(r as usize)),
-            None => Err(Failure::Error(format!(
-                "{function}: unknown value reference {r}"
-            ))),
+        .map(|&r| {
+            get(r).ok_or_else(|| Failure::Error(format!("{function}: unknown value reference {r}")))
         })
         .collect()
 }
@@ -536,7 +525,8 @@ pub unsafe extern "C" fn fmi2SetReal(
             let values = slice(value, nvr, "fmi2SetReal: value")?;
             let changes: Vec<(u32, f64)> =
                 refs.iter().copied().zip(values.iter().copied()).collect();
-            i.set_values("fmi2SetReal", BaseType::Real, &changes)?;
+            i.slave
+                .set_values("fmi2SetReal", BaseType::Real, &changes)?;
             Ok(OK)
         })
     }
@@ -563,7 +553,8 @@ pub unsafe extern "C" fn fmi2SetInteger(
                 .zip(values)
                 .map(|(&r, &v)| (r, v as f64))
                 .collect();
-            i.set_values("fmi2SetInteger", BaseType::Integer, &changes)?;
+            i.slave
+                .set_values("fmi2SetInteger", BaseType::Integer, &changes)?;
             Ok(OK)
         })
     }
@@ -590,7 +581,8 @@ pub unsafe extern "C" fn fmi2SetBoolean(
                 .zip(values)
                 .map(|(&r, &v)| (r, if v != 0 { 1.0 } else { 0.0 }))
                 .collect();
-            i.set_values("fmi2SetBoolean", BaseType::Boolean, &changes)?;
+            i.slave
+                .set_values("fmi2SetBoolean", BaseType::Boolean, &changes)?;
             Ok(OK)
         })
     }
@@ -615,9 +607,6 @@ pub unsafe extern "C" fn fmi2SetString(
     }
 }
 
-/// A saved state: a boxed copy of the instance's data.
-struct Saved(Data);
-
 /// Saves the instance's state (into `*state`, reused if not null).
 ///
 /// # Safety
@@ -632,7 +621,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
                     "fmi2GetFMUstate: FMUstate is a null pointer".into(),
                 ));
             }
-            store(state, i.data.clone());
+            store(state, i.slave.save());
             Ok(OK)
         })
     }
@@ -642,13 +631,13 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
 ///
 /// # Safety
 /// `state` valid; `*state` null or a [`Saved`] from this FMU.
-unsafe fn store(state: *mut fmi2FMUstate, data: Data) {
+unsafe fn store(state: *mut fmi2FMUstate, saved: Saved) {
     // SAFETY: per the contract.
     unsafe {
         if (*state).is_null() {
-            *state = Box::into_raw(Box::new(Saved(data))) as fmi2FMUstate;
+            *state = Box::into_raw(Box::new(saved)) as fmi2FMUstate;
         } else {
-            (*(*state as *mut Saved)).0 = data;
+            *(*state as *mut Saved) = saved;
         }
     }
 }
@@ -667,7 +656,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) 
                     "fmi2SetFMUstate: FMUstate is a null pointer".into(),
                 ));
             }
-            i.data = (*(state as *const Saved)).0.clone();
+            i.slave.restore(&*(state as *const Saved))?;
             Ok(OK)
         })
     }
@@ -696,14 +685,14 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 
 /// # Safety
 /// `state` null or a saved state.
-unsafe fn saved<'a>(state: fmi2FMUstate, function: &str) -> Outcome<&'a Data> {
+unsafe fn saved<'a>(state: fmi2FMUstate, function: &str) -> Outcome<&'a Saved> {
     if state.is_null() {
         return Err(Failure::Error(format!(
             "{function}: FMUstate is a null pointer"
         )));
     }
     // SAFETY: per the contract.
-    Ok(unsafe { &(*(state as *const Saved)).0 })
+    Ok(unsafe { &*(state as *const Saved) })
 }
 
 /// Size of a serialized state.
@@ -718,17 +707,12 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        guard(
-            c,
-            "fmi2SerializedFMUstateSize",
-            state::ANY_BUT_FATAL,
-            |_| {
-                let data = saved(state, "fmi2SerializedFMUstateSize")?;
-                let out = slice_mut(size, 1, "fmi2SerializedFMUstateSize: size")?;
-                out[0] = snapshot::serialize(data, guid()).len();
-                Ok(OK)
-            },
-        )
+        guard(c, "fmi2SerializedFMUstateSize", state::ANY_BUT_FATAL, |i| {
+            let data = saved(state, "fmi2SerializedFMUstateSize")?;
+            let out = slice_mut(size, 1, "fmi2SerializedFMUstateSize: size")?;
+            out[0] = i.slave.serialize(data)?.len();
+            Ok(OK)
+        })
     }
 }
 
@@ -745,8 +729,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        guard(c, "fmi2SerializeFMUstate", state::ANY_BUT_FATAL, |_| {
-            let blob = snapshot::serialize(saved(state, "fmi2SerializeFMUstate")?, guid());
+        guard(c, "fmi2SerializeFMUstate", state::ANY_BUT_FATAL, |i| {
+            let blob = i.slave.serialize(saved(state, "fmi2SerializeFMUstate")?)?;
             if size != blob.len() {
                 return Err(Failure::Error(format!(
                     "fmi2SerializeFMUstate: size = {size} but the state takes {} bytes (fmi2SerializedFMUstateSize)",
@@ -777,7 +761,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        guard(c, "fmi2DeSerializeFMUstate", state::ANY_BUT_FATAL, |_| {
+        guard(c, "fmi2DeSerializeFMUstate", state::ANY_BUT_FATAL, |i| {
             let blob = slice(
                 bytes as *const u8,
                 size,
@@ -788,9 +772,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                     "fmi2DeSerializeFMUstate: FMUstate is a null pointer".into(),
                 ));
             }
-            let data = snapshot::deserialize(blob, guid())
-                .map_err(|e| Failure::Error(format!("fmi2DeSerializeFMUstate: {e}")))?;
-            store(state, data);
+            store(state, i.slave.deserialize(blob)?);
             Ok(OK)
         })
     }
@@ -841,7 +823,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
             let values = slice(value, nvr, "fmi2SetRealInputDerivatives: value")?;
             let changes: Vec<(u32, i32, f64)> =
                 (0..nvr).map(|k| (refs[k], orders[k], values[k])).collect();
-            i.set_input_derivatives(&changes)?;
+            i.slave.set_input_derivatives(&changes)?;
             Ok(OK)
         })
     }
@@ -884,7 +866,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     // SAFETY: per the contract.
     unsafe {
         guard(c, "fmi2DoStep", state::DO_STEP, |i| {
-            if let Some(event) = i.do_step(t, h)? {
+            if let Some(event) = i.slave.do_step(t, h)? {
                 i.logger.debug("logEvents", &event);
             }
             Ok(OK)
@@ -944,7 +926,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
                     "fmi2GetRealStatus: status kind {kind} is not available"
                 )));
             }
-            slice_mut(value, 1, "fmi2GetRealStatus: value")?[0] = i.data.time;
+            slice_mut(value, 1, "fmi2GetRealStatus: value")?[0] = i.slave.time();
             Ok(OK)
         })
     }

@@ -1,17 +1,22 @@
 //! # SwingKnee FMU: the FMI 2.0 Co-Simulation C API
 //!
-//! A `cdylib` with modelIdentifier `SwingKnee` that exports all 34 FMI 2.0
-//! common and Co-Simulation functions over `swingknee-model`, which holds all
-//! the physics. This crate owns the C boundary only:
+//! A `cdylib` that exports all 34 FMI 2.0 common and Co-Simulation functions
+//! over `swingknee-model`, which holds all the physics. It serves two models
+//! from one binary, packaged as two FMUs: `SwingKnee` (the knee) and
+//! `GaitSource` (the thigh and hip motion a gait model would give it);
+//! fmi2Instantiate picks the model by GUID ([`models`]). This crate owns the
+//! C boundary only:
 //!
-//! * [`variables`]: the variable table (value references, causality, units,
-//!   start values), the single source of truth for get/set and for
-//!   modelDescription.xml (written by `scripts/package` from the same table);
 //! * `exports`: the C functions, each behind one guard (null check, state
-//!   mask, `catch_unwind`, status mapping, logging);
-//! * `instance`, `settings`: an instance's values, checked parameters and
-//!   stepping; `state`: the FMI state machine; `snapshot`: the serialized FMU
-//!   state format; `logger`, `resources`, `ffi`.
+//!   mask, `catch_unwind`, status mapping, logging), over a [`slave::Slave`];
+//! * [`swingknee`], [`gaitsource`]: each model's variable table (the single
+//!   source of truth for its value references, get/set and
+//!   modelDescription.xml, written by `scripts/package` from the same table),
+//!   values, checked parameters and stepping;
+//! * shared by both: [`table`] (lookups and start values over a table),
+//!   `units`, `sources` (the built-in thigh motions), `state` (the FMI state
+//!   machine), `snapshot` (the serialized FMU state's frame), `logger`,
+//!   `resources`, `ffi`.
 //!
 //! No global mutable state: instances are independent and may be stepped in
 //! parallel threads (one thread per instance at a time, as FMI requires).
@@ -20,12 +25,14 @@
 
 pub mod exports;
 pub mod ffi;
-mod instance;
+pub mod gaitsource;
 mod logger;
+pub mod models;
 mod resources;
-mod settings;
+pub mod slave;
 mod snapshot;
+mod sources;
 mod state;
-pub mod variables;
-
-pub use exports::guid;
+pub mod swingknee;
+pub mod table;
+mod units;

@@ -9,13 +9,13 @@
 use std::ffi::CString;
 
 use crate::ffi::{self, fmi2ComponentEnvironment, fmi2Status, CallbackLogger};
-use crate::variables::LOG_CATEGORIES;
 
 /// Where and how an instance logs.
 pub struct Logger {
     callback: CallbackLogger,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
+    categories: &'static [(&'static str, &'static str)],
     enabled: Vec<bool>,
 }
 
@@ -25,18 +25,21 @@ pub struct Logger {
 unsafe impl Send for Logger {}
 
 impl Logger {
-    /// A logger for `instance_name`; `debug` switches every category on.
+    /// A logger for `instance_name` with the model's log `categories`;
+    /// `debug` switches every category on.
     pub fn new(
         callback: CallbackLogger,
         environment: fmi2ComponentEnvironment,
         instance_name: &str,
+        categories: &'static [(&'static str, &'static str)],
         debug: bool,
     ) -> Self {
         Self {
             callback,
             environment,
             instance_name: c_string(instance_name),
-            enabled: vec![debug; LOG_CATEGORIES.len()],
+            categories,
+            enabled: vec![debug; categories.len()],
         }
     }
 
@@ -45,7 +48,7 @@ impl Logger {
     pub fn set_categories(&mut self, on: bool, names: &[String]) -> Result<(), String> {
         let mut index = Vec::with_capacity(names.len());
         for name in names {
-            match LOG_CATEGORIES.iter().position(|(n, _)| n == name) {
+            match self.categories.iter().position(|(n, _)| n == name) {
                 Some(i) => index.push(i),
                 None => return Err(name.clone()),
             }
@@ -60,7 +63,7 @@ impl Logger {
 
     /// Whether a debug category is on.
     pub fn is_on(&self, category: &str) -> bool {
-        LOG_CATEGORIES
+        self.categories
             .iter()
             .position(|(n, _)| *n == category)
             .is_some_and(|i| self.enabled[i])

@@ -1,95 +1,36 @@
-//! The serialized FMU state: a versioned little-endian byte format.
+//! The frame of a serialized FMU state, shared by all models: a versioned
+//! little-endian byte format, with each model writing its own payload.
 //!
 //! Written by hand, not with serde + bincode, so that the bytes depend on this
-//! file alone (a dependency update cannot change them) and so that every field
+//! crate alone (a dependency update cannot change them) and so that every field
 //! is checked on the way in. Layout: magic `SKNEE\0FS`, format version (u32),
 //! the GUID (u32 length + bytes), the payload, and a CRC-32 of all that
 //! precedes it. A truncated, corrupted, foreign or future blob is refused.
-
-use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents, ThighInputs};
-
-use crate::instance::Data;
-use crate::settings::Values;
-use crate::state::State;
-use crate::variables::{N_BOOLEAN, N_INTEGER, N_REAL};
 
 const MAGIC: &[u8; 8] = b"SKNEE\0FS";
 /// The current format version.
 pub const VERSION: u32 = 1;
 
-/// Serializes `data` for the FMU whose GUID is `guid`.
-pub fn serialize(data: &Data, guid: &str) -> Vec<u8> {
+/// A blob for the FMU whose GUID is `guid`, with the payload `write` adds.
+pub fn frame(guid: &str, write: impl FnOnce(&mut Writer)) -> Vec<u8> {
     let mut w = Writer(Vec::with_capacity(512));
     w.0.extend_from_slice(MAGIC);
     w.u32(VERSION);
     w.u32(guid.len() as u32);
     w.0.extend_from_slice(guid.as_bytes());
-    w.u8(data.state as u8);
-    for v in [data.start_time, data.time] {
-        w.f64(v);
-    }
-    w.option(data.stop_time);
-    w.u32(N_REAL as u32);
-    data.values.reals.iter().for_each(|&v| w.f64(v));
-    w.u32(N_INTEGER as u32);
-    data.values.integers.iter().for_each(|&v| w.u32(v as u32));
-    w.u32(N_BOOLEAN as u32);
-    data.values.booleans.iter().for_each(|&v| w.u8(v as u8));
-    data.input_derivatives
-        .iter()
-        .flatten()
-        .for_each(|&v| w.f64(v));
-    w.u8(data.angle_derivatives_given as u8);
-    let samples = data.history.samples();
-    w.u8(samples.len() as u8);
-    for &(t, a) in samples {
-        w.f64(t);
-        w.f64(a);
-    }
-    match &data.swing {
-        None => w.u8(0),
-        Some(swing) => {
-            w.u8(1);
-            let (s, e) = (swing.state(), swing.events());
-            for v in [s.t, s.shank_angle, s.shank_angular_velocity] {
-                w.f64(v);
-            }
-            w.f64(e.max_flexion.0);
-            w.f64(e.max_flexion.1);
-            w.f64(e.peak_stop_force);
-            match e.full_extension {
-                None => w.u8(0),
-                Some(f) => {
-                    w.u8(1);
-                    for v in [f.t, f.shank_angular_velocity, f.knee_rate] {
-                        w.f64(v);
-                    }
-                }
-            }
-        }
-    }
-    match data.held {
-        None => w.u8(0),
-        Some(u) => {
-            w.u8(1);
-            for v in [
-                u.angle,
-                u.angular_velocity,
-                u.angular_acceleration,
-                u.hip_acceleration_x,
-                u.hip_acceleration_y,
-            ] {
-                w.f64(v);
-            }
-        }
-    }
+    write(&mut w);
     let crc = crc32fast::hash(&w.0);
     w.u32(crc);
     w.0
 }
 
-/// Reads a blob written by [`serialize`] for the same GUID.
-pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
+/// The payload of a blob written by [`frame`] for the same GUID, read by
+/// `read`, which must consume all of it.
+pub fn unframe<T>(
+    bytes: &[u8],
+    guid: &str,
+    read: impl FnOnce(&mut Reader) -> Result<T, String>,
+) -> Result<T, String> {
     if bytes.len() < MAGIC.len() + 8 || &bytes[..MAGIC.len()] != MAGIC {
         return Err("not a SwingKnee FMU state (bad magic bytes)".into());
     }
@@ -116,118 +57,48 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
             String::from_utf8_lossy(theirs)
         ));
     }
-    let state = State::from_code(r.u8()?).ok_or("unknown state code")?;
-    let (start_time, time) = (r.f64()?, r.f64()?);
-    let stop_time = r.option()?;
-    let mut values = Values::start();
-    r.count(N_REAL)?;
-    for v in values.reals.iter_mut() {
-        *v = r.f64()?;
-    }
-    r.count(N_INTEGER)?;
-    for v in values.integers.iter_mut() {
-        *v = r.u32()? as i32;
-    }
-    r.count(N_BOOLEAN)?;
-    for v in values.booleans.iter_mut() {
-        *v = r.u8()? != 0;
-    }
-    let mut input_derivatives = [[0.0; 2]; 5];
-    for v in input_derivatives.iter_mut().flatten() {
-        *v = r.f64()?;
-    }
-    let angle_derivatives_given = r.u8()? != 0;
-    let n = r.u8()? as usize;
-    if n > 3 {
-        return Err(format!("{n} history samples (at most 3)"));
-    }
-    let mut samples = Vec::with_capacity(n);
-    for _ in 0..n {
-        samples.push((r.f64()?, r.f64()?));
-    }
-    let settings = values.settings(start_time)?;
-    let swing = match r.u8()? {
-        0 => None,
-        1 => {
-            let state = ShankState {
-                t: r.f64()?,
-                shank_angle: r.f64()?,
-                shank_angular_velocity: r.f64()?,
-            };
-            let max_flexion = (r.f64()?, r.f64()?);
-            let peak_stop_force = r.f64()?;
-            let full_extension = match r.u8()? {
-                0 => None,
-                1 => Some(FullExtension {
-                    t: r.f64()?,
-                    shank_angular_velocity: r.f64()?,
-                    knee_rate: r.f64()?,
-                }),
-                other => return Err(format!("bad full-extension flag {other}")),
-            };
-            let mut swing =
-                swingknee_model::Swing::new(settings.config, state).map_err(|e| e.to_string())?;
-            swing.restore(
-                state,
-                SwingEvents {
-                    max_flexion,
-                    full_extension,
-                    peak_stop_force,
-                },
-            );
-            Some(swing)
-        }
-        other => return Err(format!("bad swing flag {other}")),
-    };
-    let held = match r.u8()? {
-        0 => None,
-        1 => Some(ThighInputs {
-            angle: r.f64()?,
-            angular_velocity: r.f64()?,
-            angular_acceleration: r.f64()?,
-            hip_acceleration_x: r.f64()?,
-            hip_acceleration_y: r.f64()?,
-        }),
-        other => return Err(format!("bad held-inputs flag {other}")),
-    };
+    let value = read(&mut r)?;
     if r.at != body.len() {
         return Err(format!("{} unexpected trailing bytes", body.len() - r.at));
     }
-    Ok(Data {
-        state,
-        values,
-        settings,
-        input_derivatives,
-        angle_derivatives_given,
-        history: AngleHistory::from_samples(&samples),
-        start_time,
-        stop_time,
-        time,
-        swing,
-        held,
-        outputs: None,
-    })
+    Ok(value)
 }
 
-struct Writer(Vec<u8>);
+/// Appends little-endian fields.
+pub struct Writer(Vec<u8>);
 
 impl Writer {
-    fn u8(&mut self, v: u8) {
+    /// A byte.
+    pub fn u8(&mut self, v: u8) {
         self.0.push(v);
     }
-    fn u32(&mut self, v: u32) {
+    /// A u32.
+    pub fn u32(&mut self, v: u32) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn f64(&mut self, v: f64) {
+    /// An f64.
+    pub fn f64(&mut self, v: f64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn option(&mut self, v: Option<f64>) {
+    /// A flag and a value (0 when absent).
+    pub fn option(&mut self, v: Option<f64>) {
         self.u8(v.is_some() as u8);
         self.f64(v.unwrap_or(0.0));
     }
+    /// A count and the values.
+    pub fn f64s(&mut self, values: &[f64]) {
+        self.u32(values.len() as u32);
+        values.iter().for_each(|&v| self.f64(v));
+    }
+    /// A count and the values.
+    pub fn i32s(&mut self, values: &[i32]) {
+        self.u32(values.len() as u32);
+        values.iter().for_each(|&v| self.u32(v as u32));
+    }
 }
 
-struct Reader<'a> {
+/// Reads what [`Writer`] wrote, checking lengths.
+pub struct Reader<'a> {
     bytes: &'a [u8],
     at: usize,
 }
@@ -240,20 +111,24 @@ impl Reader<'_> {
         self.at = end;
         Ok(out)
     }
-    fn u8(&mut self) -> Result<u8, String> {
+    /// A byte.
+    pub fn u8(&mut self) -> Result<u8, String> {
         Ok(self.take(1)?[0])
     }
-    fn u32(&mut self) -> Result<u32, String> {
+    /// A u32.
+    pub fn u32(&mut self) -> Result<u32, String> {
         Ok(u32::from_le_bytes(
             self.take(4)?.try_into().map_err(|_| "truncated")?,
         ))
     }
-    fn f64(&mut self) -> Result<f64, String> {
+    /// An f64.
+    pub fn f64(&mut self) -> Result<f64, String> {
         Ok(f64::from_le_bytes(
             self.take(8)?.try_into().map_err(|_| "truncated")?,
         ))
     }
-    fn option(&mut self) -> Result<Option<f64>, String> {
+    /// What [`Writer::option`] wrote.
+    pub fn option(&mut self) -> Result<Option<f64>, String> {
         let some = self.u8()? != 0;
         let v = self.f64()?;
         Ok(some.then_some(v))
@@ -266,51 +141,85 @@ impl Reader<'_> {
             Err(format!("{n} values where this FMU has {expected}"))
         }
     }
+    /// What [`Writer::f64s`] wrote, into `out` (whose length must match).
+    pub fn f64s(&mut self, out: &mut [f64]) -> Result<(), String> {
+        self.count(out.len())?;
+        for v in out.iter_mut() {
+            *v = self.f64()?;
+        }
+        Ok(())
+    }
+    /// What [`Writer::i32s`] wrote, into `out` (whose length must match).
+    pub fn i32s(&mut self, out: &mut [i32]) -> Result<(), String> {
+        self.count(out.len())?;
+        for v in out.iter_mut() {
+            *v = self.u32()? as i32;
+        }
+        Ok(())
+    }
+    /// A count that must be `expected` (for arrays of other types).
+    pub fn expect_count(&mut self, expected: usize) -> Result<(), String> {
+        self.count(expected)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn sample() -> Data {
-        let mut d = Data::initial();
-        d.state = State::StepComplete;
-        d.time = 0.1;
-        d.stop_time = Some(0.344);
-        d.history.push(0.099, 0.2);
-        d.history.push(0.1, 0.21);
-        d.swing = Some(swingknee_model::Swing::new(d.settings.config, d.settings.initial).unwrap());
-        d
+    fn blob() -> Vec<u8> {
+        frame("{guid}", |w| {
+            w.u8(3);
+            w.f64s(&[1.5, -2.0]);
+            w.option(Some(0.25));
+        })
+    }
+
+    fn read(r: &mut Reader) -> Result<(u8, [f64; 2], Option<f64>), String> {
+        let code = r.u8()?;
+        let mut values = [0.0; 2];
+        r.f64s(&mut values)?;
+        Ok((code, values, r.option()?))
     }
 
     #[test]
     fn round_trips() {
-        let d = sample();
-        let bytes = serialize(&d, "{guid}");
-        assert_eq!(deserialize(&bytes, "{guid}").unwrap(), d);
+        assert_eq!(
+            unframe(&blob(), "{guid}", read).unwrap(),
+            (3, [1.5, -2.0], Some(0.25))
+        );
     }
 
     #[test]
-    fn refuses_damaged_or_foreign_blobs() {
-        let bytes = serialize(&sample(), "{guid}");
-        assert!(deserialize(&bytes, "{other}")
+    fn refuses_damaged_foreign_future_or_padded_blobs() {
+        let bytes = blob();
+        assert!(unframe(&bytes, "{other}", read)
             .unwrap_err()
             .contains("another FMU"));
         for cut in [0, 5, 20, bytes.len() - 1] {
             assert!(
-                deserialize(&bytes[..cut], "{guid}").is_err(),
+                unframe(&bytes[..cut], "{guid}", read).is_err(),
                 "cut at {cut}"
             );
         }
-        for i in (0..bytes.len()).step_by(7) {
+        for i in 0..bytes.len() {
             let mut b = bytes.clone();
             b[i] ^= 0x40;
-            assert!(deserialize(&b, "{guid}").is_err(), "flipped byte {i}");
+            assert!(unframe(&b, "{guid}", read).is_err(), "flipped byte {i}");
         }
         let mut future = bytes.clone();
         future[8] = 2;
-        assert!(deserialize(&future, "{guid}")
+        assert!(unframe(&future, "{guid}", read)
             .unwrap_err()
             .contains("version 2"));
+        let padded = frame("{guid}", |w| {
+            w.u8(3);
+            w.f64s(&[1.5, -2.0]);
+            w.option(Some(0.25));
+            w.u8(0);
+        });
+        assert!(unframe(&padded, "{guid}", read)
+            .unwrap_err()
+            .contains("trailing"));
     }
 }

@@ -5,7 +5,8 @@ use std::ffi::{c_char, CString};
 
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
-use swingknee_fmu::variables::vr;
+use swingknee_fmu::swingknee::guid;
+use swingknee_fmu::swingknee::variables::vr;
 use swingknee_model::{simulate, GaitTable, SwingConfig};
 
 mod common;
@@ -153,7 +154,9 @@ fn a_bad_guid_or_type_gives_no_instance() {
         )
         .is_null());
     }
-    assert!(messages().iter().any(|m| m.contains("does not match")));
+    assert!(messages()
+        .iter()
+        .any(|m| m.contains("is none of this binary")));
     assert!(messages()
         .iter()
         .any(|m| m.contains("Co-Simulation (1) only")));

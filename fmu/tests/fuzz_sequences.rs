@@ -21,6 +21,7 @@ use proptest::test_runner::{Config, TestRunner};
 use common::*;
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
+use swingknee_fmu::swingknee::guid;
 
 // ---------------------------------------------------------------- the reference model
 
@@ -140,7 +141,7 @@ impl Value {
 }
 
 fn start(vr: u32) -> f64 {
-    swingknee_fmu::variables::real_starts()
+    swingknee_fmu::swingknee::variables::real_starts()
         .get(vr as usize)
         .copied()
         .unwrap_or(1.0)

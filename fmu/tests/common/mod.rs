@@ -7,7 +7,8 @@ use std::ffi::{c_char, CStr, CString};
 
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
-use swingknee_fmu::variables::vr;
+use swingknee_fmu::swingknee::guid;
+use swingknee_fmu::swingknee::variables::vr;
 
 thread_local! {
     /// (status, message) of every message logged on this thread.
@@ -81,9 +82,14 @@ pub struct Fmu(pub fmi2Component);
 unsafe impl Send for Fmu {}
 
 impl Fmu {
-    /// A Co-Simulation instance with the embedded gait data and the recording
-    /// logger (`log` false: no logger at all).
+    /// A SwingKnee Co-Simulation instance with the embedded gait data and
+    /// the recording logger (`log` false: no logger at all).
     pub fn new(log: bool) -> Self {
+        Self::of(guid(), log)
+    }
+
+    /// An instance of the model whose GUID is `guid`, as [`Fmu::new`].
+    pub fn of(guid: &str, log: bool) -> Self {
         let callbacks = CallbackFunctions {
             logger: if log { logger() } else { None },
             allocate_memory: None,
@@ -92,7 +98,7 @@ impl Fmu {
             component_environment: std::ptr::null_mut(),
         };
         let name = CString::new("hard").unwrap();
-        let guid = CString::new(guid()).unwrap();
+        let guid = CString::new(guid).unwrap();
         // SAFETY: valid strings and callbacks.
         let c = unsafe {
             fmi2Instantiate(

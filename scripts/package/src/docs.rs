@@ -1,6 +1,7 @@
-//! `documentation/index.html`: the committed template `templates/index.html` with the
-//! parts that describe the interface generated from the variable table, so that the
-//! documentation cannot drift from the binary either.
+//! `documentation/index.html`: a committed template (`templates/index.html` for
+//! SwingKnee, `templates/gaitsource.html` for GaitSource, both styled by
+//! `templates/style.css`) with the parts that describe the interface generated from
+//! the variable table, so that the documentation cannot drift from the binary either.
 //!
 //! The template holds the prose; it refers to generated parts by `{{name}}`
 //! placeholders (see [`PLACEHOLDERS`]). An unknown or unclosed placeholder is an error,
@@ -12,8 +13,12 @@ use swingknee_xml::{ModelSpec, VariableKind, VariableSpec};
 
 use crate::PackageError;
 
-/// The committed template.
+/// SwingKnee's template.
 pub const TEMPLATE: &str = include_str!("../templates/index.html");
+/// GaitSource's template.
+pub const GAIT_SOURCE_TEMPLATE: &str = include_str!("../templates/gaitsource.html");
+/// The style sheet both templates include.
+pub const STYLE: &str = include_str!("../templates/style.css");
 
 /// The placeholders a template may use, and what each becomes.
 pub const PLACEHOLDERS: &[(&str, &str)] = &[
@@ -33,11 +38,21 @@ pub const PLACEHOLDERS: &[(&str, &str)] = &[
         "the Co-Simulation capability flags, as a list",
     ),
     ("log_categories", "the log categories, as a list"),
+    ("style", "the shared style sheet, templates/style.css"),
 ];
 
-/// The documentation page of `spec` from [`TEMPLATE`].
+/// The documentation page of `spec` from its model's template.
 pub fn index_html(spec: &ModelSpec) -> Result<String, PackageError> {
-    render(TEMPLATE, spec)
+    let template = match spec.model_identifier {
+        "SwingKnee" => TEMPLATE,
+        "GaitSource" => GAIT_SOURCE_TEMPLATE,
+        other => {
+            return Err(PackageError::Template(format!(
+                "no documentation template for model {other}"
+            )))
+        }
+    };
+    render(template, spec)
 }
 
 /// Fills the placeholders of `template` from `spec`.
@@ -74,6 +89,7 @@ fn fill(name: &str, spec: &ModelSpec) -> Result<String, PackageError> {
         "variables" => variables_table(spec),
         "capabilities" => capabilities(spec),
         "log_categories" => log_categories(spec),
+        "style" => STYLE.trim_end().to_owned(),
         other => {
             let known: Vec<&str> = PLACEHOLDERS.iter().map(|(n, _)| *n).collect();
             return Err(PackageError::Template(format!(
@@ -301,7 +317,7 @@ fn log_categories(spec: &ModelSpec) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use swingknee_fmu::variables::MODEL;
+    use swingknee_fmu::swingknee::variables::MODEL;
 
     #[test]
     fn every_placeholder_fills_and_unknown_ones_are_errors() {

@@ -1,11 +1,11 @@
-//! # swingknee-package: writes `SwingKnee.fmu`
+//! # swingknee-package: writes `SwingKnee.fmu`, `GaitSource.fmu` and the SSP package
 //!
 //! An FMI 2.0 FMU is a zip archive with a fixed layout (FMI 2.0 section 2.3). This
 //! crate assembles it from things that cannot drift from the binary:
 //!
 //! | Entry | From |
 //! |---|---|
-//! | `modelDescription.xml` | generated from the FMU's variable table ([`swingknee_fmu::variables::MODEL`]) by `swingknee-xml` |
+//! | `modelDescription.xml` | generated from the FMU's variable table ([`swingknee_fmu::swingknee::variables::MODEL`]) by `swingknee-xml` |
 //! | `binaries/linux64/<modelIdentifier>.so` | the FMU crate's cdylib, copied unchanged |
 //! | `resources/winter_swing.csv` | the Winter data the model crate embeds (`model/data/`) |
 //! | `resources/PROVENANCE.md` | `model/data/PROVENANCE.md` |
@@ -14,11 +14,14 @@
 //! Every entry is deflate-compressed, named with forward slashes, and stamped with the
 //! zip epoch (1980-01-01), so the same inputs give the same bytes.
 //!
-//! The binary `package-fmu` is the command-line front end (`scripts/build-fmu` runs it).
+//! [`ssp`] packs a system structure (`systems/SystemStructure.ssd`) with the FMUs it
+//! names into an SSP 1.0 package. The binaries `package-fmu` and `package-ssp` are the
+//! command-line front ends (`scripts/build-fmu` runs both).
 
 #![forbid(unsafe_code)]
 
 pub mod docs;
+pub mod ssp;
 
 use std::fs;
 use std::io::{Seek, Write};
@@ -87,6 +90,17 @@ pub enum PackageError {
     /// The documentation template is malformed (an unknown or unclosed placeholder).
     #[error("documentation template: {0}")]
     Template(String),
+    /// An SSP input file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The system structure does not fit the FMUs given for it.
+    #[error("SSP package: {0}")]
+    Ssp(String),
 }
 
 /// One file of the archive.
@@ -164,7 +178,13 @@ pub fn write_fmu(spec: &ModelSpec, library: &Path, out: &Path) -> Result<(), Pac
         path: library.to_owned(),
         source,
     })?;
-    let entries = entries(spec, bytes, library)?;
+    write_zip(&entries(spec, bytes, library)?, out)
+}
+
+/// Writes `entries` as a zip archive to `out`: folders created as needed, written to
+/// a temporary file beside `out` and renamed, so a failed run leaves no half-written
+/// archive.
+pub fn write_zip(entries: &[Entry], out: &Path) -> Result<(), PackageError> {
     let write_error = |path: &Path| {
         let path = path.to_owned();
         move |source| PackageError::Write { path, source }
@@ -176,7 +196,7 @@ pub fn write_fmu(spec: &ModelSpec, library: &Path, out: &Path) -> Result<(), Pac
     partial.push(".partial");
     let partial = PathBuf::from(partial);
     let file = fs::File::create(&partial).map_err(write_error(&partial))?;
-    let result = write_archive(&entries, file)
+    let result = write_archive(entries, file)
         .and_then(|file| file.sync_all().map_err(write_error(&partial)))
         .and_then(|()| fs::rename(&partial, out).map_err(write_error(out)));
     if result.is_err() {
@@ -190,7 +210,7 @@ pub fn write_fmu(spec: &ModelSpec, library: &Path, out: &Path) -> Result<(), Pac
 mod tests {
     use super::*;
     use std::io::{Cursor, Read};
-    use swingknee_fmu::variables::MODEL;
+    use swingknee_fmu::swingknee::variables::MODEL;
     use zip::ZipArchive;
 
     /// A stand-in for the cdylib: ELF magic and some bytes.

@@ -1,7 +1,8 @@
-//! `package-fmu`: writes `SwingKnee.fmu` from the FMU crate's shared library.
+//! `package-fmu`: writes `SwingKnee.fmu` or `GaitSource.fmu` from the FMU crate's
+//! shared library (which serves both models).
 //!
 //! ```text
-//! cargo run --release -p swingknee-package -- \
+//! cargo run --release -p swingknee-package -- --model SwingKnee \
 //!     --library target/release/libswingknee_fmu.so --out target/fmu/SwingKnee.fmu
 //! ```
 //!
@@ -11,16 +12,19 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::Parser;
-use swingknee_fmu::variables::MODEL;
+use swingknee_fmu::models::{self, MODELS};
 
-/// Packs the SwingKnee FMI 2.0 Co-Simulation FMU: modelDescription.xml and
-/// documentation/index.html generated from the FMU's variable table, the shared
+/// Packs an FMI 2.0 Co-Simulation FMU of the SwingKnee project: modelDescription.xml
+/// and documentation/index.html generated from the model's variable table, the shared
 /// library, and the Winter data with its provenance.
 #[derive(Debug, Parser)]
 #[command(name = "package-fmu", version)]
 struct Cli {
+    /// Which model: SwingKnee or GaitSource (its modelIdentifier).
+    #[arg(long, default_value = "SwingKnee", value_parser = model_identifier)]
+    model: String,
     /// The FMU crate's cdylib (`cargo build --release -p swingknee-fmu` writes
-    /// target/release/libswingknee_fmu.so); stored as binaries/linux64/SwingKnee.so.
+    /// target/release/libswingknee_fmu.so); stored as binaries/linux64/<model>.so.
     #[arg(long, value_name = "PATH")]
     library: PathBuf,
     /// The .fmu to write (folders are created; an existing file is replaced).
@@ -30,8 +34,23 @@ struct Cli {
 
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
-    swingknee_package::write_fmu(&MODEL, &cli.library, &cli.out)
+    let model = models::by_identifier(&cli.model).expect("checked by the parser");
+    swingknee_package::write_fmu(model.spec, &cli.library, &cli.out)
         .with_context(|| format!("packaging {}", cli.out.display()))?;
     println!("{}", cli.out.display());
     Ok(())
+}
+
+/// Accepts the modelIdentifier of a model this library serves.
+fn model_identifier(name: &str) -> Result<String, String> {
+    match models::by_identifier(name) {
+        Some(_) => Ok(name.to_owned()),
+        None => {
+            let known: Vec<&str> = MODELS.iter().map(|m| m.spec.model_identifier).collect();
+            Err(format!(
+                "unknown model {name:?}: use one of {}",
+                known.join(", ")
+            ))
+        }
+    }
 }

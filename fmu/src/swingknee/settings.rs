@@ -1,25 +1,23 @@
 //! From the variables' values to the model's configuration, with the physical
 //! range checks: the one place that knows what each parameter means.
 
+use super::variables::{N_BOOLEAN, N_INTEGER, N_REAL, VARIABLES};
+use crate::slot;
+use crate::sources::Builtin;
+use crate::table;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
     Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
     SwingConfig,
 };
-use swingknee_xml::{BaseType, VariableKind};
-
-use crate::slot;
-use crate::variables::{MODEL, N_BOOLEAN, N_INTEGER, N_REAL};
 
 /// Where the thigh motion comes from (`thigh_source`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ThighSource {
     /// The five inputs.
     Inputs,
-    /// Winter's samples, splined.
-    Winter,
-    /// Eq. (7) fitted to Winter's samples.
-    Harmonic,
+    /// A built-in motion.
+    Builtin(Builtin),
 }
 
 /// How the thigh's velocity and acceleration are obtained (`thigh_derivatives`).
@@ -65,9 +63,9 @@ impl Values {
     /// The table's start values.
     pub fn start() -> Self {
         Self {
-            reals: crate::variables::real_starts(),
-            integers: crate::variables::integer_starts(),
-            booleans: crate::variables::boolean_starts(),
+            reals: table::real_starts(VARIABLES),
+            integers: table::integer_starts(VARIABLES),
+            booleans: table::boolean_starts(VARIABLES),
         }
     }
 
@@ -152,8 +150,8 @@ impl Values {
         }
         let source = match self.integers[SOURCE] {
             1 => ThighSource::Inputs,
-            2 => ThighSource::Winter,
-            _ => ThighSource::Harmonic,
+            2 => ThighSource::Builtin(Builtin::Winter),
+            _ => ThighSource::Builtin(Builtin::Harmonic),
         };
         let derivatives = match self.integers[DERIVATIVES] {
             1 => DerivativeMode::Inputs,
@@ -173,23 +171,6 @@ impl Values {
             },
         })
     }
-}
-
-/// Checks that a selector's value is within its declared min and max.
-pub fn check_selector(value_reference: u32, value: i32) -> Result<(), String> {
-    let Some(spec) = MODEL.variable(BaseType::Integer, value_reference) else {
-        return Err(format!("unknown Integer value reference {value_reference}"));
-    };
-    if let VariableKind::Integer { min, max, .. } = spec.kind {
-        let (lo, hi) = (min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX));
-        if !(lo..=hi).contains(&value) {
-            return Err(format!(
-                "{} = {value} is invalid: must be from {lo} to {hi} ({})",
-                spec.name, spec.description
-            ));
-        }
-    }
-    Ok(())
 }
 
 const DAMPER: usize = slot!("damper");
@@ -218,8 +199,10 @@ mod tests {
             v.settings(0.0).unwrap_err(),
             "m2 = -1 is invalid: must be finite and > 0"
         );
-        assert!(check_selector(slot!("damper") as u32, 3)
-            .unwrap_err()
-            .contains("damper = 3 is invalid"));
+        assert!(
+            table::check_integer(&super::super::variables::MODEL, slot!("damper") as u32, 3)
+                .unwrap_err()
+                .contains("damper = 3 is invalid")
+        );
     }
 }

@@ -9,75 +9,15 @@
 //! Booleans); `tests` check this.
 
 use swingknee_xml::{
-    BaseType, BaseUnitExponents, Causality, CoSimulationCapabilities, DefaultExperimentSpec,
-    DisplayUnitSpec, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec,
+    BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec,
+    Variability, VariableKind, VariableSpec,
 };
 
+use crate::table::{self, real, selector};
+use crate::units;
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP};
-
-// One table row per call keeps the table readable; the arguments are the
-// columns of the table.
-#[allow(clippy::too_many_arguments)]
-const fn real(
-    name: &'static str,
-    value_reference: u32,
-    causality: Causality,
-    variability: Variability,
-    unit: Option<&'static str>,
-    start: Option<f64>,
-    min: Option<f64>,
-    description: &'static str,
-) -> VariableSpec {
-    let display_unit = match unit {
-        Some(u) if str_eq(u, "rad") => Some("deg"),
-        Some(u) if str_eq(u, "rad/s") => Some("deg/s"),
-        Some(u) if str_eq(u, "rad/s2") => Some("deg/s2"),
-        _ => None,
-    };
-    VariableSpec {
-        name,
-        value_reference,
-        description,
-        causality,
-        variability,
-        initial: None,
-        kind: VariableKind::Real {
-            unit,
-            display_unit,
-            start,
-            min,
-            max: None,
-        },
-    }
-}
-
-/// A selector parameter. Declared as an Integer with min/max rather than an
-/// Enumeration: OSP's libcosim (libcosimpy 0.0.6) ignores FMI 2.0
-/// Enumeration variables, so an enumeration could not be set there. The
-/// values and their meaning are in the description.
-const fn selector(
-    name: &'static str,
-    value_reference: u32,
-    start: i32,
-    max: i32,
-    description: &'static str,
-) -> VariableSpec {
-    VariableSpec {
-        name,
-        value_reference,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        kind: VariableKind::Integer {
-            start: Some(start),
-            min: Some(1),
-            max: Some(max),
-        },
-    }
-}
 
 use Causality::{Input, Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};
@@ -149,72 +89,21 @@ pub const VARIABLES: &[VariableSpec] = &[
     },
 ];
 
-const fn rad_base(rad: i32, s: i32) -> BaseUnitExponents {
-    BaseUnitExponents {
-        s,
-        rad,
-        ..BaseUnitExponents::ONE
-    }
-}
-
-const fn si(kg: i32, m: i32, s: i32) -> BaseUnitExponents {
-    BaseUnitExponents {
-        kg,
-        m,
-        s,
-        ..BaseUnitExponents::ONE
-    }
-}
-
-const DEG: f64 = 180.0 / std::f64::consts::PI;
-
-const fn unit(name: &'static str, base: BaseUnitExponents) -> UnitSpec {
-    UnitSpec {
-        name,
-        base,
-        display_units: &[],
-    }
-}
-
 /// Units: SI, angles in rad with deg display units.
 pub const UNITS: &[UnitSpec] = &[
-    UnitSpec {
-        name: "rad",
-        base: rad_base(1, 0),
-        display_units: &[DisplayUnitSpec {
-            name: "deg",
-            factor: DEG,
-            offset: 0.0,
-        }],
-    },
-    UnitSpec {
-        name: "rad/s",
-        base: rad_base(1, -1),
-        display_units: &[DisplayUnitSpec {
-            name: "deg/s",
-            factor: DEG,
-            offset: 0.0,
-        }],
-    },
-    UnitSpec {
-        name: "rad/s2",
-        base: rad_base(1, -2),
-        display_units: &[DisplayUnitSpec {
-            name: "deg/s2",
-            factor: DEG,
-            offset: 0.0,
-        }],
-    },
-    unit("m", si(0, 1, 0)),
-    unit("m/s", si(0, 1, -1)),
-    unit("m/s2", si(0, 1, -2)),
-    unit("s", si(0, 0, 1)),
-    unit("kg", si(1, 0, 0)),
-    unit("kg.m2", si(1, 2, 0)),
-    unit("N", si(1, 1, -2)),
-    unit("N.m", si(1, 2, -2)),
-    unit("N/m", si(1, 0, -2)),
-    unit("N.s/m", si(1, 0, -1)),
+    units::RAD,
+    units::RAD_PER_S,
+    units::RAD_PER_S2,
+    units::M,
+    units::M_PER_S,
+    units::M_PER_S2,
+    units::S,
+    units::KG,
+    units::KG_M2,
+    units::N,
+    units::N_M,
+    units::N_PER_M,
+    units::N_S_PER_M,
 ];
 
 /// Log categories (FMI 2.0 recommended names plus `logCalls`).
@@ -283,76 +172,29 @@ pub static MODEL: ModelSpec = ModelSpec {
     ],
 };
 
-const fn str_eq(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
-}
-
-/// The array index (= value reference) of the variable called `name`,
-/// evaluated at compile time: `slot!("c_o")`.
+/// The array index (= value reference) of the SwingKnee variable called
+/// `name`, evaluated at compile time: `slot!("c_o")`.
 #[macro_export]
 macro_rules! slot {
     ($name:literal) => {
-        const { $crate::variables::vr($name) as usize }
+        const { $crate::swingknee::variables::vr($name) as usize }
     };
 }
 
 /// The value reference of the variable called `name` (compile-time lookup:
 /// use it in `const` items so that an unknown name fails the build).
 pub const fn vr(name: &str) -> u32 {
-    let mut i = 0;
-    while i < VARIABLES.len() {
-        if str_eq(VARIABLES[i].name, name) {
-            return VARIABLES[i].value_reference;
-        }
-        i += 1;
-    }
-    panic!("no variable of that name in the table");
-}
-
-const fn count(base: BaseType) -> usize {
-    let mut n = 0;
-    let mut i = 0;
-    while i < VARIABLES.len() {
-        if VARIABLES[i].kind.base_type() as u8 == base as u8 {
-            n += 1;
-        }
-        i += 1;
-    }
-    n
+    table::vr_in(VARIABLES, name)
 }
 
 /// Number of Real variables (their value references are 0..N_REAL).
-pub const N_REAL: usize = count(BaseType::Real);
+pub const N_REAL: usize = table::count(VARIABLES, BaseType::Real);
 /// Number of Integer and Enumeration variables.
-pub const N_INTEGER: usize = count(BaseType::Integer);
+pub const N_INTEGER: usize = table::count(VARIABLES, BaseType::Integer);
 /// Number of Boolean variables.
-pub const N_BOOLEAN: usize = count(BaseType::Boolean);
+pub const N_BOOLEAN: usize = table::count(VARIABLES, BaseType::Boolean);
 
-/// For each Real value reference, the index of its row in [`VARIABLES`]
-/// (built at compile time), so that fmi2Get/SetReal find a variable without
-/// searching the table.
-const REAL_ROWS: [usize; N_REAL] = {
-    let mut rows = [usize::MAX; N_REAL];
-    let mut i = 0;
-    while i < VARIABLES.len() {
-        if let VariableKind::Real { .. } = VARIABLES[i].kind {
-            rows[VARIABLES[i].value_reference as usize] = i;
-        }
-        i += 1;
-    }
-    rows
-};
+const REAL_ROWS: [usize; N_REAL] = table::real_rows(VARIABLES);
 
 /// The Real variable with value reference `vr`, if any.
 #[inline]
@@ -360,40 +202,9 @@ pub fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
     REAL_ROWS.get(vr as usize).map(|&row| &VARIABLES[row])
 }
 
-/// Start values of one base type, indexed by value reference.
+/// Real start values, indexed by value reference.
 pub fn real_starts() -> [f64; N_REAL] {
-    let mut out = [0.0; N_REAL];
-    for v in VARIABLES {
-        if let VariableKind::Real { start, .. } = v.kind {
-            out[v.value_reference as usize] = start.unwrap_or(0.0);
-        }
-    }
-    out
-}
-
-/// Integer and Enumeration start values, indexed by value reference.
-pub fn integer_starts() -> [i32; N_INTEGER] {
-    let mut out = [0; N_INTEGER];
-    for v in VARIABLES {
-        match v.kind {
-            VariableKind::Integer { start, .. } | VariableKind::Enumeration { start, .. } => {
-                out[v.value_reference as usize] = start.unwrap_or(0)
-            }
-            _ => {}
-        }
-    }
-    out
-}
-
-/// Boolean start values, indexed by value reference.
-pub fn boolean_starts() -> [bool; N_BOOLEAN] {
-    let mut out = [false; N_BOOLEAN];
-    for v in VARIABLES {
-        if let VariableKind::Boolean { start } = v.kind {
-            out[v.value_reference as usize] = start.unwrap_or(false);
-        }
-    }
-    out
+    table::real_starts(VARIABLES)
 }
 
 #[cfg(test)]
@@ -415,15 +226,7 @@ mod tests {
 
     #[test]
     fn value_references_are_contiguous_per_base_type() {
-        for (base, n) in [
-            (BaseType::Real, N_REAL),
-            (BaseType::Integer, N_INTEGER),
-            (BaseType::Boolean, N_BOOLEAN),
-        ] {
-            for vr in 0..n as u32 {
-                assert!(MODEL.variable(base, vr).is_some(), "{base:?} {vr} missing");
-            }
-        }
+        table::check_contiguous(&MODEL);
     }
 
     #[test]

@@ -1,34 +1,31 @@
-//! One FMU instance: its values, its swing and what a step needs. No FFI here;
-//! `exports` turns these results into statuses and log messages.
+//! The SwingKnee model as a [`Slave`]: an instance's values, its swing and
+//! what a step needs. No FFI here; `exports` turns these results into
+//! statuses and log messages.
 
+pub mod settings;
+mod snapshot;
+pub mod variables;
+
+use std::sync::OnceLock;
 use swingknee_model::loads::{limb_loads, LimbLoads};
 use swingknee_model::{
-    winter_harmonic, AngleHistory, ExtrapolatedInputs, GaitTable, HarmonicThigh, KneeLoads,
-    SampledThigh, Scaled, ShankState, Swing, ThighInputs, ThighMotion,
+    AngleHistory, ExtrapolatedInputs, GaitTable, KneeLoads, ShankState, Swing, ThighInputs,
+    ThighMotion,
 };
-use swingknee_xml::{BaseType, Causality, Variability};
 
-use crate::logger::Logger;
-use crate::settings::{check_selector, DerivativeMode, Settings, ThighSource, Values};
+use swingknee_xml::{BaseType, Causality};
+
+use crate::slave::{apply_changes, check_step, error, Failure, Outcome, Saved, Slave};
 use crate::slot;
+use crate::sources::{BuiltinMotion, Sources};
 use crate::state::State;
-use crate::variables::MODEL;
+use settings::{DerivativeMode, Settings, ThighSource, Values};
+use variables::MODEL;
 
-/// A failed call: the status to return and the message to log.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Failure {
-    /// fmi2Discard: the step could not be completed; the instance is
-    /// unchanged and may be restored or stepped differently.
-    Discard(String),
-    /// fmi2Error: the call was refused; nothing was changed by it.
-    Error(String),
-}
-
-/// Result of an instance operation.
-pub type Outcome<T = ()> = Result<T, Failure>;
-
-fn error<T>(message: impl Into<String>) -> Outcome<T> {
-    Err(Failure::Error(message.into()))
+/// The GUID of SwingKnee's interface (a hash of its variable table).
+pub fn guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(|| swingknee_xml::guid(&MODEL))
 }
 
 /// The most RK4 substeps one fmi2DoStep may take (about a second of work; a
@@ -63,23 +60,6 @@ const INPUTS: [usize; 5] = [
     slot!("hip_acceleration_x"),
     slot!("hip_acceleration_y"),
 ];
-
-/// The thigh motions built into the FMU, from its resources.
-pub struct Sources {
-    winter: SampledThigh,
-    harmonic: HarmonicThigh<SampledThigh>,
-}
-
-impl Sources {
-    /// Splines and Eq. (7) fit of a gait table.
-    pub fn new(gait: &GaitTable) -> Result<Self, String> {
-        let err = |e: swingknee_model::ModelError| e.to_string();
-        Ok(Self {
-            winter: gait.thigh().map_err(err)?,
-            harmonic: winter_harmonic(gait).map_err(err)?,
-        })
-    }
-}
 
 /// Everything that fmi2GetFMUstate saves and fmi2Reset restores.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,29 +117,25 @@ impl Data {
     }
 }
 
-/// An FMU instance.
-pub struct Instance {
-    /// Logging to the master.
-    pub logger: Logger,
+/// A SwingKnee instance.
+pub struct SwingKnee {
     /// Built-in thigh motions.
-    pub sources: Sources,
+    sources: Sources,
     /// The saved-and-restored part.
-    pub data: Data,
+    data: Data,
 }
 
 /// The thigh motion for one step or one instant.
 enum Motion<'a> {
     Inputs(ExtrapolatedInputs),
-    Winter(Scaled<&'a SampledThigh>),
-    Harmonic(Scaled<&'a HarmonicThigh<SampledThigh>>),
+    Builtin(BuiltinMotion<'a>),
 }
 
 impl ThighMotion for Motion<'_> {
     fn at(&self, t: f64) -> ThighInputs {
         match self {
             Motion::Inputs(m) => m.at(t),
-            Motion::Winter(m) => m.at(t),
-            Motion::Harmonic(m) => m.at(t),
+            Motion::Builtin(m) => m.at(t),
         }
     }
 }
@@ -172,16 +148,9 @@ fn motion<'a>(sources: &'a Sources, data: &Data, history: &AngleHistory) -> Moti
     let s = &d.settings;
 
     match s.source {
-        ThighSource::Winter => Motion::Winter(Scaled {
-            inner: &sources.winter,
-            amplitude: s.amplitude,
-            frequency: s.frequency,
-        }),
-        ThighSource::Harmonic => Motion::Harmonic(Scaled {
-            inner: &sources.harmonic,
-            amplitude: s.amplitude,
-            frequency: s.frequency,
-        }),
+        ThighSource::Builtin(which) => {
+            Motion::Builtin(sources.motion(which, s.amplitude, s.frequency))
+        }
         ThighSource::Inputs => {
             let v = |i: usize| d.values.reals[INPUTS[i]];
             let der = &d.input_derivatives;
@@ -226,7 +195,15 @@ fn motion<'a>(sources: &'a Sources, data: &Data, history: &AngleHistory) -> Moti
     }
 }
 
-impl Instance {
+impl SwingKnee {
+    /// A new instance with the built-in sources from `gait`.
+    pub fn new(gait: &GaitTable) -> Result<Self, String> {
+        Ok(Self {
+            sources: Sources::new(gait)?,
+            data: Data::initial(),
+        })
+    }
+
     /// The motion implied by the settings, the inputs and their derivatives
     /// at the current communication point (`history` includes its angle).
     fn motion(&self, history: &AngleHistory) -> Motion<'_> {
@@ -240,7 +217,7 @@ impl Instance {
     }
 
     /// The loads at the current communication point.
-    pub fn loads(&self) -> LimbLoads {
+    fn loads(&self) -> LimbLoads {
         let d = &self.data;
         let state = d.swing.as_ref().map_or(
             ShankState {
@@ -264,8 +241,8 @@ impl Instance {
 
     /// The value of a Real variable; `cache` holds what one fmi2GetReal call
     /// has computed so far.
-    pub fn get_real(&self, value_reference: u32, cache: &mut OutputCache) -> Outcome<f64> {
-        let Some(spec) = crate::variables::real_variable(value_reference) else {
+    fn get_real(&self, value_reference: u32, cache: &mut OutputCache) -> Outcome<f64> {
+        let Some(spec) = variables::real_variable(value_reference) else {
             return error(format!(
                 "fmi2GetReal: unknown value reference {value_reference}"
             ));
@@ -312,69 +289,75 @@ impl Instance {
         Ok(value)
     }
 
-    /// Whether `spec` may be set in the current state (FMI 2.0 section 4.2.4).
-    fn check_settable(&self, spec: &swingknee_xml::VariableSpec, function: &str) -> Outcome {
-        let state = self.data.state;
-        let ok = match (spec.causality, spec.variability) {
-            (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => matches!(
-                state,
-                State::Instantiated | State::InitializationMode | State::StepComplete
-            ),
-            (Causality::Parameter, Variability::Fixed) => {
-                matches!(state, State::Instantiated | State::InitializationMode)
-            }
-            _ => false,
-        };
-        if ok {
-            Ok(())
-        } else {
-            error(format!(
-                "{function}: {} ({} {}) cannot be set in state {state:?}",
-                spec.name,
-                spec.causality.as_str(),
-                spec.variability.as_str()
-            ))
-        }
+    /// fmi2ExitInitializationMode: the swing starts.
+    fn start_swing(&mut self) -> Outcome {
+        let d = &mut self.data;
+        let settings = d.values.settings(d.start_time).map_err(Failure::Error)?;
+        let swing = Swing::new(settings.config, settings.initial)
+            .map_err(|e| Failure::Error(e.to_string()))?;
+        d.settings = settings;
+        d.swing = Some(swing);
+        d.time = d.start_time;
+        Ok(())
     }
+}
 
-    /// Sets values all-or-nothing: checks every reference, state, value and
-    /// the resulting parameter set before changing anything.
-    pub fn set_values(
-        &mut self,
-        function: &str,
-        base: BaseType,
-        changes: &[(u32, f64)],
-    ) -> Outcome {
-        let mut values = self.data.values;
-        let mut parameters_changed = false;
-        let mut inputs_changed = false;
-        for &(vr, value) in changes {
-            let spec = match base {
-                BaseType::Real => crate::variables::real_variable(vr),
-                _ => MODEL.variable(base, vr),
-            };
-            let Some(spec) = spec else {
-                return error(format!("{function}: unknown value reference {vr}"));
-            };
-            self.check_settable(spec, function)?;
-            if !value.is_finite() {
-                return error(format!("{function}: {} = {value} is not finite", spec.name));
-            }
-            parameters_changed |= spec.causality == Causality::Parameter;
-            inputs_changed |= spec.causality == Causality::Input;
-            let i = vr as usize;
-            match base {
-                BaseType::Real => values.reals[i] = value,
-                BaseType::Integer => {
-                    let v = value as i32;
-                    check_selector(vr, v)
-                        .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
-                    values.integers[i] = v;
-                }
-                BaseType::Boolean => values.booleans[i] = value != 0.0,
-            }
+impl Slave for SwingKnee {
+    fn state(&self) -> State {
+        self.data.state
+    }
+    fn set_state(&mut self, state: State) {
+        self.data.state = state;
+    }
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) {
+        let d = &mut self.data;
+        d.start_time = start_time;
+        d.time = start_time;
+        d.stop_time = stop_time;
+    }
+    fn exit_initialization(&mut self) -> Outcome {
+        self.start_swing()
+    }
+    fn reset(&mut self) {
+        self.data = Data::initial();
+    }
+    fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
+        let mut cache = OutputCache::default();
+        let mut values = Vec::with_capacity(refs.len());
+        for &r in refs {
+            values.push(self.get_real(r, &mut cache)?);
         }
-        if parameters_changed {
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+    fn get_integer(&self, value_reference: u32) -> Option<i32> {
+        self.data
+            .values
+            .integers
+            .get(value_reference as usize)
+            .copied()
+    }
+    fn get_boolean(&self, value_reference: u32) -> Option<bool> {
+        self.data
+            .values
+            .booleans
+            .get(value_reference as usize)
+            .copied()
+    }
+    fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome {
+        let mut values = self.data.values;
+        let touched = apply_changes(
+            &MODEL,
+            variables::real_variable,
+            self.data.state,
+            function,
+            base,
+            changes,
+            &mut values.reals,
+            &mut values.integers,
+            &mut values.booleans,
+        )?;
+        if touched.parameters {
             let settings = values
                 .settings(self.data.start_time)
                 .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
@@ -387,14 +370,12 @@ impl Instance {
         }
         self.data.values = values;
         self.data.outputs = None;
-        if inputs_changed {
+        if touched.inputs {
             self.data.held = None;
         }
         Ok(())
     }
-
-    /// fmi2SetRealInputDerivatives.
-    pub fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
+    fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
         let mut derivatives = self.data.input_derivatives;
         let mut angle_given = self.data.angle_derivatives_given;
         for &(vr, order, value) in changes {
@@ -421,42 +402,9 @@ impl Instance {
         self.data.outputs = None;
         Ok(())
     }
-
-    /// fmi2ExitInitializationMode: the swing starts.
-    pub fn start_swing(&mut self) -> Outcome {
-        let d = &mut self.data;
-        let settings = d.values.settings(d.start_time).map_err(Failure::Error)?;
-        let swing = Swing::new(settings.config, settings.initial)
-            .map_err(|e| Failure::Error(e.to_string()))?;
-        d.settings = settings;
-        d.swing = Some(swing);
-        d.time = d.start_time;
-        Ok(())
-    }
-
-    /// fmi2DoStep. On Discard the swing is left at the step's start.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
-        if !(h.is_finite() && h > 0.0) {
-            return error(format!(
-                "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
-            ));
-        }
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
         let d = &self.data;
-        let tolerance = 1e-9 * d.time.abs().max(1.0);
-        if !t.is_finite() || (t - d.time).abs() > tolerance {
-            return error(format!(
-                "fmi2DoStep: currentCommunicationPoint = {t} but the FMU is at t = {}",
-                d.time
-            ));
-        }
-        if let Some(stop) = d.stop_time {
-            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
-                return error(format!(
-                    "fmi2DoStep: t + h = {} is past the stop time {stop}",
-                    t + h
-                ));
-            }
-        }
+        check_step(d.time, d.stop_time, t, h)?;
         // A finite but huge step (or a tiny max_substep) would loop for
         // ceil(h / max_substep) substeps, up to u64::MAX: refuse it up front.
         let substep = d.settings.config.effective_substep();
@@ -467,7 +415,7 @@ impl Instance {
             )));
         }
         let history = self.history_now();
-        let Instance { sources, data, .. } = self;
+        let SwingKnee { sources, data } = self;
         let motion = motion(sources, data, &history);
         let Some(swing) = data.swing.as_mut() else {
             return error("fmi2DoStep: the swing has not been initialized");
@@ -514,5 +462,26 @@ impl Instance {
         d.input_derivatives = [[0.0; 2]; 5];
         d.angle_derivatives_given = false;
         Ok(event)
+    }
+    fn time(&self) -> f64 {
+        self.data.time
+    }
+    fn save(&self) -> Saved {
+        Saved(Box::new(self.data.clone()))
+    }
+    fn restore(&mut self, saved: &Saved) -> Outcome {
+        self.data = saved.get::<Data>("fmi2SetFMUstate")?.clone();
+        Ok(())
+    }
+    fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>> {
+        Ok(snapshot::serialize(
+            saved.get::<Data>("fmi2SerializeFMUstate")?,
+            guid(),
+        ))
+    }
+    fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {
+        let data = snapshot::deserialize(bytes, guid())
+            .map_err(|e| Failure::Error(format!("fmi2DeSerializeFMUstate: {e}")))?;
+        Ok(Saved(Box::new(data)))
     }
 }

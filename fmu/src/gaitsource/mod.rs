@@ -1,0 +1,338 @@
+//! The GaitSource model as a [`Slave`]: the thigh and hip motion of the
+//! swing, Winter's data or Eq. (7), scaled by amplitude_scale and
+//! frequency_scale, as outputs named like SwingKnee's inputs. It stands for
+//! the larger gait model a user couples SwingKnee with, and has no state:
+//! its outputs at a communication point are the motion's exact values there.
+
+pub mod variables;
+
+use std::sync::OnceLock;
+
+use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion};
+use swingknee_xml::{BaseType, Causality};
+
+use crate::slave::{apply_changes, check_step, error, Failure, Outcome, Saved, Slave};
+use crate::snapshot::{frame, unframe, Reader, Writer};
+use crate::sources::{Builtin, Sources};
+use crate::state::State;
+use variables::{vr, MODEL, N_INTEGER, N_REAL, VARIABLES};
+
+/// The GUID of GaitSource's interface (a hash of its variable table).
+pub fn guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(|| swingknee_xml::guid(&MODEL))
+}
+
+const AMPLITUDE: usize = vr("amplitude_scale") as usize;
+const FREQUENCY: usize = vr("frequency_scale") as usize;
+const SOURCE: usize = vr("source") as usize;
+const ANGLE: usize = vr("thigh_angle") as usize;
+const VELOCITY: usize = vr("thigh_angular_velocity") as usize;
+const ACCELERATION: usize = vr("thigh_angular_acceleration") as usize;
+const HIP_X: usize = vr("hip_acceleration_x") as usize;
+const HIP_Y: usize = vr("hip_acceleration_y") as usize;
+
+/// Everything that fmi2GetFMUstate saves and fmi2Reset restores.
+#[derive(Debug, Clone, PartialEq)]
+struct Data {
+    state: State,
+    reals: [f64; N_REAL],
+    integers: [i32; N_INTEGER],
+    /// The checked meaning of the parameters.
+    settings: Settings,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+}
+
+/// The parameters, checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Settings {
+    source: Builtin,
+    amplitude: f64,
+    frequency: f64,
+}
+
+impl Settings {
+    /// The meaning of the values, or a message naming the value out of range.
+    fn from_values(reals: &[f64; N_REAL], integers: &[i32; N_INTEGER]) -> Result<Self, String> {
+        let (amplitude, frequency) = (reals[AMPLITUDE], reals[FREQUENCY]);
+        // Scaled::new checks that both factors are positive and finite.
+        Scaled::new((), amplitude, frequency).map_err(|e| e.to_string())?;
+        let source = match integers[SOURCE] {
+            1 => Builtin::Winter,
+            _ => Builtin::Harmonic,
+        };
+        Ok(Self {
+            source,
+            amplitude,
+            frequency,
+        })
+    }
+}
+
+impl Data {
+    fn initial() -> Self {
+        let reals = crate::table::real_starts(VARIABLES);
+        let integers = crate::table::integer_starts(VARIABLES);
+        Self {
+            state: State::Instantiated,
+            settings: Settings::from_values(&reals, &integers)
+                .expect("the table's start values are valid (tested)"),
+            reals,
+            integers,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+        }
+    }
+}
+
+/// A GaitSource instance.
+pub struct GaitSource {
+    sources: Sources,
+    data: Data,
+}
+
+impl GaitSource {
+    /// A new instance with the motions of `gait`.
+    pub fn new(gait: &GaitTable) -> Result<Self, String> {
+        Ok(Self {
+            sources: Sources::new(gait)?,
+            data: Data::initial(),
+        })
+    }
+
+    /// The motion at the current communication point.
+    fn now(&self) -> ThighInputs {
+        let s = &self.data.settings;
+        self.sources
+            .motion(s.source, s.amplitude, s.frequency)
+            .at(self.data.time)
+    }
+}
+
+impl Slave for GaitSource {
+    fn state(&self) -> State {
+        self.data.state
+    }
+    fn set_state(&mut self, state: State) {
+        self.data.state = state;
+    }
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) {
+        let d = &mut self.data;
+        d.start_time = start_time;
+        d.time = start_time;
+        d.stop_time = stop_time;
+    }
+    fn exit_initialization(&mut self) -> Outcome {
+        self.data.time = self.data.start_time;
+        Ok(())
+    }
+    fn reset(&mut self) {
+        self.data = Data::initial();
+    }
+    fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
+        let motion = self.now();
+        let mut values = Vec::with_capacity(refs.len());
+        for &r in refs {
+            let Some(spec) = variables::real_variable(r) else {
+                return error(format!("fmi2GetReal: unknown value reference {r}"));
+            };
+            let value = match r as usize {
+                _ if spec.causality != Causality::Output => self.data.reals[r as usize],
+                ANGLE => motion.angle,
+                VELOCITY => motion.angular_velocity,
+                ACCELERATION => motion.angular_acceleration,
+                HIP_X => motion.hip_acceleration_x,
+                HIP_Y => motion.hip_acceleration_y,
+                _ => return error(format!("fmi2GetReal: output {} is not computed", spec.name)),
+            };
+            values.push(value);
+        }
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+    fn get_integer(&self, value_reference: u32) -> Option<i32> {
+        self.data.integers.get(value_reference as usize).copied()
+    }
+    fn get_boolean(&self, _value_reference: u32) -> Option<bool> {
+        None
+    }
+    fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome {
+        let (mut reals, mut integers) = (self.data.reals, self.data.integers);
+        let touched = apply_changes(
+            &MODEL,
+            variables::real_variable,
+            self.data.state,
+            function,
+            base,
+            changes,
+            &mut reals,
+            &mut integers,
+            &mut [],
+        )?;
+        if touched.parameters {
+            self.data.settings = Settings::from_values(&reals, &integers)
+                .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
+        }
+        self.data.reals = reals;
+        self.data.integers = integers;
+        Ok(())
+    }
+    fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
+        match changes.first() {
+            None => Ok(()),
+            Some((r, _, _)) => error(format!(
+                "fmi2SetRealInputDerivatives: value reference {r} is not a Real input (GaitSource has no inputs)"
+            )),
+        }
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
+        check_step(self.data.time, self.data.stop_time, t, h)?;
+        self.data.time = t + h;
+        Ok(None)
+    }
+    fn time(&self) -> f64 {
+        self.data.time
+    }
+    fn save(&self) -> Saved {
+        Saved(Box::new(self.data.clone()))
+    }
+    fn restore(&mut self, saved: &Saved) -> Outcome {
+        self.data = saved.get::<Data>("fmi2SetFMUstate")?.clone();
+        Ok(())
+    }
+    fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>> {
+        let data = saved.get::<Data>("fmi2SerializeFMUstate")?;
+        Ok(frame(guid(), |w| write(w, data)))
+    }
+    fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {
+        let data = unframe(bytes, guid(), read)
+            .map_err(|e| Failure::Error(format!("fmi2DeSerializeFMUstate: {e}")))?;
+        Ok(Saved(Box::new(data)))
+    }
+}
+
+fn write(w: &mut Writer, d: &Data) {
+    w.u8(d.state as u8);
+    w.f64(d.start_time);
+    w.f64(d.time);
+    w.option(d.stop_time);
+    w.f64s(&d.reals);
+    w.i32s(&d.integers);
+}
+
+fn read(r: &mut Reader) -> Result<Data, String> {
+    let state = State::from_code(r.u8()?).ok_or("unknown state code")?;
+    let (start_time, time) = (r.f64()?, r.f64()?);
+    let stop_time = r.option()?;
+    let mut reals = [0.0; N_REAL];
+    r.f64s(&mut reals)?;
+    let mut integers = [0; N_INTEGER];
+    r.i32s(&mut integers)?;
+    for (vr, &v) in integers.iter().enumerate() {
+        crate::table::check_integer(&MODEL, vr as u32, v)?;
+    }
+    Ok(Data {
+        state,
+        settings: Settings::from_values(&reals, &integers)?,
+        reals,
+        integers,
+        start_time,
+        stop_time,
+        time,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn instance() -> GaitSource {
+        GaitSource::new(&GaitTable::winter()).unwrap()
+    }
+
+    fn outputs(g: &GaitSource) -> [f64; 5] {
+        let mut out = [0.0; 5];
+        let refs = [ANGLE, VELOCITY, ACCELERATION, HIP_X, HIP_Y].map(|r| r as u32);
+        g.get_reals(&refs, &mut out).unwrap();
+        out
+    }
+
+    #[test]
+    fn outputs_are_the_scaled_motion_at_the_communication_point() {
+        let gait = GaitTable::winter();
+        let mut g = instance();
+        g.set_values(
+            "set",
+            BaseType::Real,
+            &[(AMPLITUDE as u32, 1.2), (FREQUENCY as u32, 0.9)],
+        )
+        .unwrap();
+        g.set_values("set", BaseType::Integer, &[(SOURCE as u32, 2.0)])
+            .unwrap();
+        g.exit_initialization().unwrap();
+        g.set_state(State::StepComplete);
+        for _ in 0..7 {
+            let t = g.time();
+            g.do_step(t, 0.013).unwrap();
+        }
+        let expected = Scaled::new(swingknee_model::winter_harmonic(&gait).unwrap(), 1.2, 0.9)
+            .unwrap()
+            .at(7.0 * 0.013);
+        let got = outputs(&g);
+        let want = [
+            expected.angle,
+            expected.angular_velocity,
+            expected.angular_acceleration,
+            expected.hip_acceleration_x,
+            expected.hip_acceleration_y,
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() <= 1e-12 * w.abs().max(1.0), "{g} vs {w}");
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_and_change_nothing() {
+        let mut g = instance();
+        let before = g.data.clone();
+        let e = g
+            .set_values(
+                "fmi2SetReal",
+                BaseType::Real,
+                &[(FREQUENCY as u32, 2.0), (AMPLITUDE as u32, -1.0)],
+            )
+            .unwrap_err();
+        assert!(
+            matches!(&e, Failure::Error(m) if m.contains("amplitude_scale")),
+            "{e:?}"
+        );
+        assert!(g
+            .set_values("fmi2SetInteger", BaseType::Integer, &[(SOURCE as u32, 3.0)])
+            .is_err());
+        assert!(g
+            .set_values("fmi2SetReal", BaseType::Real, &[(ANGLE as u32, 0.1)])
+            .is_err());
+        assert!(g
+            .set_values("fmi2SetBoolean", BaseType::Boolean, &[(0, 1.0)])
+            .is_err());
+        assert_eq!(g.data, before);
+    }
+
+    #[test]
+    fn serialized_states_round_trip() {
+        let mut g = instance();
+        g.setup_experiment(0.1, Some(0.5));
+        g.exit_initialization().unwrap();
+        g.set_state(State::StepComplete);
+        g.do_step(0.1, 0.05).unwrap();
+        let bytes = g.serialize(&g.save()).unwrap();
+        let mut other = instance();
+        let saved = other.deserialize(&bytes).unwrap();
+        other.restore(&saved).unwrap();
+        assert_eq!(other.data, g.data);
+        assert_eq!(outputs(&other), outputs(&g));
+    }
+}

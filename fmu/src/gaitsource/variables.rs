@@ -1,0 +1,212 @@
+//! GaitSource's interface: one table of variables, the single source of truth
+//! for its value references, its get/set dispatch and its modelDescription.xml
+//! (written from this table by `scripts/package`).
+//!
+//! The outputs carry SwingKnee's input names, units and sign conventions, so
+//! that a system connects them one to one.
+
+use swingknee_xml::{
+    BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec,
+    Variability, VariableSpec,
+};
+
+use crate::table::{self, real, selector};
+use crate::units;
+
+use Causality::{Output, Parameter};
+use Variability::{Continuous, Fixed};
+
+/// Every variable, in modelDescription order.
+pub const VARIABLES: &[VariableSpec] = &[
+    real(
+        "amplitude_scale",
+        0,
+        Parameter,
+        Fixed,
+        None,
+        Some(1.0),
+        None,
+        "Amplitude scale A_s of the thigh angle (> 0)",
+    ),
+    real(
+        "frequency_scale",
+        1,
+        Parameter,
+        Fixed,
+        None,
+        Some(1.0),
+        None,
+        "Frequency scale F_s, theta(t) = A_s theta0(F_s t) (> 0)",
+    ),
+    real(
+        "thigh_angle",
+        2,
+        Output,
+        Continuous,
+        Some("rad"),
+        None,
+        None,
+        "Thigh angle from the downward vertical, positive forward (knee anterior of the hip)",
+    ),
+    real(
+        "thigh_angular_velocity",
+        3,
+        Output,
+        Continuous,
+        Some("rad/s"),
+        None,
+        None,
+        "Thigh angular velocity, positive forward",
+    ),
+    real(
+        "thigh_angular_acceleration",
+        4,
+        Output,
+        Continuous,
+        Some("rad/s2"),
+        None,
+        None,
+        "Thigh angular acceleration, positive forward",
+    ),
+    real(
+        "hip_acceleration_x",
+        5,
+        Output,
+        Continuous,
+        Some("m/s2"),
+        None,
+        None,
+        "Hip horizontal acceleration, forward positive",
+    ),
+    real(
+        "hip_acceleration_y",
+        6,
+        Output,
+        Continuous,
+        Some("m/s2"),
+        None,
+        None,
+        "Hip vertical acceleration, up positive",
+    ),
+    selector(
+        "source",
+        0,
+        1,
+        2,
+        "Thigh motion: 1 = Winter's data (splined), 2 = the paper's Eq. (7) fitted to it",
+    ),
+];
+
+/// Units: SI, angles in rad with deg display units.
+pub const UNITS: &[UnitSpec] = &[
+    units::RAD,
+    units::RAD_PER_S,
+    units::RAD_PER_S2,
+    units::M_PER_S2,
+];
+
+/// Log categories (FMI 2.0 recommended names plus `logCalls`).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusDiscard", "Calls that return fmi2Discard"),
+    ("logStatusError", "Calls that return fmi2Error"),
+    ("logStatusFatal", "Calls that return fmi2Fatal"),
+    ("logCalls", "Every FMI function call"),
+    ("logAll", "All of the above"),
+];
+
+/// The GaitSource FMU's model description table.
+pub static MODEL: ModelSpec = ModelSpec {
+    model_name: "GaitSource",
+    model_identifier: "GaitSource",
+    description: "Thigh and hip motion of the swing phase (Winter's walking trial or the paper's Eq. 7), scaled in amplitude and frequency: the gait model SwingKnee couples with",
+    author: "SwingKnee developers",
+    version: env!("CARGO_PKG_VERSION"),
+    generation_tool: concat!("swingknee-fmu ", env!("CARGO_PKG_VERSION")),
+    units: UNITS,
+    enumeration_types: &[],
+    log_categories: LOG_CATEGORIES,
+    default_experiment: DefaultExperimentSpec {
+        start_time: Some(0.0),
+        stop_time: Some(0.344),
+        tolerance: None,
+        step_size: Some(1e-3),
+    },
+    capabilities: CoSimulationCapabilities {
+        needs_execution_tool: false,
+        can_handle_variable_communication_step_size: true,
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+        can_run_asynchronuously: false,
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: false,
+    },
+    variables: VARIABLES,
+    output_dependencies: &[
+        ("thigh_angle", &[]),
+        ("thigh_angular_velocity", &[]),
+        ("thigh_angular_acceleration", &[]),
+        ("hip_acceleration_x", &[]),
+        ("hip_acceleration_y", &[]),
+    ],
+};
+
+/// The value reference of the variable called `name` (compile-time lookup:
+/// use it in `const` items so that an unknown name fails the build).
+pub const fn vr(name: &str) -> u32 {
+    table::vr_in(VARIABLES, name)
+}
+
+/// Number of Real variables (their value references are 0..N_REAL).
+pub const N_REAL: usize = table::count(VARIABLES, BaseType::Real);
+/// Number of Integer variables.
+pub const N_INTEGER: usize = table::count(VARIABLES, BaseType::Integer);
+
+const REAL_ROWS: [usize; N_REAL] = table::real_rows(VARIABLES);
+
+/// The Real variable with value reference `vr`, if any.
+pub fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
+    REAL_ROWS.get(vr as usize).map(|&row| &VARIABLES[row])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_is_valid_fmi() {
+        MODEL.validate().unwrap();
+        assert_eq!(table::count(VARIABLES, BaseType::Boolean), 0);
+    }
+
+    #[test]
+    fn value_references_are_contiguous_per_base_type() {
+        table::check_contiguous(&MODEL);
+    }
+
+    fn unit(v: &VariableSpec) -> Option<&'static str> {
+        match v.kind {
+            swingknee_xml::VariableKind::Real { unit, .. } => unit,
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn outputs_match_swingknees_inputs_in_name_and_unit() {
+        use crate::swingknee::variables::MODEL as KNEE;
+        let outputs: Vec<_> = VARIABLES.iter().filter(|v| v.causality == Output).collect();
+        assert_eq!(outputs.len(), 5);
+        for out in outputs {
+            let input = KNEE
+                .variables
+                .iter()
+                .find(|v| v.name == out.name)
+                .unwrap_or_else(|| panic!("SwingKnee has no {}", out.name));
+            assert_eq!(input.causality, Causality::Input, "{}", out.name);
+            assert_eq!(unit(input), unit(out), "{}", out.name);
+        }
+    }
+}

@@ -1,0 +1,189 @@
+//! What a model must do to be served by this FMU layer, and the checks all
+//! models share.
+//!
+//! `exports` owns the C boundary (pointers, the state mask, `catch_unwind`,
+//! statuses, logging) and calls a [`Slave`] through a trait object, so one
+//! library serves every model in [`crate::models`]: fmi2Instantiate picks the
+//! model by the GUID of the modelDescription.xml the master read. No FFI
+//! types here.
+
+use std::any::Any;
+
+use swingknee_xml::{BaseType, Causality, ModelSpec, Variability, VariableSpec};
+
+use crate::state::State;
+
+/// A failed call: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    /// fmi2Discard: the step could not be completed; the instance is
+    /// unchanged and may be restored or stepped differently.
+    Discard(String),
+    /// fmi2Error: the call was refused; nothing was changed by it.
+    Error(String),
+}
+
+/// Result of an instance operation.
+pub type Outcome<T = ()> = Result<T, Failure>;
+
+/// An fmi2Error outcome with `message`.
+pub fn error<T>(message: impl Into<String>) -> Outcome<T> {
+    Err(Failure::Error(message.into()))
+}
+
+/// A saved FMU state: a copy of whatever the model saves, behind `Any` so
+/// that the C layer need not know its type.
+pub struct Saved(pub Box<dyn Any + Send>);
+
+impl Saved {
+    /// The saved data as the model's type, or an error if `self` was saved
+    /// by another model.
+    pub fn get<T: 'static>(&self, function: &str) -> Outcome<&T> {
+        self.0.downcast_ref::<T>().ok_or_else(|| {
+            Failure::Error(format!(
+                "{function}: the FMUstate was saved by an instance of another model"
+            ))
+        })
+    }
+}
+
+/// One model instance, as the C functions see it. Every method leaves the
+/// instance unchanged when it fails (all-or-nothing), so that the master
+/// loses nothing through a bad call.
+pub trait Slave: Send {
+    /// The FMI state.
+    fn state(&self) -> State;
+    /// Moves to `state` (the C layer runs the state machine).
+    fn set_state(&mut self, state: State);
+    /// fmi2SetupExperiment, with checked times.
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
+    /// fmi2ExitInitializationMode: the simulation starts from the values set.
+    fn exit_initialization(&mut self) -> Outcome;
+    /// fmi2Reset: back to the values after fmi2Instantiate.
+    fn reset(&mut self);
+    /// fmi2GetReal: writes the values of `refs` into `out` (same length).
+    fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome;
+    /// The value of an Integer variable, None for an unknown reference.
+    fn get_integer(&self, value_reference: u32) -> Option<i32>;
+    /// The value of a Boolean variable, None for an unknown reference.
+    fn get_boolean(&self, value_reference: u32) -> Option<bool>;
+    /// fmi2Set{Real,Integer,Boolean}, all or nothing (values as f64).
+    fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome;
+    /// fmi2SetRealInputDerivatives: (value reference, order, value).
+    fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome;
+    /// fmi2DoStep from `t` by `h`; an event message to log, if any.
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>>;
+    /// The current communication point, s.
+    fn time(&self) -> f64;
+    /// fmi2GetFMUstate.
+    fn save(&self) -> Saved;
+    /// fmi2SetFMUstate.
+    fn restore(&mut self, saved: &Saved) -> Outcome;
+    /// fmi2SerializeFMUstate's bytes of a saved state.
+    fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>>;
+    /// fmi2DeSerializeFMUstate.
+    fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved>;
+}
+
+/// Whether `spec` may be set in `state` (FMI 2.0 section 4.2.4).
+pub fn check_settable(spec: &VariableSpec, state: State, function: &str) -> Outcome {
+    let ok = match (spec.causality, spec.variability) {
+        (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => matches!(
+            state,
+            State::Instantiated | State::InitializationMode | State::StepComplete
+        ),
+        (Causality::Parameter, Variability::Fixed) => {
+            matches!(state, State::Instantiated | State::InitializationMode)
+        }
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else {
+        error(format!(
+            "{function}: {} ({} {}) cannot be set in state {state:?}",
+            spec.name,
+            spec.causality.as_str(),
+            spec.variability.as_str()
+        ))
+    }
+}
+
+/// What a set of changes touched.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct Touched {
+    /// Some parameter.
+    pub parameters: bool,
+    /// Some input.
+    pub inputs: bool,
+}
+
+/// Applies `changes` of base type `base` to the value arrays, checking each
+/// reference, the state, finiteness and the Integers' declared ranges; on an
+/// error the arrays may be partly changed, so callers apply to a copy.
+#[allow(clippy::too_many_arguments)]
+pub fn apply_changes(
+    model: &ModelSpec,
+    real_variable: impl Fn(u32) -> Option<&'static VariableSpec>,
+    state: State,
+    function: &str,
+    base: BaseType,
+    changes: &[(u32, f64)],
+    reals: &mut [f64],
+    integers: &mut [i32],
+    booleans: &mut [bool],
+) -> Outcome<Touched> {
+    let mut touched = Touched::default();
+    for &(vr, value) in changes {
+        let spec = match base {
+            BaseType::Real => real_variable(vr),
+            _ => model.variable(base, vr),
+        };
+        let Some(spec) = spec else {
+            return error(format!("{function}: unknown value reference {vr}"));
+        };
+        check_settable(spec, state, function)?;
+        if !value.is_finite() {
+            return error(format!("{function}: {} = {value} is not finite", spec.name));
+        }
+        touched.parameters |= spec.causality == Causality::Parameter;
+        touched.inputs |= spec.causality == Causality::Input;
+        let i = vr as usize;
+        match base {
+            BaseType::Real => reals[i] = value,
+            BaseType::Integer => {
+                let v = value as i32;
+                crate::table::check_integer(model, vr, v)
+                    .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
+                integers[i] = v;
+            }
+            BaseType::Boolean => booleans[i] = value != 0.0,
+        }
+    }
+    Ok(touched)
+}
+
+/// Checks fmi2DoStep's arguments against the instance's time `now` and the
+/// experiment's stop time.
+pub fn check_step(now: f64, stop_time: Option<f64>, t: f64, h: f64) -> Outcome {
+    if !(h.is_finite() && h > 0.0) {
+        return error(format!(
+            "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
+        ));
+    }
+    let tolerance = 1e-9 * now.abs().max(1.0);
+    if !t.is_finite() || (t - now).abs() > tolerance {
+        return error(format!(
+            "fmi2DoStep: currentCommunicationPoint = {t} but the FMU is at t = {now}"
+        ));
+    }
+    if let Some(stop) = stop_time {
+        if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+            return error(format!(
+                "fmi2DoStep: t + h = {} is past the stop time {stop}",
+                t + h
+            ));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,192 @@
+//! SwingKnee's payload of a serialized FMU state (the frame, with its GUID
+//! and CRC, is [`crate::snapshot`]'s): the state machine, the experiment's
+//! times, every value, the input derivatives, the estimator's history, the
+//! swing and the held inputs.
+
+use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents, ThighInputs};
+
+use super::settings::Values;
+use super::variables::N_BOOLEAN;
+use super::Data;
+use crate::snapshot::{frame, unframe, Reader, Writer};
+use crate::state::State;
+
+/// Serializes `data` for the FMU whose GUID is `guid`.
+pub fn serialize(data: &Data, guid: &str) -> Vec<u8> {
+    frame(guid, |w| write(w, data))
+}
+
+fn write(w: &mut Writer, data: &Data) {
+    w.u8(data.state as u8);
+    for v in [data.start_time, data.time] {
+        w.f64(v);
+    }
+    w.option(data.stop_time);
+    w.f64s(&data.values.reals);
+    w.i32s(&data.values.integers);
+    w.u32(N_BOOLEAN as u32);
+    data.values.booleans.iter().for_each(|&v| w.u8(v as u8));
+    data.input_derivatives
+        .iter()
+        .flatten()
+        .for_each(|&v| w.f64(v));
+    w.u8(data.angle_derivatives_given as u8);
+    let samples = data.history.samples();
+    w.u8(samples.len() as u8);
+    for &(t, a) in samples {
+        w.f64(t);
+        w.f64(a);
+    }
+    match &data.swing {
+        None => w.u8(0),
+        Some(swing) => {
+            w.u8(1);
+            let (s, e) = (swing.state(), swing.events());
+            for v in [s.t, s.shank_angle, s.shank_angular_velocity] {
+                w.f64(v);
+            }
+            w.f64(e.max_flexion.0);
+            w.f64(e.max_flexion.1);
+            w.f64(e.peak_stop_force);
+            match e.full_extension {
+                None => w.u8(0),
+                Some(f) => {
+                    w.u8(1);
+                    for v in [f.t, f.shank_angular_velocity, f.knee_rate] {
+                        w.f64(v);
+                    }
+                }
+            }
+        }
+    }
+    match data.held {
+        None => w.u8(0),
+        Some(u) => {
+            w.u8(1);
+            for v in [
+                u.angle,
+                u.angular_velocity,
+                u.angular_acceleration,
+                u.hip_acceleration_x,
+                u.hip_acceleration_y,
+            ] {
+                w.f64(v);
+            }
+        }
+    }
+}
+
+/// Reads a blob written by [`serialize`] for the same GUID.
+pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
+    unframe(bytes, guid, read)
+}
+
+fn read(r: &mut Reader) -> Result<Data, String> {
+    let state = State::from_code(r.u8()?).ok_or("unknown state code")?;
+    let (start_time, time) = (r.f64()?, r.f64()?);
+    let stop_time = r.option()?;
+    let mut values = Values::start();
+    r.f64s(&mut values.reals)?;
+    r.i32s(&mut values.integers)?;
+    r.expect_count(N_BOOLEAN)?;
+    for v in values.booleans.iter_mut() {
+        *v = r.u8()? != 0;
+    }
+    let mut input_derivatives = [[0.0; 2]; 5];
+    for v in input_derivatives.iter_mut().flatten() {
+        *v = r.f64()?;
+    }
+    let angle_derivatives_given = r.u8()? != 0;
+    let n = r.u8()? as usize;
+    if n > 3 {
+        return Err(format!("{n} history samples (at most 3)"));
+    }
+    let mut samples = Vec::with_capacity(n);
+    for _ in 0..n {
+        samples.push((r.f64()?, r.f64()?));
+    }
+    let settings = values.settings(start_time)?;
+    let swing = match r.u8()? {
+        0 => None,
+        1 => {
+            let state = ShankState {
+                t: r.f64()?,
+                shank_angle: r.f64()?,
+                shank_angular_velocity: r.f64()?,
+            };
+            let max_flexion = (r.f64()?, r.f64()?);
+            let peak_stop_force = r.f64()?;
+            let full_extension = match r.u8()? {
+                0 => None,
+                1 => Some(FullExtension {
+                    t: r.f64()?,
+                    shank_angular_velocity: r.f64()?,
+                    knee_rate: r.f64()?,
+                }),
+                other => return Err(format!("bad full-extension flag {other}")),
+            };
+            let mut swing =
+                swingknee_model::Swing::new(settings.config, state).map_err(|e| e.to_string())?;
+            swing.restore(
+                state,
+                SwingEvents {
+                    max_flexion,
+                    full_extension,
+                    peak_stop_force,
+                },
+            );
+            Some(swing)
+        }
+        other => return Err(format!("bad swing flag {other}")),
+    };
+    let held = match r.u8()? {
+        0 => None,
+        1 => Some(ThighInputs {
+            angle: r.f64()?,
+            angular_velocity: r.f64()?,
+            angular_acceleration: r.f64()?,
+            hip_acceleration_x: r.f64()?,
+            hip_acceleration_y: r.f64()?,
+        }),
+        other => return Err(format!("bad held-inputs flag {other}")),
+    };
+    Ok(Data {
+        state,
+        values,
+        settings,
+        input_derivatives,
+        angle_derivatives_given,
+        history: AngleHistory::from_samples(&samples),
+        start_time,
+        stop_time,
+        time,
+        swing,
+        held,
+        outputs: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Data {
+        let mut d = Data::initial();
+        d.state = State::StepComplete;
+        d.time = 0.1;
+        d.stop_time = Some(0.344);
+        d.history.push(0.099, 0.2);
+        d.history.push(0.1, 0.21);
+        d.swing = Some(swingknee_model::Swing::new(d.settings.config, d.settings.initial).unwrap());
+        d
+    }
+
+    /// (Damaged, foreign and future blobs are refused by the frame: see
+    /// `crate::snapshot`'s tests.)
+    #[test]
+    fn round_trips() {
+        let d = sample();
+        let bytes = serialize(&d, "{guid}");
+        assert_eq!(deserialize(&bytes, "{guid}").unwrap(), d);
+    }
+}

@@ -1,0 +1,190 @@
+//! What every model's variable table provides the FMU layer: lookups by name
+//! at compile time, counts and start values per base type, and the range
+//! check of Integer selectors. Generic over the table so that SwingKnee and
+//! GaitSource share them.
+//!
+//! A table's value references are contiguous from 0 per base type, so an
+//! instance keeps its values in arrays indexed by value reference; each
+//! model's tests check this with [`check_contiguous`].
+
+use swingknee_xml::{BaseType, Causality, ModelSpec, Variability, VariableKind, VariableSpec};
+
+/// `a == b`, usable in `const` code.
+pub const fn str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// A Real variable: one table row per call keeps the tables readable (the
+/// arguments are the columns); angle units get their deg display unit.
+#[allow(clippy::too_many_arguments)]
+pub const fn real(
+    name: &'static str,
+    value_reference: u32,
+    causality: Causality,
+    variability: Variability,
+    unit: Option<&'static str>,
+    start: Option<f64>,
+    min: Option<f64>,
+    description: &'static str,
+) -> VariableSpec {
+    let display_unit = match unit {
+        Some(u) => crate::units::display_unit(u),
+        None => None,
+    };
+    VariableSpec {
+        name,
+        value_reference,
+        description,
+        causality,
+        variability,
+        initial: None,
+        kind: VariableKind::Real {
+            unit,
+            display_unit,
+            start,
+            min,
+            max: None,
+        },
+    }
+}
+
+/// A selector parameter. Declared as an Integer with min/max rather than an
+/// Enumeration: OSP's libcosim (libcosimpy 0.0.6) ignores FMI 2.0
+/// Enumeration variables, so an enumeration could not be set there. The
+/// values and their meaning are in the description.
+pub const fn selector(
+    name: &'static str,
+    value_reference: u32,
+    start: i32,
+    max: i32,
+    description: &'static str,
+) -> VariableSpec {
+    VariableSpec {
+        name,
+        value_reference,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        kind: VariableKind::Integer {
+            start: Some(start),
+            min: Some(1),
+            max: Some(max),
+        },
+    }
+}
+
+/// The value reference of the variable called `name` in `table`, for `const`
+/// items: an unknown name fails the build.
+pub const fn vr_in(table: &[VariableSpec], name: &str) -> u32 {
+    let mut i = 0;
+    while i < table.len() {
+        if str_eq(table[i].name, name) {
+            return table[i].value_reference;
+        }
+        i += 1;
+    }
+    panic!("no variable of that name in the table");
+}
+
+/// The number of variables of base type `base` in `table`.
+pub const fn count(table: &[VariableSpec], base: BaseType) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < table.len() {
+        if table[i].kind.base_type() as u8 == base as u8 {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
+
+/// For each Real value reference, the index of its row in `table`, so that
+/// fmi2Get/SetReal find a variable without searching.
+pub const fn real_rows<const N: usize>(table: &[VariableSpec]) -> [usize; N] {
+    let mut rows = [usize::MAX; N];
+    let mut i = 0;
+    while i < table.len() {
+        if let VariableKind::Real { .. } = table[i].kind {
+            rows[table[i].value_reference as usize] = i;
+        }
+        i += 1;
+    }
+    rows
+}
+
+/// Real start values indexed by value reference (0 where there is none).
+pub fn real_starts<const N: usize>(table: &[VariableSpec]) -> [f64; N] {
+    let mut out = [0.0; N];
+    for v in table {
+        if let VariableKind::Real { start, .. } = v.kind {
+            out[v.value_reference as usize] = start.unwrap_or(0.0);
+        }
+    }
+    out
+}
+
+/// Integer and Enumeration start values indexed by value reference.
+pub fn integer_starts<const N: usize>(table: &[VariableSpec]) -> [i32; N] {
+    let mut out = [0; N];
+    for v in table {
+        match v.kind {
+            VariableKind::Integer { start, .. } | VariableKind::Enumeration { start, .. } => {
+                out[v.value_reference as usize] = start.unwrap_or(0)
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Boolean start values indexed by value reference.
+pub fn boolean_starts<const N: usize>(table: &[VariableSpec]) -> [bool; N] {
+    let mut out = [false; N];
+    for v in table {
+        if let VariableKind::Boolean { start } = v.kind {
+            out[v.value_reference as usize] = start.unwrap_or(false);
+        }
+    }
+    out
+}
+
+/// Checks that an Integer's value is within its declared min and max.
+pub fn check_integer(model: &ModelSpec, value_reference: u32, value: i32) -> Result<(), String> {
+    let Some(spec) = model.variable(BaseType::Integer, value_reference) else {
+        return Err(format!("unknown Integer value reference {value_reference}"));
+    };
+    if let VariableKind::Integer { min, max, .. } = spec.kind {
+        let (lo, hi) = (min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX));
+        if !(lo..=hi).contains(&value) {
+            return Err(format!(
+                "{} = {value} is invalid: must be from {lo} to {hi} ({})",
+                spec.name, spec.description
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Panics unless every base type's value references run from 0 without gaps
+/// (for the models' tests).
+#[cfg(test)]
+pub fn check_contiguous(model: &ModelSpec) {
+    for base in [BaseType::Real, BaseType::Integer, BaseType::Boolean] {
+        for vr in 0..count(model.variables, base) as u32 {
+            assert!(model.variable(base, vr).is_some(), "{base:?} {vr} missing");
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! GaitSource through the C API: the second model served by the same
+//! library, chosen by its GUID. Its outputs are checked against the model
+//! crate's own motions, and its bad calls against the same rules as
+//! SwingKnee's.
+
+mod common;
+
+use common::{log_since, Fmu};
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::*;
+use swingknee_fmu::gaitsource::{self, variables::vr};
+use swingknee_model::{winter_harmonic, GaitTable, Scaled, ThighMotion};
+
+const OUTPUTS: [&str; 5] = [
+    "thigh_angle",
+    "thigh_angular_velocity",
+    "thigh_angular_acceleration",
+    "hip_acceleration_x",
+    "hip_acceleration_y",
+];
+
+fn outputs(fmu: &Fmu) -> (fmi2Status, [f64; 5]) {
+    let refs = OUTPUTS.map(vr);
+    let mut v = [f64::NAN; 5];
+    // SAFETY: five references and five values.
+    let s = unsafe { fmi2GetReal(fmu.0, refs.as_ptr(), 5, v.as_mut_ptr()) };
+    (s, v)
+}
+
+fn set_real(fmu: &Fmu, name: &str, v: f64) -> fmi2Status {
+    // SAFETY: one reference and one value.
+    unsafe { fmi2SetReal(fmu.0, &vr(name), 1, &v) }
+}
+
+fn expected(m: &impl ThighMotion, t: f64) -> [f64; 5] {
+    let u = m.at(t);
+    [
+        u.angle,
+        u.angular_velocity,
+        u.angular_acceleration,
+        u.hip_acceleration_x,
+        u.hip_acceleration_y,
+    ]
+}
+
+#[test]
+fn outputs_are_the_models_motion_at_each_communication_point() {
+    let gait = GaitTable::winter();
+    let winter = Scaled::new(gait.thigh().unwrap(), 1.1, 0.95).unwrap();
+    let harmonic = Scaled::new(winter_harmonic(&gait).unwrap(), 1.0, 1.0).unwrap();
+    for (source, motion) in [(1, &winter as &dyn ThighMotion), (2, &harmonic)] {
+        let fmu = Fmu::of(gaitsource::guid(), true);
+        if source == 1 {
+            assert_eq!(set_real(&fmu, "amplitude_scale", 1.1), OK);
+            assert_eq!(set_real(&fmu, "frequency_scale", 0.95), OK);
+        }
+        // SAFETY: one reference and one value.
+        assert_eq!(
+            unsafe { fmi2SetInteger(fmu.0, &vr("source"), 1, &source) },
+            OK
+        );
+        fmu.init(Some(0.344));
+        let h = 0.004;
+        for k in 0..=86 {
+            let t = k as f64 * h;
+            let (status, got) = outputs(&fmu);
+            assert_eq!(status, OK);
+            let want = expected(&DynMotion(motion), t);
+            for i in 0..5 {
+                assert!(
+                    (got[i] - want[i]).abs() <= 1e-12 * want[i].abs().max(1.0),
+                    "source {source}, {} at t = {t}: {} vs {}",
+                    OUTPUTS[i],
+                    got[i],
+                    want[i]
+                );
+            }
+            if k < 86 {
+                assert_eq!(fmu.step(t, h), OK);
+            }
+        }
+    }
+}
+
+struct DynMotion<'a>(&'a dyn ThighMotion);
+
+impl ThighMotion for DynMotion<'_> {
+    fn at(&self, t: f64) -> swingknee_model::ThighInputs {
+        self.0.at(t)
+    }
+}
+
+#[test]
+fn bad_calls_are_refused_with_a_message() {
+    let fmu = Fmu::of(gaitsource::guid(), true);
+    let from = common::log_len();
+    assert_eq!(set_real(&fmu, "frequency_scale", f64::NAN), ERROR);
+    assert!(log_since(from)
+        .iter()
+        .any(|(s, m)| *s == ERROR && m.contains("frequency_scale = NaN is not finite")));
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Reset(fmu.0) }, OK);
+    assert_eq!(set_real(&fmu, "amplitude_scale", 0.0), ERROR);
+    assert!(log_since(from)
+        .iter()
+        .any(|(_, m)| m.contains("amplitude_scale = 0 is invalid")));
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Reset(fmu.0) }, OK);
+    assert_eq!(set_real(&fmu, "thigh_angle", 0.1), ERROR, "an output");
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Reset(fmu.0) }, OK);
+    fmu.init(None);
+    assert_eq!(fmu.step(0.0, -1e-3), ERROR);
+    let mut b = 0;
+    // SAFETY: live instance, one reference.
+    assert_eq!(unsafe { fmi2GetBoolean(fmu.0, &0, 1, &mut b) }, ERROR);
+    assert!(log_since(from)
+        .iter()
+        .any(|(_, m)| m.contains("fmi2GetBoolean: unknown value reference 0")));
+}
+
+#[test]
+fn a_state_saved_by_swingknee_is_refused_by_gaitsource() {
+    let knee = Fmu::new(true);
+    let gait = Fmu::of(gaitsource::guid(), true);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: live instances; the state is freed by the instance that made it.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(knee.0, &mut state), OK);
+        let from = common::log_len();
+        assert_eq!(fmi2SetFMUstate(gait.0, state), ERROR);
+        assert!(log_since(from)
+            .iter()
+            .any(|(_, m)| m.contains("saved by an instance of another model")));
+        assert_eq!(fmi2FreeFMUstate(knee.0, &mut state), OK);
+    }
+}
+
+#[test]
+fn serialized_states_continue_identically() {
+    let fmu = Fmu::of(gaitsource::guid(), true);
+    assert_eq!(set_real(&fmu, "frequency_scale", 1.2), OK);
+    fmu.init(None);
+    assert_eq!(fmu.step(0.0, 0.1), OK);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    let mut size = 0;
+    // SAFETY: live instance; buffers of the reported size.
+    let bytes = unsafe {
+        assert_eq!(fmi2GetFMUstate(fmu.0, &mut state), OK);
+        assert_eq!(fmi2SerializedFMUstateSize(fmu.0, state, &mut size), OK);
+        let mut bytes = vec![0 as fmi2Byte; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(fmu.0, state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        assert_eq!(fmi2FreeFMUstate(fmu.0, &mut state), OK);
+        bytes
+    };
+    assert_eq!(fmu.step(0.1, 0.05), OK);
+    let (_, after) = outputs(&fmu);
+    let other = Fmu::of(gaitsource::guid(), true);
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(other.0, bytes.as_ptr(), size, &mut state),
+            OK
+        );
+        assert_eq!(fmi2SetFMUstate(other.0, state), OK);
+        assert_eq!(fmi2FreeFMUstate(other.0, &mut state), OK);
+    }
+    assert_eq!(other.step(0.1, 0.05), OK);
+    assert_eq!(outputs(&other), (OK, after));
+    // A SwingKnee blob is refused: another GUID.
+    let knee = Fmu::new(true);
+    // SAFETY: as above.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(knee.0, &mut state), OK);
+        assert_eq!(fmi2SerializedFMUstateSize(knee.0, state, &mut size), OK);
+        let mut blob = vec![0 as fmi2Byte; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(knee.0, state, blob.as_mut_ptr(), size),
+            OK
+        );
+        assert_eq!(fmi2FreeFMUstate(knee.0, &mut state), OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(other.0, blob.as_ptr(), size, &mut state),
+            ERROR
+        );
+    }
+}
