@@ -15,6 +15,17 @@ from fmu_helpers import FmuEnv
 
 ROOT = Path(__file__).resolve().parent.parent
 FMU_PATH = ROOT / "target" / "fmu" / "SwingKnee.fmu"
+GAIT_SOURCE_PATH = ROOT / "target" / "fmu" / "GaitSource.fmu"
+
+
+def _packaged(path):
+    if not path.is_file():
+        pytest.fail(
+            f"{path} does not exist: build it first with `bash scripts/build-fmu` "
+            "(from the repository root)",
+            pytrace=False,
+        )
+    return str(path)
 
 
 @pytest.fixture(scope="session")
@@ -26,13 +37,13 @@ def root():
 @pytest.fixture(scope="session")
 def fmu_path():
     """The packaged FMU (target/fmu/SwingKnee.fmu), as a string."""
-    if not FMU_PATH.is_file():
-        pytest.fail(
-            f"{FMU_PATH} does not exist: build it first with `bash scripts/build-fmu` "
-            "(from the repository root)",
-            pytrace=False,
-        )
-    return str(FMU_PATH)
+    return _packaged(FMU_PATH)
+
+
+@pytest.fixture(scope="session")
+def gait_source_path():
+    """The packaged GaitSource FMU (target/fmu/GaitSource.fmu), as a string."""
+    return _packaged(GAIT_SOURCE_PATH)
 
 
 @pytest.fixture(scope="session")

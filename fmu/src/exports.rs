@@ -45,7 +45,7 @@ unsafe fn guard(
     // other thread is using.
     let instance = unsafe { &mut *(c as *mut Instance) };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let state = instance.slave.state();
+        let state = instance.slave.experiment().state;
         if !allowed.allows(state) {
             return Err(Failure::Error(format!(
                 "{function}: illegal call sequence (the instance is in state {state:?})"
@@ -60,8 +60,8 @@ unsafe fn guard(
         Ok(Ok(status)) => status,
         Ok(Err(Failure::Error(message))) => {
             instance.logger.status(ERROR, &message);
-            if instance.slave.state() != State::Fatal {
-                instance.slave.set_state(State::Terminated);
+            if instance.slave.experiment().state != State::Fatal {
+                instance.slave.experiment().state = State::Terminated;
             }
             ERROR
         }
@@ -71,7 +71,7 @@ unsafe fn guard(
             // fmi2Get*Status also answer fmi2Discard ("status not
             // available"), which leaves the state as it was.
             if function == "fmi2DoStep" {
-                instance.slave.set_state(State::StepFailed);
+                instance.slave.experiment().state = State::StepFailed;
             }
             DISCARD
         }
@@ -81,7 +81,7 @@ unsafe fn guard(
                 .map(|s| s.to_string())
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".into());
-            instance.slave.set_state(State::Fatal);
+            instance.slave.experiment().state = State::Fatal;
             instance
                 .logger
                 .status(FATAL, &format!("{function}: internal error: {what}"));
@@ -311,7 +311,10 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
                     )));
                     }
                 }
-                i.slave.setup_experiment(start_time, stop);
+                let e = i.slave.experiment();
+                e.start_time = start_time;
+                e.time = start_time;
+                e.stop_time = stop;
                 Ok(OK)
             },
         )
@@ -331,7 +334,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
             "fmi2EnterInitializationMode",
             state::BEFORE_INITIALIZATION,
             |i| {
-                i.slave.set_state(State::InitializationMode);
+                i.slave.experiment().state = State::InitializationMode;
                 Ok(OK)
             },
         )
@@ -352,7 +355,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
             state::INITIALIZATION,
             |i| {
                 i.slave.exit_initialization()?;
-                i.slave.set_state(State::StepComplete);
+                i.slave.experiment().state = State::StepComplete;
                 Ok(OK)
             },
         )
@@ -368,7 +371,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
         guard(c, "fmi2Terminate", state::TERMINATE, |i| {
-            i.slave.set_state(State::Terminated);
+            i.slave.experiment().state = State::Terminated;
             Ok(OK)
         })
     }
@@ -926,7 +929,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
                     "fmi2GetRealStatus: status kind {kind} is not available"
                 )));
             }
-            slice_mut(value, 1, "fmi2GetRealStatus: value")?[0] = i.slave.time();
+            slice_mut(value, 1, "fmi2GetRealStatus: value")?[0] = i.slave.experiment().time;
             Ok(OK)
         })
     }

@@ -11,6 +11,7 @@ use std::any::Any;
 
 use swingknee_xml::{BaseType, Causality, ModelSpec, Variability, VariableSpec};
 
+use crate::snapshot::{Reader, Writer};
 use crate::state::State;
 
 /// A failed call: the status to return and the message to log.
@@ -47,16 +48,82 @@ impl Saved {
     }
 }
 
+/// The FMI state and the experiment's times: what every model keeps besides its
+/// own values, saved and restored with them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Experiment {
+    /// The state machine.
+    pub state: State,
+    /// fmi2SetupExperiment's start time, s.
+    pub start_time: f64,
+    /// fmi2SetupExperiment's stop time, if defined, s.
+    pub stop_time: Option<f64>,
+    /// The current communication point, s.
+    pub time: f64,
+}
+
+impl Experiment {
+    /// Right after fmi2Instantiate: start time 0, no stop time.
+    pub const INITIAL: Self = Self {
+        state: State::Instantiated,
+        start_time: 0.0,
+        stop_time: None,
+        time: 0.0,
+    };
+
+    /// Checks fmi2DoStep's arguments against the current time and the stop
+    /// time.
+    pub fn check_step(&self, t: f64, h: f64) -> Outcome {
+        if !(h.is_finite() && h > 0.0) {
+            return error(format!(
+                "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
+            ));
+        }
+        let now = self.time;
+        let tolerance = 1e-9 * now.abs().max(1.0);
+        if !t.is_finite() || (t - now).abs() > tolerance {
+            return error(format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} but the FMU is at t = {now}"
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+                return error(format!(
+                    "fmi2DoStep: t + h = {} is past the stop time {stop}",
+                    t + h
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Appends the serialized form (state code, start, time, stop).
+    pub fn write(&self, w: &mut Writer) {
+        w.u8(self.state as u8);
+        w.f64(self.start_time);
+        w.f64(self.time);
+        w.option(self.stop_time);
+    }
+
+    /// Reads what [`Experiment::write`] wrote.
+    pub fn read(r: &mut Reader) -> Result<Self, String> {
+        let state = State::from_code(r.u8()?).ok_or("unknown state code")?;
+        let (start_time, time) = (r.f64()?, r.f64()?);
+        Ok(Self {
+            state,
+            start_time,
+            time,
+            stop_time: r.option()?,
+        })
+    }
+}
+
 /// One model instance, as the C functions see it. Every method leaves the
 /// instance unchanged when it fails (all-or-nothing), so that the master
 /// loses nothing through a bad call.
 pub trait Slave: Send {
-    /// The FMI state.
-    fn state(&self) -> State;
-    /// Moves to `state` (the C layer runs the state machine).
-    fn set_state(&mut self, state: State);
-    /// fmi2SetupExperiment, with checked times.
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>);
+    /// The state machine and the times (the C layer runs the state machine).
+    fn experiment(&mut self) -> &mut Experiment;
     /// fmi2ExitInitializationMode: the simulation starts from the values set.
     fn exit_initialization(&mut self) -> Outcome;
     /// fmi2Reset: back to the values after fmi2Instantiate.
@@ -73,8 +140,6 @@ pub trait Slave: Send {
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome;
     /// fmi2DoStep from `t` by `h`; an event message to log, if any.
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>>;
-    /// The current communication point, s.
-    fn time(&self) -> f64;
     /// fmi2GetFMUstate.
     fn save(&self) -> Saved;
     /// fmi2SetFMUstate.
@@ -161,29 +226,4 @@ pub fn apply_changes(
         }
     }
     Ok(touched)
-}
-
-/// Checks fmi2DoStep's arguments against the instance's time `now` and the
-/// experiment's stop time.
-pub fn check_step(now: f64, stop_time: Option<f64>, t: f64, h: f64) -> Outcome {
-    if !(h.is_finite() && h > 0.0) {
-        return error(format!(
-            "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
-        ));
-    }
-    let tolerance = 1e-9 * now.abs().max(1.0);
-    if !t.is_finite() || (t - now).abs() > tolerance {
-        return error(format!(
-            "fmi2DoStep: currentCommunicationPoint = {t} but the FMU is at t = {now}"
-        ));
-    }
-    if let Some(stop) = stop_time {
-        if t + h > stop + 1e-9 * stop.abs().max(1.0) {
-            return error(format!(
-                "fmi2DoStep: t + h = {} is past the stop time {stop}",
-                t + h
-            ));
-        }
-    }
-    Ok(())
 }

@@ -7,7 +7,81 @@
 //! instance keeps its values in arrays indexed by value reference; each
 //! model's tests check this with [`check_contiguous`].
 
-use swingknee_xml::{BaseType, Causality, ModelSpec, Variability, VariableKind, VariableSpec};
+use swingknee_xml::{
+    BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec,
+    Variability, VariableKind, VariableSpec,
+};
+
+/// Log categories of both models (FMI 2.0's recommended names plus
+/// `logEvents` and `logCalls`).
+const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Model events (SwingKnee: full extension, stop contact)",
+    ),
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusDiscard", "Calls that return fmi2Discard"),
+    ("logStatusError", "Calls that return fmi2Error"),
+    ("logStatusFatal", "Calls that return fmi2Fatal"),
+    ("logCalls", "Every FMI function call"),
+    ("logAll", "All of the above"),
+];
+
+/// Both models' default experiment: Winter's swing, toe-off (t = 0) to heel
+/// contact, at 1 ms communication steps.
+const SWING_EXPERIMENT: DefaultExperimentSpec = DefaultExperimentSpec {
+    start_time: Some(0.0),
+    stop_time: Some(0.344),
+    tolerance: None,
+    step_size: Some(1e-3),
+};
+
+/// A model description table of this project: named `name` (its modelName and
+/// modelIdentifier), with the shared log categories, default experiment and
+/// capabilities.
+pub const fn model(
+    name: &'static str,
+    description: &'static str,
+    units: &'static [UnitSpec],
+    variables: &'static [VariableSpec],
+    output_dependencies: &'static [(&'static str, &'static [&'static str])],
+    can_interpolate_inputs: bool,
+) -> ModelSpec {
+    ModelSpec {
+        model_name: name,
+        model_identifier: name,
+        description,
+        author: "SwingKnee developers",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: concat!("swingknee-fmu ", env!("CARGO_PKG_VERSION")),
+        units,
+        enumeration_types: &[],
+        log_categories: LOG_CATEGORIES,
+        default_experiment: SWING_EXPERIMENT,
+        capabilities: co_simulation(can_interpolate_inputs),
+        variables,
+        output_dependencies,
+    }
+}
+
+/// What this FMU layer can do for any model: variable steps, any number of
+/// instances, the FMU state saved and serialized; no directional or output
+/// derivatives. `can_interpolate_inputs`: whether the model uses input
+/// derivatives.
+const fn co_simulation(can_interpolate_inputs: bool) -> CoSimulationCapabilities {
+    CoSimulationCapabilities {
+        needs_execution_tool: false,
+        can_handle_variable_communication_step_size: true,
+        can_interpolate_inputs,
+        max_output_derivative_order: 0,
+        can_run_asynchronuously: false,
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: false,
+    }
+}
 
 /// `a == b`, usable in `const` code.
 pub const fn str_eq(a: &str, b: &str) -> bool {

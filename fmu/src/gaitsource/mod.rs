@@ -11,10 +11,9 @@ use std::sync::OnceLock;
 use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion};
 use swingknee_xml::{BaseType, Causality};
 
-use crate::slave::{apply_changes, check_step, error, Failure, Outcome, Saved, Slave};
+use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave};
 use crate::snapshot::{frame, unframe, Reader, Writer};
 use crate::sources::{Builtin, Sources};
-use crate::state::State;
 use variables::{vr, MODEL, N_INTEGER, N_REAL, VARIABLES};
 
 /// The GUID of GaitSource's interface (a hash of its variable table).
@@ -35,14 +34,11 @@ const HIP_Y: usize = vr("hip_acceleration_y") as usize;
 /// Everything that fmi2GetFMUstate saves and fmi2Reset restores.
 #[derive(Debug, Clone, PartialEq)]
 struct Data {
-    state: State,
+    experiment: Experiment,
     reals: [f64; N_REAL],
     integers: [i32; N_INTEGER],
     /// The checked meaning of the parameters.
     settings: Settings,
-    start_time: f64,
-    stop_time: Option<f64>,
-    time: f64,
 }
 
 /// The parameters, checked.
@@ -76,14 +72,11 @@ impl Data {
         let reals = crate::table::real_starts(VARIABLES);
         let integers = crate::table::integer_starts(VARIABLES);
         Self {
-            state: State::Instantiated,
+            experiment: Experiment::INITIAL,
             settings: Settings::from_values(&reals, &integers)
                 .expect("the table's start values are valid (tested)"),
             reals,
             integers,
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
         }
     }
 }
@@ -108,25 +101,17 @@ impl GaitSource {
         let s = &self.data.settings;
         self.sources
             .motion(s.source, s.amplitude, s.frequency)
-            .at(self.data.time)
+            .at(self.data.experiment.time)
     }
 }
 
 impl Slave for GaitSource {
-    fn state(&self) -> State {
-        self.data.state
-    }
-    fn set_state(&mut self, state: State) {
-        self.data.state = state;
-    }
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) {
-        let d = &mut self.data;
-        d.start_time = start_time;
-        d.time = start_time;
-        d.stop_time = stop_time;
+    fn experiment(&mut self) -> &mut Experiment {
+        &mut self.data.experiment
     }
     fn exit_initialization(&mut self) -> Outcome {
-        self.data.time = self.data.start_time;
+        let e = &mut self.data.experiment;
+        e.time = e.start_time;
         Ok(())
     }
     fn reset(&mut self) {
@@ -164,7 +149,7 @@ impl Slave for GaitSource {
         let touched = apply_changes(
             &MODEL,
             variables::real_variable,
-            self.data.state,
+            self.data.experiment.state,
             function,
             base,
             changes,
@@ -189,12 +174,10 @@ impl Slave for GaitSource {
         }
     }
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
-        check_step(self.data.time, self.data.stop_time, t, h)?;
-        self.data.time = t + h;
+        let e = &mut self.data.experiment;
+        e.check_step(t, h)?;
+        e.time = t + h;
         Ok(None)
-    }
-    fn time(&self) -> f64 {
-        self.data.time
     }
     fn save(&self) -> Saved {
         Saved(Box::new(self.data.clone()))
@@ -215,18 +198,13 @@ impl Slave for GaitSource {
 }
 
 fn write(w: &mut Writer, d: &Data) {
-    w.u8(d.state as u8);
-    w.f64(d.start_time);
-    w.f64(d.time);
-    w.option(d.stop_time);
+    d.experiment.write(w);
     w.f64s(&d.reals);
     w.i32s(&d.integers);
 }
 
 fn read(r: &mut Reader) -> Result<Data, String> {
-    let state = State::from_code(r.u8()?).ok_or("unknown state code")?;
-    let (start_time, time) = (r.f64()?, r.f64()?);
-    let stop_time = r.option()?;
+    let experiment = Experiment::read(r)?;
     let mut reals = [0.0; N_REAL];
     r.f64s(&mut reals)?;
     let mut integers = [0; N_INTEGER];
@@ -235,19 +213,17 @@ fn read(r: &mut Reader) -> Result<Data, String> {
         crate::table::check_integer(&MODEL, vr as u32, v)?;
     }
     Ok(Data {
-        state,
+        experiment,
         settings: Settings::from_values(&reals, &integers)?,
         reals,
         integers,
-        start_time,
-        stop_time,
-        time,
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::state::State;
 
     fn instance() -> GaitSource {
         GaitSource::new(&GaitTable::winter()).unwrap()
@@ -273,9 +249,9 @@ mod tests {
         g.set_values("set", BaseType::Integer, &[(SOURCE as u32, 2.0)])
             .unwrap();
         g.exit_initialization().unwrap();
-        g.set_state(State::StepComplete);
+        g.experiment().state = State::StepComplete;
         for _ in 0..7 {
-            let t = g.time();
+            let t = g.experiment().time;
             g.do_step(t, 0.013).unwrap();
         }
         let expected = Scaled::new(swingknee_model::winter_harmonic(&gait).unwrap(), 1.2, 0.9)
@@ -324,9 +300,10 @@ mod tests {
     #[test]
     fn serialized_states_round_trip() {
         let mut g = instance();
-        g.setup_experiment(0.1, Some(0.5));
+        let e = g.experiment();
+        (e.start_time, e.stop_time) = (0.1, Some(0.5));
         g.exit_initialization().unwrap();
-        g.set_state(State::StepComplete);
+        g.experiment().state = State::StepComplete;
         g.do_step(0.1, 0.05).unwrap();
         let bytes = g.serialize(&g.save()).unwrap();
         let mut other = instance();

@@ -5,10 +5,7 @@
 //! The outputs carry SwingKnee's input names, units and sign conventions, so
 //! that a system connects them one to one.
 
-use swingknee_xml::{
-    BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec,
-    Variability, VariableSpec,
-};
+use swingknee_xml::{BaseType, Causality, ModelSpec, UnitSpec, Variability, VariableSpec};
 
 use crate::table::{self, real, selector};
 use crate::units;
@@ -105,54 +102,21 @@ pub const UNITS: &[UnitSpec] = &[
     units::M_PER_S2,
 ];
 
-/// Log categories (FMI 2.0 recommended names plus `logCalls`).
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusWarning", "Calls that return fmi2Warning"),
-    ("logStatusDiscard", "Calls that return fmi2Discard"),
-    ("logStatusError", "Calls that return fmi2Error"),
-    ("logStatusFatal", "Calls that return fmi2Fatal"),
-    ("logCalls", "Every FMI function call"),
-    ("logAll", "All of the above"),
-];
-
 /// The GaitSource FMU's model description table.
-pub static MODEL: ModelSpec = ModelSpec {
-    model_name: "GaitSource",
-    model_identifier: "GaitSource",
-    description: "Thigh and hip motion of the swing phase (Winter's walking trial or the paper's Eq. 7), scaled in amplitude and frequency: the gait model SwingKnee couples with",
-    author: "SwingKnee developers",
-    version: env!("CARGO_PKG_VERSION"),
-    generation_tool: concat!("swingknee-fmu ", env!("CARGO_PKG_VERSION")),
-    units: UNITS,
-    enumeration_types: &[],
-    log_categories: LOG_CATEGORIES,
-    default_experiment: DefaultExperimentSpec {
-        start_time: Some(0.0),
-        stop_time: Some(0.344),
-        tolerance: None,
-        step_size: Some(1e-3),
-    },
-    capabilities: CoSimulationCapabilities {
-        needs_execution_tool: false,
-        can_handle_variable_communication_step_size: true,
-        can_interpolate_inputs: false,
-        max_output_derivative_order: 0,
-        can_run_asynchronuously: false,
-        can_be_instantiated_only_once_per_process: false,
-        can_not_use_memory_management_functions: true,
-        can_get_and_set_fmu_state: true,
-        can_serialize_fmu_state: true,
-        provides_directional_derivative: false,
-    },
-    variables: VARIABLES,
-    output_dependencies: &[
+pub static MODEL: ModelSpec = table::model(
+    "GaitSource",
+    "Thigh and hip motion of the swing phase (Winter's walking trial or the paper's Eq. 7), scaled in amplitude and frequency: the gait model SwingKnee couples with",
+    UNITS,
+    VARIABLES,
+    &[
         ("thigh_angle", &[]),
         ("thigh_angular_velocity", &[]),
         ("thigh_angular_acceleration", &[]),
         ("hip_acceleration_x", &[]),
         ("hip_acceleration_y", &[]),
     ],
-};
+    false,
+);
 
 /// The value reference of the variable called `name` (compile-time lookup:
 /// use it in `const` items so that an unknown name fails the build).

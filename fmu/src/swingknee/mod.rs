@@ -15,10 +15,9 @@ use swingknee_model::{
 
 use swingknee_xml::{BaseType, Causality};
 
-use crate::slave::{apply_changes, check_step, error, Failure, Outcome, Saved, Slave};
+use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave};
 use crate::slot;
 use crate::sources::{BuiltinMotion, Sources};
-use crate::state::State;
 use settings::{DerivativeMode, Settings, ThighSource, Values};
 use variables::MODEL;
 
@@ -64,8 +63,8 @@ const INPUTS: [usize; 5] = [
 /// Everything that fmi2GetFMUstate saves and fmi2Reset restores.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Data {
-    /// The state machine.
-    pub state: State,
+    /// The state machine and the experiment's times.
+    pub experiment: Experiment,
     /// Variable values.
     pub values: Values,
     /// Their checked meaning, kept in step with `values`.
@@ -76,12 +75,6 @@ pub struct Data {
     pub angle_derivatives_given: bool,
     /// Communication-point thigh angles, for the estimator.
     pub history: AngleHistory,
-    /// fmi2SetupExperiment's start time, s.
-    pub start_time: f64,
-    /// fmi2SetupExperiment's stop time, if defined, s.
-    pub stop_time: Option<f64>,
-    /// The current communication point, s.
-    pub time: f64,
     /// The swing, from fmi2ExitInitializationMode on.
     pub swing: Option<Swing>,
     /// With thigh_source = inputs: the thigh motion the last step integrated
@@ -99,7 +92,7 @@ impl Data {
     pub fn initial() -> Self {
         let values = Values::start();
         Self {
-            state: State::Instantiated,
+            experiment: Experiment::INITIAL,
             settings: values
                 .settings(0.0)
                 .expect("the table's start values are valid (tested)"),
@@ -107,9 +100,6 @@ impl Data {
             input_derivatives: [[0.0; 2]; 5],
             angle_derivatives_given: false,
             history: AngleHistory::default(),
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
             swing: None,
             held: None,
             outputs: None,
@@ -189,7 +179,7 @@ fn motion<'a>(sources: &'a Sources, data: &Data, history: &AngleHistory) -> Moti
                     hip_acceleration_x: der[3][1],
                     hip_acceleration_y: der[4][1],
                 },
-                t0: d.time,
+                t0: d.experiment.time,
             })
         }
     }
@@ -212,7 +202,7 @@ impl SwingKnee {
     /// The history with the current thigh_angle as its newest sample.
     fn history_now(&self) -> AngleHistory {
         let mut h = self.data.history;
-        h.push(self.data.time, self.data.values.reals[INPUTS[0]]);
+        h.push(self.data.experiment.time, self.data.values.reals[INPUTS[0]]);
         h
     }
 
@@ -221,14 +211,14 @@ impl SwingKnee {
         let d = &self.data;
         let state = d.swing.as_ref().map_or(
             ShankState {
-                t: d.time,
+                t: d.experiment.time,
                 ..d.settings.initial
             },
             |s| s.state(),
         );
         let thigh = match d.held {
             Some(held) if d.settings.source == ThighSource::Inputs => held,
-            _ => self.motion(&self.history_now()).at(d.time),
+            _ => self.motion(&self.history_now()).at(d.experiment.time),
         };
         limb_loads(
             &d.settings.config,
@@ -283,7 +273,7 @@ impl SwingKnee {
         if !value.is_finite() {
             return error(format!(
                 "fmi2GetReal: output {} = {value} is not finite at t = {} (inputs out of range?)",
-                spec.name, self.data.time
+                spec.name, self.data.experiment.time
             ));
         }
         Ok(value)
@@ -292,28 +282,22 @@ impl SwingKnee {
     /// fmi2ExitInitializationMode: the swing starts.
     fn start_swing(&mut self) -> Outcome {
         let d = &mut self.data;
-        let settings = d.values.settings(d.start_time).map_err(Failure::Error)?;
+        let settings = d
+            .values
+            .settings(d.experiment.start_time)
+            .map_err(Failure::Error)?;
         let swing = Swing::new(settings.config, settings.initial)
             .map_err(|e| Failure::Error(e.to_string()))?;
         d.settings = settings;
         d.swing = Some(swing);
-        d.time = d.start_time;
+        d.experiment.time = d.experiment.start_time;
         Ok(())
     }
 }
 
 impl Slave for SwingKnee {
-    fn state(&self) -> State {
-        self.data.state
-    }
-    fn set_state(&mut self, state: State) {
-        self.data.state = state;
-    }
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) {
-        let d = &mut self.data;
-        d.start_time = start_time;
-        d.time = start_time;
-        d.stop_time = stop_time;
+    fn experiment(&mut self) -> &mut Experiment {
+        &mut self.data.experiment
     }
     fn exit_initialization(&mut self) -> Outcome {
         self.start_swing()
@@ -349,7 +333,7 @@ impl Slave for SwingKnee {
         let touched = apply_changes(
             &MODEL,
             variables::real_variable,
-            self.data.state,
+            self.data.experiment.state,
             function,
             base,
             changes,
@@ -359,7 +343,7 @@ impl Slave for SwingKnee {
         )?;
         if touched.parameters {
             let settings = values
-                .settings(self.data.start_time)
+                .settings(self.data.experiment.start_time)
                 .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
             if let Some(swing) = self.data.swing.as_mut() {
                 swing
@@ -404,7 +388,7 @@ impl Slave for SwingKnee {
     }
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
         let d = &self.data;
-        check_step(d.time, d.stop_time, t, h)?;
+        d.experiment.check_step(t, h)?;
         // A finite but huge step (or a tiny max_substep) would loop for
         // ceil(h / max_substep) substeps, up to u64::MAX: refuse it up front.
         let substep = d.settings.config.effective_substep();
@@ -456,15 +440,12 @@ impl Slave for SwingKnee {
         };
         let d = data;
         d.history = history;
-        d.time = t + h;
+        d.experiment.time = t + h;
         d.held = (d.settings.source == ThighSource::Inputs).then_some(end);
         d.outputs = Some(l);
         d.input_derivatives = [[0.0; 2]; 5];
         d.angle_derivatives_given = false;
         Ok(event)
-    }
-    fn time(&self) -> f64 {
-        self.data.time
     }
     fn save(&self) -> Saved {
         Saved(Box::new(self.data.clone()))

@@ -8,8 +8,8 @@ use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents, Thig
 use super::settings::Values;
 use super::variables::N_BOOLEAN;
 use super::Data;
+use crate::slave::Experiment;
 use crate::snapshot::{frame, unframe, Reader, Writer};
-use crate::state::State;
 
 /// Serializes `data` for the FMU whose GUID is `guid`.
 pub fn serialize(data: &Data, guid: &str) -> Vec<u8> {
@@ -17,11 +17,7 @@ pub fn serialize(data: &Data, guid: &str) -> Vec<u8> {
 }
 
 fn write(w: &mut Writer, data: &Data) {
-    w.u8(data.state as u8);
-    for v in [data.start_time, data.time] {
-        w.f64(v);
-    }
-    w.option(data.stop_time);
+    data.experiment.write(w);
     w.f64s(&data.values.reals);
     w.i32s(&data.values.integers);
     w.u32(N_BOOLEAN as u32);
@@ -82,9 +78,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
 }
 
 fn read(r: &mut Reader) -> Result<Data, String> {
-    let state = State::from_code(r.u8()?).ok_or("unknown state code")?;
-    let (start_time, time) = (r.f64()?, r.f64()?);
-    let stop_time = r.option()?;
+    let experiment = Experiment::read(r)?;
     let mut values = Values::start();
     r.f64s(&mut values.reals)?;
     r.i32s(&mut values.integers)?;
@@ -105,7 +99,7 @@ fn read(r: &mut Reader) -> Result<Data, String> {
     for _ in 0..n {
         samples.push((r.f64()?, r.f64()?));
     }
-    let settings = values.settings(start_time)?;
+    let settings = values.settings(experiment.start_time)?;
     let swing = match r.u8()? {
         0 => None,
         1 => {
@@ -151,15 +145,12 @@ fn read(r: &mut Reader) -> Result<Data, String> {
         other => return Err(format!("bad held-inputs flag {other}")),
     };
     Ok(Data {
-        state,
+        experiment,
         values,
         settings,
         input_derivatives,
         angle_derivatives_given,
         history: AngleHistory::from_samples(&samples),
-        start_time,
-        stop_time,
-        time,
         swing,
         held,
         outputs: None,
@@ -169,12 +160,13 @@ fn read(r: &mut Reader) -> Result<Data, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::state::State;
 
     fn sample() -> Data {
         let mut d = Data::initial();
-        d.state = State::StepComplete;
-        d.time = 0.1;
-        d.stop_time = Some(0.344);
+        d.experiment.state = State::StepComplete;
+        d.experiment.time = 0.1;
+        d.experiment.stop_time = Some(0.344);
         d.history.push(0.099, 0.2);
         d.history.push(0.1, 0.21);
         d.swing = Some(swingknee_model::Swing::new(d.settings.config, d.settings.initial).unwrap());

@@ -9,8 +9,7 @@
 //! Booleans); `tests` check this.
 
 use swingknee_xml::{
-    BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec,
-    Variability, VariableKind, VariableSpec,
+    BaseType, Causality, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec,
 };
 
 use crate::table::{self, real, selector};
@@ -106,17 +105,6 @@ pub const UNITS: &[UnitSpec] = &[
     units::N_S_PER_M,
 ];
 
-/// Log categories (FMI 2.0 recommended names plus `logCalls`).
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logEvents", "Swing events: full extension, stop contact"),
-    ("logStatusWarning", "Calls that return fmi2Warning"),
-    ("logStatusDiscard", "Calls that return fmi2Discard"),
-    ("logStatusError", "Calls that return fmi2Error"),
-    ("logStatusFatal", "Calls that return fmi2Fatal"),
-    ("logCalls", "Every FMI function call"),
-    ("logAll", "All of the above"),
-];
-
 const LOADS_DEPEND_ON: &[&str] = &["thigh_angle", "thigh_angular_velocity"];
 const ALL_INPUTS: &[&str] = &[
     "thigh_angle",
@@ -127,36 +115,12 @@ const ALL_INPUTS: &[&str] = &[
 ];
 
 /// The SwingKnee FMU's model description table.
-pub static MODEL: ModelSpec = ModelSpec {
-    model_name: "SwingKnee",
-    model_identifier: "SwingKnee",
-    description: "Swing phase of a single-axis prosthetic knee with an MR or hydraulic damper and an extension stop; thigh prescribed, shank free",
-    author: "SwingKnee developers",
-    version: env!("CARGO_PKG_VERSION"),
-    generation_tool: concat!("swingknee-fmu ", env!("CARGO_PKG_VERSION")),
-    units: UNITS,
-    enumeration_types: &[],
-    log_categories: LOG_CATEGORIES,
-    default_experiment: DefaultExperimentSpec {
-        start_time: Some(0.0),
-        stop_time: Some(0.344),
-        tolerance: None,
-        step_size: Some(1e-3),
-    },
-    capabilities: CoSimulationCapabilities {
-        needs_execution_tool: false,
-        can_handle_variable_communication_step_size: true,
-        can_interpolate_inputs: true,
-        max_output_derivative_order: 0,
-        can_run_asynchronuously: false,
-        can_be_instantiated_only_once_per_process: false,
-        can_not_use_memory_management_functions: true,
-        can_get_and_set_fmu_state: true,
-        can_serialize_fmu_state: true,
-        provides_directional_derivative: false,
-    },
-    variables: VARIABLES,
-    output_dependencies: &[
+pub static MODEL: ModelSpec = table::model(
+    "SwingKnee",
+    "Swing phase of a single-axis prosthetic knee with an MR or hydraulic damper and an extension stop; thigh prescribed, shank free",
+    UNITS,
+    VARIABLES,
+    &[
         ("knee_angle", &["thigh_angle"]),
         ("shank_angle", &[]),
         ("shank_angular_velocity", &[]),
@@ -170,7 +134,8 @@ pub static MODEL: ModelSpec = ModelSpec {
         ("knee_moment_on_thigh", LOADS_DEPEND_ON),
         ("hip_torque", ALL_INPUTS),
     ],
-};
+    true,
+);
 
 /// The array index (= value reference) of the SwingKnee variable called
 /// `name`, evaluated at compile time: `slot!("c_o")`.

@@ -1,6 +1,6 @@
 //! `documentation/index.html`: a committed template (`templates/index.html` for
-//! SwingKnee, `templates/gaitsource.html` for GaitSource, both styled by
-//! `templates/style.css`) with the parts that describe the interface generated from
+//! SwingKnee, `templates/gaitsource.html` for GaitSource, both opening with
+//! `templates/header.html`) with the parts that describe the interface generated from
 //! the variable table, so that the documentation cannot drift from the binary either.
 //!
 //! The template holds the prose; it refers to generated parts by `{{name}}`
@@ -17,8 +17,8 @@ use crate::PackageError;
 pub const TEMPLATE: &str = include_str!("../templates/index.html");
 /// GaitSource's template.
 pub const GAIT_SOURCE_TEMPLATE: &str = include_str!("../templates/gaitsource.html");
-/// The style sheet both templates include.
-pub const STYLE: &str = include_str!("../templates/style.css");
+/// The page head, style and title block both templates open with.
+pub const HEADER: &str = include_str!("../templates/header.html");
 
 /// The placeholders a template may use, and what each becomes.
 pub const PLACEHOLDERS: &[(&str, &str)] = &[
@@ -38,7 +38,10 @@ pub const PLACEHOLDERS: &[(&str, &str)] = &[
         "the Co-Simulation capability flags, as a list",
     ),
     ("log_categories", "the log categories, as a list"),
-    ("style", "the shared style sheet, templates/style.css"),
+    (
+        "header",
+        "templates/header.html (head, style, title and GUID), itself filled in",
+    ),
 ];
 
 /// The documentation page of `spec` from its model's template.
@@ -57,6 +60,16 @@ pub fn index_html(spec: &ModelSpec) -> Result<String, PackageError> {
 
 /// Fills the placeholders of `template` from `spec`.
 pub fn render(template: &str, spec: &ModelSpec) -> Result<String, PackageError> {
+    render_part(template, spec, false)
+}
+
+/// [`render`]; `template_is_header`: `template` is [`HEADER`] (which must not
+/// include itself).
+fn render_part(
+    template: &str,
+    spec: &ModelSpec,
+    template_is_header: bool,
+) -> Result<String, PackageError> {
     let mut out = String::with_capacity(template.len() + 16 * 1024);
     let mut rest = template;
     while let Some(open) = rest.find("{{") {
@@ -69,7 +82,7 @@ pub fn render(template: &str, spec: &ModelSpec) -> Result<String, PackageError> 
             ))
         })?;
         let name = after[..close].trim();
-        out.push_str(&fill(name, spec)?);
+        out.push_str(&fill(name, spec, template_is_header)?);
         rest = &after[close + 2..];
     }
     out.push_str(rest);
@@ -77,7 +90,7 @@ pub fn render(template: &str, spec: &ModelSpec) -> Result<String, PackageError> 
 }
 
 /// The text of the placeholder `name`.
-fn fill(name: &str, spec: &ModelSpec) -> Result<String, PackageError> {
+fn fill(name: &str, spec: &ModelSpec, template_is_header: bool) -> Result<String, PackageError> {
     Ok(match name {
         "model_name" => escape(spec.model_name),
         "model_identifier" => escape(spec.model_identifier),
@@ -89,7 +102,12 @@ fn fill(name: &str, spec: &ModelSpec) -> Result<String, PackageError> {
         "variables" => variables_table(spec),
         "capabilities" => capabilities(spec),
         "log_categories" => log_categories(spec),
-        "style" => STYLE.trim_end().to_owned(),
+        "header" if template_is_header => {
+            return Err(PackageError::Template(
+                "templates/header.html cannot include {{header}}".into(),
+            ))
+        }
+        "header" => render_part(HEADER, spec, true)?.trim_end().to_owned(),
         other => {
             let known: Vec<&str> = PLACEHOLDERS.iter().map(|(n, _)| *n).collect();
             return Err(PackageError::Template(format!(
@@ -329,6 +347,33 @@ mod tests {
         assert!(err.contains("unknown placeholder {{nope}}"), "{err}");
         let err = render("x {{guid y", &MODEL).unwrap_err().to_string();
         assert!(err.contains("unclosed"), "{err}");
+    }
+
+    #[test]
+    fn both_models_pages_open_with_the_shared_header() {
+        use swingknee_fmu::gaitsource::variables::MODEL as GAIT;
+        for spec in [&MODEL, &GAIT] {
+            let html = index_html(spec).unwrap();
+            assert!(html.starts_with("<!DOCTYPE html>"), "{}", spec.model_name);
+            assert!(!html.contains("{{"), "{}", spec.model_name);
+            let title = format!(
+                "<title>{}: FMI 2.0 Co-Simulation FMU</title>",
+                spec.model_name
+            );
+            assert!(html.contains(&title), "{}", spec.model_name);
+            assert!(
+                html.contains(&swingknee_xml::guid(spec)),
+                "{}",
+                spec.model_name
+            );
+        }
+        assert!(index_html(&GAIT)
+            .unwrap()
+            .contains("<tr id=\"var-frequency_scale\""));
+        let err = render_part("{{header}}", &MODEL, true)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("cannot include"), "{err}");
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //!
 //! | Entry | From |
 //! |---|---|
-//! | `modelDescription.xml` | generated from the FMU's variable table ([`swingknee_fmu::swingknee::variables::MODEL`]) by `swingknee-xml` |
+//! | `modelDescription.xml` | generated from the model's variable table (`swingknee_fmu::swingknee::variables::MODEL` or `swingknee_fmu::gaitsource::variables::MODEL`) by `swingknee-xml` |
 //! | `binaries/linux64/<modelIdentifier>.so` | the FMU crate's cdylib, copied unchanged |
 //! | `resources/winter_swing.csv` | the Winter data the model crate embeds (`model/data/`) |
 //! | `resources/PROVENANCE.md` | `model/data/PROVENANCE.md` |
