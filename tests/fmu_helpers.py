@@ -35,14 +35,15 @@ INPUTS = [
 
 
 class FmuEnv:
-    """An unzipped FMU and its model description, with variables by name."""
+    """An unzipped FMU and its model description, with variables by name;
+    `outputs` are what `Slave.outputs` reads (SwingKnee's by default)."""
 
-    def __init__(self, unzipdir, model_description):
+    def __init__(self, unzipdir, model_description, outputs=OUTPUTS):
         self.unzipdir = unzipdir
         self.md = model_description
         self.variables = {v.name: v for v in model_description.modelVariables}
         self.vr = {name: v.valueReference for name, v in self.variables.items()}
-        self.output_vrs = [self.vr[n] for n in OUTPUTS]
+        self.output_vrs = [self.vr[n] for n in outputs]
 
 
 def make_callbacks(logger):
