@@ -188,3 +188,147 @@ fn serialized_states_continue_identically() {
         );
     }
 }
+
+// ------------------------------------------------ random call sequences
+
+use proptest::prelude::*;
+
+/// A call of a random sequence.
+#[derive(Debug, Clone, Copy)]
+enum Call {
+    SetReal(u32, f64),
+    SetInteger(u32, i32),
+    Initialize,
+    Step(f64),
+    Reset,
+}
+
+fn call() -> impl Strategy<Value = Call> {
+    let real = prop_oneof![
+        0.5f64..2.0,
+        Just(0.0),
+        Just(-1.0),
+        Just(f64::NAN),
+        Just(f64::INFINITY)
+    ];
+    prop_oneof![
+        (0u32..9, real).prop_map(|(r, v)| Call::SetReal(r, v)),
+        (0u32..2, -1i32..4).prop_map(|(r, v)| Call::SetInteger(r, v)),
+        Just(Call::Initialize),
+        prop_oneof![
+            Just(1e-3),
+            Just(0.01),
+            Just(0.0),
+            Just(-1e-3),
+            Just(f64::NAN)
+        ]
+        .prop_map(Call::Step),
+        Just(Call::Reset),
+    ]
+}
+
+/// What the oracle knows: FMI state, parameters, time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Oracle {
+    /// 0 instantiated, 1 stepComplete, 2 terminated (after an error).
+    state: u8,
+    amplitude: f64,
+    frequency: f64,
+    source: i32,
+    time: f64,
+}
+
+const FRESH: Oracle = Oracle {
+    state: 0,
+    amplitude: 1.0,
+    frequency: 1.0,
+    source: 1,
+    time: 0.0,
+};
+
+/// The status the oracle expects (from FMI 2.0's state table and the
+/// variables' declared ranges), and the oracle after the call.
+fn expect(o: Oracle, c: Call) -> (fmi2Status, Oracle) {
+    let refuse = || (ERROR, Oracle { state: 2, ..o });
+    let ok = |o| (OK, o);
+    match c {
+        Call::Reset => ok(FRESH),
+        Call::SetReal(r, v) => match r {
+            0 | 1 if o.state == 0 && v.is_finite() && v > 0.0 => ok(if r == 0 {
+                Oracle { amplitude: v, ..o }
+            } else {
+                Oracle { frequency: v, ..o }
+            }),
+            _ => refuse(),
+        },
+        Call::SetInteger(0, v) if o.state == 0 && (1..=2).contains(&v) => {
+            ok(Oracle { source: v, ..o })
+        }
+        Call::SetInteger(..) => refuse(),
+        Call::Initialize if o.state == 0 => ok(Oracle { state: 1, ..o }),
+        Call::Initialize => refuse(),
+        Call::Step(h) if o.state == 1 && h.is_finite() && h > 0.0 => ok(Oracle {
+            time: o.time + h,
+            ..o
+        }),
+        Call::Step(_) => refuse(),
+    }
+}
+
+fn run(fmu: &Fmu, c: Call, time: f64) -> fmi2Status {
+    // SAFETY: a live instance; one reference and one value per call.
+    unsafe {
+        match c {
+            Call::SetReal(r, v) => fmi2SetReal(fmu.0, &r, 1, &v),
+            Call::SetInteger(r, v) => fmi2SetInteger(fmu.0, &r, 1, &v),
+            Call::Initialize => {
+                let s = fmi2EnterInitializationMode(fmu.0);
+                if s != OK {
+                    return s;
+                }
+                fmi2ExitInitializationMode(fmu.0)
+            }
+            Call::Step(h) => fmi2DoStep(fmu.0, time, h, 1),
+            Call::Reset => fmi2Reset(fmu.0),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Random calls, many of them bad: each status is the oracle's, a
+    /// refused call comes with a message and changes nothing, and once
+    /// initialized the outputs are the model's motion for the oracle's
+    /// parameters at the oracle's time.
+    #[test]
+    fn random_call_sequences_match_the_oracle(calls in proptest::collection::vec(call(), 1..40)) {
+        let gait = GaitTable::winter();
+        let fmu = Fmu::of(gaitsource::guid(), true);
+        let mut o = FRESH;
+        for c in calls {
+            let from = common::log_len();
+            let (want, next) = expect(o, c);
+            let got = run(&fmu, c, o.time);
+            prop_assert_eq!(got, want, "{:?} in {:?}", c, o);
+            if got == ERROR {
+                prop_assert!(!log_since(from).is_empty(), "{:?}: no message", c);
+            }
+            o = next;
+            if o.state == 0 {
+                continue;
+            }
+            let (status, values) = outputs(&fmu);
+            prop_assert_eq!(status, OK);
+            let motion = if o.source == 1 {
+                expected(&Scaled::new(gait.thigh().unwrap(), o.amplitude, o.frequency).unwrap(), o.time)
+            } else {
+                expected(&Scaled::new(winter_harmonic(&gait).unwrap(), o.amplitude, o.frequency).unwrap(), o.time)
+            };
+            for i in 0..5 {
+                prop_assert!((values[i] - motion[i]).abs() <= 1e-12 * motion[i].abs().max(1.0),
+                    "{} = {} but the model gives {} ({:?})", OUTPUTS[i], values[i], motion[i], o);
+            }
+        }
+    }
+}
