@@ -1,11 +1,14 @@
 """`swingknee explore` in a real browser: headless Chromium (Debian's `chromium`
 and `chromium-driver` packages) driven by selenium. Starts the explorer on a free
 port, moves a slider, checks the plot and the metrics against a direct GET of the
-JSON endpoint, measures the time from slider to redrawn plot, and saves the
-screenshot docs/explore.png (the README's picture)."""
+JSON endpoint, measures the time from slider to redrawn plot, and saves a
+screenshot to target/explore.png; with SWINGKNEE_UPDATE_SCREENSHOT=1 it writes
+docs/explore.png (the README's picture) instead, so that a test run does not
+change a committed file."""
 
 import ast
 import json
+import os
 import queue
 import shutil
 import statistics
@@ -234,5 +237,7 @@ def test_explorer_in_chromium(explorer, browser, capsys):
                            {"width": 1400, "height": height, "deviceScaleFactor": 1, "mobile": False})
     time.sleep(0.3)  # the resize redraws the plots at the new width
     assert driver.execute_script("return window.explore.lastResult.source") == "winter"
-    driver.save_screenshot(str(ROOT / "docs" / "explore.png"))
-    assert (ROOT / "docs" / "explore.png").stat().st_size > 10_000
+    folder = "docs" if os.environ.get("SWINGKNEE_UPDATE_SCREENSHOT") == "1" else "target"
+    screenshot = ROOT / folder / "explore.png"
+    driver.save_screenshot(str(screenshot))
+    assert screenshot.stat().st_size > 10_000

@@ -179,7 +179,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let logger = Logger::new(
             callbacks.logger,
             callbacks.component_environment,
-            name.as_deref().unwrap_or("SwingKnee"),
+            name.as_deref()
+                .unwrap_or(model.map_or("FMU", |m| m.spec.model_identifier)),
             model.map_or(&[], |m| m.spec.log_categories),
             logging_on != 0,
         );

@@ -33,7 +33,7 @@ pub const VARIABLES: &[VariableSpec] = &[
         None,
         Some(1.0),
         None,
-        "Frequency scale F_s, theta(t) = A_s theta0(F_s t) (> 0)",
+        "Frequency scale F_s, theta(t) = A_s theta0(F_s t); hip accelerations F_s^2 a0(F_s t) (> 0)",
     ),
     real(
         "thigh_angle",
@@ -90,7 +90,7 @@ pub const VARIABLES: &[VariableSpec] = &[
         0,
         1,
         2,
-        "Thigh motion: 1 = Winter's data (splined), 2 = the paper's Eq. (7) fitted to it",
+        "Thigh motion: 1 = Winter's data (splined), 2 = the paper's Eq. (7) fitted to it (hip accelerations: Winter's in both)",
     ),
 ];
 
