@@ -104,6 +104,19 @@ fn bad_fmus_are_refused() {
         "no variable \"knee_angle\"",
         &out,
     );
+    // The project's other FMU: a valid FMU, but not the knee.
+    let gait_source = fmu().with_file_name("GaitSource.fmu");
+    assert_one_line_failure(
+        &[
+            "--fmu",
+            gait_source.to_str().unwrap(),
+            "--out",
+            o,
+            "evaluate",
+        ],
+        "is not a SwingKnee FMU",
+        &out,
+    );
 }
 
 #[test]
