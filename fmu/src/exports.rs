@@ -16,7 +16,7 @@ use swingknee_xml::BaseType;
 
 use crate::ffi::*;
 use crate::logger::Logger;
-use crate::slave::{Failure, Outcome, Saved, Slave};
+use crate::slave::{Failure, Outcome, Saved, Slave, StepNote};
 use crate::state::{self, Mask, State};
 
 /// What an fmi2Component points to.
@@ -31,7 +31,9 @@ struct Instance {
 ///
 /// # Safety
 /// `c` must be null or a pointer returned by [`fmi2Instantiate`] and not yet
-/// freed, used by one thread at a time (the FMI standard's rule for masters).
+/// freed, used by one thread at a time (the FMI standard's rule for masters),
+/// and not re-entered from the logger callback during the call (that would
+/// make a second `&mut` to the instance).
 unsafe fn guard(
     c: fmi2Component,
     function: &'static str,
@@ -279,7 +281,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     }
 }
 
-/// Start and stop time (tolerance is unused: fixed-step RK4).
+/// Start and stop time (tolerance is unused: both models step with fixed
+/// substeps or not at all).
 ///
 /// # Safety
 /// `c` live.
@@ -342,7 +345,8 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
     }
 }
 
-/// Leaves initialization mode: the swing starts from the start values.
+/// Leaves initialization mode: the simulation starts from the values set
+/// (SwingKnee: the swing starts from the start values).
 ///
 /// # Safety
 /// `c` live.
@@ -631,7 +635,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
     }
 }
 
-/// Puts `data` into `*state`, reusing a saved state there.
+/// Puts `saved` into `*state`, reusing a saved state there.
 ///
 /// # Safety
 /// `state` valid; `*state` null or a [`Saved`] from this FMU.
@@ -807,7 +811,8 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     }
 }
 
-/// Derivatives of the inputs for the next step (orders 1 and 2).
+/// Derivatives of the inputs for the next step (SwingKnee: orders 1 and 2;
+/// GaitSource has no inputs).
 ///
 /// # Safety
 /// `c` live; the arrays point to `nvr` elements.
@@ -870,8 +875,13 @@ pub unsafe extern "C" fn fmi2DoStep(
     // SAFETY: per the contract.
     unsafe {
         guard(c, "fmi2DoStep", state::DO_STEP, |i| {
-            if let Some(event) = i.slave.do_step(t, h)? {
-                i.logger.debug("logEvents", &event);
+            for note in i.slave.do_step(t, h)? {
+                match note {
+                    StepNote::Event(event) => i.logger.debug("logEvents", &event),
+                    StepNote::Warning(warning) => {
+                        i.logger.status(WARNING, &format!("fmi2DoStep: {warning}"))
+                    }
+                }
             }
             Ok(OK)
         })

@@ -105,17 +105,40 @@ impl Experiment {
         w.option(self.stop_time);
     }
 
-    /// Reads what [`Experiment::write`] wrote.
+    /// Reads what [`Experiment::write`] wrote, refusing what no saved state
+    /// can hold: the Fatal state (fmi2GetFMUstate is refused there) and
+    /// times that are not finite or out of order.
     pub fn read(r: &mut Reader) -> Result<Self, String> {
-        let state = State::from_code(r.u8()?).ok_or("unknown state code")?;
+        let state = State::from_code(r.u8()?)
+            .filter(|s| *s != State::Fatal)
+            .ok_or("unknown state code")?;
         let (start_time, time) = (r.f64()?, r.f64()?);
+        let stop_time = r.option()?;
+        let ordered = start_time.is_finite()
+            && time.is_finite()
+            && time >= start_time
+            && stop_time.is_none_or(|stop| stop.is_finite() && stop >= start_time);
+        if !ordered {
+            return Err(format!(
+                "bad times in the FMU state: start {start_time}, time {time}, stop {stop_time:?}"
+            ));
+        }
         Ok(Self {
             state,
             start_time,
             time,
-            stop_time: r.option()?,
+            stop_time,
         })
     }
+}
+
+/// Something a successful step has to say.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepNote {
+    /// A model event (category logEvents, when switched on).
+    Event(String),
+    /// A warning, always logged; the step still returns fmi2OK.
+    Warning(String),
 }
 
 /// One model instance, as the C functions see it. Every method leaves the
@@ -138,8 +161,8 @@ pub trait Slave: Send {
     fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome;
     /// fmi2SetRealInputDerivatives: (value reference, order, value).
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome;
-    /// fmi2DoStep from `t` by `h`; an event message to log, if any.
-    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>>;
+    /// fmi2DoStep from `t` by `h`; what to log about it (usually nothing).
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>>;
     /// fmi2GetFMUstate.
     fn save(&self) -> Saved;
     /// fmi2SetFMUstate.

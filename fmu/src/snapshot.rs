@@ -32,7 +32,7 @@ pub fn unframe<T>(
     read: impl FnOnce(&mut Reader) -> Result<T, String>,
 ) -> Result<T, String> {
     if bytes.len() < MAGIC.len() + 8 || &bytes[..MAGIC.len()] != MAGIC {
-        return Err("not a SwingKnee FMU state (bad magic bytes)".into());
+        return Err("not an FMU state of this library (bad magic bytes)".into());
     }
     let (body, tail) = bytes.split_at(bytes.len() - 4);
     let stored = u32::from_le_bytes(tail.try_into().map_err(|_| "truncated")?);
@@ -133,7 +133,8 @@ impl Reader<'_> {
         let v = self.f64()?;
         Ok(some.then_some(v))
     }
-    fn count(&mut self, expected: usize) -> Result<(), String> {
+    /// A count that must be `expected` (written before an array).
+    pub fn expect_count(&mut self, expected: usize) -> Result<(), String> {
         let n = self.u32()? as usize;
         if n == expected {
             Ok(())
@@ -143,7 +144,7 @@ impl Reader<'_> {
     }
     /// What [`Writer::f64s`] wrote, into `out` (whose length must match).
     pub fn f64s(&mut self, out: &mut [f64]) -> Result<(), String> {
-        self.count(out.len())?;
+        self.expect_count(out.len())?;
         for v in out.iter_mut() {
             *v = self.f64()?;
         }
@@ -151,15 +152,11 @@ impl Reader<'_> {
     }
     /// What [`Writer::i32s`] wrote, into `out` (whose length must match).
     pub fn i32s(&mut self, out: &mut [i32]) -> Result<(), String> {
-        self.count(out.len())?;
+        self.expect_count(out.len())?;
         for v in out.iter_mut() {
             *v = self.u32()? as i32;
         }
         Ok(())
-    }
-    /// A count that must be `expected` (for arrays of other types).
-    pub fn expect_count(&mut self, expected: usize) -> Result<(), String> {
-        self.count(expected)
     }
 }
 

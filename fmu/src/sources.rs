@@ -31,6 +31,20 @@ impl Sources {
         })
     }
 
+    /// A warning when a step from `t0` to `t1` (model time, s) takes a motion
+    /// run at `frequency` past the end of the samples, where the splines'
+    /// end cubics are extended (the hip accelerations, which Eq. (7) also
+    /// takes from the samples, included): said once, on the step that crosses.
+    pub fn leaves_the_data(&self, frequency: f64, t0: f64, t1: f64) -> Option<String> {
+        let (_, end) = self.winter.domain();
+        (frequency * t0 <= end && frequency * t1 > end).then(|| {
+            format!(
+                "t = {t1} s is past the end of the gait data ({end} s, {} s at frequency_scale = {frequency}): from here on the motion is the splines' end cubics extended",
+                end / frequency
+            )
+        })
+    }
+
     /// `which` motion scaled by the amplitude and frequency factors (checked
     /// positive by the caller's settings).
     pub fn motion(&self, which: Builtin, amplitude: f64, frequency: f64) -> BuiltinMotion<'_> {

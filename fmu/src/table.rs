@@ -17,7 +17,7 @@ use swingknee_xml::{
 const LOG_CATEGORIES: &[(&str, &str)] = &[
     (
         "logEvents",
-        "Model events (SwingKnee: full extension, stop contact)",
+        "Model events (SwingKnee: full extension; GaitSource has none)",
     ),
     ("logStatusWarning", "Calls that return fmi2Warning"),
     ("logStatusDiscard", "Calls that return fmi2Discard"),

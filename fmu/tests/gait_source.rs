@@ -120,6 +120,74 @@ fn bad_calls_are_refused_with_a_message() {
 }
 
 #[test]
+fn overflowing_parameters_give_no_infinite_outputs() {
+    let fmu = Fmu::of(gaitsource::guid(), true);
+    assert_eq!(set_real(&fmu, "amplitude_scale", 1e300), OK);
+    assert_eq!(set_real(&fmu, "frequency_scale", 1e200), OK);
+    // SAFETY: live instance.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(fmu.0, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(fmu.0), OK);
+        let from = common::log_len();
+        assert_eq!(fmi2ExitInitializationMode(fmu.0), ERROR);
+        assert!(log_since(from)
+            .iter()
+            .any(|(_, m)| m.contains("would be") && m.contains("parameters out of range")));
+    }
+    let (status, _) = outputs(&fmu);
+    assert_eq!(status, ERROR, "non-finite outputs are refused");
+
+    // Finite at the start but not later: the step is discarded, the time kept.
+    let fmu = Fmu::of(gaitsource::guid(), true);
+    assert_eq!(set_real(&fmu, "frequency_scale", 1e100), OK);
+    fmu.init(None);
+    assert_eq!(fmu.step(0.0, 1.0), DISCARD);
+    let mut time = f64::NAN;
+    // SAFETY: live instance, one value.
+    assert_eq!(
+        unsafe { fmi2GetRealStatus(fmu.0, LAST_SUCCESSFUL_TIME, &mut time) },
+        OK
+    );
+    assert_eq!(time, 0.0);
+}
+
+/// Past the end of Winter's samples (0.3861 s, sooner at a higher
+/// frequency_scale) the motion is the splines' extension: the step that
+/// crosses it says so, once, and still succeeds; SwingKnee's built-in
+/// sources do the same.
+#[test]
+fn leaving_the_data_is_warned_once() {
+    let warnings = |fmu: &Fmu, h: f64, n: usize| {
+        let from = common::log_len();
+        for k in 0..n {
+            assert_eq!(fmu.step(k as f64 * h, h), OK);
+        }
+        log_since(from)
+            .into_iter()
+            .filter(|(s, m)| *s == WARNING && m.contains("past the end of the gait data"))
+            .map(|(_, m)| m)
+            .collect::<Vec<_>>()
+    };
+    let gait = Fmu::of(gaitsource::guid(), true);
+    assert_eq!(set_real(&gait, "frequency_scale", 1.2), OK);
+    gait.init(None);
+    let said = warnings(&gait, 1e-3, 344);
+    assert_eq!(said.len(), 1, "{said:?}");
+    assert!(said[0].contains("t = 0.322"), "{}", said[0]);
+
+    let knee = Fmu::new(true);
+    assert_eq!(knee.set_int("thigh_source", 2), OK);
+    knee.init(None);
+    assert_eq!(warnings(&knee, 1e-3, 500).len(), 1);
+    let inputs = Fmu::new(true);
+    inputs.init(None);
+    assert!(
+        warnings(&inputs, 1e-3, 500).is_empty(),
+        "no warning for the inputs"
+    );
+}
+
+#[test]
 fn a_state_saved_by_swingknee_is_refused_by_gaitsource() {
     let knee = Fmu::new(true);
     let gait = Fmu::of(gaitsource::guid(), true);

@@ -2,7 +2,9 @@
 //! swing, Winter's data or Eq. (7), scaled by amplitude_scale and
 //! frequency_scale, as outputs named like SwingKnee's inputs. It stands for
 //! the larger gait model a user couples SwingKnee with, and has no state:
-//! its outputs at a communication point are the motion's exact values there.
+//! its outputs at a communication point are the motion's exact values there
+//! (within the samples; past their end the splines' end cubics are extended,
+//! and the step that crosses it logs a warning).
 
 pub mod variables;
 
@@ -11,10 +13,10 @@ use std::sync::OnceLock;
 use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion};
 use swingknee_xml::{BaseType, Causality};
 
-use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave};
+use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave, StepNote};
 use crate::snapshot::{frame, unframe, Reader, Writer};
 use crate::sources::{Builtin, Sources};
-use variables::{vr, MODEL, N_INTEGER, N_REAL, VARIABLES};
+use variables::{vr, MODEL, N_BOOLEAN, N_INTEGER, N_REAL, VARIABLES};
 
 /// The GUID of GaitSource's interface (a hash of its variable table).
 pub fn guid() -> &'static str {
@@ -112,7 +114,12 @@ impl Slave for GaitSource {
     fn exit_initialization(&mut self) -> Outcome {
         let e = &mut self.data.experiment;
         e.time = e.start_time;
-        Ok(())
+        match self.now().first_non_finite() {
+            None => Ok(()),
+            Some((name, value)) => error(format!(
+                "fmi2ExitInitializationMode: {name} would be {value} at the start time (parameters out of range?)"
+            )),
+        }
     }
     fn reset(&mut self) {
         self.data = Data::initial();
@@ -133,6 +140,12 @@ impl Slave for GaitSource {
                 HIP_Y => motion.hip_acceleration_y,
                 _ => return error(format!("fmi2GetReal: output {} is not computed", spec.name)),
             };
+            if !value.is_finite() {
+                return error(format!(
+                    "fmi2GetReal: output {} = {value} is not finite at t = {} (parameters out of range?)",
+                    spec.name, self.data.experiment.time
+                ));
+            }
             values.push(value);
         }
         out.copy_from_slice(&values);
@@ -146,6 +159,7 @@ impl Slave for GaitSource {
     }
     fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome {
         let (mut reals, mut integers) = (self.data.reals, self.data.integers);
+        let mut booleans = [false; N_BOOLEAN];
         let touched = apply_changes(
             &MODEL,
             variables::real_variable,
@@ -155,7 +169,7 @@ impl Slave for GaitSource {
             changes,
             &mut reals,
             &mut integers,
-            &mut [],
+            &mut booleans,
         )?;
         if touched.parameters {
             self.data.settings = Settings::from_values(&reals, &integers)
@@ -173,11 +187,29 @@ impl Slave for GaitSource {
             )),
         }
     }
-    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
-        let e = &mut self.data.experiment;
-        e.check_step(t, h)?;
-        e.time = t + h;
-        Ok(None)
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
+        self.data.experiment.check_step(t, h)?;
+        let s = self.data.settings;
+        let end = self
+            .sources
+            .motion(s.source, s.amplitude, s.frequency)
+            .at(t + h);
+        // Finite parameters far out of range (amplitude_scale = 1e300) or a
+        // time far past the data can overflow the motion: refuse the step
+        // rather than hand inf on to the model the outputs feed.
+        if let Some((name, value)) = end.first_non_finite() {
+            return Err(Failure::Discard(format!(
+                "fmi2DoStep at t = {t}: {name} would be {value} at t = {} (parameters out of range?)",
+                t + h
+            )));
+        }
+        self.data.experiment.time = t + h;
+        Ok(self
+            .sources
+            .leaves_the_data(s.frequency, t, t + h)
+            .map(StepNote::Warning)
+            .into_iter()
+            .collect())
     }
     fn save(&self) -> Saved {
         Saved(Box::new(self.data.clone()))

@@ -128,6 +128,8 @@ pub const fn vr(name: &str) -> u32 {
 pub const N_REAL: usize = table::count(VARIABLES, BaseType::Real);
 /// Number of Integer variables.
 pub const N_INTEGER: usize = table::count(VARIABLES, BaseType::Integer);
+/// Number of Boolean variables (none).
+pub const N_BOOLEAN: usize = table::count(VARIABLES, BaseType::Boolean);
 
 const REAL_ROWS: [usize; N_REAL] = table::real_rows(VARIABLES);
 
@@ -143,7 +145,6 @@ mod tests {
     #[test]
     fn the_table_is_valid_fmi() {
         MODEL.validate().unwrap();
-        assert_eq!(table::count(VARIABLES, BaseType::Boolean), 0);
     }
 
     #[test]

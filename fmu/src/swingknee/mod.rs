@@ -15,7 +15,7 @@ use swingknee_model::{
 
 use swingknee_xml::{BaseType, Causality};
 
-use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave};
+use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave, StepNote};
 use crate::slot;
 use crate::sources::{BuiltinMotion, Sources};
 use settings::{DerivativeMode, Settings, ThighSource, Values};
@@ -46,7 +46,7 @@ const HIP_TORQUE: usize = slot!("hip_torque");
 
 /// What one fmi2GetReal call has computed so far of the outputs.
 #[derive(Debug, Default)]
-pub struct OutputCache {
+struct OutputCache {
     knee: Option<KneeLoads>,
     limb: Option<LimbLoads>,
 }
@@ -386,7 +386,7 @@ impl Slave for SwingKnee {
         self.data.outputs = None;
         Ok(())
     }
-    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Option<String>> {
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
         let d = &self.data;
         d.experiment.check_step(t, h)?;
         // A finite but huge step (or a tiny max_substep) would loop for
@@ -431,13 +431,17 @@ impl Slave for SwingKnee {
                 "fmi2DoStep at t = {t}: the outputs are no longer finite"
             )));
         }
-        let event = match (before, swing.events().full_extension) {
-            (None, Some(e)) => Some(format!(
+        let mut notes = Vec::new();
+        if let (None, Some(e)) = (before, swing.events().full_extension) {
+            notes.push(StepNote::Event(format!(
                 "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
                 e.t, e.shank_angular_velocity
-            )),
-            _ => None,
-        };
+            )));
+        }
+        if let ThighSource::Builtin(_) = data.settings.source {
+            let f = data.settings.frequency;
+            notes.extend(sources.leaves_the_data(f, t, t + h).map(StepNote::Warning));
+        }
         let d = data;
         d.history = history;
         d.experiment.time = t + h;
@@ -445,7 +449,7 @@ impl Slave for SwingKnee {
         d.outputs = Some(l);
         d.input_derivatives = [[0.0; 2]; 5];
         d.angle_derivatives_given = false;
-        Ok(event)
+        Ok(notes)
     }
     fn save(&self) -> Saved {
         Saved(Box::new(self.data.clone()))

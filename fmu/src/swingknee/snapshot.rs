@@ -82,6 +82,9 @@ fn read(r: &mut Reader) -> Result<Data, String> {
     let mut values = Values::start();
     r.f64s(&mut values.reals)?;
     r.i32s(&mut values.integers)?;
+    for (vr, &v) in values.integers.iter().enumerate() {
+        crate::table::check_integer(&super::variables::MODEL, vr as u32, v)?;
+    }
     r.expect_count(N_BOOLEAN)?;
     for v in values.booleans.iter_mut() {
         *v = r.u8()? != 0;
@@ -180,5 +183,23 @@ mod tests {
         let d = sample();
         let bytes = serialize(&d, "{guid}");
         assert_eq!(deserialize(&bytes, "{guid}").unwrap(), d);
+    }
+
+    #[test]
+    fn refuses_what_no_saved_state_can_hold() {
+        let cases: [(&str, fn(&mut Data)); 4] = [
+            ("damper = 7 is invalid", |d| {
+                d.values.integers[crate::slot!("damper")] = 7
+            }),
+            ("unknown state code", |d| d.experiment.state = State::Fatal),
+            ("bad times", |d| d.experiment.time = f64::NAN),
+            ("bad times", |d| d.experiment.stop_time = Some(-1.0)),
+        ];
+        for (expected, spoil) in cases {
+            let mut d = sample();
+            spoil(&mut d);
+            let err = deserialize(&serialize(&d, "{guid}"), "{guid}").unwrap_err();
+            assert!(err.contains(expected), "{err}");
+        }
     }
 }

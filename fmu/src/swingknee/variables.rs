@@ -1,4 +1,4 @@
-//! The FMU's interface: one table of variables, the single source of truth for
+//! SwingKnee's interface: one table of variables, the single source of truth for
 //! the value references, the get/set dispatch and modelDescription.xml (written
 //! from this table by `scripts/package`). Code refers to a variable by name
 //! through [`vr`], which is evaluated at compile time: a misspelt name does not

@@ -2,7 +2,7 @@
 //! shared library (which serves both models).
 //!
 //! ```text
-//! cargo run --release -p swingknee-package -- --model SwingKnee \
+//! cargo run --release -p swingknee-package --bin package-fmu -- --model SwingKnee \
 //!     --library target/release/libswingknee_fmu.so --out target/fmu/SwingKnee.fmu
 //! ```
 //!
@@ -27,17 +27,21 @@ struct Cli {
     /// target/release/libswingknee_fmu.so); stored as binaries/linux64/<model>.so.
     #[arg(long, value_name = "PATH")]
     library: PathBuf,
-    /// The .fmu to write (folders are created; an existing file is replaced).
-    #[arg(long, value_name = "PATH", default_value = "SwingKnee.fmu")]
-    out: PathBuf,
+    /// The .fmu to write (folders are created; an existing file is replaced);
+    /// `<model>.fmu` in the current folder by default.
+    #[arg(long, value_name = "PATH")]
+    out: Option<PathBuf>,
 }
 
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     let model = models::by_identifier(&cli.model).expect("checked by the parser");
-    swingknee_package::write_fmu(model.spec, &cli.library, &cli.out)
-        .with_context(|| format!("packaging {}", cli.out.display()))?;
-    println!("{}", cli.out.display());
+    let out = cli
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("{}.fmu", model.spec.model_identifier)));
+    swingknee_package::write_fmu(model.spec, &cli.library, &out)
+        .with_context(|| format!("packaging {}", out.display()))?;
+    println!("{}", out.display());
     Ok(())
 }
 

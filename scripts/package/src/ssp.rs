@@ -3,11 +3,13 @@
 //!
 //! The system description is committed (`systems/SystemStructure.ssd`) and checked
 //! against the SSP schema by the tests; this module only packs it, after checking
-//! that every component's `source` is one of the FMUs given and that every FMU given
-//! is used, so a package cannot ship a dangling reference.
+//! that every component's `source` is one of the FMUs given, that every FMU given
+//! is used, and that each FMU is what its file name says (`X.fmu` holds the
+//! modelIdentifier `X`), so a package cannot ship a dangling or swapped reference.
 
 use std::collections::BTreeSet;
 use std::fs;
+use std::io::{Cursor, Read};
 use std::path::{Path, PathBuf};
 
 use quick_xml::events::Event;
@@ -20,34 +22,63 @@ pub const SSD_ENTRY: &str = "SystemStructure.ssd";
 
 const FILE_MODE: u32 = 0o644;
 
-/// The `source` attributes of the `Component` elements of an SSD.
-pub fn component_sources(ssd: &str) -> Result<Vec<String>, PackageError> {
-    let mut reader = Reader::from_str(ssd);
-    let mut sources = Vec::new();
+/// The values of the attribute `attribute` of every element called `element`
+/// (local name) in the XML document `text`, named `what` in errors; an element
+/// without the attribute is an error.
+fn attributes(
+    text: &str,
+    what: &str,
+    element: &str,
+    attribute: &str,
+) -> Result<Vec<String>, PackageError> {
+    let fail = |message: String| PackageError::Ssp(format!("{what}: {message}"));
+    let mut reader = Reader::from_str(text);
+    let mut values = Vec::new();
     loop {
         match reader.read_event() {
-            Ok(Event::Start(e) | Event::Empty(e)) if e.local_name().as_ref() == b"Component" => {
-                let source = e
-                    .try_get_attribute("source")
-                    .map_err(|err| PackageError::Ssp(format!("{SSD_ENTRY}: {err}")))?
-                    .ok_or_else(|| {
-                        PackageError::Ssp(format!("{SSD_ENTRY}: a Component has no source"))
-                    })?;
-                let value = source
+            Ok(Event::Start(e) | Event::Empty(e))
+                if e.local_name().as_ref() == element.as_bytes() =>
+            {
+                let value = e
+                    .try_get_attribute(attribute)
+                    .map_err(|err| fail(err.to_string()))?
+                    .ok_or_else(|| fail(format!("a {element} has no {attribute}")))?
                     .normalized_value(quick_xml::XmlVersion::Explicit1_0)
-                    .map_err(|err| PackageError::Ssp(format!("{SSD_ENTRY}: {err}")))?;
-                sources.push(value.into_owned());
+                    .map_err(|err| fail(err.to_string()))?;
+                values.push(value.into_owned());
             }
             Ok(Event::Eof) => break,
             Ok(_) => {}
-            Err(err) => {
-                return Err(PackageError::Ssp(format!(
-                    "{SSD_ENTRY} is not well-formed XML: {err}"
-                )))
-            }
+            Err(err) => return Err(fail(format!("not well-formed XML: {err}"))),
         }
     }
-    Ok(sources)
+    Ok(values)
+}
+
+/// The `source` attributes of the `Component` elements of an SSD.
+pub fn component_sources(ssd: &str) -> Result<Vec<String>, PackageError> {
+    attributes(ssd, SSD_ENTRY, "Component", "source")
+}
+
+/// Checks that the FMU `name` (`X.fmu`) is a zip whose modelDescription.xml
+/// declares the Co-Simulation modelIdentifier `X`.
+fn check_fmu(name: &str, bytes: &[u8]) -> Result<(), PackageError> {
+    let fail = |message: String| PackageError::Ssp(format!("{name}: {message}"));
+    let mut zip = zip::ZipArchive::new(Cursor::new(bytes))
+        .map_err(|err| fail(format!("not an FMU (zip): {err}")))?;
+    let mut text = String::new();
+    zip.by_name(crate::MODEL_DESCRIPTION_ENTRY)
+        .map_err(|err| fail(format!("no modelDescription.xml: {err}")))?
+        .read_to_string(&mut text)
+        .map_err(|err| fail(format!("modelDescription.xml: {err}")))?;
+    let identifiers = attributes(&text, name, "CoSimulation", "modelIdentifier")?;
+    let stem = name.strip_suffix(".fmu").unwrap_or(name);
+    if identifiers != [stem] {
+        return Err(fail(format!(
+            "its modelIdentifier is {identifiers:?}, not {stem:?}: the file name and the FMU disagree"
+        )));
+    }
+    Ok(())
 }
 
 /// The package's entries: the SSD, then each FMU as `resources/<file name>`.
@@ -67,6 +98,9 @@ pub fn entries(ssd: &str, fmus: &[(String, Vec<u8>)]) -> Result<Vec<Entry>, Pack
         return Err(PackageError::Ssp(format!(
             "{unused} is given but no component uses it"
         )));
+    }
+    for (name, data) in fmus {
+        check_fmu(name, data)?;
     }
     let mut entries = vec![Entry {
         name: SSD_ENTRY.to_owned(),
@@ -114,8 +148,24 @@ mod tests {
   </ssd:Elements></ssd:System>
 </ssd:SystemStructureDescription>"#;
 
+    /// A minimal FMU archive whose modelDescription.xml names `identifier`.
+    fn fmu_of(name: &str, identifier: &str) -> (String, Vec<u8>) {
+        let xml = format!(
+            r#"<fmiModelDescription><CoSimulation modelIdentifier="{identifier}"/></fmiModelDescription>"#
+        );
+        let entry = Entry {
+            name: crate::MODEL_DESCRIPTION_ENTRY.to_owned(),
+            data: xml.into_bytes(),
+            mode: FILE_MODE,
+        };
+        let bytes = crate::write_archive(&[entry], Cursor::new(Vec::new()))
+            .unwrap()
+            .into_inner();
+        (name.to_owned(), bytes)
+    }
+
     fn fmu(name: &str) -> (String, Vec<u8>) {
-        (name.to_owned(), b"PK".to_vec())
+        fmu_of(name, name.strip_suffix(".fmu").unwrap())
     }
 
     #[test]
@@ -153,6 +203,21 @@ mod tests {
         let err = entries(r#"<Component name="x"/>"#, &[])
             .unwrap_err()
             .to_string();
-        assert!(err.contains("has no source"), "{err}");
+        assert!(err.contains("a Component has no source"), "{err}");
+    }
+
+    #[test]
+    fn refuses_an_fmu_that_is_not_what_its_name_says() {
+        let err = entries(SSD, &[fmu("A.fmu"), fmu_of("B.fmu", "A")])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("B.fmu: its modelIdentifier is [\"A\"], not \"B\""),
+            "{err}"
+        );
+        let err = entries(SSD, &[fmu("A.fmu"), ("B.fmu".into(), b"PK".to_vec())])
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("B.fmu: not an FMU (zip)"), "{err}");
     }
 }
