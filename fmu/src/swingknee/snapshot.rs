@@ -187,7 +187,8 @@ mod tests {
 
     #[test]
     fn refuses_what_no_saved_state_can_hold() {
-        let cases: [(&str, fn(&mut Data)); 4] = [
+        type Spoil = fn(&mut Data);
+        let cases: [(&str, Spoil); 4] = [
             ("damper = 7 is invalid", |d| {
                 d.values.integers[crate::slot!("damper")] = 7
             }),
