@@ -11,7 +11,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from fmu_helpers import FmuEnv
+from fmu_helpers import INPUTS, FmuEnv
 
 ROOT = Path(__file__).resolve().parent.parent
 FMU_PATH = ROOT / "target" / "fmu" / "SwingKnee.fmu"
@@ -46,13 +46,24 @@ def gait_source_path():
     return _packaged(GAIT_SOURCE_PATH)
 
 
+def _unzipped(path, tmp_path_factory, **kwargs):
+    unzipdir = tmp_path_factory.mktemp(Path(path).stem)
+    with zipfile.ZipFile(path) as zf:
+        zf.extractall(unzipdir)
+    return FmuEnv(str(unzipdir), fmpy.read_model_description(path), **kwargs)
+
+
 @pytest.fixture(scope="session")
 def env(fmu_path, tmp_path_factory):
     """The FMU unzipped once for the session, with its model description."""
-    unzipdir = tmp_path_factory.mktemp("fmu")
-    with zipfile.ZipFile(fmu_path) as zf:
-        zf.extractall(unzipdir)
-    return FmuEnv(str(unzipdir), fmpy.read_model_description(fmu_path))
+    return _unzipped(fmu_path, tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def gait_env(gait_source_path, tmp_path_factory):
+    """GaitSource.fmu unzipped once for the session; its outputs are the five
+    thigh and hip signals, SwingKnee's inputs."""
+    return _unzipped(gait_source_path, tmp_path_factory, outputs=INPUTS)
 
 
 @functools.lru_cache(maxsize=None)

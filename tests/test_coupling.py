@@ -20,14 +20,13 @@ from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy._internal import get_last_error_message
 from lxml import etree
 
-from fmu_helpers import INPUTS, FmuEnv, Slave, winter_run
+from fmu_helpers import INPUTS, Slave, winter_run
 
 ROOT = Path(__file__).resolve().parent.parent
 SYSTEMS = ROOT / "systems"
 OSP_PATH = SYSTEMS / "OspSystemStructure.xml"
 SSD_PATH = SYSTEMS / "SystemStructure.ssd"
 FMU_DIR = ROOT / "target" / "fmu"
-GAIT_PATH = FMU_DIR / "GaitSource.fmu"
 SSP_PATH = FMU_DIR / "GaitCoupling.ssp"
 BUILD = "build it with `bash scripts/build-fmu` (from the repository root)"
 
@@ -256,28 +255,12 @@ def test_osp_and_ssd_describe_the_same_system():
 # --- the FMUs ---------------------------------------------------------------------
 
 
-@pytest.fixture(scope="session")
-def gait_path():
-    """The packaged GaitSource.fmu (target/fmu/GaitSource.fmu), as a string."""
-    if not GAIT_PATH.is_file():
-        pytest.fail(f"{GAIT_PATH} does not exist: {BUILD}", pytrace=False)
-    return str(GAIT_PATH)
-
-
-@pytest.fixture(scope="session")
-def gait_env(gait_path, tmp_path_factory):
-    unzipdir = tmp_path_factory.mktemp("gait")
-    with zipfile.ZipFile(gait_path) as zf:
-        zf.extractall(unzipdir)
-    return FmuEnv(str(unzipdir), fmpy.read_model_description(gait_path), outputs=CONNECTED)
-
-
 @pytest.mark.parametrize("component", ["gait", "knee"])
 def test_connectors_and_parameters_exist_in_the_fmus(component, request):
     """Every SSD connector and parameter, and every OSP initial value, names a
     variable of the FMU with that causality, type and unit (libcosim ignores an
     SSP parameter it cannot apply with a mere warning)."""
-    path = request.getfixturevalue("gait_path" if component == "gait" else "fmu_path")
+    path = request.getfixturevalue("gait_source_path" if component == "gait" else "fmu_path")
     variables = {v.name: v for v in fmpy.read_model_description(path).modelVariables}
     ssd = parse(SSD_PATH).getroot()
     (element,) = ssd.iterfind(f".//ssd:Component[@name='{component}']", NS)
@@ -302,7 +285,7 @@ def test_connectors_and_parameters_exist_in_the_fmus(component, request):
     assert connected == real, f"every Real {wanted} of {component} is connected"
 
 
-def test_ssp_archive_holds_the_ssd_and_both_fmus(fmu_path, gait_path):
+def test_ssp_archive_holds_the_ssd_and_both_fmus(fmu_path, gait_source_path):
     if not SSP_PATH.is_file():
         pytest.fail(f"{SSP_PATH} does not exist: {BUILD}", pytrace=False)
     with zipfile.ZipFile(SSP_PATH) as z:
@@ -317,7 +300,7 @@ def test_ssp_archive_holds_the_ssd_and_both_fmus(fmu_path, gait_path):
         )
         errors = schema_errors(ssp_schema(), etree.fromstring(z.read("SystemStructure.ssd")))
         assert errors == [], errors
-        for name, packaged in [("GaitSource.fmu", gait_path), ("SwingKnee.fmu", fmu_path)]:
+        for name, packaged in [("GaitSource.fmu", gait_source_path), ("SwingKnee.fmu", fmu_path)]:
             with z.open(f"resources/{name}") as inner, zipfile.ZipFile(inner) as fmu:
                 inside = {i.filename: i.CRC for i in fmu.infolist()}
             with zipfile.ZipFile(packaged) as fmu:
@@ -413,7 +396,7 @@ def fmpy_master(knee_env, gait_env, initial, h):
 
 
 @pytest.fixture(scope="module")
-def runs(env, gait_env, fmu_path, gait_path, tmp_path_factory):
+def runs(env, gait_env, fmu_path, gait_source_path, tmp_path_factory):
     """Per communication step h: the libcosim run of the OSP system (the file
     itself at 1 ms, a copy with another BaseStepSize otherwise) and the fmpy
     master's run."""
@@ -557,7 +540,7 @@ def test_initial_values_reach_the_fmus(runs, env, tmp_path):
         assert np.abs(knee - coupled).max() > 1e-4, label
 
 
-def test_ssp_runs_like_the_osp_system(runs, fmu_path, gait_path):
+def test_ssp_runs_like_the_osp_system(runs, fmu_path, gait_source_path):
     if not SSP_PATH.is_file():
         pytest.fail(f"{SSP_PATH} does not exist: {BUILD}", pytrace=False)
     # The default step comes from the SSD's FixedStepAlgorithm annotation.
