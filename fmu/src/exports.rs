@@ -1,7 +1,7 @@
 //! The 34 functions of the FMI 2.0 Co-Simulation API, over whichever model
 //! [`crate::models`] gave the instance.
 //!
-//! Every function goes through [`guard`]: a null-instance check, the state
+//! Every function goes through `guard`: a null-instance check, the state
 //! mask of FMI 2.0 section 4.2.4 ("illegal call sequence" otherwise),
 //! `catch_unwind` so that no panic crosses the C boundary, and the mapping of
 //! the outcome to a status with a message through the logger. fmi2Error

@@ -49,6 +49,31 @@ pub fn by_identifier(identifier: &str) -> Option<&'static Model> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{gaitsource::variables as gait, swingknee::variables as knee};
+    use swingknee_xml::{BaseType, VariableSpec};
+
+    type RealLookup = fn(u32) -> Option<&'static VariableSpec>;
+
+    #[test]
+    fn every_table_is_valid_fmi_with_contiguous_references() {
+        let tables: [(&ModelSpec, RealLookup, usize); 2] = [
+            (&knee::MODEL, knee::real_variable, knee::N_REAL),
+            (&gait::MODEL, gait::real_variable, gait::N_REAL),
+        ];
+        for (spec, real_variable, n_real) in tables {
+            spec.validate().unwrap();
+            for base in [BaseType::Real, BaseType::Integer, BaseType::Boolean] {
+                let n = crate::table::count(spec.variables, base) as u32;
+                for vr in 0..n {
+                    assert!(spec.variable(base, vr).is_some(), "{base:?} {vr} missing");
+                }
+            }
+            for vr in 0..n_real as u32 {
+                assert_eq!(real_variable(vr), spec.variable(BaseType::Real, vr));
+            }
+            assert!(real_variable(n_real as u32).is_none());
+        }
+    }
 
     #[test]
     fn guids_and_identifiers_are_distinct() {

@@ -37,6 +37,11 @@ pub fn error<T>(message: impl Into<String>) -> Outcome<T> {
 pub struct Saved(pub Box<dyn Any + Send>);
 
 impl Saved {
+    /// A copy of `data`.
+    pub fn of<T: Clone + Send + 'static>(data: &T) -> Self {
+        Saved(Box::new(data.clone()))
+    }
+
     /// The saved data as the model's type, or an error if `self` was saved
     /// by another model.
     pub fn get<T: 'static>(&self, function: &str) -> Outcome<&T> {
@@ -45,6 +50,29 @@ impl Saved {
                 "{function}: the FMUstate was saved by an instance of another model"
             ))
         })
+    }
+
+    /// fmi2SerializeFMUstate's bytes: the model's `write` of the data in the
+    /// frame of the model whose GUID is `guid`.
+    pub fn serialize<T: 'static>(
+        &self,
+        guid: &str,
+        write: fn(&mut Writer, &T),
+    ) -> Outcome<Vec<u8>> {
+        let data = self.get::<T>("fmi2SerializeFMUstate")?;
+        Ok(crate::snapshot::frame(guid, |w| write(w, data)))
+    }
+
+    /// fmi2DeSerializeFMUstate: the data the model's `read` finds in the
+    /// frame of `bytes`.
+    pub fn deserialize<T: Send + 'static>(
+        bytes: &[u8],
+        guid: &str,
+        read: fn(&mut Reader) -> Result<T, String>,
+    ) -> Outcome<Self> {
+        let data = crate::snapshot::unframe(bytes, guid, read)
+            .map_err(|e| Failure::Error(format!("fmi2DeSerializeFMUstate: {e}")))?;
+        Ok(Saved(Box::new(data)))
     }
 }
 
@@ -172,6 +200,28 @@ pub trait Slave: Send {
     /// fmi2DeSerializeFMUstate.
     fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved>;
 }
+
+/// The four FMU-state methods of a [`Slave`] whose saved part is its field
+/// `data` of type `$data`, serialized by `$write`, read back by `$read`, in
+/// the frame of the GUID `$guid()`. Used inside `impl Slave for ...`.
+macro_rules! saved_state_methods {
+    ($data:ty, $guid:path, $write:path, $read:path) => {
+        fn save(&self) -> $crate::slave::Saved {
+            $crate::slave::Saved::of(&self.data)
+        }
+        fn restore(&mut self, saved: &$crate::slave::Saved) -> $crate::slave::Outcome {
+            self.data = saved.get::<$data>("fmi2SetFMUstate")?.clone();
+            Ok(())
+        }
+        fn serialize(&self, saved: &$crate::slave::Saved) -> $crate::slave::Outcome<Vec<u8>> {
+            saved.serialize($guid(), $write)
+        }
+        fn deserialize(&self, bytes: &[u8]) -> $crate::slave::Outcome<$crate::slave::Saved> {
+            $crate::slave::Saved::deserialize(bytes, $guid(), $read)
+        }
+    };
+}
+pub(crate) use saved_state_methods;
 
 /// Whether `spec` may be set in `state` (FMI 2.0 section 4.2.4).
 pub fn check_settable(spec: &VariableSpec, state: State, function: &str) -> Outcome {

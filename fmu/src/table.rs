@@ -4,8 +4,8 @@
 //! GaitSource share them.
 //!
 //! A table's value references are contiguous from 0 per base type, so an
-//! instance keeps its values in arrays indexed by value reference; each
-//! model's tests check this with [`check_contiguous`].
+//! instance keeps its values in arrays indexed by value reference (tested for
+//! every model in `models`).
 
 use swingknee_xml::{
     BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec,
@@ -159,6 +159,36 @@ pub const fn selector(
     }
 }
 
+/// Defines, in a model's `variables` module, the lookups over its
+/// `VARIABLES` table: `vr(name)` (compile-time: an unknown name fails the
+/// build in a `const` item), `N_REAL`, `N_INTEGER`, `N_BOOLEAN` (the value
+/// references of each base type are 0..N) and `real_variable(vr)` (a row
+/// index built at compile time, so fmi2Get/SetReal do not search the table).
+macro_rules! lookups {
+    () => {
+        /// The value reference of the variable called `name`.
+        pub const fn vr(name: &str) -> u32 {
+            $crate::table::vr_in(VARIABLES, name)
+        }
+
+        /// Number of Real variables.
+        pub const N_REAL: usize = $crate::table::count(VARIABLES, BaseType::Real);
+        /// Number of Integer and Enumeration variables.
+        pub const N_INTEGER: usize = $crate::table::count(VARIABLES, BaseType::Integer);
+        /// Number of Boolean variables.
+        pub const N_BOOLEAN: usize = $crate::table::count(VARIABLES, BaseType::Boolean);
+
+        const REAL_ROWS: [usize; N_REAL] = $crate::table::real_rows(VARIABLES);
+
+        /// The Real variable with value reference `vr`, if any.
+        #[inline]
+        pub fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
+            REAL_ROWS.get(vr as usize).map(|&row| &VARIABLES[row])
+        }
+    };
+}
+pub(crate) use lookups;
+
 /// The value reference of the variable called `name` in `table`, for `const`
 /// items: an unknown name fails the build.
 pub const fn vr_in(table: &[VariableSpec], name: &str) -> u32 {
@@ -250,15 +280,4 @@ pub fn check_integer(model: &ModelSpec, value_reference: u32, value: i32) -> Res
         }
     }
     Ok(())
-}
-
-/// Panics unless every base type's value references run from 0 without gaps
-/// (for the models' tests).
-#[cfg(test)]
-pub fn check_contiguous(model: &ModelSpec) {
-    for base in [BaseType::Real, BaseType::Integer, BaseType::Boolean] {
-        for vr in 0..count(model.variables, base) as u32 {
-            assert!(model.variable(base, vr).is_some(), "{base:?} {vr} missing");
-        }
-    }
 }

@@ -13,8 +13,8 @@ use std::sync::OnceLock;
 use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion};
 use swingknee_xml::{BaseType, Causality};
 
-use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave, StepNote};
-use crate::snapshot::{frame, unframe, Reader, Writer};
+use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Slave, StepNote};
+use crate::snapshot::{Reader, Writer};
 use crate::sources::{Builtin, Sources};
 use variables::{vr, MODEL, N_BOOLEAN, N_INTEGER, N_REAL, VARIABLES};
 
@@ -211,22 +211,7 @@ impl Slave for GaitSource {
             .into_iter()
             .collect())
     }
-    fn save(&self) -> Saved {
-        Saved(Box::new(self.data.clone()))
-    }
-    fn restore(&mut self, saved: &Saved) -> Outcome {
-        self.data = saved.get::<Data>("fmi2SetFMUstate")?.clone();
-        Ok(())
-    }
-    fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>> {
-        let data = saved.get::<Data>("fmi2SerializeFMUstate")?;
-        Ok(frame(guid(), |w| write(w, data)))
-    }
-    fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {
-        let data = unframe(bytes, guid(), read)
-            .map_err(|e| Failure::Error(format!("fmi2DeSerializeFMUstate: {e}")))?;
-        Ok(Saved(Box::new(data)))
-    }
+    crate::slave::saved_state_methods!(Data, guid, write, read);
 }
 
 fn write(w: &mut Writer, d: &Data) {

@@ -118,39 +118,11 @@ pub static MODEL: ModelSpec = table::model(
     false,
 );
 
-/// The value reference of the variable called `name` (compile-time lookup:
-/// use it in `const` items so that an unknown name fails the build).
-pub const fn vr(name: &str) -> u32 {
-    table::vr_in(VARIABLES, name)
-}
-
-/// Number of Real variables (their value references are 0..N_REAL).
-pub const N_REAL: usize = table::count(VARIABLES, BaseType::Real);
-/// Number of Integer variables.
-pub const N_INTEGER: usize = table::count(VARIABLES, BaseType::Integer);
-/// Number of Boolean variables (none).
-pub const N_BOOLEAN: usize = table::count(VARIABLES, BaseType::Boolean);
-
-const REAL_ROWS: [usize; N_REAL] = table::real_rows(VARIABLES);
-
-/// The Real variable with value reference `vr`, if any.
-pub fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
-    REAL_ROWS.get(vr as usize).map(|&row| &VARIABLES[row])
-}
+table::lookups!();
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_table_is_valid_fmi() {
-        MODEL.validate().unwrap();
-    }
-
-    #[test]
-    fn value_references_are_contiguous_per_base_type() {
-        table::check_contiguous(&MODEL);
-    }
 
     fn unit(v: &VariableSpec) -> Option<&'static str> {
         match v.kind {

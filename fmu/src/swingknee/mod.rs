@@ -15,7 +15,7 @@ use swingknee_model::{
 
 use swingknee_xml::{BaseType, Causality};
 
-use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Saved, Slave, StepNote};
+use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Slave, StepNote};
 use crate::slot;
 use crate::sources::{BuiltinMotion, Sources};
 use settings::{DerivativeMode, Settings, ThighSource, Values};
@@ -451,22 +451,5 @@ impl Slave for SwingKnee {
         d.angle_derivatives_given = false;
         Ok(notes)
     }
-    fn save(&self) -> Saved {
-        Saved(Box::new(self.data.clone()))
-    }
-    fn restore(&mut self, saved: &Saved) -> Outcome {
-        self.data = saved.get::<Data>("fmi2SetFMUstate")?.clone();
-        Ok(())
-    }
-    fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>> {
-        Ok(snapshot::serialize(
-            saved.get::<Data>("fmi2SerializeFMUstate")?,
-            guid(),
-        ))
-    }
-    fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {
-        let data = snapshot::deserialize(bytes, guid())
-            .map_err(|e| Failure::Error(format!("fmi2DeSerializeFMUstate: {e}")))?;
-        Ok(Saved(Box::new(data)))
-    }
+    crate::slave::saved_state_methods!(Data, guid, snapshot::write, snapshot::read);
 }

@@ -9,14 +9,10 @@ use super::settings::Values;
 use super::variables::N_BOOLEAN;
 use super::Data;
 use crate::slave::Experiment;
-use crate::snapshot::{frame, unframe, Reader, Writer};
+use crate::snapshot::{Reader, Writer};
 
-/// Serializes `data` for the FMU whose GUID is `guid`.
-pub fn serialize(data: &Data, guid: &str) -> Vec<u8> {
-    frame(guid, |w| write(w, data))
-}
-
-fn write(w: &mut Writer, data: &Data) {
+/// Appends SwingKnee's payload.
+pub fn write(w: &mut Writer, data: &Data) {
     data.experiment.write(w);
     w.f64s(&data.values.reals);
     w.i32s(&data.values.integers);
@@ -72,12 +68,8 @@ fn write(w: &mut Writer, data: &Data) {
     }
 }
 
-/// Reads a blob written by [`serialize`] for the same GUID.
-pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
-    unframe(bytes, guid, read)
-}
-
-fn read(r: &mut Reader) -> Result<Data, String> {
+/// Reads what [`write`] wrote, checking every field.
+pub fn read(r: &mut Reader) -> Result<Data, String> {
     let experiment = Experiment::read(r)?;
     let mut values = Values::start();
     r.f64s(&mut values.reals)?;
@@ -163,6 +155,15 @@ fn read(r: &mut Reader) -> Result<Data, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::snapshot::{frame, unframe};
+
+    fn serialize(data: &Data, guid: &str) -> Vec<u8> {
+        frame(guid, |w| write(w, data))
+    }
+
+    fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
+        unframe(bytes, guid, read)
+    }
     use crate::state::State;
 
     fn sample() -> Data {

@@ -146,26 +146,7 @@ macro_rules! slot {
     };
 }
 
-/// The value reference of the variable called `name` (compile-time lookup:
-/// use it in `const` items so that an unknown name fails the build).
-pub const fn vr(name: &str) -> u32 {
-    table::vr_in(VARIABLES, name)
-}
-
-/// Number of Real variables (their value references are 0..N_REAL).
-pub const N_REAL: usize = table::count(VARIABLES, BaseType::Real);
-/// Number of Integer and Enumeration variables.
-pub const N_INTEGER: usize = table::count(VARIABLES, BaseType::Integer);
-/// Number of Boolean variables.
-pub const N_BOOLEAN: usize = table::count(VARIABLES, BaseType::Boolean);
-
-const REAL_ROWS: [usize; N_REAL] = table::real_rows(VARIABLES);
-
-/// The Real variable with value reference `vr`, if any.
-#[inline]
-pub fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
-    REAL_ROWS.get(vr as usize).map(|&row| &VARIABLES[row])
-}
+table::lookups!();
 
 /// Real start values, indexed by value reference.
 pub fn real_starts() -> [f64; N_REAL] {
@@ -175,24 +156,6 @@ pub fn real_starts() -> [f64; N_REAL] {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_table_is_valid_fmi() {
-        MODEL.validate().unwrap();
-    }
-
-    #[test]
-    fn the_real_index_finds_every_real() {
-        for vr in 0..N_REAL as u32 {
-            assert_eq!(real_variable(vr), MODEL.variable(BaseType::Real, vr));
-        }
-        assert!(real_variable(N_REAL as u32).is_none());
-    }
-
-    #[test]
-    fn value_references_are_contiguous_per_base_type() {
-        table::check_contiguous(&MODEL);
-    }
 
     #[test]
     fn starts_are_the_models_defaults() {
