@@ -363,12 +363,21 @@ def libcosim_run(execution, h):
     return times, values
 
 
-def fmpy_master(knee_env, gait_env, initial, h):
+def transfer_derivatives(gait, knee):
+    """GaitSource's output derivatives (orders 1 and 2, fmi2GetRealOutputDerivatives)
+    into SwingKnee's input derivatives (fmi2SetRealInputDerivatives)."""
+    order = [1] * len(CONNECTED) + [2] * len(CONNECTED)
+    values = gait.fmu.getRealOutputDerivatives([gait.env.vr[n] for n in CONNECTED] * 2, order)
+    knee.fmu.setRealInputDerivatives([knee.env.vr[n] for n in CONNECTED] * 2, order, values)
+
+
+def fmpy_master(knee_env, gait_env, initial, h, derivatives=False):
     """Both FMUs under a hand-written fixed-step master (fmpy.fmi2.FMU2Slave):
     initial values and the t = 0 transfer in initialization mode, then for each
     step both doStep, the knee outputs read, GaitSource's outputs at t_k+1 copied
-    to SwingKnee's inputs for the next step. Returns GaitSource's outputs at
-    t_0..t_n (n+1, 5) and SwingKnee's KNEE_OBSERVED at t_0..t_n (n+1, 2)."""
+    to SwingKnee's inputs for the next step. With `derivatives`, the outputs'
+    time derivatives go along (what libcosim does not do). Returns GaitSource's
+    outputs at t_0..t_n (n+1, 5) and SwingKnee's KNEE_OBSERVED at t_0..t_n (n+1, 2)."""
     gait, knee = Slave(gait_env, "gait"), Slave(knee_env, "knee")
     try:
         for s in (gait, knee):
@@ -381,6 +390,8 @@ def fmpy_master(knee_env, gait_env, initial, h):
         knee.set(dict(zip(CONNECTED, u)))
         for s in (gait, knee):
             s.fmu.exitInitializationMode()
+        if derivatives:  # fmi2GetRealOutputDerivatives is not allowed in initialization mode
+            transfer_derivatives(gait, knee)
         gait_rows, knee_rows = [u], [knee.get(KNEE_OBSERVED)]
         for _ in range(steps_in(h)):
             gait.step(h)
@@ -389,6 +400,8 @@ def fmpy_master(knee_env, gait_env, initial, h):
             u = gait.get(CONNECTED)
             gait_rows.append(u)
             knee.set(dict(zip(CONNECTED, u)))
+            if derivatives:
+                transfer_derivatives(gait, knee)
     finally:
         gait.close()
         knee.close()
@@ -510,6 +523,26 @@ def test_coupling_error_is_first_order_in_the_step_as_predicted(runs, standalone
         ratio = errors[large] / errors[small]
         print(f"error({large * 1e3:g} ms) / error({small * 1e3:g} ms) = {ratio:.4f}")
         assert 1.6 <= ratio <= 2.4, f"not first order: error({large})/error({small}) = {ratio:.3f}"
+
+
+def test_passing_gait_sources_output_derivatives_shrinks_the_coupling_error(
+    runs, standalone, env, gait_env
+):
+    """A master that passes GaitSource's exact output derivatives on as SwingKnee's
+    input derivatives removes the held-acceleration lag: what remains comes from
+    the derivatives held over a step (the spline's third derivative jumps at the
+    knots). libcosim cannot do this; fmpy's low-level API can."""
+    initial = osp_system(parse(OSP_PATH))[1]
+    print(f"\n{'h (ms)':>7} {'values only (rad)':>18} {'with derivatives (rad)':>23} {'ratio':>7}")
+    for h in STEPS:
+        m = int(round(h / FINE))
+        _, knee = fmpy_master(env, gait_env, initial, h, derivatives=True)
+        reference = standalone[m - 1 :: m][: len(knee) - 1]
+        with_derivatives = np.abs(knee[1:, 0] - reference).max()
+        values_only = np.abs(runs[h]["knee"][1:, 0] - reference).max()
+        print(f"{h * 1e3:7g} {values_only:18.4e} {with_derivatives:23.4e} "
+              f"{values_only / with_derivatives:7.1f}")
+        assert with_derivatives < 0.2 * values_only, (h, with_derivatives, values_only)
 
 
 def test_initial_values_reach_the_fmus(runs, env, tmp_path):

@@ -838,25 +838,27 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     }
 }
 
-/// Not provided (maxOutputDerivativeOrder = 0).
+/// Time derivatives of outputs at the current communication point
+/// (GaitSource: orders 1 and 2; SwingKnee: none, maxOutputDerivativeOrder = 0).
 ///
 /// # Safety
 /// `c` live.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        guard(c, "fmi2GetRealOutputDerivatives", state::AFTER_STEP, |_| {
-            unsupported(
-                "fmi2GetRealOutputDerivatives",
-                "maxOutputDerivativeOrder is 0",
-            )
+        guard(c, "fmi2GetRealOutputDerivatives", state::AFTER_STEP, |i| {
+            let refs = slice(vr, nvr, "fmi2GetRealOutputDerivatives: vr")?;
+            let orders = slice(order, nvr, "fmi2GetRealOutputDerivatives: order")?;
+            let out = slice_mut(value, nvr, "fmi2GetRealOutputDerivatives: value")?;
+            i.slave.get_output_derivatives(refs, orders, out)?;
+            Ok(OK)
         })
     }
 }

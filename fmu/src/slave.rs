@@ -189,6 +189,9 @@ pub trait Slave: Send {
     fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome;
     /// fmi2SetRealInputDerivatives: (value reference, order, value).
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome;
+    /// fmi2GetRealOutputDerivatives: the `orders[i]`-th time derivative of
+    /// output `refs[i]` into `out[i]` (all three of one length).
+    fn get_output_derivatives(&self, refs: &[u32], orders: &[i32], out: &mut [f64]) -> Outcome;
     /// fmi2DoStep from `t` by `h`; what to log about it (usually nothing).
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>>;
     /// fmi2GetFMUstate.

@@ -4,6 +4,7 @@
 
 use swingknee_model::{
     winter_harmonic, GaitTable, HarmonicThigh, SampledThigh, Scaled, ThighInputs, ThighMotion,
+    ThighRates,
 };
 
 /// Which built-in motion.
@@ -76,6 +77,15 @@ impl ThighMotion for BuiltinMotion<'_> {
         match self {
             BuiltinMotion::Winter(m) => m.at(t),
             BuiltinMotion::Harmonic(m) => m.at(t),
+        }
+    }
+}
+
+impl ThighRates for BuiltinMotion<'_> {
+    fn rates(&self, t: f64) -> [ThighInputs; 2] {
+        match self {
+            BuiltinMotion::Winter(m) => m.rates(t),
+            BuiltinMotion::Harmonic(m) => m.rates(t),
         }
     }
 }

@@ -36,6 +36,15 @@ const SWING_EXPERIMENT: DefaultExperimentSpec = DefaultExperimentSpec {
     step_size: Some(1e-3),
 };
 
+/// A model's Co-Simulation abilities that differ between the models.
+#[derive(Debug, Clone, Copy)]
+pub struct Abilities {
+    /// Whether the model uses input derivatives (canInterpolateInputs).
+    pub can_interpolate_inputs: bool,
+    /// The highest order of fmi2GetRealOutputDerivatives (0: none).
+    pub max_output_derivative_order: u32,
+}
+
 /// A model description table of this project: named `name` (its modelName and
 /// modelIdentifier), with the shared log categories, default experiment and
 /// capabilities.
@@ -45,7 +54,7 @@ pub const fn model(
     units: &'static [UnitSpec],
     variables: &'static [VariableSpec],
     output_dependencies: &'static [(&'static str, &'static [&'static str])],
-    can_interpolate_inputs: bool,
+    abilities: Abilities,
 ) -> ModelSpec {
     ModelSpec {
         model_name: name,
@@ -58,22 +67,21 @@ pub const fn model(
         enumeration_types: &[],
         log_categories: LOG_CATEGORIES,
         default_experiment: SWING_EXPERIMENT,
-        capabilities: co_simulation(can_interpolate_inputs),
+        capabilities: co_simulation(abilities),
         variables,
         output_dependencies,
     }
 }
 
 /// What this FMU layer can do for any model: variable steps, any number of
-/// instances, the FMU state saved and serialized; no directional or output
-/// derivatives. `can_interpolate_inputs`: whether the model uses input
-/// derivatives.
-const fn co_simulation(can_interpolate_inputs: bool) -> CoSimulationCapabilities {
+/// instances, the FMU state saved and serialized; no directional derivatives;
+/// input and output derivatives as the model's `abilities` say.
+const fn co_simulation(abilities: Abilities) -> CoSimulationCapabilities {
     CoSimulationCapabilities {
         needs_execution_tool: false,
         can_handle_variable_communication_step_size: true,
-        can_interpolate_inputs,
-        max_output_derivative_order: 0,
+        can_interpolate_inputs: abilities.can_interpolate_inputs,
+        max_output_derivative_order: abilities.max_output_derivative_order,
         can_run_asynchronuously: false,
         can_be_instantiated_only_once_per_process: false,
         can_not_use_memory_management_functions: true,

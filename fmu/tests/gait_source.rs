@@ -90,6 +90,93 @@ impl ThighMotion for DynMotion<'_> {
     }
 }
 
+/// fmi2GetRealOutputDerivatives gives the motion's exact first and second
+/// time derivatives (checked against the model's, and against central
+/// differences of the outputs themselves).
+#[test]
+fn output_derivatives_are_the_motions() {
+    let gait = GaitTable::winter();
+    let motion = Scaled::new(gait.thigh().unwrap(), 1.1, 0.9).unwrap();
+    let fmu = Fmu::of(gaitsource::guid(), true);
+    assert_eq!(set_real(&fmu, "amplitude_scale", 1.1), OK);
+    assert_eq!(set_real(&fmu, "frequency_scale", 0.9), OK);
+    fmu.init(None);
+    let h = 0.0125;
+    for k in 0..8 {
+        assert_eq!(fmu.step(k as f64 * h, h), OK);
+    }
+    let t = 8.0 * h;
+    let refs: Vec<u32> = OUTPUTS.iter().flat_map(|&n| [vr(n), vr(n)]).collect();
+    let orders: Vec<i32> = (0..5).flat_map(|_| [1, 2]).collect();
+    let mut got = [f64::NAN; 10];
+    // SAFETY: ten references, orders and values.
+    let status = unsafe {
+        fmi2GetRealOutputDerivatives(fmu.0, refs.as_ptr(), 10, orders.as_ptr(), got.as_mut_ptr())
+    };
+    assert_eq!(status, OK);
+    let [r1, r2] = swingknee_model::ThighRates::rates(&motion, t);
+    let (first, second) = (expected(&Const(r1), 0.0), expected(&Const(r2), 0.0));
+    let (d, before, after) = (
+        1e-6,
+        expected(&motion, t - 1e-6),
+        expected(&motion, t + 1e-6),
+    );
+    for i in 0..5 {
+        // (The FMU's time is the sum of the steps, 8 h to rounding.)
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+        assert!(close(got[2 * i], first[i]), "{} order 1", OUTPUTS[i]);
+        assert!(close(got[2 * i + 1], second[i]), "{} order 2", OUTPUTS[i]);
+        let difference = (after[i] - before[i]) / (2.0 * d);
+        assert!(
+            (difference - first[i]).abs() <= 1e-5 * first[i].abs().max(1.0),
+            "{}: {difference} vs {}",
+            OUTPUTS[i],
+            first[i]
+        );
+    }
+    // Order 3, an input-less model's parameter, and SwingKnee: refused.
+    let from = common::log_len();
+    let mut v = 0.0;
+    // SAFETY: one reference, order and value.
+    unsafe {
+        let angle = vr("thigh_angle");
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(fmu.0, &angle, 1, &3, &mut v),
+            ERROR
+        );
+        assert_eq!(fmi2Reset(fmu.0), OK);
+        fmu.init(None);
+        let scale = vr("amplitude_scale");
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(fmu.0, &scale, 1, &1, &mut v),
+            ERROR
+        );
+        let knee = Fmu::new(true);
+        knee.init(None);
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(knee.0, &27, 1, &1, &mut v),
+            ERROR
+        );
+    }
+    let log = log_since(from);
+    assert!(log
+        .iter()
+        .any(|(_, m)| m.contains("order 3 of thigh_angle is not available")));
+    assert!(log.iter().any(|(_, m)| m.contains("is not a Real output")));
+    assert!(log
+        .iter()
+        .any(|(_, m)| m.contains("maxOutputDerivativeOrder is 0")));
+}
+
+/// A constant motion: `expected` on a rates vector.
+struct Const(swingknee_model::ThighInputs);
+
+impl ThighMotion for Const {
+    fn at(&self, _: f64) -> swingknee_model::ThighInputs {
+        self.0
+    }
+}
+
 #[test]
 fn bad_calls_are_refused_with_a_message() {
     let fmu = Fmu::of(gaitsource::guid(), true);

@@ -68,6 +68,16 @@ impl HarmonicFit {
             -w * w * (self.p2 * s + self.p3 * c),
         ]
     }
+
+    /// The angle's third (rad/s^3) and fourth (rad/s^4) derivatives at `t`.
+    pub fn higher_derivatives(&self, t: f64) -> [f64; 2] {
+        let (s, c) = (self.w * t).sin_cos();
+        let w2 = self.w * self.w;
+        [
+            -w2 * self.w * (self.p2 * c - self.p3 * s),
+            w2 * w2 * (self.p2 * s + self.p3 * c),
+        ]
+    }
 }
 
 #[cfg(test)]

@@ -63,7 +63,7 @@ pub use simulate::{simulate, Sample, Trajectory};
 pub use stop::ExtensionStop;
 pub use swing::{FullExtension, ShankState, Swing, SwingEvents};
 pub use thigh::{
-    ExtrapolatedInputs, HarmonicThigh, SampledThigh, Scaled, ThighInputs, ThighMotion,
+    ExtrapolatedInputs, HarmonicThigh, SampledThigh, Scaled, ThighInputs, ThighMotion, ThighRates,
 };
 
 /// Default largest RK4 substep, s. Keeps the knee-angle error on Winter's swing

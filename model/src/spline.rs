@@ -127,6 +127,12 @@ impl CubicSpline {
         ]
     }
 
+    /// The third derivative on piece `i` (constant on a piece; the fourth is 0).
+    #[inline]
+    pub fn third_derivative_piece(&self, i: usize) -> f64 {
+        6.0 * self.coefficients[i][3]
+    }
+
     /// Only the value at `x` on piece `i` (the first entry of
     /// [`Self::evaluate_piece`], same arithmetic).
     #[inline]

@@ -49,6 +49,22 @@ impl<M: ThighMotion + ?Sized> ThighMotion for &M {
     }
 }
 
+/// A thigh motion whose fields' time derivatives are known exactly: what a
+/// gait model can give a master that passes input derivatives (FMI 2.0's
+/// fmi2GetRealOutputDerivatives to fmi2SetRealInputDerivatives).
+pub trait ThighRates: ThighMotion {
+    /// The first and second time derivatives of each field of
+    /// [`ThighMotion::at`] at `t` (the angle's are the angular velocity and
+    /// acceleration; units per s and per s^2).
+    fn rates(&self, t: f64) -> [ThighInputs; 2];
+}
+
+impl<M: ThighRates + ?Sized> ThighRates for &M {
+    fn rates(&self, t: f64) -> [ThighInputs; 2] {
+        (**self).rates(t)
+    }
+}
+
 /// Thigh angle and hip accelerations interpolated from samples with not-a-knot
 /// cubic splines (scipy's `CubicSpline` default). The angular velocity and
 /// acceleration are the angle spline's derivatives; beyond the samples the end
@@ -98,6 +114,34 @@ impl ThighMotion for SampledThigh {
     }
 }
 
+impl ThighRates for SampledThigh {
+    /// Within a piece the splines are cubics: exact derivatives, the fourth
+    /// of the angle 0 (at a knot the third jumps; this is the right-hand one).
+    fn rates(&self, t: f64) -> [ThighInputs; 2] {
+        let i = self.angle.interval(t);
+        let [_, velocity, acceleration] = self.angle.evaluate_piece(i, t);
+        let jerk = self.angle.third_derivative_piece(i);
+        let [_, hx1, hx2] = self.hip_x.evaluate_piece(i, t);
+        let [_, hy1, hy2] = self.hip_y.evaluate_piece(i, t);
+        [
+            ThighInputs {
+                angle: velocity,
+                angular_velocity: acceleration,
+                angular_acceleration: jerk,
+                hip_acceleration_x: hx1,
+                hip_acceleration_y: hy1,
+            },
+            ThighInputs {
+                angle: acceleration,
+                angular_velocity: jerk,
+                angular_acceleration: 0.0,
+                hip_acceleration_x: hx2,
+                hip_acceleration_y: hy2,
+            },
+        ]
+    }
+}
+
 /// The paper's Eq. (7) one-harmonic thigh angle,
 /// `theta_t(t) = p1 + p2 sin(w t) + p3 cos(w t)`, with its exact derivatives,
 /// and the hip accelerations of another source (the measured ones).
@@ -119,6 +163,28 @@ impl<H: ThighMotion> ThighMotion for HarmonicThigh<H> {
             angular_acceleration,
             ..hip
         }
+    }
+}
+
+impl<H: ThighRates> ThighRates for HarmonicThigh<H> {
+    fn rates(&self, t: f64) -> [ThighInputs; 2] {
+        let [_, velocity, acceleration] = self.fit.evaluate(t);
+        let [jerk, snap] = self.fit.higher_derivatives(t);
+        let [hip1, hip2] = self.hip.rates(t);
+        [
+            ThighInputs {
+                angle: velocity,
+                angular_velocity: acceleration,
+                angular_acceleration: jerk,
+                ..hip1
+            },
+            ThighInputs {
+                angle: acceleration,
+                angular_velocity: jerk,
+                angular_acceleration: snap,
+                ..hip2
+            },
+        ]
     }
 }
 
@@ -163,6 +229,23 @@ impl<M: ThighMotion> ThighMotion for Scaled<M> {
             hip_acceleration_x: f * f * u.hip_acceleration_x,
             hip_acceleration_y: f * f * u.hip_acceleration_y,
         }
+    }
+}
+
+impl<M: ThighRates> ThighRates for Scaled<M> {
+    /// The chain rule on `A_s theta(F_s t)`: the n-th rate of a field that
+    /// carries `F_s^k` gains `F_s^n`.
+    fn rates(&self, t: f64) -> [ThighInputs; 2] {
+        let (a, f) = (self.amplitude, self.frequency);
+        let scale = |u: ThighInputs, n: i32| ThighInputs {
+            angle: a * f.powi(n) * u.angle,
+            angular_velocity: a * f.powi(n + 1) * u.angular_velocity,
+            angular_acceleration: a * f.powi(n + 2) * u.angular_acceleration,
+            hip_acceleration_x: f.powi(n + 2) * u.hip_acceleration_x,
+            hip_acceleration_y: f.powi(n + 2) * u.hip_acceleration_y,
+        };
+        let [r1, r2] = self.inner.rates(f * t);
+        [scale(r1, 1), scale(r2, 2)]
     }
 }
 
@@ -238,5 +321,61 @@ mod tests {
         assert!((u.hip_acceleration_x - 2.25 * 0.3).abs() < 1e-15);
         assert!(Scaled::new(Quadratic, 0.0, 1.0).is_err());
         assert!(Scaled::new(Quadratic, 1.0, f64::NAN).is_err());
+    }
+
+    /// The fields of `u` as an array, for comparisons.
+    fn fields(u: ThighInputs) -> [f64; 5] {
+        [
+            u.angle,
+            u.angular_velocity,
+            u.angular_acceleration,
+            u.hip_acceleration_x,
+            u.hip_acceleration_y,
+        ]
+    }
+
+    /// Central differences of `at` (first) and of `rates` (second) against
+    /// the exact rates, between the knots of Winter's samples.
+    fn check_rates(m: &impl ThighRates, label: &str) {
+        let h = 1e-6;
+        for t in [0.0213, 0.1071, 0.2005, 0.3333] {
+            let [r1, r2] = m.rates(t);
+            let d1 = fields(m.at(t + h))
+                .iter()
+                .zip(fields(m.at(t - h)))
+                .map(|(p, q)| (p - q) / (2.0 * h))
+                .collect::<Vec<_>>();
+            let [p1, _] = m.rates(t + h);
+            let [q1, _] = m.rates(t - h);
+            let d2 = fields(p1)
+                .iter()
+                .zip(fields(q1))
+                .map(|(p, q)| (p - q) / (2.0 * h))
+                .collect::<Vec<_>>();
+            for k in 0..5 {
+                let (e1, e2) = (fields(r1)[k], fields(r2)[k]);
+                assert!(
+                    (d1[k] - e1).abs() <= 1e-5 * e1.abs().max(1.0),
+                    "{label} t = {t}, field {k}: d/dt {} vs {e1}",
+                    d1[k]
+                );
+                assert!(
+                    (d2[k] - e2).abs() <= 1e-5 * e2.abs().max(1.0),
+                    "{label} t = {t}, field {k}: d2/dt2 {} vs {e2}",
+                    d2[k]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn rates_are_the_derivatives_of_the_motion() {
+        let gait = crate::GaitTable::winter();
+        let winter = gait.thigh().unwrap();
+        let harmonic = crate::winter_harmonic(&gait).unwrap();
+        check_rates(&winter, "Winter");
+        check_rates(&harmonic, "Eq. (7)");
+        check_rates(&Scaled::new(&winter, 1.2, 1.1).unwrap(), "Winter scaled");
+        check_rates(&Scaled::new(&harmonic, 0.8, 0.9).unwrap(), "Eq. (7) scaled");
     }
 }

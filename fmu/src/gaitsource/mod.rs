@@ -4,13 +4,15 @@
 //! the larger gait model a user couples SwingKnee with, and has no state:
 //! its outputs at a communication point are the motion's exact values there
 //! (within the samples; past their end the splines' end cubics are extended,
-//! and the step that crosses it logs a warning).
+//! and the step that crosses it logs a warning), and their first and second
+//! time derivatives are exact (fmi2GetRealOutputDerivatives), for masters
+//! that pass them on as SwingKnee's input derivatives.
 
 pub mod variables;
 
 use std::sync::OnceLock;
 
-use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion};
+use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion, ThighRates};
 use swingknee_xml::{BaseType, Causality};
 
 use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Slave, StepNote};
@@ -177,6 +179,52 @@ impl Slave for GaitSource {
         }
         self.data.reals = reals;
         self.data.integers = integers;
+        Ok(())
+    }
+    fn get_output_derivatives(&self, refs: &[u32], orders: &[i32], out: &mut [f64]) -> Outcome {
+        let s = &self.data.settings;
+        let rates = self
+            .sources
+            .motion(s.source, s.amplitude, s.frequency)
+            .rates(self.data.experiment.time);
+        let mut values = Vec::with_capacity(refs.len());
+        for (&r, &order) in refs.iter().zip(orders) {
+            let Some(spec) =
+                variables::real_variable(r).filter(|v| v.causality == Causality::Output)
+            else {
+                return error(format!(
+                    "fmi2GetRealOutputDerivatives: value reference {r} is not a Real output"
+                ));
+            };
+            if !(1..=2).contains(&order) {
+                return error(format!(
+                    "fmi2GetRealOutputDerivatives: order {order} of {} is not available (1 or 2: maxOutputDerivativeOrder is 2)",
+                    spec.name
+                ));
+            }
+            let u = rates[order as usize - 1];
+            let value = match r as usize {
+                ANGLE => u.angle,
+                VELOCITY => u.angular_velocity,
+                ACCELERATION => u.angular_acceleration,
+                HIP_X => u.hip_acceleration_x,
+                HIP_Y => u.hip_acceleration_y,
+                _ => {
+                    return error(format!(
+                        "fmi2GetRealOutputDerivatives: {} is not computed",
+                        spec.name
+                    ))
+                }
+            };
+            if !value.is_finite() {
+                return error(format!(
+                    "fmi2GetRealOutputDerivatives: derivative {order} of {} = {value} is not finite (parameters out of range?)",
+                    spec.name
+                ));
+            }
+            values.push(value);
+        }
+        out.copy_from_slice(&values);
         Ok(())
     }
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {

@@ -115,7 +115,13 @@ pub static MODEL: ModelSpec = table::model(
         ("hip_acceleration_x", &[]),
         ("hip_acceleration_y", &[]),
     ],
-    false,
+    // The outputs' first and second time derivatives are exact (the
+    // splines' and Eq. (7)'s), for masters that pass them on as input
+    // derivatives.
+    table::Abilities {
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 2,
+    },
 );
 
 table::lookups!();

@@ -359,6 +359,9 @@ impl Slave for SwingKnee {
         }
         Ok(())
     }
+    fn get_output_derivatives(&self, _: &[u32], _: &[i32], _: &mut [f64]) -> Outcome {
+        error("fmi2GetRealOutputDerivatives is not supported: maxOutputDerivativeOrder is 0")
+    }
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
         let mut derivatives = self.data.input_derivatives;
         let mut angle_given = self.data.angle_derivatives_given;

@@ -134,7 +134,10 @@ pub static MODEL: ModelSpec = table::model(
         ("knee_moment_on_thigh", LOADS_DEPEND_ON),
         ("hip_torque", ALL_INPUTS),
     ],
-    true,
+    table::Abilities {
+        can_interpolate_inputs: true,
+        max_output_derivative_order: 0,
+    },
 );
 
 /// The array index (= value reference) of the SwingKnee variable called
