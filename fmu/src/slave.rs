@@ -34,7 +34,7 @@ pub fn error<T>(message: impl Into<String>) -> Outcome<T> {
 
 /// A saved FMU state: a copy of whatever the model saves, behind `Any` so
 /// that the C layer need not know its type.
-pub struct Saved(pub Box<dyn Any + Send>);
+pub struct Saved(Box<dyn Any + Send>);
 
 impl Saved {
     /// A copy of `data`.
