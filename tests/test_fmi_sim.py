@@ -1,5 +1,5 @@
-"""A third importer: rust-fmi's `fmi-sim` runs the packaged FMU from the command
-line, and its knee trajectory is the model's."""
+"""A third importer: rust-fmi's `fmi-sim` runs the packaged FMUs from the command
+line; SwingKnee's knee trajectory and GaitSource's motion are the model's."""
 
 import os
 import shutil
