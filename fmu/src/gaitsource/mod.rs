@@ -133,14 +133,10 @@ impl Slave for GaitSource {
             let Some(spec) = variables::real_variable(r) else {
                 return error(format!("fmi2GetReal: unknown value reference {r}"));
             };
-            let value = match r as usize {
-                _ if spec.causality != Causality::Output => self.data.reals[r as usize],
-                ANGLE => motion.angle,
-                VELOCITY => motion.angular_velocity,
-                ACCELERATION => motion.angular_acceleration,
-                HIP_X => motion.hip_acceleration_x,
-                HIP_Y => motion.hip_acceleration_y,
-                _ => return error(format!("fmi2GetReal: output {} is not computed", spec.name)),
+            let value = if spec.causality == Causality::Output {
+                output(&motion, r)
+            } else {
+                self.data.reals[r as usize]
             };
             if !value.is_finite() {
                 return error(format!(
@@ -202,20 +198,7 @@ impl Slave for GaitSource {
                     spec.name
                 ));
             }
-            let u = rates[order as usize - 1];
-            let value = match r as usize {
-                ANGLE => u.angle,
-                VELOCITY => u.angular_velocity,
-                ACCELERATION => u.angular_acceleration,
-                HIP_X => u.hip_acceleration_x,
-                HIP_Y => u.hip_acceleration_y,
-                _ => {
-                    return error(format!(
-                        "fmi2GetRealOutputDerivatives: {} is not computed",
-                        spec.name
-                    ))
-                }
-            };
+            let value = output(&rates[order as usize - 1], r);
             if !value.is_finite() {
                 return error(format!(
                     "fmi2GetRealOutputDerivatives: derivative {order} of {} = {value} is not finite (parameters out of range?)",
@@ -260,6 +243,19 @@ impl Slave for GaitSource {
             .collect())
     }
     crate::slave::saved_state_methods!(Data, guid, write, read);
+}
+
+/// The field of `u` that the output with value reference `vr` carries (the
+/// outputs are exactly the five fields, tested against the table).
+fn output(u: &ThighInputs, vr: u32) -> f64 {
+    match vr as usize {
+        ANGLE => u.angle,
+        VELOCITY => u.angular_velocity,
+        ACCELERATION => u.angular_acceleration,
+        HIP_X => u.hip_acceleration_x,
+        HIP_Y => u.hip_acceleration_y,
+        _ => unreachable!("value reference {vr} is not one of GaitSource's outputs"),
+    }
 }
 
 fn write(w: &mut Writer, d: &Data) {
@@ -333,6 +329,24 @@ mod tests {
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() <= 1e-12 * w.abs().max(1.0), "{g} vs {w}");
         }
+    }
+
+    #[test]
+    fn every_output_of_the_table_is_a_field_of_the_motion() {
+        let u = ThighInputs {
+            angle: 1.0,
+            angular_velocity: 2.0,
+            angular_acceleration: 3.0,
+            hip_acceleration_x: 4.0,
+            hip_acceleration_y: 5.0,
+        };
+        let mut seen: Vec<f64> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| output(&u, v.value_reference))
+            .collect();
+        seen.sort_by(f64::total_cmp);
+        assert_eq!(seen, [1.0, 2.0, 3.0, 4.0, 5.0]);
     }
 
     #[test]
