@@ -122,13 +122,17 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
             }
         }
         Command::Study(args) => {
+            crate::markdown::report_path(args)?;
             let mut out = Output::create(&cli.out)?;
-            let summary = crate::markdown::study(&context, &mut out, args)?;
+            let study = crate::markdown::study(&context, &mut out, args)?;
             let written = out.commit()?;
+            let figures = study.figures.commit()?;
+            study.report.commit()?;
             if cli.json {
-                println!("{summary}");
+                println!("{}", study.summary);
             } else {
                 print_written(&written);
+                print_written(&figures);
                 println!("report: {}", args.report.display());
             }
         }

@@ -4,6 +4,7 @@
 //! paragraph of interpretation each, every number taken from this run.
 
 use std::fmt::Write as _;
+use std::path::PathBuf;
 use std::time::Instant;
 
 use serde_json::json;
@@ -49,13 +50,55 @@ fn widened(fit: &Fit) -> Option<[(f64, f64); 3]> {
     changed.then_some(bounds)
 }
 
-/// Runs the study; writes results to `out` and the report beside
-/// `args.report`. Returns a JSON summary.
+/// What the study wrote, nothing of it in place yet: the caller commits
+/// `figures` and `report` after the results folder, so a failure anywhere
+/// leaves no part of the study behind.
+pub struct StudyOutputs {
+    /// The JSON summary.
+    pub summary: serde_json::Value,
+    /// The report's figures (`study/` beside the report).
+    pub figures: Output,
+    /// The report itself.
+    pub report: Output,
+}
+
+/// Where the report of `args` goes: its folder and its file name. Refused
+/// (one line, before anything is written) unless it names a Markdown file,
+/// since the results folder holds CSV, JSON, PNG and SVG files only, a `.md`
+/// report can share that folder with them and never overwrite one.
+pub fn report_path(args: &StudyArgs) -> Result<(PathBuf, String), DriverError> {
+    let bad = |why: &str| {
+        DriverError::Usage(format!(
+            "--report {}: {why}; give a Markdown file such as docs/study.md",
+            args.report.display()
+        ))
+    };
+    let name = args
+        .report
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .ok_or_else(|| bad("names no file"))?;
+    if args.report.extension().is_none_or(|e| e != "md") {
+        return Err(bad("is not a .md file"));
+    }
+    if args.report.is_dir() {
+        return Err(bad("is a folder"));
+    }
+    let dir = match args.report.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    Ok((dir, name))
+}
+
+/// Runs the study; writes results to `out`, and the report and its figures
+/// to the outputs it returns (uncommitted).
 pub fn study(
     context: &Context,
     out: &mut Output,
     args: &StudyArgs,
-) -> Result<serde_json::Value, DriverError> {
+) -> Result<StudyOutputs, DriverError> {
+    let (report_dir, report_file) = report_path(args)?;
     let started = Instant::now();
     let study = context.study;
     let mut fit_args = args.fit.clone();
@@ -100,12 +143,7 @@ pub fn study(
     context.write_grids(out, &grids)?;
     let seconds = started.elapsed().as_secs_f64();
 
-    let mut docs = Output::create(
-        &args
-            .report
-            .parent()
-            .map_or("docs".into(), |p| p.join("study")),
-    )?;
+    let mut docs = Output::create(&report_dir.join("study"))?;
     let md = markdown(context, &fits, &wide, &physical, &literal, &grids, seconds);
     for name in figure_names(&grids) {
         let from = out.staged(&name);
@@ -115,24 +153,18 @@ pub fn study(
         })?;
         docs.write(&name, &bytes)?;
     }
-    docs.commit()?;
-    let report_dir = args
-        .report
-        .parent()
-        .map_or(std::path::PathBuf::from("."), |p| p.to_path_buf());
     let mut report = Output::create(&report_dir)?;
-    let file = args
-        .report
-        .file_name()
-        .map_or("study.md".into(), |n| n.to_string_lossy().into_owned());
-    report.write(&file, md.as_bytes())?;
-    report.commit()?;
-    Ok(json!({
-        "fits": fits.iter().map(report::fit_json).collect::<Vec<_>>(),
-        "wide_bounds_fits": wide.iter().map(report::fit_json).collect::<Vec<_>>(),
-        "grids": grids.iter().map(report::grid_json).collect::<Vec<_>>(),
-        "seconds": seconds,
-    }))
+    report.write(&report_file, md.as_bytes())?;
+    Ok(StudyOutputs {
+        summary: json!({
+            "fits": fits.iter().map(report::fit_json).collect::<Vec<_>>(),
+            "wide_bounds_fits": wide.iter().map(report::fit_json).collect::<Vec<_>>(),
+            "grids": grids.iter().map(report::grid_json).collect::<Vec<_>>(),
+            "seconds": seconds,
+        }),
+        figures: docs,
+        report,
+    })
 }
 
 fn figure_names(grids: &[Grid]) -> Vec<String> {

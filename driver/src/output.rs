@@ -3,6 +3,7 @@
 //! so a failure never leaves half a result behind.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::DriverError;
 
@@ -15,14 +16,22 @@ pub struct Output {
 }
 
 impl Output {
-    /// Creates `dir` if needed and a fresh staging folder in it.
+    /// Creates `dir` if needed and a fresh staging folder in it. Every
+    /// output of a process has its own staging folder, so several outputs
+    /// may share a folder (a report written into the results folder) without
+    /// one clearing the other's files.
     pub fn create(dir: &Path) -> Result<Self, DriverError> {
+        static CREATED: AtomicUsize = AtomicUsize::new(0);
         let err = |e: std::io::Error| DriverError::Output {
             path: dir.into(),
             reason: e.to_string(),
         };
         std::fs::create_dir_all(dir).map_err(err)?;
-        let staging = dir.join(format!(".staging-{}", std::process::id()));
+        let staging = dir.join(format!(
+            ".staging-{}-{}",
+            std::process::id(),
+            CREATED.fetch_add(1, Ordering::Relaxed)
+        ));
         if staging.exists() {
             std::fs::remove_dir_all(&staging).map_err(err)?;
         }
