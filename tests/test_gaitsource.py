@@ -17,7 +17,7 @@ OUTPUTS = [
     "hip_acceleration_x",
     "hip_acceleration_y",
 ]
-STRIDE_PERIOD = 0.9867  # s, Winter's stride (NOTES.md): w = 2 pi / T in Eq. (7)
+STRIDE_PERIOD = 0.9867  # s, Winter's stride (docs/model.md, note 7): w = 2 pi / T in Eq. (7)
 
 
 def winter(root):

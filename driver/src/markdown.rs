@@ -309,7 +309,7 @@ fn markdown(
     let mut both = rows_p;
     both.extend(rows_l);
     let _ = writeln!(md, "## 3. The paper's Table 2 in this model\n\n{}\n![Table 2, physical](study/table2_physical_knee.png)\n![Table 2, literal](study/table2_literal_knee.png)\n", context.table_3(&both));
-    let _ = writeln!(md, "Neither reading of the paper's force laws makes its Table 2 reproduce its Table 3 here (NOTES.md item 9): the published parameters give the errors above, not 3.8-3.9 deg. The hydraulic damper is the same in both conventions.\n");
+    let _ = writeln!(md, "Neither reading of the paper's force laws makes its Table 2 reproduce its Table 3 here (docs/model.md, note 9): the published parameters give the errors above, not 3.8-3.9 deg. The hydraulic damper is the same in both conventions.\n");
 
     let acc = Acceptance::default();
     let _ = writeln!(md, "## 4. Robustness (Table 4)\n\nThe thigh follows Eq. (7) scaled by A_s in amplitude and F_s in frequency (hip accelerations time-scaled with it); the fitted parameters are held fixed. **Acceptable** (one definition for both dampers): the knee returns to full extension before the scaled heel contact (0.3861 s / F_s), peak flexion within {:.0}-{:.0} deg, and the shank reaches full extension at no more than {:.1} rad/s.\n", acc.flexion_band.0, acc.flexion_band.1, acc.max_impact_velocity);

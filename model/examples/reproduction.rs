@@ -117,7 +117,7 @@ fn report() -> Result<String, Box<dyn std::error::Error>> {
         normal.shank_velocity_at_0_3_s
     )?;
     md.push_str(&notes);
-    writeln!(md, "\nNothing here was tuned to make Table 3 come out: the paper's Table 2 does not reproduce its Table 3 in this model under either reading (NOTES.md item 9). The hydraulic damper is the same in both conventions (Eq. (5) is already the physical force law).")?;
+    writeln!(md, "\nNothing here was tuned to make Table 3 come out: the paper's Table 2 does not reproduce its Table 3 in this model under either reading (docs/model.md, note 9). The hydraulic damper is the same in both conventions (Eq. (5) is already the physical force law).")?;
     Ok(md)
 }
 

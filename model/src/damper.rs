@@ -1,4 +1,4 @@
-//! The two damper models and their force conventions (NOTES.md item 4).
+//! The two damper models and their force conventions (docs/model.md, note 4).
 //!
 //! Every damper reports the axial force it applies to its pins as a **tension**
 //! `T` (positive pulls the pins together, so it flexes the knee), and the power

@@ -8,7 +8,7 @@
 //! x(theta_k) = sqrt(s^2 + b^2 - 2 s b sin(theta_k))
 //! ```
 //!
-//! (the paper's Eq. (2) lacks the square on b/s; NOTES.md item 1). Flexion
+//! (the paper's Eq. (2) lacks the square on b/s; docs/model.md, note 1). Flexion
 //! (theta_k > 0) shortens the damper. Its moment arm about the knee is
 //! `r(theta_k) = -dx/dtheta_k = s b cos(theta_k) / x`, so a tension T (pins pulled
 //! together) produces the flexion torque `T r`.

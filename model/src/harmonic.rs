@@ -3,7 +3,7 @@
 //!
 //! Eq. (7) leaves p1, p2, p3 and w open. Over the swing window alone a free `w`
 //! degenerates (the error keeps falling as w -> 0, where the harmonic mimics a
-//! polynomial with huge coefficients; NOTES.md item 7), so `w` is tied to the
+//! polynomial with huge coefficients: docs/model.md, note 7), so `w` is tied to the
 //! gait, `w = 2 pi / stride period` (Winter's stride: 0.9867 s, w = 6.368 rad/s),
 //! and p1, p2, p3 are fitted by linear least squares over the swing samples.
 

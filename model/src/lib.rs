@@ -80,7 +80,7 @@ pub struct SwingConfig {
     pub leg: LegParams,
     /// The damper and its parameters.
     pub damper: Damper,
-    /// How the damper formulas become a force (NOTES.md item 4).
+    /// How the damper formulas become a force (docs/model.md, note 4).
     pub convention: ForceConvention,
     /// The extension stop.
     pub stop: ExtensionStop,

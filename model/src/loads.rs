@@ -2,7 +2,7 @@
 //! larger gait model: the knee joint's reaction force on the thigh, the
 //! moment the shank side exerts on the thigh about the knee, and the hip
 //! torque that moves the thigh as prescribed (the first row of the paper's
-//! Eq. (1); its G has the erratum (m1 a1 + m2 l1), NOTES.md item 2).
+//! Eq. (1); its G has the erratum (m1 a1 + m2 l1): docs/model.md, note 2).
 //!
 //! From Newton-Euler on each segment (x forward, y up; moments positive
 //! counter-clockwise seen from the subject's right, the sense in which the

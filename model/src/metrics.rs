@@ -1,6 +1,6 @@
 //! The paper's Table 3 metrics of a swing, and the objective of Eq. (6).
 //!
-//! Definitions (NOTES.md item 5): maximum knee flexion; swing duration = time
+//! Definitions (docs/model.md, note 5): maximum knee flexion; swing duration = time
 //! from toe-off until the knee first returns to full extension; shank angular
 //! velocity at t = 0.3 s (world frame, positive forward); the knee-angle error
 //! against the normal trajectory over a window (default 0 to 0.344 s) as RMS,

@@ -1,4 +1,4 @@
-//! Physical parameters of the swing leg (paper, Results section; NOTES.md).
+//! Physical parameters of the swing leg (the paper's Results section; docs/model.md).
 
 use crate::ModelError;
 
