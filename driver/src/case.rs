@@ -63,6 +63,17 @@ impl DamperKind {
         }
     }
 
+    /// Whether each parameter is physically non-negative: a damping,
+    /// stiffness, length or yield force below 0 has no meaning, while the MR
+    /// damper's force offset f_o may take either sign (an accumulator pushing
+    /// the pins apart is negative).
+    pub fn non_negative(self) -> [bool; 3] {
+        match self {
+            DamperKind::Mr => [true, true, false],
+            DamperKind::Hydraulic => [true, true, true],
+        }
+    }
+
     /// The paper's Table 2 optimum.
     pub fn table_2(self) -> [f64; 3] {
         match self {

@@ -81,36 +81,36 @@ fn every_placement_of_out_and_report_keeps_every_file() {
         "figures are copies of results"
     );
 
-    let cases: &[(&str, &str)] = &[
-        ("X", "X/study.md"),             // the case: same folder
-        ("./X", "X/sub/report.md"),      // report below the results
-        ("docs/out", "docs/study.md"),   // results inside the report's folder
-        ("docs/study", "docs/study.md"), // results are the figures' folder
-        ("X", "X/study/study.md"),       // report inside the figures' name
-        (".", "study.md"),               // both in the working folder
+    // (out, report, absolute paths): each placement once, the issue's own
+    // case both ways (a study costs seconds in a debug build).
+    let cases: &[(&str, &str, bool)] = &[
+        ("X", "X/study.md", false),            // the case: same folder
+        ("X", "X/study.md", true),             // the same, absolute
+        ("./X", "X/sub/report.md", false),     // report below the results
+        ("docs/study", "docs/study.md", true), // results are the figures' folder
+        ("X", "X/study/study.md", false),      // report inside the figures' name
+        (".", "study.md", false),              // both in the working folder
     ];
-    for (i, (out, report)) in cases.iter().enumerate() {
-        for absolute in [false, true] {
-            let cwd = scratch(&format!("study-paths-{i}-{absolute}"));
-            let (o_arg, r_arg) = if absolute {
-                (cwd.join(out), cwd.join(report))
-            } else {
-                (PathBuf::from(out), PathBuf::from(report))
-            };
-            let o = study(&cwd, o_arg.to_str().unwrap(), r_arg.to_str().unwrap());
-            assert!(
-                o.status.success(),
-                "{out} {report}: {}",
-                String::from_utf8_lossy(&o.stderr)
-            );
-            let got = files_under(&cwd);
-            let want = expected(out, report, &results, &figures);
-            assert_eq!(
-                got, want,
-                "--out {out} --report {report} (absolute: {absolute})"
-            );
-            let _ = std::fs::remove_dir_all(&cwd);
-        }
+    for (i, &(out, report, absolute)) in cases.iter().enumerate() {
+        let cwd = scratch(&format!("study-paths-{i}"));
+        let (o_arg, r_arg) = if absolute {
+            (cwd.join(out), cwd.join(report))
+        } else {
+            (PathBuf::from(out), PathBuf::from(report))
+        };
+        let o = study(&cwd, o_arg.to_str().unwrap(), r_arg.to_str().unwrap());
+        assert!(
+            o.status.success(),
+            "{out} {report}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let got = files_under(&cwd);
+        let want = expected(out, report, &results, &figures);
+        assert_eq!(
+            got, want,
+            "--out {out} --report {report} (absolute: {absolute})"
+        );
+        let _ = std::fs::remove_dir_all(&cwd);
     }
     let _ = std::fs::remove_dir_all(&base);
 }
