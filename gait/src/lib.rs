@@ -226,12 +226,7 @@ pub fn process(trial: &Trial, options: &Options) -> Result<Processed, GaitError>
             (events, pairs)
         }
         None => {
-            let events = events::detect(
-                &filtered.forward[0],
-                &filtered.forward[3],
-                &filtered.forward[4],
-                rate,
-            );
+            let events = events::detect(foot(&raw), foot(&filtered), rate);
             let pairs = swings::pairs(&events);
             (events, pairs)
         }
@@ -250,6 +245,15 @@ pub fn process(trial: &Trial, options: &Options) -> Result<Processed, GaitError>
         events,
         swings,
     })
+}
+
+fn foot(s: &Sagittal) -> events::Foot<'_> {
+    events::Foot {
+        hip: &s.forward[0],
+        heel: &s.forward[3],
+        toe: &s.forward[4],
+        heel_up: &s.up[3],
+    }
 }
 
 /// "toe-off at frames 1, 70; heel contact at frames 28, 97" (file numbering).
