@@ -7,7 +7,7 @@ use serde_json::json;
 use swingknee_model::ForceConvention;
 
 use crate::case::{DamperKind, DamperParams};
-use crate::cli::{self, Cli, Command, FitArgs};
+use crate::cli::{self, Cli, Command, FitArgs, SwingChoice};
 use crate::de::DeConfig;
 use crate::evaluator::Evaluator;
 use crate::fit::{fit, Fit, FitOptions};
@@ -18,13 +18,33 @@ use crate::robustness::{self, Acceptance, Grid};
 use crate::study::{Scored, Study};
 use crate::{figures, DriverError};
 
+/// The paper's window of Eq. (6), s.
+pub const PAPER_WINDOW_END: f64 = 0.344;
+
 /// Runs the command line; the error is the one line to print.
 pub fn run(cli: Cli) -> Result<(), DriverError> {
-    let window = cli::parse_window(&cli.window)?;
-    let study = Study::new(cli.data.as_deref(), window)?;
+    if let Command::Gait(args) = &cli.command {
+        return crate::gait::command(&args.file, &cli.gait, &cli.out, cli.json);
+    }
+    let mut selected = crate::gait::select(cli.data.as_deref(), &cli.gait)?;
+    let all = cli.gait.swing.is_some() && cli.gait.swing()? == SwingChoice::All;
+    if all && !matches!(cli.command, Command::Fit(_)) {
+        return Err(DriverError::Usage(
+            "--swing all works with fit (one fit per swing); for the other commands pick one swing with --swing N".into(),
+        ));
+    }
     let fmu = FmuFile::open(&cli.fmu)?;
     let evaluator = Evaluator::new(&fmu, cli.threads)?;
     let convention: ForceConvention = cli.convention.into();
+    if all {
+        let Command::Fit(args) = &cli.command else {
+            unreachable!("checked above")
+        };
+        return fit_swings(&cli, selected, &evaluator, args);
+    }
+    let chosen = selected.remove(0);
+    let window = window(cli.window.as_deref(), chosen.table.end_time())?;
+    let study = Study::from_table(chosen.table, chosen.embedded, window)?;
     let context = Context {
         study: &study,
         evaluator: &evaluator,
@@ -136,6 +156,7 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 println!("report: {}", args.report.display());
             }
         }
+        Command::Gait(_) => unreachable!("handled before the FMU is loaded"),
         Command::Explore(args) => {
             let explorer = crate::explore::Explorer::new(&context, &cli.out);
             crate::explore::serve(&explorer, args.port, |url| {
@@ -143,6 +164,52 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 let _ = std::io::Write::flush(&mut std::io::stdout());
             })?;
         }
+    }
+    Ok(())
+}
+
+/// `--window`, or the paper's 0 to 0.344 s cut at heel contact.
+fn window(text: Option<&str>, heel_contact: f64) -> Result<swingknee_model::Window, DriverError> {
+    match text {
+        Some(t) => cli::parse_window(t),
+        None => Ok(swingknee_model::Window {
+            start: 0.0,
+            end: PAPER_WINDOW_END.min(heel_contact),
+        }),
+    }
+}
+
+/// One fit per swing, the spread of the parameters (`fit_swings.json`).
+fn fit_swings(
+    cli: &Cli,
+    selected: Vec<crate::gait::Selected>,
+    evaluator: &Evaluator,
+    args: &FitArgs,
+) -> Result<(), DriverError> {
+    let mut out = Output::create(&cli.out)?;
+    let mut all = Vec::new();
+    for s in selected {
+        let window = window(cli.window.as_deref(), s.table.end_time())?;
+        let study = Study::from_table(s.table, s.embedded, window)?;
+        let context = Context {
+            study: &study,
+            evaluator,
+            convention: cli.convention.into(),
+            json: cli.json,
+        };
+        all.push((s.label, context.fit_all(args)?));
+    }
+    let (table, json) = crate::strides::table(&all);
+    out.write("fit_swings.json", format!("{json:#}\n").as_bytes())?;
+    let written = out.commit()?;
+    if cli.json {
+        println!("{json}");
+    } else {
+        for (i, (label, _)) in all.iter().enumerate() {
+            println!("swing {}: {label}", i + 1);
+        }
+        println!("{table}");
+        print_written(&written);
     }
     Ok(())
 }

@@ -23,10 +23,15 @@ pub struct Cli {
     /// Output folder for CSV files, plots and reports.
     #[arg(long, global = true, default_value = "out")]
     pub out: PathBuf,
-    /// A gait file with the columns of model/data/winter_swing.csv (default:
-    /// the embedded Winter data).
+    /// The gait data: a swing file with the columns of
+    /// model/data/winter_swing.csv, or a motion-capture trial (C3D, or a
+    /// marker CSV) processed as by `swingknee gait` (default: the embedded
+    /// Winter data).
     #[arg(long, global = true)]
     pub data: Option<PathBuf>,
+    /// How motion-capture trials are processed (gait, --data).
+    #[command(flatten)]
+    pub gait: GaitFlags,
     /// Worker threads (0: one per core).
     #[arg(long, global = true, default_value_t = 0)]
     pub threads: usize,
@@ -34,9 +39,11 @@ pub struct Cli {
     /// paper's equations as printed).
     #[arg(long, global = true, value_enum, default_value_t = Convention::Physical)]
     pub convention: Convention,
-    /// The window of Eq. (6) and of the error metrics, START:END in s.
-    #[arg(long, global = true, default_value = "0:0.344")]
-    pub window: String,
+    /// The window of Eq. (6) and of the error metrics, START:END in s
+    /// (default 0:0.344, the paper's, or up to heel contact if the swing is
+    /// shorter).
+    #[arg(long, global = true)]
+    pub window: Option<String>,
     /// The command.
     #[command(subcommand)]
     pub command: Command,
@@ -98,6 +105,130 @@ pub enum Command {
     /// A local web page (127.0.0.1) to move a damper's parameters and see
     /// the swing, its metrics and the verdict, simulated through the FMU.
     Explore(crate::explore::ExploreArgs),
+    /// A motion-capture trial (C3D or marker CSV): rate, markers, cutoff,
+    /// events and swings; writes each swing as a gait file, the filtered
+    /// markers and a plot of raw against filtered signals to --out.
+    Gait(GaitArgs),
+}
+
+/// Options of the gait command.
+#[derive(Debug, Clone, Args)]
+pub struct GaitArgs {
+    /// The trial: a .c3d file, or a CSV of marker columns NAME_x, NAME_y
+    /// (NAME_z) with a unit suffix (_mm, _cm, _m) and a time_s column.
+    pub file: PathBuf,
+}
+
+/// How a motion-capture trial becomes swings (docs/own-data.md).
+#[derive(Debug, Clone, Default, Args)]
+pub struct GaitFlags {
+    /// Which markers play which part, e.g. "hip=RGT,knee=RKNE" (roles hip,
+    /// knee, ankle, heel, toe; defaults: Winter's names, then Plug-in Gait's
+    /// right-side RKNE, RANK, RHEE, RTOE and anatomical RGT, RLFE, RLMAL...).
+    #[arg(long, global = true)]
+    pub markers: Option<String>,
+    /// Low-pass cutoff in Hz (default: Winter's residual analysis).
+    #[arg(long, global = true)]
+    pub cutoff: Option<f64>,
+    /// Which swing of the trial (1, 2, ...; default 1), or "all" (fit only:
+    /// one fit per swing and the spread of the parameters).
+    #[arg(long, global = true)]
+    pub swing: Option<String>,
+    /// Units of marker coordinates where the file does not say (mm, cm, m).
+    #[arg(long, global = true)]
+    pub units: Option<String>,
+    /// Sampling rate in Hz where the file does not say (a CSV without time_s).
+    #[arg(long, global = true)]
+    pub rate: Option<f64>,
+    /// The vertical laboratory axis, e.g. +z (default: from the file, else +z,
+    /// or +y for a 2-D CSV).
+    #[arg(long, global = true)]
+    pub up: Option<String>,
+    /// The walking direction, e.g. +x (default: the way the hip travels).
+    #[arg(long, global = true)]
+    pub forward: Option<String>,
+    /// Events instead of detection: TOE_OFF:HEEL_CONTACT frame pairs, e.g.
+    /// "1:28,70:97".
+    #[arg(long, global = true)]
+    pub events: Option<String>,
+}
+
+/// Which swings of a trial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SwingChoice {
+    /// One, numbered from 1.
+    One(usize),
+    /// Every complete swing.
+    All,
+}
+
+impl GaitFlags {
+    /// The pipeline's options.
+    pub fn options(&self) -> Result<swingknee_gait::Options, DriverError> {
+        let usage = |e: swingknee_gait::GaitError| DriverError::Usage(e.to_string());
+        let axis = |text: &Option<String>| -> Result<_, DriverError> {
+            text.as_deref().map(str::parse).transpose().map_err(usage)
+        };
+        Ok(swingknee_gait::Options {
+            markers: swingknee_gait::MarkerMap::parse(self.markers.as_deref().unwrap_or(""))
+                .map_err(usage)?,
+            cutoff: self.cutoff,
+            units: self
+                .units
+                .as_deref()
+                .map(str::parse)
+                .transpose()
+                .map_err(usage)?,
+            rate: match self.rate {
+                Some(r) if !(r.is_finite() && r > 0.0) => {
+                    return Err(DriverError::Usage(format!(
+                        "--rate {r} must be a positive number of Hz"
+                    )))
+                }
+                r => r,
+            },
+            up: axis(&self.up)?,
+            forward: axis(&self.forward)?,
+            events: self.events.as_deref().map(parse_events).transpose()?,
+        })
+    }
+
+    /// The swing(s) asked for.
+    pub fn swing(&self) -> Result<SwingChoice, DriverError> {
+        match self.swing.as_deref().map(str::trim) {
+            None => Ok(SwingChoice::One(1)),
+            Some(t) if t.eq_ignore_ascii_case("all") => Ok(SwingChoice::All),
+            Some(t) => t
+                .parse::<usize>()
+                .ok()
+                .filter(|&n| n >= 1)
+                .map(SwingChoice::One)
+                .ok_or_else(|| {
+                    DriverError::Usage(format!(
+                        "--swing {t:?} must be a swing number (1, 2, ...) or all"
+                    ))
+                }),
+        }
+    }
+}
+
+/// "TO:HC,TO:HC" frame pairs.
+pub fn parse_events(text: &str) -> Result<Vec<(usize, usize)>, DriverError> {
+    text.split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|item| {
+            let bad = || {
+                DriverError::Usage(format!(
+                    "--events item {item:?} must be TOE_OFF:HEEL_CONTACT frame numbers, e.g. 70:97"
+                ))
+            };
+            let (a, b) = item.split_once(':').ok_or_else(bad)?;
+            Ok((
+                a.trim().parse().map_err(|_| bad())?,
+                b.trim().parse().map_err(|_| bad())?,
+            ))
+        })
+        .collect()
 }
 
 /// Options of the fit.
@@ -351,5 +482,19 @@ mod tests {
             parse_range("--amplitudes", "0.5:1.2:0.05").unwrap(),
             (0.5, 1.2, 0.05)
         );
+        assert_eq!(parse_events("1:28, 70:97").unwrap(), [(1, 28), (70, 97)]);
+        assert!(parse_events("70-97").is_err());
+        let flags = |swing: &str| GaitFlags {
+            swing: Some(swing.into()),
+            ..GaitFlags::default()
+        };
+        assert_eq!(flags("all").swing().unwrap(), SwingChoice::All);
+        assert_eq!(flags("2").swing().unwrap(), SwingChoice::One(2));
+        assert!(flags("0").swing().is_err());
+        let bad_units = GaitFlags {
+            units: Some("inch".into()),
+            ..GaitFlags::default()
+        };
+        assert!(bad_units.options().unwrap_err().to_string().contains("mm, cm or m"));
     }
 }

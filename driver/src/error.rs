@@ -43,11 +43,19 @@ pub enum DriverError {
         message: String,
     },
     /// A gait data file cannot be used.
-    #[error("cannot use the gait data {path}: {reason} (the file needs the columns of model/data/winter_swing.csv)")]
+    #[error("cannot use the gait data {path}: {reason} (a swing file needs the columns of model/data/winter_swing.csv; a C3D or marker CSV trial is processed instead: docs/own-data.md)")]
     Data {
         /// The path given.
         path: PathBuf,
         /// What is wrong.
+        reason: String,
+    },
+    /// A motion-capture trial cannot be turned into swings.
+    #[error("cannot use the trial {path}: {reason}")]
+    Trial {
+        /// The path given.
+        path: PathBuf,
+        /// The pipeline's one-line reason and fix.
         reason: String,
     },
     /// A command-line value that parses but makes no sense.

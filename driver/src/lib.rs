@@ -19,12 +19,14 @@ pub mod explore;
 pub mod figures;
 pub mod fit;
 pub mod fmu;
+pub mod gait;
 pub mod markdown;
 pub mod output;
 pub mod plots;
 pub mod report;
 pub mod robustness;
 pub mod runner;
+pub mod strides;
 pub mod study;
 
 pub use error::DriverError;

@@ -45,7 +45,13 @@ pub struct Scored {
 impl Study {
     /// The embedded Winter data, or a gait file.
     pub fn new(data: Option<&Path>, window: Window) -> Result<Self, DriverError> {
-        let (gait, embedded) = match data {
+        let (gait, embedded) = Self::read(data)?;
+        Self::from_table(gait, embedded, window)
+    }
+
+    /// The embedded Winter data (and `true`), or a gait file's table.
+    pub fn read(data: Option<&Path>) -> Result<(GaitTable, bool), DriverError> {
+        Ok(match data {
             None => (GaitTable::winter(), true),
             Some(path) => {
                 let text = std::fs::read_to_string(path).map_err(|e| DriverError::Data {
@@ -58,7 +64,11 @@ impl Study {
                 })?;
                 (gait, false)
             }
-        };
+        })
+    }
+
+    /// A given table; `embedded` when it is the FMU's built-in Winter data.
+    pub fn from_table(gait: GaitTable, embedded: bool, window: Window) -> Result<Self, DriverError> {
         let normal = gait.normal()?;
         let (start, end) = normal.domain();
         if !(window.start >= start && window.end <= end && window.start < window.end) {
