@@ -495,6 +495,10 @@ mod tests {
             units: Some("inch".into()),
             ..GaitFlags::default()
         };
-        assert!(bad_units.options().unwrap_err().to_string().contains("mm, cm or m"));
+        assert!(bad_units
+            .options()
+            .unwrap_err()
+            .to_string()
+            .contains("mm, cm or m"));
     }
 }

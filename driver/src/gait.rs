@@ -16,6 +16,12 @@ use crate::plots::{self, LinePlot, LineStyle, Series};
 use crate::study::Study;
 use crate::DriverError;
 
+/// A swing that starts or ends within this many seconds of the record's
+/// ends is flagged: the filter and the one-sided differences there make its
+/// initial state uncertain (Winter's first swing, which starts at frame 1,
+/// gets a shank velocity 0.8 rad/s off his; docs/own-data.md).
+pub const EDGE_WARNING: f64 = 0.1;
+
 /// A swing to study, with what to call it.
 pub struct Selected {
     /// "Winter (embedded)", "swing 2 of trial.c3d", or the swing file.
@@ -152,13 +158,20 @@ pub fn report(file: &Path, p: &Processed) -> String {
     );
     for w in &p.swings {
         let peak = w.knee.iter().copied().fold(f64::MIN, f64::max).to_degrees();
+        let edge = (EDGE_WARNING * p.rate).round() as usize;
+        let at_edge = w.toe_off < edge || w.heel_contact + edge >= frames;
         s += &format!(
-            "swing {}: frames {} to {}, {:.3} s, peak knee flexion {:.1} deg\n",
+            "swing {}: frames {} to {}, {:.3} s, peak knee flexion {:.1} deg{}\n",
             w.number,
             p.first_frame + w.toe_off,
             p.first_frame + w.heel_contact,
             w.duration,
-            peak
+            peak,
+            if at_edge {
+                " (near the record's end: its end values carry the filter's edge effects; record 0.1 s more on each side)"
+            } else {
+                ""
+            }
         );
     }
     s
@@ -223,13 +236,24 @@ fn figure(out: &mut Output, p: &Processed) -> Result<(), DriverError> {
     let angle = |m: &swingknee_gait::Sagittal, a: usize, b: usize, i: usize| {
         segment_angle((m.forward[a][i], m.up[a][i]), (m.forward[b][i], m.up[b][i]))
     };
-    let raw_thigh: Vec<(f64, f64)> = (0..n).map(|i| (t(i), angle(&p.raw, 0, 1, i).to_degrees())).collect();
+    let raw_thigh: Vec<(f64, f64)> = (0..n)
+        .map(|i| (t(i), angle(&p.raw, 0, 1, i).to_degrees()))
+        .collect();
     let raw_knee: Vec<(f64, f64)> = (0..n)
-        .map(|i| (t(i), (angle(&p.raw, 0, 1, i) - angle(&p.raw, 1, 2, i)).to_degrees()))
+        .map(|i| {
+            (
+                t(i),
+                (angle(&p.raw, 0, 1, i) - angle(&p.raw, 1, 2, i)).to_degrees(),
+            )
+        })
         .collect();
     let series = |raw: Vec<(f64, f64)>, filtered: Vec<(f64, f64)>| {
         vec![
-            Series::new("raw", raw, LineStyle::markers().colour(plots::Colour::Palette(7))),
+            Series::new(
+                "raw",
+                raw,
+                LineStyle::markers().colour(plots::Colour::Palette(7)),
+            ),
             Series::new(
                 format!("filtered ({} Hz)", p.cutoff),
                 filtered,
@@ -238,8 +262,14 @@ fn figure(out: &mut Output, p: &Processed) -> Result<(), DriverError> {
         ]
     };
     let k = &p.kinematics;
-    let thigh = series(raw_thigh, (0..n).map(|i| (t(i), k.thigh[i].to_degrees())).collect());
-    let knee = series(raw_knee, (0..n).map(|i| (t(i), k.knee[i].to_degrees())).collect());
+    let thigh = series(
+        raw_thigh,
+        (0..n).map(|i| (t(i), k.thigh[i].to_degrees())).collect(),
+    );
+    let knee = series(
+        raw_knee,
+        (0..n).map(|i| (t(i), k.knee[i].to_degrees())).collect(),
+    );
     let hip = series(
         (0..n).map(|i| (t(i), p.raw.up[0][i])).collect(),
         (0..n).map(|i| (t(i), p.filtered.up[0][i])).collect(),
@@ -254,9 +284,30 @@ fn figure(out: &mut Output, p: &Processed) -> Result<(), DriverError> {
     let vlines: Vec<(f64, &str)> = vlines.iter().map(|(x, l)| (*x, l.as_str())).collect();
     let x_label = "time from the first frame (s)";
     let panels = [
-        LinePlot { title: "Thigh angle (from the downward vertical, forward +)", x_label, y_label: "thigh (deg)", series: &thigh, hlines: &[], vlines: &vlines },
-        LinePlot { title: "Knee flexion (thigh - shank)", x_label, y_label: "knee (deg)", series: &knee, hlines: &[(0.0, "")], vlines: &vlines },
-        LinePlot { title: "Hip marker height", x_label, y_label: "height (m)", series: &hip, hlines: &[], vlines: &vlines },
+        LinePlot {
+            title: "Thigh angle (from the downward vertical, forward +)",
+            x_label,
+            y_label: "thigh (deg)",
+            series: &thigh,
+            hlines: &[],
+            vlines: &vlines,
+        },
+        LinePlot {
+            title: "Knee flexion (thigh - shank)",
+            x_label,
+            y_label: "knee (deg)",
+            series: &knee,
+            hlines: &[(0.0, "")],
+            vlines: &vlines,
+        },
+        LinePlot {
+            title: "Hip marker height",
+            x_label,
+            y_label: "height (m)",
+            series: &hip,
+            hlines: &[],
+            vlines: &vlines,
+        },
     ];
     out.path("gait_signals.png");
     let stem: PathBuf = out.path("gait_signals.svg").with_extension("");

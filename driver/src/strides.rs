@@ -58,7 +58,11 @@ pub fn table(swings: &[(String, Vec<Fit>)]) -> (String, Value) {
             text += &format!(
                 "| {} | {name} | {} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
                 kind.label(),
-                values.iter().map(|v| format!("{v:.4}")).collect::<Vec<_>>().join(", "),
+                values
+                    .iter()
+                    .map(|v| format!("{v:.4}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 s.mean,
                 s.sd,
                 s.min,

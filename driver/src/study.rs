@@ -68,7 +68,11 @@ impl Study {
     }
 
     /// A given table; `embedded` when it is the FMU's built-in Winter data.
-    pub fn from_table(gait: GaitTable, embedded: bool, window: Window) -> Result<Self, DriverError> {
+    pub fn from_table(
+        gait: GaitTable,
+        embedded: bool,
+        window: Window,
+    ) -> Result<Self, DriverError> {
         let normal = gait.normal()?;
         let (start, end) = normal.domain();
         if !(window.start >= start && window.end <= end && window.start < window.end) {

@@ -23,9 +23,7 @@ pub fn second(x: &[f64], h: f64) -> Vec<f64> {
     (0..n)
         .map(|i| match i {
             0 => (2.0 * x[0] - 5.0 * x[1] + 4.0 * x[2] - x[3]) / (h * h),
-            i if i == n - 1 => {
-                (2.0 * x[i] - 5.0 * x[i - 1] + 4.0 * x[i - 2] - x[i - 3]) / (h * h)
-            }
+            i if i == n - 1 => (2.0 * x[i] - 5.0 * x[i - 1] + 4.0 * x[i - 2] - x[i - 3]) / (h * h),
             i => (x[i + 1] - 2.0 * x[i] + x[i - 1]) / (h * h),
         })
         .collect()
@@ -38,7 +36,9 @@ mod tests {
     #[test]
     fn exact_on_quadratics_and_second_order_on_a_sine() {
         let h = 0.01;
-        let x: Vec<f64> = (0..20).map(|i| 3.0 + 2.0 * (i as f64 * h) - 5.0 * (i as f64 * h).powi(2)).collect();
+        let x: Vec<f64> = (0..20)
+            .map(|i| 3.0 + 2.0 * (i as f64 * h) - 5.0 * (i as f64 * h).powi(2))
+            .collect();
         for (i, (v, a)) in first(&x, h).iter().zip(second(&x, h)).enumerate() {
             assert!((v - (2.0 - 10.0 * i as f64 * h)).abs() < 1e-10, "{i}");
             assert!((a + 10.0).abs() < 1e-8, "{i}: {a}");
@@ -46,8 +46,8 @@ mod tests {
         // sin at 100 Hz sampling: interior error h^2/6 |x'''| = 1.7e-5.
         let s: Vec<f64> = (0..100).map(|i| (i as f64 * h).sin()).collect();
         let v = first(&s, h);
-        for i in 1..99 {
-            assert!((v[i] - (i as f64 * h).cos()).abs() < 2e-5);
+        for (i, v) in v.iter().enumerate().take(99).skip(1) {
+            assert!((v - (i as f64 * h).cos()).abs() < 2e-5);
         }
     }
 }

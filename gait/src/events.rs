@@ -63,8 +63,10 @@ pub struct Foot<'a> {
 pub fn detect(raw: Foot<'_>, filtered: Foot<'_>, rate: f64) -> Events {
     let w = ((HALF_WINDOW * rate).round() as usize).max(1);
     let edge = ((EDGE_FIT * rate).round() as usize).max(3);
-    let behind = |f: Foot<'_>| -> Vec<f64> { f.hip.iter().zip(f.toe).map(|(h, t)| h - t).collect() };
-    let ahead = |f: Foot<'_>| -> Vec<f64> { f.heel.iter().zip(f.hip).map(|(e, h)| e - h).collect() };
+    let behind =
+        |f: Foot<'_>| -> Vec<f64> { f.hip.iter().zip(f.toe).map(|(h, t)| h - t).collect() };
+    let ahead =
+        |f: Foot<'_>| -> Vec<f64> { f.heel.iter().zip(f.hip).map(|(e, h)| e - h).collect() };
     let toe_offs = maxima(&behind(filtered), &behind(raw), w, edge);
     let reach = maxima(&ahead(filtered), &ahead(raw), w, edge);
     let impact = second(filtered.heel_up, 1.0 / rate);
@@ -96,7 +98,7 @@ fn maxima(x: &[f64], raw: &[f64], w: usize, edge: usize) -> Vec<usize> {
             (lo..=hi).all(|j| j == i || x[j] < x[i] || (x[j] == x[i] && j > i))
         })
         .collect();
-    if n >= 2 * edge + 1 {
+    if n > 2 * edge {
         if let Some(v) = vertex(&raw[..edge]) {
             if v >= -0.5 && v < edge as f64 {
                 found.insert(0, v.round().max(0.0) as usize);
@@ -146,7 +148,12 @@ mod tests {
         let p = parabola(14.0);
         assert_eq!(maxima(&p, &p, 5, 4), vec![14]);
         // At the ends, the raw parabola's vertex, if within half a frame.
-        for (c, found) in [(0.0, vec![0]), (-0.4, vec![0]), (2.0, vec![2]), (-0.6, vec![])] {
+        for (c, found) in [
+            (0.0, vec![0]),
+            (-0.4, vec![0]),
+            (2.0, vec![2]),
+            (-0.6, vec![]),
+        ] {
             let p = parabola(c);
             assert_eq!(maxima(&p, &p, 5, 4), found, "vertex at {c}");
         }
@@ -158,7 +165,9 @@ mod tests {
 
     #[test]
     fn vertex_of_a_parabola() {
-        let y: Vec<f64> = (0..7).map(|i| 3.0 - 0.5 * (i as f64 - 1.7).powi(2)).collect();
+        let y: Vec<f64> = (0..7)
+            .map(|i| 3.0 - 0.5 * (i as f64 - 1.7).powi(2))
+            .collect();
         assert!((vertex(&y).unwrap() - 1.7).abs() < 1e-12);
         assert!(vertex(&[0.0, 1.0, 4.0]).is_none());
     }

@@ -115,7 +115,10 @@ mod tests {
             // No lag: the 1 Hz part comes through in phase.
             assert!((y[i] - gain_1hz * slow(t[i])).abs() < 0.01, "{i}: {}", y[i]);
         }
-        assert!(ZeroLag::new(20.0, 69.9).unwrap_err().to_string().contains("at least 80.0 Hz"));
+        assert!(ZeroLag::new(20.0, 69.9)
+            .unwrap_err()
+            .to_string()
+            .contains("at least 80.0 Hz"));
         assert!(ZeroLag::new(-1.0, 69.9).is_err());
     }
 }

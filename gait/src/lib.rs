@@ -112,16 +112,13 @@ pub struct Processed {
 impl Processed {
     /// The swing numbered `n` (1-based).
     pub fn swing(&self, n: usize) -> Result<&Swing, GaitError> {
-        self.swings
-            .iter()
-            .find(|s| s.number == n)
-            .ok_or_else(|| {
-                GaitError::Invalid(format!(
-                    "--swing {n}: the trial has {} complete swing(s), numbered 1 to {}",
-                    self.swings.len(),
-                    self.swings.len()
-                ))
-            })
+        self.swings.iter().find(|s| s.number == n).ok_or_else(|| {
+            GaitError::Invalid(format!(
+                "--swing {n}: the trial has {} complete swing(s), numbered 1 to {}",
+                self.swings.len(),
+                self.swings.len()
+            ))
+        })
     }
 }
 

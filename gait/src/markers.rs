@@ -65,14 +65,13 @@ impl MarkerMap {
                 Some(n) => vec![n.as_str()],
                 None => DEFAULTS[i].to_vec(),
             };
-            let marker = tried
-                .iter()
-                .find_map(|n| trial.marker(n))
-                .ok_or_else(|| GaitError::MissingMarker {
+            let marker = tried.iter().find_map(|n| trial.marker(n)).ok_or_else(|| {
+                GaitError::MissingMarker {
                     role,
                     tried: tried.join(" or "),
                     present: trial.labels(),
-                })?;
+                }
+            })?;
             found.push(marker);
         }
         Ok([found[0], found[1], found[2], found[3], found[4]])
@@ -107,8 +106,14 @@ mod tests {
         assert!(err.contains("--markers hip=NAME"), "{err}");
         let map = MarkerMap::parse("hip=RASI, knee=LKNE").unwrap();
         let m = map.resolve(&t).unwrap();
-        assert_eq!(m.map(|m| m.name.as_str()), ["RASI", "LKNE", "RANK", "RHEE", "RTOE"]);
-        assert!(MarkerMap::parse("thigh=X").unwrap_err().to_string().contains("ROLE=NAME"));
+        assert_eq!(
+            m.map(|m| m.name.as_str()),
+            ["RASI", "LKNE", "RANK", "RHEE", "RTOE"]
+        );
+        assert!(MarkerMap::parse("thigh=X")
+            .unwrap_err()
+            .to_string()
+            .contains("ROLE=NAME"));
         assert!(MarkerMap::parse("hip").is_err());
     }
 }

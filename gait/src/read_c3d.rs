@@ -22,7 +22,11 @@ pub fn read_c3d(bytes: &[u8], what: &str, units: Option<Units>) -> Result<Trial,
     })?;
     let points = &c3d.points;
     let text: String = points.units.iter().collect();
-    let units = match (text.trim_matches(|c: char| c == '\0' || c.is_whitespace()).parse::<Units>(), units) {
+    let units = match (
+        text.trim_matches(|c: char| c == '\0' || c.is_whitespace())
+            .parse::<Units>(),
+        units,
+    ) {
         (_, Some(u)) => u,
         (Ok(u), None) => u,
         (Err(_), None) => {
@@ -59,12 +63,9 @@ pub fn read_c3d(bytes: &[u8], what: &str, units: Option<Units>) -> Result<Trial,
                 .collect(),
         })
         .collect();
-    let up = points.y_screen.and_then(|[s, a]| {
-        format!("{s}{a}")
-            .trim()
-            .parse::<SignedAxis>()
-            .ok()
-    });
+    let up = points
+        .y_screen
+        .and_then(|[s, a]| format!("{s}{a}").trim().parse::<SignedAxis>().ok());
     Ok(Trial {
         rate: f64::from(points.frame_rate),
         first_frame: usize::from(points.first_frame),

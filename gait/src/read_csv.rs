@@ -107,7 +107,10 @@ pub fn read_csv(text: &str, what: &str, hints: CsvHints) -> Result<Trial, GaitEr
     let planar = !coords.iter().any(|(_, c)| c.axis == 2);
     for m in &order {
         let needed: &[usize] = if planar { &[0, 1] } else { &[0, 1, 2] };
-        if let Some(&axis) = needed.iter().find(|&&a| !columns.contains_key(&(m.clone(), a))) {
+        if let Some(&axis) = needed
+            .iter()
+            .find(|&&a| !columns.contains_key(&(m.clone(), a)))
+        {
             return Err(GaitError::Format(format!(
                 "marker {m:?} of {what} has no {} column: every marker needs {}",
                 ['x', 'y', 'z'][axis],
@@ -217,12 +220,7 @@ mod tests {
 
     #[test]
     fn winter_table_a1_reads_in_metres() {
-        let t = read_csv(
-            crate::WINTER_RAW_MARKERS_CSV,
-            "winter",
-            CsvHints::default(),
-        )
-        .unwrap();
+        let t = read_csv(crate::WINTER_RAW_MARKERS_CSV, "winter", CsvHints::default()).unwrap();
         assert_eq!(t.frames(), 106);
         assert!(t.planar);
         assert_eq!(t.first_frame, 1);

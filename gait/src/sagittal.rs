@@ -37,7 +37,11 @@ pub fn project(
 ) -> Result<Sagittal, GaitError> {
     let markers = map.resolve(trial)?;
     for (role, m) in ROLES.iter().zip(markers) {
-        if let Some(first) = m.positions.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
+        if let Some(first) = m
+            .positions
+            .iter()
+            .position(|p| p.iter().any(|v| !v.is_finite()))
+        {
             let frames = m.positions[first..]
                 .iter()
                 .take_while(|p| p.iter().any(|v| !v.is_finite()))
@@ -53,8 +57,14 @@ pub fn project(
     }
     let up_axis = match up.or(trial.up) {
         Some(a) => a,
-        None if trial.planar => SignedAxis { index: 1, sign: 1.0 },
-        None => SignedAxis { index: 2, sign: 1.0 },
+        None if trial.planar => SignedAxis {
+            index: 1,
+            sign: 1.0,
+        },
+        None => SignedAxis {
+            index: 2,
+            sign: 1.0,
+        },
     };
     let forward_axis = match forward {
         Some(a) if a.index == up_axis.index => {
@@ -70,7 +80,13 @@ pub fn project(
             .iter()
             .map(|m| m.positions.iter().map(|&p| axis.of(p)).collect())
             .collect();
-        [v[0].clone(), v[1].clone(), v[2].clone(), v[3].clone(), v[4].clone()]
+        [
+            v[0].clone(),
+            v[1].clone(),
+            v[2].clone(),
+            v[3].clone(),
+            v[4].clone(),
+        ]
     };
     Ok(Sagittal {
         names: markers.map(|m| m.name.clone()),

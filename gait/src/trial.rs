@@ -157,8 +157,16 @@ mod tests {
         let x: SignedAxis = "-x".parse().unwrap();
         assert_eq!(x.of([2.0, 3.0, 4.0]), -2.0);
         assert_eq!(x.to_string(), "-x");
-        assert!("w".parse::<SignedAxis>().unwrap_err().to_string().contains("x, y or z"));
+        assert!("w"
+            .parse::<SignedAxis>()
+            .unwrap_err()
+            .to_string()
+            .contains("x, y or z"));
         assert_eq!("CM".parse::<Units>().unwrap().to_metres(), 1e-2);
-        assert!("inch".parse::<Units>().unwrap_err().to_string().contains("mm, cm or m"));
+        assert!("inch"
+            .parse::<Units>()
+            .unwrap_err()
+            .to_string()
+            .contains("mm, cm or m"));
     }
 }

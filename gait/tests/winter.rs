@@ -26,7 +26,9 @@ fn winter(column: &str) -> Vec<f64> {
         .iter()
         .position(|h| h == column)
         .unwrap();
-    r.records().map(|rec| rec.unwrap()[i].parse().unwrap()).collect()
+    r.records()
+        .map(|rec| rec.unwrap()[i].parse().unwrap())
+        .collect()
 }
 
 fn run(cutoff: Option<f64>) -> Processed {
@@ -61,7 +63,13 @@ fn differences(p: &Processed, first: usize, last: usize) -> [f64; 5] {
     [
         max_diff(&k.thigh, &winter("thigh_angle_rad"), first, last, deg),
         max_diff(&k.knee, &winter("knee_flex_rad"), first, last, deg),
-        max_diff(&k.shank_omega, &winter("shank_omega_rad_s"), first, last, 1.0),
+        max_diff(
+            &k.shank_omega,
+            &winter("shank_omega_rad_s"),
+            first,
+            last,
+            1.0,
+        ),
         max_diff(&k.hip_ax, &winter("hip_ax_m_s2"), first, last, 1.0),
         max_diff(&k.hip_ay, &winter("hip_ay_m_s2"), first, last, 1.0),
     ]
@@ -72,8 +80,16 @@ fn assert_within(what: &str, got: [f64; 5], limits: [f64; 5]) {
         "{what}: thigh {:.3} deg, knee {:.3} deg, shank omega {:.3} rad/s, hip ax {:.3}, ay {:.3} m/s^2",
         got[0], got[1], got[2], got[3], got[4]
     );
-    for (i, name) in ["thigh", "knee", "shank omega", "hip ax", "hip ay"].iter().enumerate() {
-        assert!(got[i] < limits[i], "{what}: {name} differs by {} (limit {})", got[i], limits[i]);
+    for (i, name) in ["thigh", "knee", "shank omega", "hip ax", "hip ay"]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            got[i] < limits[i],
+            "{what}: {name} differs by {} (limit {})",
+            got[i],
+            limits[i]
+        );
     }
 }
 
@@ -145,7 +161,33 @@ fn a_swing_file_reads_back_as_the_same_table() {
     let p = run(None);
     for s in &p.swings {
         let text = s.to_csv(p.first_frame);
-        assert!(text.starts_with(&format!("frame,{}", swingknee_model::gait_data::REQUIRED_COLUMNS.join(","))));
+        assert!(text.starts_with(&format!(
+            "frame,{}",
+            swingknee_model::gait_data::REQUIRED_COLUMNS.join(",")
+        )));
         assert_eq!(GaitTable::from_csv(&text).unwrap(), s.table);
     }
+}
+
+#[test]
+fn the_toe_off_state_is_winters_inside_the_record_only() {
+    // The shank's state at toe-off starts every simulation. Inside the
+    // record (frame 70) it is Winter's to his rounding; at the record's first
+    // frame the filter's end padding and one-sided differences cannot see
+    // what came before, and the velocity is far off.
+    let p = run(None);
+    let (angle, omega) = (winter("shank_angle_rad"), winter("shank_omega_rad_s"));
+    let off = |s: usize| {
+        let state = p.swings[s].table.toe_off_state();
+        let i = p.swings[s].toe_off;
+        (
+            (state.shank_angle - angle[i]).abs().to_degrees(),
+            (state.shank_angular_velocity - omega[i]).abs(),
+        )
+    };
+    let (a1, w1) = off(0);
+    let (a2, w2) = off(1);
+    println!("toe-off shank state vs Winter: swing 1 {a1:.3} deg, {w1:.3} rad/s; swing 2 {a2:.3} deg, {w2:.3} rad/s");
+    assert!(a2 < 0.2 && w2 < 0.1, "swing 2: {a2} deg, {w2} rad/s");
+    assert!(w1 > 0.5 && w1 < 1.2, "swing 1: {w1} rad/s");
 }
