@@ -142,10 +142,11 @@ pub struct GaitFlags {
     pub rate: Option<f64>,
     /// The vertical laboratory axis, e.g. +z (default: from the file, else +z,
     /// or +y for a 2-D CSV).
-    #[arg(long, global = true)]
+    #[arg(long, global = true, allow_hyphen_values = true)]
     pub up: Option<String>,
-    /// The walking direction, e.g. +x (default: the way the hip travels).
-    #[arg(long, global = true)]
+    /// The walking direction, e.g. +x or -y (default: the way the hip
+    /// travels).
+    #[arg(long, global = true, allow_hyphen_values = true)]
     pub forward: Option<String>,
     /// Events instead of detection: TOE_OFF:HEEL_CONTACT frame pairs, e.g.
     /// "1:28,70:97".
