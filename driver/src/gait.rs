@@ -33,7 +33,8 @@ pub struct Selected {
 }
 
 /// Whether `path` is a motion-capture trial: a C3D file, or a CSV whose
-/// header lacks the swing file's `time_from_toe_off_s`.
+/// header has none of the swing file's columns (a swing file missing some of
+/// them is a broken swing file, and is told so).
 pub fn is_trial(path: &Path) -> Result<bool, DriverError> {
     let bytes = std::fs::read(path).map_err(|e| DriverError::Data {
         path: path.into(),
@@ -44,7 +45,9 @@ pub fn is_trial(path: &Path) -> Result<bool, DriverError> {
     }
     let header = String::from_utf8_lossy(&bytes);
     let first = header.lines().next().unwrap_or("");
-    Ok(!first.split(',').any(|h| h.trim() == REQUIRED_COLUMNS[0]))
+    Ok(!first
+        .split(',')
+        .any(|h| REQUIRED_COLUMNS.contains(&h.trim())))
 }
 
 /// Reads and processes a trial.
