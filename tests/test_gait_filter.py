@@ -3,7 +3,7 @@ on Winter's raw markers (Table A.1) writes the raw and filtered sagittal
 coordinates (gait_markers.csv); scipy's `butter(2, fc / (fs / 2))` with
 `filtfilt` on the same raw coordinates must give the same filtered values.
 Both pad by odd reflection of 9 samples at each end, so the comparison holds
-up to the record's ends; the limit is rounding (the coordinates are ~1 m)."""
+up to the record's ends; the limit is rounding: 4.4e-15 m reached on coordinates of ~1 m."""
 
 import numpy as np
 import pytest
@@ -29,4 +29,4 @@ def test_filtered_markers_equal_scipy_filtfilt(tmp_path, cutoff):
             expected = filtfilt(b, a, raw[role][:, axis])
             worst = max(worst, np.max(np.abs(ours[f"{role}_{name}_filtered_m"] - expected)))
     print(f"{cutoff} Hz: largest difference from scipy {worst:.2e} m")
-    assert worst < 1e-12
+    assert worst < 2e-14
