@@ -17,8 +17,8 @@ use std::path::PathBuf;
 use common::{scratch, swingknee};
 use serde_json::Value;
 
-/// A fast but converged DE (checked against 200 generations of 45: c_o and
-/// f_o agree within 0.5 %).
+/// A fast but converged DE: on the embedded Winter swing it lands within 1 %
+/// of docs/study.md's fit with 200 generations of 45 (checked below).
 const DE: [&str; 6] = [
     "--damper",
     "mr",
@@ -114,6 +114,16 @@ fn fits_on_raw_marker_swings_land_near_fits_on_winters_swings() {
             s["sd"].as_f64().unwrap()
         );
     }
+    // docs/study.md's MR fit (seed 1, 200 generations of 45) on the same
+    // embedded swing: c_o = 923.421642, f_o = -97.043426.
+    let (study_c_o, study_f_o) = (923.421642, -97.043426);
+    println!(
+        "  embedded swing vs docs/study.md's fit: c_o {:.2} %, f_o {:.2} %; Winter's two strides differ in c_o by {:.1} %",
+        100.0 * rel(winter1[0], study_c_o),
+        100.0 * rel(winter1[2], study_f_o),
+        100.0 * rel(winter2[0], winter1[0])
+    );
+    assert!(rel(winter1[0], study_c_o) < 0.01 && rel(winter1[2], study_f_o) < 0.01);
     // Swing 2 (inside the record): within 10 % in c_o and f_o (reached: ~5 %).
     assert!(rel(raw2[0], winter2[0]) < 0.1 && rel(raw2[2], winter2[2]) < 0.1);
     // Swing 1 (starts at the record's first frame): the edge moves c_o by
