@@ -1,6 +1,6 @@
 //! Finite-difference derivatives of evenly sampled, filtered signals, as
-//! Winter computes his velocities and accelerations (Winter 2009, section
-//! 3.4.5): central differences inside, second-order one-sided differences at
+//! Winter computes his velocities and accelerations (Winter 2009, chapter
+//! 3): central differences inside, second-order one-sided differences at
 //! the first and last samples. All are exact for quadratics.
 
 /// First derivative of `x` sampled every `h` s (unit of x per s).

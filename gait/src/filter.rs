@@ -1,5 +1,5 @@
 //! The zero-lag low-pass Butterworth filter of biomechanics (Winter 2009,
-//! section 3.4): a 2nd-order Butterworth run forward then backward, 4th order
+//! chapter 3): a 2nd-order Butterworth run forward then backward, 4th order
 //! overall with no phase lag.
 //!
 //! The filter comes from `sci-rs`, whose `butter_dyn` and `sosfiltfilt_dyn`

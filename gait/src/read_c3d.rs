@@ -1,9 +1,8 @@
-//! C3D files through the `c3dio` crate (pure Rust, reads integer and float
-//! data and every processor type). c3dio was chosen over the other C3D crates
-//! on crates.io because it is the only maintained reader that also writes
-//! (handy for users) and has no C dependency; the alternative the Python
-//! world uses, ezc3d, is C++ and serves here as the independent writer of the
-//! round-trip test (tests/test_gait_c3d.py).
+//! C3D files through the `c3dio` crate (pure Rust, no C dependency; reads
+//! integer and float data of every processor type, and writes too). crates.io
+//! has no other C3D reader under the names one would look for (`c3d`,
+//! `ezc3d`); the Python world's ezc3d is C++ and serves here as the
+//! independent writer of the round-trip test (tests/test_gait_c3d.py).
 //!
 //! Units come from `POINT:UNITS`, the vertical axis from `POINT:Y_SCREEN`
 //! (the axis drawn upward, `+Z` in most labs); a marker whose residual word is

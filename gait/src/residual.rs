@@ -1,4 +1,4 @@
-//! Winter's residual analysis (Winter 2009, section 3.4.4.3): the cutoff at
+//! Winter's residual analysis (Winter 2009, chapter 3): the cutoff at
 //! which the signal distortion let through equals the noise removed.
 //!
 //! For each trial cutoff f the residual R(f) = rms(x - filtered(x, f)) is
