@@ -8,8 +8,9 @@
 //! precedes it. A truncated, corrupted, foreign or future blob is refused.
 
 const MAGIC: &[u8; 8] = b"SKNEE\0FS";
-/// The current format version.
-pub const VERSION: u32 = 1;
+/// The current format version. 2: SwingKnee no longer saves held inputs
+/// (after a step its inputs hold the extrapolated motion themselves).
+pub const VERSION: u32 = 2;
 
 /// A blob for the FMU whose GUID is `guid`, with the payload `write` adds.
 pub fn frame(guid: &str, write: impl FnOnce(&mut Writer)) -> Vec<u8> {
@@ -205,10 +206,10 @@ mod tests {
             assert!(unframe(&b, "{guid}", read).is_err(), "flipped byte {i}");
         }
         let mut future = bytes.clone();
-        future[8] = 2;
+        future[8] = VERSION as u8 + 1;
         assert!(unframe(&future, "{guid}", read)
             .unwrap_err()
-            .contains("version 2"));
+            .contains(&format!("version {}", VERSION + 1)));
         let padded = frame("{guid}", |w| {
             w.u8(3);
             w.f64s(&[1.5, -2.0]);

@@ -16,7 +16,7 @@ mod common;
 use std::ffi::{c_char, CString};
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRunner};
 
 use common::*;
 use swingknee_fmu::exports::*;
@@ -84,6 +84,10 @@ struct Model {
     start: f64,
     time: f64,
     stop: Option<f64>,
+    /// Every value set since fmi2Instantiate or fmi2Reset was plausible (a
+    /// start value scaled by 0.5 .. 2, an input in its range of a swing): a
+    /// plausible step must then succeed, and the outputs must be readable.
+    sane: bool,
 }
 
 impl Model {
@@ -93,7 +97,15 @@ impl Model {
             start: 0.0,
             time: 0.0,
             stop: None,
+            sane: true,
         }
+    }
+
+    /// Whether the FMU owes plausible calls fmi2OK: sane values, and a time
+    /// near a swing's (the built-in motions are extrapolated cubics outside
+    /// Winter's 0.386 s, finite but growing as t^3).
+    fn owes_ok(&self) -> bool {
+        self.sane && self.time.abs() <= 2.0
     }
 }
 
@@ -134,6 +146,12 @@ enum Value {
 impl Value {
     fn get(self, vr: u32) -> f64 {
         match self {
+            // Inputs start at 0: a plausible input spans a swing's range,
+            // k = 0.5 .. 2 mapped to -0.75 .. 0.75 times the scale.
+            Value::Plausible(k) if (22..27).contains(&vr) => {
+                let scale = [1.0, 6.0, 60.0, 10.0, 10.0][vr as usize - 22];
+                (k - 1.25) * scale
+            }
             Value::Plausible(k) => start(vr) * k,
             Value::Odd(v) | Value::NonFinite(v) => v,
         }
@@ -340,6 +358,11 @@ struct Harness {
     calls: usize,
     /// Whether the instance has a logger (else messages are not checked).
     logged: bool,
+    /// The calls of the sequence made in each state (before the call), in
+    /// the order of `S`.
+    per_state: [usize; 5],
+    /// fmi2DoStep calls that returned fmi2OK.
+    steps: usize,
 }
 
 impl Drop for Harness {
@@ -467,6 +490,7 @@ impl Harness {
                             start: *start,
                             time: *start,
                             stop: *stop,
+                            sane: m.sane,
                         };
                     }
                 }
@@ -535,7 +559,11 @@ impl Harness {
                     for &(r, v) in changes {
                         e = worst(e, set_real_expect(m.s, r, v));
                     }
-                    self.check(F::Set, e, &what, fmi2SetReal(i, pr, n, pv), from)?;
+                    if self.check(F::Set, e, &what, fmi2SetReal(i, pr, n, pv), from)? == OK {
+                        self.model.sane &= changes
+                            .iter()
+                            .all(|(_, v)| matches!(v, Value::Plausible(_)));
+                    }
                 }
                 Call::SetInteger { changes } => {
                     let refs: Vec<u32> = changes.iter().map(|c| c.0).collect();
@@ -602,6 +630,8 @@ impl Harness {
                     let st = fmi2GetReal(i, pr, n, pv);
                     let e = if bad {
                         Expect::Exactly(ERROR)
+                    } else if m.owes_ok() {
+                        Expect::Exactly(OK)
                     } else {
                         Expect::OkOrNotFinite
                     };
@@ -661,14 +691,22 @@ impl Harness {
                     let bad_h = !(h.is_finite() && *h > 0.0);
                     let bad_t = matches!(point, Point::Off(_));
                     let past = m.stop.is_some_and(|s| t + h > s + 1e-9 * s.abs().max(1.0));
+                    let plausible = (1e-6..=0.02).contains(h) && m.owes_ok();
                     let e = if bad_h || bad_t || past {
                         Expect::Exactly(ERROR)
+                    } else if plausible {
+                        Expect::Exactly(OK)
+                    } else if m.sane && *h >= 1e5 {
+                        // At least 1e8 substeps of at most 1 ms (a sane
+                        // max_substep): more than MAX_SUBSTEPS_PER_STEP.
+                        Expect::Exactly(DISCARD)
                     } else {
                         Expect::OkOrDiscard
                     };
                     let st = self.check(F::DoStep, e, &what, fmi2DoStep(i, t, *h, 1), from)?;
                     if st == OK {
                         self.model.time = t + h;
+                        self.steps += 1;
                     } else if st == DISCARD {
                         self.model.s = StepFailed;
                     }
@@ -865,13 +903,16 @@ impl Harness {
                         value as *const f64
                     };
                     let st = fmi2SetRealInputDerivatives(i, vr, 1, order, p);
-                    self.check(
+                    if self.check(
                         F::SetInputDerivatives,
                         Expect::Exactly(if fine { OK } else { ERROR }),
                         &what,
                         st,
                         from,
-                    )?;
+                    )? == OK
+                    {
+                        self.model.sane &= value.abs() <= 10.0;
+                    }
                 }
                 Call::DirectionalDerivative => {
                     let st = fmi2GetDirectionalDerivative(
@@ -913,14 +954,12 @@ impl Harness {
         if allowed(F::Get, self.model.s) {
             let from = log_len();
             let (st, v) = self.fmu.outputs();
-            if self.check(
-                F::Get,
-                Expect::OkOrNotFinite,
-                "outputs after the call",
-                st,
-                from,
-            )? == OK
-            {
+            let e = if self.model.owes_ok() {
+                Expect::Exactly(OK)
+            } else {
+                Expect::OkOrNotFinite
+            };
+            if self.check(F::Get, e, "outputs after the call", st, from)? == OK {
                 prop_assert!(
                     v.iter().all(|x| x.is_finite()),
                     "outputs {:?} after {} in {:?}",
@@ -954,8 +993,193 @@ fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
     }
 }
 
-fn sequence() -> impl Strategy<Value = Vec<Call>> {
-    prop::collection::vec(call(), 1..60)
+// ---------------------------------------------------------------- state-aware sequences
+
+/// A call the standard allows somewhere, with plausible arguments: the
+/// calls that make a run reach and stay in stepComplete.
+fn legal_call() -> impl Strategy<Value = Call> {
+    let plausible = (0.5f64..2.0).prop_map(Value::Plausible);
+    let settable = prop_oneof![3 => 22u32..27, 2 => 0u32..6, 1 => 6u32..22, 1 => 35u32..38];
+    let h = prop_oneof![6 => Just(1e-3), 2 => Just(5e-4), 2 => 1e-6f64..0.02];
+    let selector = (0u32..4).prop_flat_map(|r| (Just(r), 1..=[2i32, 2, 3, 2][r as usize]));
+    prop_oneof![
+        24 => h.prop_map(|h| Call::DoStep { point: Point::Right, h }),
+        // Too many substeps: the documented Discard (stepFailed's calls).
+        1 => Just(Call::DoStep { point: Point::Right, h: 1e6 }),
+        8 => prop::collection::vec((settable, plausible), 1..4)
+            .prop_map(|changes| Call::SetReal { changes, null: 0 }),
+        6 => prop::collection::vec(0u32..42, 1..12).prop_map(|refs| Call::GetReal { refs, null: 0 }),
+        2 => prop::collection::vec(selector, 1..3).prop_map(|changes| Call::SetInteger { changes }),
+        1 => (0u32..1, 0i32..2).prop_map(|c| Call::SetBoolean { changes: vec![c] }),
+        1 => prop::collection::vec(0u32..4, 1..4).prop_map(|refs| Call::GetInteger { refs }),
+        2 => (22u32..27, 1i32..3, -10.0f64..10.0)
+            .prop_map(|(vr, order, value)| Call::SetInputDerivatives { vr, order, value, null: false }),
+        2 => (0usize..3).prop_map(|slot| Call::GetFmuState { slot, null: false }),
+        2 => (0usize..3).prop_map(|slot| Call::SetFmuState { slot }),
+        2 => (0usize..3, 0usize..3).prop_map(|(slot, into)| Call::Serialize {
+            slot, size_delta: 0, blob: Blob::Intact, into, null_size: false
+        }),
+        1 => Just(Call::GetStatus { which: 1, kind: LAST_SUCCESSFUL_TIME, null: false }),
+        1 => Just(Call::Terminate),
+        1 => Just(Call::Reset),
+    ]
+}
+
+/// One position of a sequence: a legal call (made when the standard allows
+/// it in the state reached, else the call that moves the instance on) or,
+/// with `hostile`, any call at all.
+#[derive(Debug, Clone)]
+struct Step {
+    hostile: bool,
+    legal: Call,
+    any: Call,
+}
+
+fn step() -> impl Strategy<Value = Step> {
+    (prop::bool::weighted(0.1), legal_call(), call()).prop_map(|(hostile, legal, any)| Step {
+        hostile,
+        legal,
+        any,
+    })
+}
+
+/// A legal initialization: a setup, plausible parameters and inputs,
+/// fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+fn prefix() -> impl Strategy<Value = Vec<Call>> {
+    let stop = prop::option::weighted(0.5, prop_oneof![Just(0.344), Just(1.0), Just(2.0)]);
+    let start = prop_oneof![3 => Just(0.0), 1 => Just(0.1), 1 => -0.5f64..0.5];
+    let plausible = (0.5f64..2.0).prop_map(Value::Plausible);
+    let sets = prop::collection::vec(
+        prop::collection::vec(
+            (prop_oneof![0u32..22, 22u32..27, 35u32..38], plausible),
+            1..3,
+        )
+        .prop_map(|changes| Call::SetReal { changes, null: 0 }),
+        0..3,
+    );
+    let selector = (0u32..4).prop_flat_map(|r| (Just(r), 1..=[2i32, 2, 3, 2][r as usize]));
+    let selectors =
+        prop::collection::vec(selector, 0..3).prop_map(|changes| Call::SetInteger { changes });
+    (start, stop, sets, selectors).prop_map(|(start, stop, sets, selectors)| {
+        let mut calls = vec![Call::SetupExperiment { start, stop }, selectors];
+        calls.extend(sets);
+        calls.extend([Call::EnterInit, Call::ExitInit]);
+        calls
+    })
+}
+
+/// A sequence: mostly with a legal initialization, then 10 to 80 calls.
+fn sequence() -> impl Strategy<Value = (Vec<Call>, Vec<Step>)> {
+    (
+        prop_oneof![9 => prefix(), 1 => Just(Vec::new())],
+        prop::collection::vec(step(), 10..80),
+    )
+}
+
+impl Harness {
+    fn new(log: bool) -> Self {
+        Harness {
+            fmu: Fmu::new(log),
+            model: Model::initial(),
+            slots: [(std::ptr::null_mut(), None); 3],
+            calls: 0,
+            logged: log,
+            per_state: [0; 5],
+            steps: 0,
+        }
+    }
+
+    /// The call a legal `c` becomes in the current state: `c` itself when
+    /// the standard allows it (a step shortened to the stop time), else the
+    /// call that moves the instance on towards stepComplete.
+    fn resolve(&self, c: &Call) -> Call {
+        let m = self.model;
+        let advance = match m.s {
+            Instantiated => Call::EnterInit,
+            Init => Call::ExitInit,
+            StepComplete => Call::DoStep {
+                point: Point::Right,
+                h: 1e-3,
+            },
+            StepFailed | Terminated => Call::Reset,
+        };
+        let fixed_ok = matches!(m.s, Instantiated | Init);
+        let ok = match c {
+            Call::DoStep { h, .. } => {
+                if m.s != StepComplete {
+                    false
+                } else if let Some(stop) = m.stop {
+                    let left = stop - m.time;
+                    return if left >= 1e-6 {
+                        Call::DoStep {
+                            point: Point::Right,
+                            h: h.min(left),
+                        }
+                    } else {
+                        Call::Terminate
+                    };
+                } else {
+                    true
+                }
+            }
+            Call::SetReal { changes, .. } => {
+                allowed(F::Set, m.s)
+                    && (fixed_ok || changes.iter().all(|(r, _)| matches!(r, 0..=5 | 22..=26)))
+            }
+            Call::SetInteger { .. } | Call::SetBoolean { .. } => fixed_ok,
+            Call::GetReal { .. } | Call::GetInteger { .. } => allowed(F::Get, m.s),
+            Call::SetInputDerivatives { .. } => allowed(F::SetInputDerivatives, m.s),
+            Call::SetFmuState { slot } | Call::Serialize { slot, .. } => {
+                if self.slots[*slot].0.is_null() {
+                    return Call::GetFmuState {
+                        slot: *slot,
+                        null: false,
+                    };
+                }
+                true
+            }
+            Call::GetStatus { .. } => allowed(F::GetStatus, m.s),
+            Call::Terminate => allowed(F::Terminate, m.s),
+            _ => true,
+        };
+        if ok {
+            c.clone()
+        } else {
+            advance
+        }
+    }
+
+    /// Makes one call of the sequence, counting the state it is made in.
+    fn play(&mut self, c: &Call) -> Result<(), TestCaseError> {
+        self.per_state[self.model.s as usize] += 1;
+        self.run(c)
+    }
+}
+
+/// What a fuzz run reached: calls per state, successful steps.
+#[derive(Debug, Default)]
+struct Coverage {
+    sequences: usize,
+    calls: usize,
+    checked: usize,
+    per_state: [usize; 5],
+    steps: usize,
+}
+
+impl Coverage {
+    fn add(&mut self, h: &Harness) {
+        self.sequences += 1;
+        self.checked += h.calls;
+        for (a, b) in self.per_state.iter_mut().zip(h.per_state) {
+            *a += b;
+        }
+        self.calls += h.per_state.iter().sum::<usize>();
+        self.steps += h.steps;
+    }
+
+    fn share(&self, s: S) -> f64 {
+        self.per_state[s as usize] as f64 / self.calls as f64
+    }
 }
 
 fn cases(default: u32) -> u32 {
@@ -970,31 +1194,50 @@ fn random_call_sequences_follow_the_state_machine() {
     let mut runner = TestRunner::new(Config {
         cases: cases(300),
         failure_persistence: None,
+        // ChaCha, the default generator, is most of the run time in a debug
+        // build; XorShift is ample for test inputs.
+        rng_algorithm: RngAlgorithm::XorShift,
         ..Config::default()
     });
-    let total = std::cell::Cell::new(0usize);
+    let coverage = std::cell::RefCell::new(Coverage::default());
     runner
-        .run(&(sequence(), any::<bool>()), |(calls, log)| {
+        .run(&(sequence(), any::<bool>()), |((prefix, steps), log)| {
             log_clear();
-            let mut h = Harness {
-                fmu: Fmu::new(log),
-                model: Model::initial(),
-                slots: [(std::ptr::null_mut(), None); 3],
-                calls: 0,
-                logged: log,
-            };
-            for c in &calls {
-                h.run(c)?;
+            let mut h = Harness::new(log);
+            for c in &prefix {
+                h.play(c)?;
             }
-            total.set(total.get() + h.calls);
+            for s in &steps {
+                let c = if s.hostile {
+                    s.any.clone()
+                } else {
+                    h.resolve(&s.legal)
+                };
+                h.play(&c)?;
+            }
+            coverage.borrow_mut().add(&h);
             Ok(())
         })
         .unwrap();
+    let c = coverage.into_inner();
+    let shares: Vec<String> = [Instantiated, Init, StepComplete, StepFailed, Terminated]
+        .iter()
+        .map(|&s| format!("{s:?} {:.1} %", 100.0 * c.share(s)))
+        .collect();
     println!(
-        "fuzzed {} sequences, {} checked calls",
-        runner.config().cases,
-        total.get()
+        "fuzzed {} sequences: {} calls ({}), {} checked calls, {} successful fmi2DoStep",
+        c.sequences,
+        c.calls,
+        shares.join(", "),
+        c.checked,
+        c.steps
     );
+    // Coverage floors, so that the fuzzer cannot become vacuous again (with
+    // the default 300 sequences; measured figures in docs/reliability.md).
+    assert!(c.share(StepComplete) >= 0.45, "{c:?}");
+    assert!(c.share(Terminated) <= 0.15, "{c:?}");
+    assert!(c.share(StepFailed) >= 0.002, "{c:?}");
+    assert!(c.steps >= 10 * c.sequences, "{c:?}");
 }
 
 /// fmi2Instantiate with random arguments: an instance exactly when they are

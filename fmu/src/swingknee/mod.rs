@@ -77,13 +77,11 @@ pub struct Data {
     pub history: AngleHistory,
     /// The swing, from fmi2ExitInitializationMode on.
     pub swing: Option<Swing>,
-    /// With thigh_source = inputs: the thigh motion the last step integrated
-    /// to, used for the outputs at its end until the master sets new inputs
-    /// (so that knee_angle is not computed from the previous point's angle).
-    pub held: Option<ThighInputs>,
     /// The knee-level loads at the current communication point, computed by
     /// fmi2DoStep (which checks them) and kept for fmi2GetReal until any value
-    /// or input derivative changes. (The limb loads are computed when asked for.)
+    /// or input derivative changes. Always equal to what [`SwingKnee::loads`]
+    /// computes from the values (a cache, not a second truth). (The limb
+    /// loads are computed when asked for.)
     pub outputs: Option<KneeLoads>,
 }
 
@@ -101,10 +99,20 @@ impl Data {
             angle_derivatives_given: false,
             history: AngleHistory::default(),
             swing: None,
-            held: None,
             outputs: None,
         }
     }
+}
+
+/// The five fields of a thigh motion, in input order.
+fn end_fields(u: &ThighInputs) -> [f64; 5] {
+    [
+        u.angle,
+        u.angular_velocity,
+        u.angular_acceleration,
+        u.hip_acceleration_x,
+        u.hip_acceleration_y,
+    ]
 }
 
 /// A SwingKnee instance.
@@ -206,7 +214,11 @@ impl SwingKnee {
         h
     }
 
-    /// The loads at the current communication point.
+    /// The loads at the current communication point: a function of the
+    /// shank's state, the values (inputs included), the input derivatives and
+    /// the estimator's history only, so that every output is consistent with
+    /// the inputs read back (knee_angle = thigh_angle - shank_angle) and
+    /// depends on no input that ModelStructure does not declare.
     fn loads(&self) -> LimbLoads {
         let d = &self.data;
         let state = d.swing.as_ref().map_or(
@@ -216,10 +228,7 @@ impl SwingKnee {
             },
             |s| s.state(),
         );
-        let thigh = match d.held {
-            Some(held) if d.settings.source == ThighSource::Inputs => held,
-            _ => self.motion(&self.history_now()).at(d.experiment.time),
-        };
+        let thigh = self.motion(&self.history_now()).at(d.experiment.time);
         limb_loads(
             &d.settings.config,
             &d.settings.thigh,
@@ -354,9 +363,6 @@ impl Slave for SwingKnee {
         }
         self.data.values = values;
         self.data.outputs = None;
-        if touched.inputs {
-            self.data.held = None;
-        }
         Ok(())
     }
     fn get_output_derivatives(&self, _: &[u32], _: &[i32], _: &mut [f64]) -> Outcome {
@@ -402,56 +408,70 @@ impl Slave for SwingKnee {
             )));
         }
         let history = self.history_now();
-        let SwingKnee { sources, data } = self;
-        let motion = motion(sources, data, &history);
-        let Some(swing) = data.swing.as_mut() else {
-            return error("fmi2DoStep: the swing has not been initialized");
+        let before = self.data.clone();
+        let end = {
+            let SwingKnee { sources, data } = &mut *self;
+            let motion = motion(sources, data, &history);
+            let Some(swing) = data.swing.as_mut() else {
+                return error("fmi2DoStep: the swing has not been initialized");
+            };
+            // The time is aligned to the master's communication point (they
+            // agree to 1e-9 s). Swing::step changes nothing when it fails.
+            let aligned = ShankState { t, ..swing.state() };
+            swing.restore(aligned, swing.events());
+            if let Err(e) = swing.step(h, &motion) {
+                self.data = before;
+                return Err(Failure::Discard(format!("fmi2DoStep at t = {t}: {e}")));
+            }
+            motion.at(t + h)
         };
-        let before = swing.events().full_extension;
-        // Swing::step changes nothing when it fails; a Discard for non-finite
-        // outputs puts back what it changed.
-        let saved = (swing.state(), swing.events());
-        // The time is aligned to the master's communication point (they agree
-        // to 1e-9 s).
-        let aligned = ShankState { t, ..swing.state() };
-        swing.restore(aligned, swing.events());
-        if let Err(e) = swing.step(h, &motion) {
-            return Err(Failure::Discard(format!("fmi2DoStep at t = {t}: {e}")));
+        let d = &mut self.data;
+        // With thigh_source = inputs the inputs now hold the motion the step
+        // integrated to, extrapolated to its end (canInterpolateInputs), until
+        // the master sets them: the outputs read before then are those of
+        // that motion, and knee_angle = thigh_angle - shank_angle holds
+        // whenever it is read (docs/reliability.md, "Outputs between steps").
+        if d.settings.source == ThighSource::Inputs {
+            for (slot, v) in INPUTS.iter().zip(end_fields(&end)) {
+                d.values.reals[*slot] = v;
+            }
         }
-        let end = motion.at(t + h);
-        let l = swingknee_model::knee_loads(
-            &data.settings.config,
-            &end,
-            swing.state().shank_angle,
-            swing.state().shank_angular_velocity,
-        );
-        if ![l.knee_angle, l.damper_force, l.stop_force, l.knee_torque]
+        d.history = history;
+        d.experiment.time = t + h;
+        d.input_derivatives = [[0.0; 2]; 5];
+        d.angle_derivatives_given = false;
+        let l = self.loads().knee;
+        let finite = [l.knee_angle, l.damper_force, l.stop_force, l.knee_torque]
             .iter()
-            .all(|v| v.is_finite())
-        {
-            swing.restore(saved.0, saved.1);
+            .chain(&end_fields(&end))
+            .all(|v| v.is_finite());
+        if !finite {
+            self.data = before;
             return Err(Failure::Discard(format!(
                 "fmi2DoStep at t = {t}: the outputs are no longer finite"
             )));
         }
         let mut notes = Vec::new();
-        if let (None, Some(e)) = (before, swing.events().full_extension) {
+        let events = self.data.swing.as_ref().map(|s| s.events());
+        let was = before
+            .swing
+            .as_ref()
+            .and_then(|s| s.events().full_extension);
+        if let (None, Some(e)) = (was, events.and_then(|e| e.full_extension)) {
             notes.push(StepNote::Event(format!(
                 "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
                 e.t, e.shank_angular_velocity
             )));
         }
-        if let ThighSource::Builtin(_) = data.settings.source {
-            let f = data.settings.frequency;
-            notes.extend(sources.leaves_the_data(f, t, t + h).map(StepNote::Warning));
+        if let ThighSource::Builtin(_) = self.data.settings.source {
+            let f = self.data.settings.frequency;
+            notes.extend(
+                self.sources
+                    .leaves_the_data(f, t, t + h)
+                    .map(StepNote::Warning),
+            );
         }
-        let d = data;
-        d.history = history;
-        d.experiment.time = t + h;
-        d.held = (d.settings.source == ThighSource::Inputs).then_some(end);
-        d.outputs = Some(l);
-        d.input_derivatives = [[0.0; 2]; 5];
-        d.angle_derivatives_given = false;
+        self.data.outputs = Some(l);
         Ok(notes)
     }
     crate::slave::saved_state_methods!(Data, guid, snapshot::write, snapshot::read);

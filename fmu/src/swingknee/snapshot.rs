@@ -3,7 +3,7 @@
 //! times, every value, the input derivatives, the estimator's history, the
 //! swing and the held inputs.
 
-use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents, ThighInputs};
+use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents};
 
 use super::settings::Values;
 use super::variables::N_BOOLEAN;
@@ -48,21 +48,6 @@ pub fn write(w: &mut Writer, data: &Data) {
                         w.f64(v);
                     }
                 }
-            }
-        }
-    }
-    match data.held {
-        None => w.u8(0),
-        Some(u) => {
-            w.u8(1);
-            for v in [
-                u.angle,
-                u.angular_velocity,
-                u.angular_acceleration,
-                u.hip_acceleration_x,
-                u.hip_acceleration_y,
-            ] {
-                w.f64(v);
             }
         }
     }
@@ -128,17 +113,6 @@ pub fn read(r: &mut Reader) -> Result<Data, String> {
         }
         other => return Err(format!("bad swing flag {other}")),
     };
-    let held = match r.u8()? {
-        0 => None,
-        1 => Some(ThighInputs {
-            angle: r.f64()?,
-            angular_velocity: r.f64()?,
-            angular_acceleration: r.f64()?,
-            hip_acceleration_x: r.f64()?,
-            hip_acceleration_y: r.f64()?,
-        }),
-        other => return Err(format!("bad held-inputs flag {other}")),
-    };
     Ok(Data {
         experiment,
         values,
@@ -147,7 +121,6 @@ pub fn read(r: &mut Reader) -> Result<Data, String> {
         angle_derivatives_given,
         history: AngleHistory::from_samples(&samples),
         swing,
-        held,
         outputs: None,
     })
 }
