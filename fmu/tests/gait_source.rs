@@ -449,41 +449,131 @@ fn run(fmu: &Fmu, c: Call, time: f64) -> fmi2Status {
     }
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
-
-    /// Random calls, many of them bad: each status is the oracle's, a
-    /// refused call comes with a message and changes nothing, and once
-    /// initialized the outputs are the model's motion for the oracle's
-    /// parameters at the oracle's time.
-    #[test]
-    fn random_call_sequences_match_the_oracle(calls in proptest::collection::vec(call(), 1..40)) {
-        let gait = GaitTable::winter();
-        let fmu = Fmu::of(gaitsource::guid(), true);
-        let mut o = FRESH;
-        for c in calls {
-            let from = common::log_len();
-            let (want, next) = expect(o, c);
-            let got = run(&fmu, c, o.time);
-            prop_assert_eq!(got, want, "{:?} in {:?}", c, o);
-            if got == ERROR {
-                prop_assert!(!log_since(from).is_empty(), "{:?}: no message", c);
-            }
-            o = next;
-            if o.state == 0 {
-                continue;
-            }
-            let (status, values) = outputs(&fmu);
-            prop_assert_eq!(status, OK);
-            let motion = if o.source == 1 {
-                expected(&Scaled::new(gait.thigh().unwrap(), o.amplitude, o.frequency).unwrap(), o.time)
-            } else {
-                expected(&Scaled::new(winter_harmonic(&gait).unwrap(), o.amplitude, o.frequency).unwrap(), o.time)
-            };
-            for i in 0..5 {
-                prop_assert!((values[i] - motion[i]).abs() <= 1e-12 * motion[i].abs().max(1.0),
-                    "{} = {} but the model gives {} ({:?})", OUTPUTS[i], values[i], motion[i], o);
-            }
-        }
+/// A call that moves a GaitSource instance on from oracle state `state`,
+/// with plausible arguments: `pick` chooses among them.
+fn legal(state: u8, pick: u8, value: f64, h: f64) -> Call {
+    match (state, pick % 8) {
+        (0, 0) => Call::SetReal(0, value),
+        (0, 1) => Call::SetReal(1, value),
+        (0, 2) => Call::SetInteger(0, 1 + (pick / 8) as i32 % 2),
+        (0, _) => Call::Initialize,
+        (1, 0) if pick < 16 => Call::Reset,
+        (1, _) => Call::Step(h),
+        _ => Call::Reset,
     }
+}
+
+/// One position of a sequence: with `hostile`, any call; else the legal
+/// call for the state the oracle is in.
+#[derive(Debug, Clone, Copy)]
+struct Position {
+    hostile: bool,
+    any: Call,
+    pick: u8,
+    value: f64,
+    h: f64,
+}
+
+fn position() -> impl Strategy<Value = Position> {
+    (
+        prop::bool::weighted(0.1),
+        call(),
+        any::<u8>(),
+        0.5f64..2.0,
+        prop_oneof![Just(1e-3), Just(0.01), 1e-6f64..0.02],
+    )
+        .prop_map(|(hostile, any, pick, value, h)| Position {
+            hostile,
+            any,
+            pick,
+            value,
+            h,
+        })
+}
+
+/// Random calls, mostly legal for the state reached, some of any kind (many
+/// of them bad): each status is the oracle's, a refused call comes with a
+/// message and changes nothing, and once initialized the outputs are the
+/// model's motion for the oracle's parameters at the oracle's time. Coverage
+/// floors keep the run from drifting into the error state.
+#[test]
+fn random_call_sequences_match_the_oracle() {
+    use proptest::test_runner::{Config, RngAlgorithm, TestRunner};
+    let mut runner = TestRunner::new(Config {
+        cases: 200,
+        failure_persistence: None,
+        rng_algorithm: RngAlgorithm::XorShift,
+        ..Config::default()
+    });
+    let gait = GaitTable::winter();
+    // Calls made per oracle state (instantiated, stepComplete, terminated)
+    // and fmi2DoStep calls that returned fmi2OK.
+    let counts = std::cell::Cell::new(([0usize; 3], 0usize));
+    runner
+        .run(
+            &proptest::collection::vec(position(), 10..60),
+            |positions| {
+                let fmu = Fmu::of(gaitsource::guid(), true);
+                let mut o = FRESH;
+                for p in positions {
+                    let c = if p.hostile {
+                        p.any
+                    } else {
+                        legal(o.state, p.pick, p.value, p.h)
+                    };
+                    let (mut per_state, mut steps) = counts.get();
+                    per_state[o.state as usize] += 1;
+                    let from = common::log_len();
+                    let (want, next) = expect(o, c);
+                    let got = run(&fmu, c, o.time);
+                    prop_assert_eq!(got, want, "{:?} in {:?}", c, o);
+                    if got == ERROR {
+                        prop_assert!(!log_since(from).is_empty(), "{:?}: no message", c);
+                    }
+                    steps += matches!(c, Call::Step(_)) as usize * (got == OK) as usize;
+                    counts.set((per_state, steps));
+                    o = next;
+                    if o.state == 0 {
+                        continue;
+                    }
+                    let (status, values) = outputs(&fmu);
+                    prop_assert_eq!(status, OK);
+                    let motion = if o.source == 1 {
+                        expected(
+                            &Scaled::new(gait.thigh().unwrap(), o.amplitude, o.frequency).unwrap(),
+                            o.time,
+                        )
+                    } else {
+                        expected(
+                            &Scaled::new(winter_harmonic(&gait).unwrap(), o.amplitude, o.frequency)
+                                .unwrap(),
+                            o.time,
+                        )
+                    };
+                    for i in 0..5 {
+                        prop_assert!(
+                            (values[i] - motion[i]).abs() <= 1e-12 * motion[i].abs().max(1.0),
+                            "{} = {} but the model gives {} ({:?})",
+                            OUTPUTS[i],
+                            values[i],
+                            motion[i],
+                            o
+                        );
+                    }
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+    let (per_state, steps) = counts.get();
+    let calls: usize = per_state.iter().sum();
+    let share = |i: usize| per_state[i] as f64 / calls as f64;
+    println!(
+        "GaitSource: {calls} calls (instantiated {:.1} %, stepComplete {:.1} %, terminated {:.1} %), {steps} successful fmi2DoStep",
+        100.0 * share(0),
+        100.0 * share(1),
+        100.0 * share(2)
+    );
+    assert!(share(1) >= 0.6 && share(2) <= 0.15, "{per_state:?}");
+    assert!(steps >= 200 * 15, "{steps} steps");
 }
