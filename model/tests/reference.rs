@@ -70,29 +70,43 @@ fn trajectories_match_the_independent_solver() {
             ..SwingConfig::default()
         };
         let ours = simulate(&config, &thigh, gait.toe_off_state(), 0.386, 1e-3).unwrap();
-        let mut worst: f64 = 0.0;
+        // The largest |ours - reference| of each column.
+        let mut worst = [0.0f64; 5];
         for (i, s) in ours.samples.iter().enumerate() {
             assert!((reference["t"][i] - s.t).abs() < 1e-12);
-            worst = worst.max((s.knee_angle - reference["knee_angle_rad"][i]).abs());
-            assert!(
-                (s.damper_length - reference["damper_length_m"][i]).abs() < 1e-5,
-                "{name} x at {}",
-                s.t
-            );
-            let stop = reference["stop_force_N"][i];
-            assert!(
-                (s.stop_force - stop).abs() < 1e-2 * (1.0 + stop),
-                "{name} stop at {}",
-                s.t
-            );
+            let pairs = [
+                (s.knee_angle, "knee_angle_rad"),
+                (s.damper_length, "damper_length_m"),
+                (s.damper_velocity, "damper_velocity_m_s"),
+                (s.damper_force, "damper_tension_N"),
+                (s.stop_force, "stop_force_N"),
+            ];
+            for (w, (ours, column)) in worst.iter_mut().zip(pairs) {
+                *w = w.max((ours - reference[column][i]).abs());
+            }
         }
         println!(
-            "{name}: max |knee angle - reference| = {:.2e} deg",
-            worst.to_degrees()
+            "{name}: max |ours - reference|: knee angle {:.2e} rad, damper length {:.2e} m, velocity {:.2e} m/s, force {:.2e} N, stop force {:.2e} N",
+            worst[0], worst[1], worst[2], worst[3], worst[4]
         );
-        assert!(worst.to_degrees() < 0.01, "{name}: {worst} rad");
+        // Within about 10x of what the code achieves (docs/reliability.md).
+        let [knee, length, velocity, force, stop] = worst;
+        assert!(knee < TOLERANCE.0, "{name}: knee angle {knee} rad");
+        assert!(length < TOLERANCE.1, "{name}: damper length {length} m");
+        assert!(
+            velocity < TOLERANCE.2,
+            "{name}: damper velocity {velocity} m/s"
+        );
+        assert!(force < TOLERANCE.3, "{name}: damper force {force} N");
+        assert!(stop < TOLERANCE.4, "{name}: stop force {stop} N");
     }
 }
+
+/// Bounds on |ours - reference| over the four cases: knee angle (rad),
+/// damper length (m), velocity (m/s), force (N), stop force (N); measured
+/// worst (MR, physical): 1.04e-5 rad, 5.2e-7 m, 8.5e-6 m/s, 1.44e-3 N of
+/// about 196 N, 7.2e-2 N.
+const TOLERANCE: (f64, f64, f64, f64, f64) = (1e-4, 5e-6, 1e-4, 1.5e-2, 0.75);
 
 #[test]
 fn harmonic_fit_matches_numpy_lstsq() {

@@ -1,0 +1,140 @@
+//! The damper's force tied to the motion it causes: with the thigh still and
+//! the hip fixed (the stop off), the shank is a pendulum about the knee, and
+//! the mechanical energy lost must be the work the reported damper force did
+//! on the reported damper velocity, integrated by the test itself (the
+//! trapezoidal rule on 0.1 ms samples). In the physical convention the
+//! mechanical energy plus the potential of the damper's conservative parts
+//! (computed here from the length: f_o x for the MR offset, K (x - l_o)^2 / 2
+//! for the hydraulic spring) never increases: this does not use the
+//! model's `dissipated_power`, so a sign slip in the dissipative force fails.
+
+use swingknee_model::{
+    Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
+    Swing, SwingConfig, ThighInputs, ThighMotion,
+};
+
+/// The thigh held still, vertical, with the hip fixed.
+struct StillThigh;
+impl ThighMotion for StillThigh {
+    fn at(&self, _t: f64) -> ThighInputs {
+        ThighInputs::default()
+    }
+}
+
+fn config(damper: Damper, convention: ForceConvention) -> SwingConfig {
+    SwingConfig {
+        damper,
+        convention,
+        stop: ExtensionStop {
+            enabled: false,
+            ..ExtensionStop::default()
+        },
+        ..SwingConfig::default()
+    }
+}
+
+/// Kinetic plus gravitational energy of the shank about the knee, J.
+fn mechanical(leg: &LegParams, s: &ShankState) -> f64 {
+    0.5 * leg.inertia_about_knee() * s.shank_angular_velocity.powi(2)
+        + leg.m2 * leg.g * leg.a2 * (1.0 - s.shank_angle.cos())
+}
+
+/// The potential of the damper's conservative part at length `x`, J.
+fn damper_potential(damper: &Damper, x: f64) -> f64 {
+    match *damper {
+        Damper::None => 0.0,
+        Damper::Mr(MrDamper { f_o, .. }) => f_o * x,
+        Damper::Hydraulic(HydraulicDamper { k, l_o, .. }) => 0.5 * k * (x - l_o).powi(2),
+    }
+}
+
+/// Over 1 s at 0.1 ms steps: the largest |E(t) + W(t) - E(0)| relative to
+/// E(0), with W the work absorbed by the damper (tension times lengthening
+/// rate, integrated); the largest increase of E + U between samples (J); and
+/// the fall of E + U over the second relative to E(0).
+fn balance(config: SwingConfig) -> (f64, f64, f64) {
+    let dt = 1e-4;
+    let start = ShankState {
+        t: 0.0,
+        shank_angle: -0.8,
+        shank_angular_velocity: 2.0,
+    };
+    let mut swing = Swing::new(config, start).unwrap();
+    let leg = config.leg;
+    let power = |swing: &Swing| {
+        let l = swing.loads(&StillThigh);
+        (l.damper_force * l.damper_velocity, l.damper_length)
+    };
+    let e0 = mechanical(&leg, &start);
+    let (mut p, x0) = power(&swing);
+    let first = mechanical(&leg, &start) + damper_potential(&config.damper, x0);
+    let mut stored = first;
+    let (mut work, mut worst, mut rise) = (0.0, 0.0f64, 0.0f64);
+    for _ in 0..10_000 {
+        swing.step(dt, &StillThigh).unwrap();
+        let (q, x) = power(&swing);
+        work += 0.5 * (p + q) * dt;
+        p = q;
+        let e = mechanical(&leg, &swing.state());
+        worst = worst.max((e + work - e0).abs() / e0);
+        let now = e + damper_potential(&config.damper, x);
+        rise = rise.max(now - stored);
+        stored = now;
+    }
+    (worst, rise, (first - stored) / e0)
+}
+
+#[test]
+fn energy_lost_is_the_work_of_the_damper_force() {
+    for (name, damper, convention, tolerance) in [
+        (
+            "MR, physical",
+            Damper::Mr(MrDamper::TABLE_2),
+            ForceConvention::Physical,
+            1.5e-6,
+        ),
+        (
+            "MR, paper-literal",
+            Damper::Mr(MrDamper::TABLE_2),
+            ForceConvention::PaperLiteral,
+            4e-7,
+        ),
+        (
+            "hydraulic",
+            Damper::Hydraulic(HydraulicDamper::TABLE_2),
+            ForceConvention::Physical,
+            4e-7,
+        ),
+    ] {
+        let (worst, rise, fall) = balance(config(damper, convention));
+        println!("{name}: |E + W - E0| / E0 <= {worst:.2e}, largest rise of E + U {rise:.2e} J, fall of E + U over 1 s {fall:.3} E0");
+        assert!(worst < tolerance, "{name}: energy balance off by {worst:e}");
+    }
+}
+
+#[test]
+fn the_physical_damper_only_takes_energy_out() {
+    for damper in [
+        Damper::Mr(MrDamper::TABLE_2),
+        Damper::Mr(MrDamper {
+            f_o: 0.0,
+            ..MrDamper::TABLE_2
+        }),
+        // (Table 2's C = 0.0026 N s/m dissipates almost nothing.)
+        Damper::Hydraulic(HydraulicDamper {
+            c: 1000.0,
+            ..HydraulicDamper::TABLE_2
+        }),
+    ] {
+        let (_, rise, fall) = balance(config(damper, ForceConvention::Physical));
+        assert!(rise <= 1e-12, "{damper:?}: E + U rose by {rise:e} J");
+        assert!(fall > 0.05, "{damper:?}: E + U fell by only {fall} E0");
+    }
+    // The paper-literal MR formula pushes energy in (NOTES item 4 of the
+    // docs: both formulas as printed): E + U rises.
+    let (_, rise, _) = balance(config(
+        Damper::Mr(MrDamper::TABLE_2),
+        ForceConvention::PaperLiteral,
+    ));
+    assert!(rise > 1e-3, "paper-literal rise {rise:e}");
+}
