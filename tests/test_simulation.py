@@ -11,8 +11,12 @@ from fmu_helpers import INPUTS, OUTPUTS
 STEP = 1e-3
 # The DefaultExperiment's stop time, and Winter's heel contact (rounded down to the grid).
 STOP_TIMES = [0.344, 0.386]
-# The FMU runs the model's own RK4 on the same grid, so only rounding can differ.
-AGREEMENT = 1e-6  # rad
+# The FMU runs the model's own RK4 on the same grid, so only rounding can differ
+# (the FMU aligns its time to the master's communication points): measured at most
+# 2.2e-16 rad in the angles, 1.3e-15 rad/s and 2.8e-14 N (of about 200 N) in the rest.
+AGREEMENT = 2e-15  # rad
+# Every output relative to its scale (max(1, max |reference|)).
+RELATIVE_AGREEMENT = 1e-14
 
 
 def test_validate_fmu_finds_no_problems(fmu_path):
@@ -57,8 +61,10 @@ def test_builtin_sources_match_the_model(env, reference, damper, source, start_v
     print(f"{damper} {source} to {stop_time} s: max |FMU - model| per output: {worst}")
     assert worst["knee_angle"] < AGREEMENT
     assert worst["shank_angle"] < AGREEMENT
-    # The loads too, relative to their scale.
-    assert worst["damper_force"] < 1e-6 * max(1.0, np.abs(ref["damper_force"]).max())
+    # Every output (the loads too), relative to its scale.
+    for name in OUTPUTS:
+        scale = max(1.0, float(np.abs(ref[name]).max()))
+        assert worst[name] <= RELATIVE_AGREEMENT * scale, (name, worst[name], scale)
 
 
 def test_the_literal_convention_matches_the_model(env, reference):
