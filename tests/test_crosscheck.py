@@ -72,3 +72,22 @@ def test_import_reproduces_reference(xc, fmu_path):
     for name in OUTPUTS:
         span = ref[name].max() - ref[name].min()
         assert np.abs(result[name] - ref[name]).max() <= 0.01 * span + 1e-12, name
+
+
+# The reference file is the FMU's own run, so it is checked here against the model
+# it wraps (the `trajectory` example: Winter's splines, evaluated continuously). The
+# FMU sees the inputs only at the communication points and holds their accelerations
+# over a step (tests/test_simulation.py, INPUTS_BOUND), which bounds the difference.
+REFERENCE_BOUND = {"shank_angle": 3.2e-3, "knee_angle": 3.2e-3}  # rad, at 1 ms
+
+
+def test_reference_is_the_models_swing(xc, fmu_path, reference):
+    d = model_dir(xc, fmu_path)
+    ref = read_csv(str(d / "SwingKnee_ref.csv"))
+    model = reference("mr", "physical", "winter", 0.344, 0.001)
+    assert len(ref) == len(model)
+    np.testing.assert_allclose(ref["time"], model["time"], rtol=0, atol=1e-12)
+    for name, bound in REFERENCE_BOUND.items():
+        worst = float(np.abs(ref[name] - model[name]).max())
+        print(f"cross-check reference vs model: max |{name}| difference {worst:.3e} rad")
+        assert worst < bound, (name, worst)
