@@ -45,8 +45,22 @@ def test_knee_trajectory_matches_the_model(damper, convention, t_end):
 
 
 def test_objective_matches_the_table_2_value():
-    """Eq. (6) of the Table 2 MR damper is finite and small (a sanity check on
-    the scoring that the scipy fit minimises)."""
+    """Eq. (6) of the Table 2 MR damper, the scoring the scipy fit minimises,
+    against a second computation: the model's own shank trajectory (the Rust
+    `trajectory` example) against the same normal shank, integrated with scipy's
+    trapezoid rule over the window (0 .. 0.344 s, on the 1 ms grid): measured
+    equal to 9.2e-16 relative (R = 1.893454439e-3)."""
+    from scipy.integrate import trapezoid
+
     swing = sn.Swing()
     value = swing.objective(swing.run(sn.MR_TABLE_2))
-    assert np.isfinite(value) and 0.0 < value < 1.0
+    ref = model_trajectory("mr", "physical", 0.344)
+    n = len(ref)
+    t = np.array(swing.sample_times)[:n]
+    assert sn.WINDOW == (0.0, 0.344) and abs(t[-1] - 0.344) < 1e-12
+    assert np.max(np.abs(t - ref["time"])) < 1e-15
+    normal = np.array(swing.sample_normal_shank)[:n]
+    independent = trapezoid((ref["shank_angle"] - normal) ** 2, ref["time"])
+    print(f"R = {value:.9e} (numpy model), {independent:.9e} (Rust model, scipy trapezoid), "
+          f"relative difference {abs(value - independent) / independent:.1e}")
+    assert abs(value - independent) <= 1e-14 * independent
