@@ -370,3 +370,43 @@ fn a_tunable_change_mid_swing_is_the_model_reconfigured_then() {
         );
     }
 }
+
+/// With thigh_derivatives = 2 the master may still give thigh_angle's
+/// derivatives (fmi2SetRealInputDerivatives, orders 1 and 2): they replace
+/// the estimate for that step, so the run equals one with thigh_derivatives
+/// = 1 fed the same velocity and acceleration as inputs (and no jerk).
+#[test]
+fn given_angle_derivatives_replace_the_estimate() {
+    let thigh = GaitTable::winter().thigh().unwrap();
+    let run = |mode: i32| {
+        let fmu = Fmu::new(true);
+        assert_eq!(fmu.set_int("thigh_derivatives", mode), OK);
+        fmu.init(None);
+        let mut out = Vec::new();
+        for k in 0..200 {
+            let u = thigh.at(k as f64 * H);
+            assert_eq!(fmu.set_real("thigh_angle", u.angle), OK);
+            if mode == 1 {
+                assert_eq!(
+                    fmu.set_real("thigh_angular_velocity", u.angular_velocity),
+                    OK
+                );
+                assert_eq!(
+                    fmu.set_real("thigh_angular_acceleration", u.angular_acceleration),
+                    OK
+                );
+            } else {
+                let r = vr("thigh_angle");
+                for (order, v) in [(1, u.angular_velocity), (2, u.angular_acceleration)] {
+                    // SAFETY: live instance, one reference, order and value.
+                    let s = unsafe { fmi2SetRealInputDerivatives(fmu.0, &r, 1, &order, &v) };
+                    assert_eq!(s, OK);
+                }
+            }
+            assert_eq!(fmu.step(k as f64 * H, H), OK);
+            out.push(fmu.get_real("shank_angle").1);
+        }
+        out
+    };
+    assert_eq!(run(2), run(1));
+}

@@ -221,13 +221,8 @@ impl SwingKnee {
     /// depends on no input that ModelStructure does not declare.
     fn loads(&self) -> LimbLoads {
         let d = &self.data;
-        let state = d.swing.as_ref().map_or(
-            ShankState {
-                t: d.experiment.time,
-                ..d.settings.initial
-            },
-            |s| s.state(),
-        );
+        // (Only the angle and velocity matter: the loads do not depend on t.)
+        let state = d.swing.as_ref().map_or(d.settings.initial, |s| s.state());
         let thigh = self.motion(&self.history_now()).at(d.experiment.time);
         limb_loads(
             &d.settings.config,
