@@ -1,21 +1,19 @@
 //! The subcommands: load, run, write, print.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use swingknee_model::ForceConvention;
 
-use crate::case::{DamperKind, DamperParams};
-use crate::cli::{self, Cli, Command, FitArgs};
-use crate::de::DeConfig;
+pub use crate::context::{previous_fits, Context};
+use crate::case::DamperKind;
+use crate::cli::{self, Cli, Command};
 use crate::evaluator::Evaluator;
-use crate::fit::{fit, Fit, FitOptions};
 use crate::fmu::FmuFile;
 use crate::output::Output;
-use crate::report::{self, Row};
-use crate::robustness::{self, Acceptance, Grid};
-use crate::study::{Scored, Study};
+use crate::report;
+use crate::robustness::Grid;
+use crate::study::Study;
 use crate::{figures, DriverError};
 
 /// Runs the command line; the error is the one line to print.
@@ -145,212 +143,6 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
         }
     }
     Ok(())
-}
-
-/// What the subcommands share.
-pub struct Context<'a> {
-    /// Data, reference, scoring.
-    pub study: &'a Study,
-    /// The FMU instances.
-    pub evaluator: &'a Evaluator,
-    /// The force convention.
-    pub convention: ForceConvention,
-    /// Whether stdout is JSON (then no progress bars).
-    pub json: bool,
-}
-
-impl Context<'_> {
-    /// Fits the dampers of `args`.
-    pub fn fit_all(&self, args: &FitArgs) -> Result<Vec<Fit>, DriverError> {
-        args.damper
-            .kinds()
-            .into_iter()
-            .map(|kind| {
-                let bounds = cli::parse_bounds(kind, args.bounds.as_deref())?;
-                self.fit_one(kind, bounds, args)
-            })
-            .collect()
-    }
-
-    /// Fits one damper within `bounds`.
-    pub fn fit_one(
-        &self,
-        kind: DamperKind,
-        bounds: [(f64, f64); 3],
-        args: &FitArgs,
-    ) -> Result<Fit, DriverError> {
-        let mut de = DeConfig::for_dim(3);
-        de.seed = args.seed;
-        de.tolerance = None;
-        if let Some(p) = args.population {
-            de.population = p;
-        }
-        de.generations = args.generations;
-        if let Some(budget) = args.budget {
-            if budget < 2 * de.population {
-                return Err(DriverError::Usage(format!(
-                    "--budget {budget} is too small: at least two generations of {} swings are needed",
-                    de.population
-                )));
-            }
-            de.generations = de.generations.min(budget / de.population - 1);
-        }
-        let options = FitOptions {
-            kind,
-            bounds,
-            convention: self.convention,
-            de,
-            polish: args.polish,
-        };
-        let total = (options.de.population * (options.de.generations + 1)) as u64;
-        let bar = self.progress(total, &format!("fit {}", kind.label()));
-        let result = fit(self.study, self.evaluator, &options, |evaluations, best| {
-            bar.set_position(evaluations as u64);
-            bar.set_message(format!("best R = {best:.4e} rad^2 s"));
-        });
-        bar.finish_and_clear();
-        result
-    }
-
-    /// A progress bar on stderr (hidden with --json or when not a terminal).
-    pub fn progress(&self, total: u64, what: &str) -> ProgressBar {
-        if self.json {
-            return ProgressBar::hidden();
-        }
-        let bar = ProgressBar::new(total);
-        bar.set_style(
-            ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} swings {elapsed} {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
-        );
-        bar.set_prefix(what.to_string());
-        bar
-    }
-
-    /// Simulates and scores given parameters over the measured thigh motion.
-    pub fn evaluate(&self, dampers: &[DamperParams]) -> Result<Vec<Scored>, DriverError> {
-        self.evaluate_with(dampers, self.convention)
-    }
-
-    /// The same with an explicit convention.
-    pub fn evaluate_with(
-        &self,
-        dampers: &[DamperParams],
-        convention: ForceConvention,
-    ) -> Result<Vec<Scored>, DriverError> {
-        let cases = dampers
-            .iter()
-            .map(|d| self.study.case(*d, convention))
-            .collect();
-        self.study
-            .score(self.evaluator, cases)
-            .into_iter()
-            .collect()
-    }
-
-    /// Robustness grids of the given dampers.
-    pub fn robustness(
-        &self,
-        dampers: &[DamperParams],
-        amplitudes: &str,
-        frequencies: &str,
-    ) -> Result<Vec<Grid>, DriverError> {
-        let (lo, hi, step) = cli::parse_range("--amplitudes", amplitudes)?;
-        let amplitudes = robustness::scales(lo, hi, step)?;
-        let (lo, hi, step) = cli::parse_range("--frequencies", frequencies)?;
-        let frequencies = robustness::scales(lo, hi, step)?;
-        let bar = self.progress(
-            (dampers.len() * amplitudes.len() * frequencies.len()) as u64,
-            "robustness",
-        );
-        let grids = dampers
-            .iter()
-            .map(|d| {
-                let g = robustness::grid(
-                    self.study,
-                    self.evaluator,
-                    *d,
-                    self.convention,
-                    &amplitudes,
-                    &frequencies,
-                    &Acceptance::default(),
-                );
-                bar.inc((amplitudes.len() * frequencies.len()) as u64);
-                g
-            })
-            .collect();
-        bar.finish_and_clear();
-        Ok(grids)
-    }
-
-    /// Table 3 rows for scored swings, with the paper's rows beside.
-    pub fn table_3(&self, rows: &[(String, &Scored)]) -> String {
-        let rows: Vec<Row> = rows
-            .iter()
-            .map(|(label, s)| Row {
-                label: label.clone(),
-                metrics: &s.metrics,
-                paper: Some((
-                    format!("{} damper", s.case.damper.kind().label()),
-                    report::paper_table_3(s.case.damper.kind()),
-                )),
-            })
-            .collect();
-        report::table_3(&self.study.normal_metrics, &rows)
-    }
-
-    /// CSVs, JSON and plots of fits.
-    pub fn write_fits(&self, out: &mut Output, fits: &[Fit]) -> Result<(), DriverError> {
-        for f in fits {
-            out.write(
-                &format!("fit_{}.csv", f.options.kind.label().to_lowercase()),
-                report::trajectory_csv(&f.best.trajectory).as_bytes(),
-            )?;
-        }
-        let json = json!({ "fits": fits.iter().map(report::fit_json).collect::<Vec<_>>() });
-        out.write("fit.json", format!("{json:#}\n").as_bytes())?;
-        let scored: Vec<Scored> = fits.iter().map(|f| f.best.clone()).collect();
-        figures::knee_and_force(out, "fit", "Fitted dampers (Fig. 6)", self.study, &scored)
-    }
-
-    /// CSVs, JSON and plots of robustness grids.
-    pub fn write_grids(&self, out: &mut Output, grids: &[Grid]) -> Result<(), DriverError> {
-        for g in grids {
-            let name = g.damper.kind().label().to_lowercase();
-            out.write(
-                &format!("robustness_{name}.json"),
-                format!("{:#}\n", report::grid_json(g)).as_bytes(),
-            )?;
-            figures::robustness(out, &name, self.study, g)?;
-        }
-        Ok(())
-    }
-}
-
-/// Fitted parameters from an earlier `fit` (missing or unreadable: none).
-pub fn previous_fits(path: &Path) -> Vec<(DamperKind, [f64; 3])> {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Vec::new();
-    };
-    let Ok(value) = serde_json::from_str::<serde_json::Value>(&text) else {
-        return Vec::new();
-    };
-    let mut found = Vec::new();
-    for f in value["fits"].as_array().into_iter().flatten() {
-        for kind in [DamperKind::Mr, DamperKind::Hydraulic] {
-            if f["damper"] == json!(kind) {
-                let p: Option<Vec<f64>> = kind
-                    .parameter_names()
-                    .iter()
-                    .map(|n| f["parameters"][n].as_f64())
-                    .collect();
-                if let Some(p) = p {
-                    found.push((kind, [p[0], p[1], p[2]]));
-                }
-            }
-        }
-    }
-    found
 }
 
 fn print_grid(g: &Grid) {

@@ -29,7 +29,9 @@ pub enum DamperParams {
 }
 
 /// The two damper kinds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum DamperKind {
     /// MR damper (c_o, f_c, f_o).

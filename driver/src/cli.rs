@@ -204,6 +204,13 @@ pub struct StudyArgs {
     /// The robustness grid.
     #[command(flatten)]
     pub grid: GridArgs,
+    /// Seeds of every fit's agreement check (each fit is also repeated once
+    /// with a population a third larger).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..))]
+    pub seeds: u64,
+    /// Points of each identifiability profile (and per side of its RMS map).
+    #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(3..))]
+    pub profile_points: u64,
 }
 
 /// "A:B" as a window.

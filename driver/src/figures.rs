@@ -1,6 +1,9 @@
 //! The study's figures, built from results with `plots`: knee angle and
-//! damper force over time (the paper's Fig. 6 and 8), robustness heatmaps.
+//! damper force over time (the paper's Fig. 6 and 8), robustness heatmaps,
+//! identifiability profiles and maps.
 
+use crate::case::DamperKind;
+use crate::identifiability::{Identifiability, RMS_MARGIN_DEG};
 use crate::output::Output;
 use crate::plots::{self, Heatmap, LinePlot, LineStyle, Series};
 use crate::robustness::Grid;
@@ -191,5 +194,93 @@ pub fn robustness(
         vlines: &[(study.heel_contact(), "heel contact (unscaled)")],
     };
     plots::line_plot(&stem(out, &format!("robustness_{name}_knee")), &plot).map_err(plot_error)?;
+    Ok(())
+}
+
+/// The profiles of an optimum, one panel per parameter (RMS error of the
+/// re-fitted swing against the profiled value, the limit of the
+/// identifiable range dashed), and its RMS map over the most correlated
+/// pair with the cells within the limit outlined: `profile_<key>` and
+/// `map_<key>`.
+pub fn identifiability(
+    out: &mut Output,
+    key: &str,
+    kind: DamperKind,
+    id: &Identifiability,
+) -> Result<(), DriverError> {
+    let names = kind.parameter_names();
+    let units = kind.parameter_units();
+    let limit = id.rms_deg + RMS_MARGIN_DEG;
+    let series: Vec<Vec<Series>> = id
+        .profiles
+        .iter()
+        .map(|p| {
+            vec![Series::new(
+                "",
+                p.points
+                    .iter()
+                    .map(|x| (x.parameters[p.index], x.rms_deg))
+                    .collect(),
+                LineStyle::solid().colour(plots::Colour::Palette(0)),
+            )]
+        })
+        .collect();
+    let labels: Vec<(String, String)> = id
+        .profiles
+        .iter()
+        .map(|p| {
+            (
+                format!("profile of {}", names[p.index]),
+                format!("{} ({})", names[p.index], units[p.index]),
+            )
+        })
+        .collect();
+    let hline = [(limit, "optimum + 0.1 deg")];
+    let panels: Vec<LinePlot> = series
+        .iter()
+        .zip(&labels)
+        .map(|(s, (title, x_label))| LinePlot {
+            title,
+            x_label,
+            y_label: "RMS error (deg)",
+            series: s,
+            hlines: &hline,
+            vlines: &[],
+        })
+        .collect();
+    let title = format!(
+        "{} damper: profiles (others re-fitted at each point)",
+        kind.label()
+    );
+    plots::stacked_line_plots(&stem(out, &format!("profile_{key}")), &title, &panels)
+        .map_err(plot_error)?;
+    let m = &id.map;
+    let marked: Vec<Vec<bool>> = m
+        .rms_deg
+        .iter()
+        .map(|row| row.iter().map(|v| v.is_some_and(|v| v <= limit)).collect())
+        .collect();
+    let (x_label, y_label) = (
+        format!("{} ({})", names[m.pair.0], units[m.pair.0]),
+        format!("{} ({})", names[m.pair.1], units[m.pair.1]),
+    );
+    let title = format!(
+        "{} damper: RMS error over {} and {} (third parameter at the optimum)",
+        kind.label(),
+        names[m.pair.0],
+        names[m.pair.1]
+    );
+    let map = Heatmap {
+        title: &title,
+        x_label: &x_label,
+        y_label: &y_label,
+        x: &m.x,
+        y: &m.y,
+        values: &m.rms_deg,
+        value_label: "RMS error (deg)",
+        marked: &marked,
+        marked_label: "within 0.1 deg of the optimum",
+    };
+    plots::heatmap(&stem(out, &format!("map_{key}")), &map).map_err(plot_error)?;
     Ok(())
 }

@@ -9,9 +9,13 @@
 //! `swingknee-model`, of which the driver only uses the pure metric code and
 //! the gait data.
 
+pub mod agreement;
+pub mod analysis;
 pub mod app;
+pub mod budget;
 pub mod case;
 pub mod cli;
+pub mod context;
 pub mod de;
 pub mod error;
 pub mod evaluator;
@@ -19,12 +23,20 @@ pub mod explore;
 pub mod figures;
 pub mod fit;
 pub mod fmu;
+pub mod identifiability;
 pub mod markdown;
+pub mod natural_spline;
 pub mod output;
 pub mod plots;
+pub mod record;
+pub mod reference;
 pub mod report;
 pub mod robustness;
 pub mod runner;
+pub mod sections;
 pub mod study;
+pub mod thresholds;
+pub mod verdict;
+pub mod widen;
 
 pub use error::DriverError;

@@ -1,7 +1,9 @@
-//! The whole study (`swingknee study`): fit both dampers, refit where an
-//! optimum sits on a bound, evaluate Table 2 under both conventions, test
-//! robustness, and write docs/study.md with its tables, figures and one
-//! paragraph of interpretation each, every number taken from this run.
+//! The whole study (`swingknee study`): runs `analysis` (multi-seed fits
+//! under Table 1's bounds and under bounds that do not bind, identifiability,
+//! error budget, robustness, threshold sensitivity), evaluates Table 2 under
+//! both conventions, writes every result file, and renders docs/study.md
+//! with its tables, figures and interpretation, every number taken from this
+//! run (the evidence sections are rendered by `sections`).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -10,45 +12,16 @@ use std::time::Instant;
 use serde_json::json;
 use swingknee_model::ForceConvention;
 
-use crate::app::Context;
+use crate::analysis::{self, Analysis, Optimum};
 use crate::case::{DamperKind, DamperParams};
 use crate::cli::StudyArgs;
-use crate::fit::Fit;
+use crate::context::{write_fit_file, Context};
 use crate::output::Output;
-use crate::report;
-use crate::robustness::{Acceptance, Grid};
-use crate::{figures, DriverError};
-
-/// Lower bounds that are physical limits (a negative damping, stiffness,
-/// length or yield force has no meaning), so are never widened.
-fn physical_floor(kind: DamperKind, i: usize) -> Option<f64> {
-    match (kind, i) {
-        (DamperKind::Mr, 2) => None,
-        _ => Some(0.0),
-    }
-}
-
-/// Bounds widened outward by their width at every parameter of `fit` that
-/// sits on one, except where the bound is a physical limit.
-fn widened(fit: &Fit) -> Option<[(f64, f64); 3]> {
-    let kind = fit.options.kind;
-    let mut bounds = fit.options.bounds;
-    let values = fit.best.case.damper.values();
-    let mut changed = false;
-    for i in 0..3 {
-        let (lo, hi) = bounds[i];
-        let margin = 1e-3 * (hi - lo);
-        if values[i] - lo < margin && physical_floor(kind, i).is_none_or(|f| lo > f) {
-            bounds[i].0 = physical_floor(kind, i).map_or(lo - (hi - lo), |f| f.max(lo - (hi - lo)));
-            changed = true;
-        }
-        if hi - values[i] < margin {
-            bounds[i].1 = hi + (hi - lo);
-            changed = true;
-        }
-    }
-    changed.then_some(bounds)
-}
+use crate::record::FitRecord;
+use crate::robustness::Acceptance;
+use crate::study::Scored;
+use crate::verdict::{self, Verdict};
+use crate::{figures, report, sections, DriverError};
 
 /// What the study wrote, nothing of it in place yet: the caller commits
 /// `figures` and `report` after the results folder, so a failure anywhere
@@ -101,51 +74,75 @@ pub fn study(
     let (report_dir, report_file) = report_path(args)?;
     let started = Instant::now();
     let study = context.study;
-    let mut fit_args = args.fit.clone();
-    fit_args.damper = crate::cli::DamperChoice::Both;
-    let fits = context.fit_all(&fit_args)?;
-    let mut wide = Vec::new();
-    for f in &fits {
-        // Widen and refit while the optimum sits on a widenable bound, at
-        // most three times (each round doubles the range).
-        let mut last = f.clone();
-        for _ in 0..3 {
-            let Some(bounds) = widened(&last) else { break };
-            last = context.fit_one(f.options.kind, bounds, &fit_args)?;
+    let analysis = analysis::analyse(context, args)?;
+    let records = analysis.records();
+    write_fit_file(out, records.clone())?;
+    let mut figures_written = Vec::new();
+    for (name, set) in [("fit", &analysis.table_1), ("fit_wide", &analysis.widened)] {
+        let scored: Vec<Scored> = set.iter().map(|o| o.fit().best.clone()).collect();
+        for s in &scored {
+            out.write(
+                &format!(
+                    "{name}_{}.csv",
+                    s.case.damper.kind().label().to_lowercase()
+                ),
+                report::trajectory_csv(&s.trajectory).as_bytes(),
+            )?;
         }
-        if last.options.bounds != f.options.bounds {
-            wide.push(last);
-        }
+        let title = if name == "fit" {
+            "Fitted dampers, Table 1 bounds (Fig. 6)"
+        } else {
+            "Fitted dampers, bounds that do not bind"
+        };
+        figures::knee_and_force(out, name, title, study, &scored)?;
+        figures_written.push(format!("{name}_knee.png"));
     }
-    context.write_fits(out, &fits)?;
     let table2: Vec<DamperParams> = [DamperKind::Mr, DamperKind::Hydraulic]
         .iter()
         .map(|k| DamperParams::new(*k, k.table_2()))
         .collect();
     let physical = context.evaluate_with(&table2, ForceConvention::Physical)?;
     let literal = context.evaluate_with(&table2, ForceConvention::PaperLiteral)?;
-    figures::knee_and_force(
-        out,
-        "table2_physical",
-        "Table 2 parameters, physical convention",
-        study,
-        &physical,
-    )?;
-    figures::knee_and_force(
-        out,
-        "table2_literal",
-        "Table 2 parameters, paper-literal convention",
-        study,
-        &literal,
-    )?;
-    let fitted: Vec<DamperParams> = fits.iter().map(|f| f.best.case.damper).collect();
-    let grids = context.robustness(&fitted, &args.grid.amplitudes, &args.grid.frequencies)?;
-    context.write_grids(out, &grids)?;
+    for (name, title, scored) in [
+        (
+            "table2_physical",
+            "Table 2 parameters, physical convention",
+            &physical,
+        ),
+        (
+            "table2_literal",
+            "Table 2 parameters, paper-literal convention",
+            &literal,
+        ),
+    ] {
+        figures::knee_and_force(out, name, title, study, scored)?;
+        figures_written.push(format!("{name}_knee.png"));
+    }
+    for o in distinct(&analysis) {
+        let key = o.key();
+        out.write(
+            &format!("robustness_{key}.json"),
+            format!("{:#}\n", report::grid_json(&o.grid)).as_bytes(),
+        )?;
+        figures::robustness(out, &key, study, &o.grid)?;
+        figures::identifiability(out, &key, o.fit().options.kind, &o.identifiability)?;
+        for k in ["rms", "flexion", "duration", "knee"] {
+            figures_written.push(format!("robustness_{key}_{k}.png"));
+        }
+        figures_written.push(format!("profile_{key}.png"));
+        figures_written.push(format!("map_{key}.png"));
+    }
+    let verdicts = (
+        verdict::verdict(&analysis.table_1, &analysis.thresholds, (0, 1)),
+        verdict::verdict(&analysis.widened, &analysis.thresholds, (2, 3)),
+    );
     let seconds = started.elapsed().as_secs_f64();
 
     let mut docs = Output::create(&report_dir.join("study"))?;
-    let md = markdown(context, &fits, &wide, &physical, &literal, &grids, seconds);
-    for name in figure_names(&grids) {
+    let md = markdown(
+        context, &analysis, &verdicts, &records, &physical, &literal, seconds,
+    );
+    for name in figures_written {
         let from = out.staged(&name);
         let bytes = std::fs::read(&from).map_err(|e| DriverError::Output {
             path: out.dir().into(),
@@ -155,11 +152,29 @@ pub fn study(
     }
     let mut report = Output::create(&report_dir)?;
     report.write(&report_file, md.as_bytes())?;
+    let summary_of = |o: &Optimum| {
+        json!({
+            "damper": o.fit().options.kind,
+            "bounds_set": o.set,
+            "parameters": report::parameters_json(&o.fit().best.case.damper),
+            "metrics": report::metrics_json(&o.fit().best.metrics),
+            "bounds": o.fit().options.bounds,
+            "on_bounds": o.fit().on_bounds,
+            "seeds_agree": o.agreement.agrees,
+            "r_spread": o.agreement.spread,
+            "polish_gain": o.agreement.polish_gain,
+            "acceptable": crate::thresholds::count(&o.grid, &Acceptance::default()),
+            "profile_ranges": o.identifiability.profiles.iter().map(|p| [p.range.0, p.range.1]).collect::<Vec<_>>(),
+            "budget_max_rms_change_deg": o.budget.effects.iter().map(|e| e.rms_change_deg.abs()).fold(0.0, f64::max),
+        })
+    };
     Ok(StudyOutputs {
         summary: json!({
-            "fits": fits.iter().map(report::fit_json).collect::<Vec<_>>(),
-            "wide_bounds_fits": wide.iter().map(report::fit_json).collect::<Vec<_>>(),
-            "grids": grids.iter().map(report::grid_json).collect::<Vec<_>>(),
+            "table_1": analysis.table_1.iter().map(summary_of).collect::<Vec<_>>(),
+            "widened": analysis.widened.iter().map(summary_of).collect::<Vec<_>>(),
+            "fits": records,
+            "grids": distinct(&analysis).iter().map(|o| report::grid_json(&o.grid)).collect::<Vec<_>>(),
+            "verdicts": [verdict_json(&verdicts.0), verdict_json(&verdicts.1)],
             "seconds": seconds,
         }),
         figures: docs,
@@ -167,18 +182,25 @@ pub fn study(
     })
 }
 
-fn figure_names(grids: &[Grid]) -> Vec<String> {
-    let mut names: Vec<String> = ["fit_knee", "table2_physical_knee", "table2_literal_knee"]
+fn verdict_json(v: &Verdict) -> serde_json::Value {
+    json!({
+        "tracks_better": v.tracks_better,
+        "rms_deg": [v.rms_deg.0, v.rms_deg.1],
+        "more_robust": v.more_robust,
+        "acceptable": [v.acceptable.0, v.acceptable.1],
+        "threshold_settings_mr_hydraulic_ties": [v.settings.0, v.settings.1, v.settings.2],
+        "budget_deg": v.budget_deg,
+    })
+}
+
+/// The optima with their own results (a widened optimum that is the Table 1
+/// one is left out).
+fn distinct(analysis: &Analysis) -> Vec<&Optimum> {
+    analysis
+        .table_1
         .iter()
-        .map(|n| format!("{n}.png"))
-        .collect();
-    for g in grids {
-        let name = g.damper.kind().label().to_lowercase();
-        for key in ["rms", "flexion", "duration", "knee"] {
-            names.push(format!("robustness_{name}_{key}.png"));
-        }
-    }
-    names
+        .chain(analysis.widened.iter().filter(|o| !o.same_as_table_1))
+        .collect()
 }
 
 fn pct(v: Option<f64>) -> String {
@@ -187,150 +209,129 @@ fn pct(v: Option<f64>) -> String {
     })
 }
 
+fn widening_words(o: &Optimum) -> String {
+    if o.same_as_table_1 {
+        return format!(
+            "{}: no parameter sits on a bound that is not a physical limit under Table 1, so nothing was widened; this is the Table 1 optimum.",
+            o.fit().options.kind.label()
+        );
+    }
+    let mut s = format!(
+        "{}: {} widening fit(s) before the final bounds: ",
+        o.fit().options.kind.label(),
+        o.rounds.len()
+    );
+    let steps: Vec<String> = o
+        .rounds
+        .iter()
+        .map(|f| {
+            format!(
+                "bounds {} gave R {:.4e} with {} on a bound",
+                bounds_text(f.options.kind, &f.options.bounds),
+                f.best.metrics.objective,
+                f.on_bounds.join(", ")
+            )
+        })
+        .collect();
+    s.push_str(&steps.join("; "));
+    let _ = write!(
+        s,
+        ". Final bounds {}; on a bound there: {}.",
+        bounds_text(o.fit().options.kind, &o.fit().options.bounds),
+        if o.fit().on_bounds.is_empty() {
+            "none".to_string()
+        } else {
+            format!("{} (a physical limit)", o.fit().on_bounds.join(", "))
+        }
+    );
+    s
+}
+
+fn bounds_text(kind: DamperKind, bounds: &[(f64, f64); 3]) -> String {
+    kind.parameter_names()
+        .iter()
+        .zip(bounds)
+        .map(|(n, (lo, hi))| format!("{n} {}:{}", sections::sig(*lo), sections::sig(*hi)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 #[allow(clippy::too_many_arguments)]
 fn markdown(
     context: &Context,
-    fits: &[Fit],
-    wide: &[Fit],
-    physical: &[crate::study::Scored],
-    literal: &[crate::study::Scored],
-    grids: &[Grid],
+    analysis: &Analysis,
+    verdicts: &(Verdict, Verdict),
+    records: &[FitRecord],
+    physical: &[Scored],
+    literal: &[Scored],
     seconds: f64,
 ) -> String {
     let study = context.study;
     let mut md = String::new();
-    let _ = writeln!(md, "# SwingKnee study\n\nGenerated by `swingknee study` (the README's main command) in {seconds:.1} s; do not edit by hand. Every swing was simulated by stepping `SwingKnee.fmu` at 1 ms from Winter's toe-off to heel contact ({:.4} s); errors are over {}-{} s against Winter's knee angle. Convention: physical unless stated (damping dissipates; `docs/model.md`).\n", study.heel_contact(), study.window.start, study.window.end);
+    let _ = writeln!(md, "# SwingKnee study\n\nGenerated by `swingknee study` (the README's main command) in {seconds:.1} s; do not edit by hand. Every swing was simulated by stepping `SwingKnee.fmu` at 1 ms from Winter's toe-off to heel contact ({:.4} s); errors are over {}-{} s against Winter's knee angle. Convention: physical unless stated (damping dissipates; `docs/model.md`). The study made {} fits, all in `out/fit.json` with their bounds, seeds, populations, metrics and the parameters on a bound.\n", study.heel_contact(), study.window.start, study.window.end, records.len());
+    md.push_str(&sections::conclusions(&verdicts.0, &verdicts.1));
 
+    let fits_t1: Vec<_> = analysis.table_1.iter().map(|o| o.fit().clone()).collect();
+    let fits_w: Vec<_> = analysis.widened.iter().map(|o| o.fit().clone()).collect();
     let _ = writeln!(
         md,
-        "## 1. Fitted parameters (Table 2)\n\n{}",
-        report::table_2(fits)
+        "## 1. Fitted parameters (Table 2)\n\nEach optimum is the best of the multi-seed runs of section 2, polished by a bounded pattern search.\n\n### Under Table 1's bounds\n\n{}",
+        report::table_2(&fits_t1)
     );
-    let mut para = String::new();
-    for f in fits {
-        let names = f.options.kind.parameter_names();
-        let _ = write!(
-            para,
-            "The {} fit took {} swings in {:.1} s (seed {}). ",
-            f.options.kind.label(),
-            f.evaluations,
-            f.seconds,
-            f.options.de.seed
-        );
-        if f.on_bounds.is_empty() {
-            let _ = write!(para, "No parameter sits on a bound of Table 1. ");
-        } else {
-            let _ = write!(para, "On a bound of Table 1: {}. ", f.on_bounds.join(", "));
-        }
-        let _ = write!(
-            para,
-            "Against the paper's Table 2 ({}): ours {}. ",
-            names
-                .iter()
-                .zip(f.options.kind.table_2())
-                .map(|(n, v)| format!("{n} = {v}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            names
-                .iter()
-                .zip(f.best.case.damper.values())
-                .map(|(n, v)| format!("{n} = {v:.4}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
-    let _ = writeln!(md, "{para}\n");
-    if !wide.is_empty() {
-        let _ = writeln!(md, "### With wider bounds\n\nWhere an optimum sat on a bound that is not a physical limit, the fit was repeated with that bound moved out by the range's width, up to three times while the optimum stayed on a bound (lower bounds of damping, stiffness, lengths and yield force stay at 0).\n\n{}", report::table_2(wide));
-        for w in wide {
-            let base = fits.iter().find(|f| f.options.kind == w.options.kind);
-            if let Some(b) = base {
-                let _ = writeln!(
-                    md,
-                    "{}: objective R {:.4e} -> {:.4e} rad^2 s, RMS error {:.3} -> {:.3} deg.\n",
-                    w.options.kind.label(),
-                    b.best.metrics.objective,
-                    w.best.metrics.objective,
-                    b.best.metrics.rms_error.to_degrees(),
-                    w.best.metrics.rms_error.to_degrees()
-                );
-            }
-        }
+    let _ = writeln!(md, "### With bounds that do not bind\n\nA bound binds when the optimum sits within 0.1 % of the range from it. Bounds that are physical limits stay: damping, stiffness, free length and yield force are >= 0, and every parameter has a ceiling from the largest force a knee damper of this size produces (5 kN: a 20 mm bore at 16 MPa; c_o, C <= 5e5 N s/m, K <= 5e5 N/m, f_c, |f_o| <= 5 kN, l_o <= 0.5 m; `driver/src/widen.rs`). Every other bound that binds is moved out (an upper bound to three times the range, a lower bound to its physical floor), and the fit repeated, until none binds; there is no fixed number of rounds.\n\n{}", report::table_2(&fits_w));
+    for o in &analysis.widened {
+        let _ = writeln!(md, "{}\n", widening_words(o));
     }
 
-    let rows: Vec<(String, &crate::study::Scored)> = fits
+    let optima: Vec<&Optimum> = analysis.table_1.iter().chain(&analysis.widened).collect();
+    let distinct_optima = distinct(analysis);
+    let _ = writeln!(md, "## 2. Is each optimum the global one?\n\nDifferential evolution proves no global minimum. The evidence here: every fit is repeated from {} seeds and once with a population a third larger; their R must agree within {:.0} % (else the fit is flagged below), and a pattern search from the best run must gain little.\n\n{}", analysis.table_1[0].agreement.runs.len() - 1, crate::agreement::TOLERANCE * 100.0, sections::agreement(&distinct_optima));
+
+    let rows: Vec<(String, &Scored)> = optima
         .iter()
-        .map(|f| (format!("{} (fit)", f.options.kind.label()), &f.best))
+        .map(|o| (sections::title(o), &o.fit().best))
         .collect();
     let _ = writeln!(
         md,
-        "## 2. Metrics of the fits (Table 3)\n\n{}\n![Fitted dampers](study/fit_knee.png)\n",
+        "## 3. Metrics of the fits (Table 3)\n\n{}\n![Fitted dampers, Table 1 bounds](study/fit_knee.png)\n![Fitted dampers, bounds that do not bind](study/fit_wide_knee.png)\n",
         context.table_3(&rows)
     );
-    let better = fits.iter().min_by(|a, b| {
-        a.best
-            .metrics
-            .objective
-            .total_cmp(&b.best.metrics.objective)
-    });
-    if let Some(b) = better {
-        let others: Vec<String> = fits
-            .iter()
-            .filter(|f| f.options.kind != b.options.kind)
-            .map(|f| {
-                format!(
-                    "{} {:.3} deg",
-                    f.options.kind.label(),
-                    f.best.metrics.rms_error.to_degrees()
-                )
-            })
-            .collect();
-        let _ = writeln!(md, "The {} damper follows normal gait more closely: RMS knee-angle error {:.3} deg against {} (the paper: MR 3.790, hydraulic 3.941 deg, its undefined \"mean square error\"). Peak flexion {:.1} deg against the normal {:.1} deg.\n", b.options.kind.label(), b.best.metrics.rms_error.to_degrees(), others.join(", "), b.best.metrics.max_flexion.to_degrees(), study.normal_metrics.max_flexion.to_degrees());
+
+    let _ = writeln!(md, "## 4. Identifiability\n\nAround each optimum, each parameter in turn is held at {} values across its bounds while the other two are re-fitted (its profile); the range where the re-fitted RMS error stays within {} deg of the optimum's is what the data allow. The map shows RMS over the two most correlated parameters (from the Hessian of R), the third at the optimum, with the cells within 0.1 deg outlined.\n", optima[0].identifiability.profiles[0].points.len().saturating_sub(1), crate::identifiability::RMS_MARGIN_DEG);
+    for o in &distinct_optima {
+        md.push_str(&sections::identifiability(o, "study"));
     }
 
-    let rows_p: Vec<(String, &crate::study::Scored)> = physical
+    let _ = writeln!(md, "## 5. Error budget\n\nEach modelling or numerical choice swapped for an alternative, one at a time, at the fitted parameters: the change of the RMS error and the largest change of the knee angle over the swing. The integrator row compares the model's RK4 with an independent solution of the same equations (adaptive Dormand-Prince 5(4) at tolerance 1e-10, written independently of the model's RK4; `driver/src/reference.rs`).\n\n{}", sections::budget(&distinct_optima));
+    let budget = verdicts.0.budget_deg.max(verdicts.1.budget_deg);
+    let _ = writeln!(md, "The largest RMS change of any row is {budget:.3} deg: RMS errors in this report are good to about {} and differences between dampers smaller than about twice that are not resolved.\n", if budget < 0.0005 { "three decimals (0.001 deg)".to_string() } else if budget < 0.005 { "two decimals (0.01 deg)".to_string() } else { format!("{budget:.2} deg") });
+
+    let mut both: Vec<(String, &Scored)> = physical
         .iter()
-        .map(|s| {
-            (
-                format!("{} Table 2, physical", s.case.damper.kind().label()),
-                s,
-            )
-        })
+        .map(|s| (format!("{} Table 2, physical", s.case.damper.kind().label()), s))
         .collect();
-    let rows_l: Vec<(String, &crate::study::Scored)> = literal
-        .iter()
-        .map(|s| {
-            (
-                format!("{} Table 2, literal", s.case.damper.kind().label()),
-                s,
-            )
-        })
-        .collect();
-    let mut both = rows_p;
-    both.extend(rows_l);
-    let _ = writeln!(md, "## 3. The paper's Table 2 in this model\n\n{}\n![Table 2, physical](study/table2_physical_knee.png)\n![Table 2, literal](study/table2_literal_knee.png)\n", context.table_3(&both));
-    let _ = writeln!(md, "Neither reading of the paper's force laws makes its Table 2 reproduce its Table 3 here (NOTES.md item 9): the published parameters give the errors above, not 3.8-3.9 deg. The hydraulic damper is the same in both conventions.\n");
+    both.extend(
+        literal
+            .iter()
+            .map(|s| (format!("{} Table 2, literal", s.case.damper.kind().label()), s)),
+    );
+    let _ = writeln!(md, "## 6. The paper's Table 2 in this model\n\n{}\n![Table 2, physical](study/table2_physical_knee.png)\n![Table 2, literal](study/table2_literal_knee.png)\n", context.table_3(&both));
+    let _ = writeln!(md, "Neither reading of the paper's force laws makes its Table 2 reproduce its Table 3 here (`docs/model.md`): the published parameters give the errors above, not 3.8-3.9 deg. The hydraulic damper is the same in both conventions.\n");
 
     let acc = Acceptance::default();
-    let _ = writeln!(md, "## 4. Robustness (Table 4)\n\nThe thigh follows Eq. (7) scaled by A_s in amplitude and F_s in frequency (hip accelerations time-scaled with it); the fitted parameters are held fixed. **Acceptable** (one definition for both dampers): the knee returns to full extension before the scaled heel contact (0.3861 s / F_s), peak flexion within {:.0}-{:.0} deg, and the shank reaches full extension at no more than {:.1} rad/s.\n", acc.flexion_band.0, acc.flexion_band.1, acc.max_impact_velocity);
-    let mut ranges = Vec::new();
-    for g in grids {
-        let name = g.damper.kind().label();
-        let key = name.to_lowercase();
+    let _ = writeln!(md, "## 7. Robustness (Table 4)\n\nThe thigh follows Eq. (7) scaled by A_s in amplitude and F_s in frequency (hip accelerations time-scaled with it); the fitted parameters are held fixed. **Acceptable** (one definition for both dampers): the knee returns to full extension before the scaled heel contact (0.3861 s / F_s), peak flexion within {:.0}-{:.0} deg, and the shank reaches full extension at no more than {:.1} rad/s. Every optimum the conclusions compare has its grid.\n", acc.flexion_band.0, acc.flexion_band.1, acc.max_impact_velocity);
+    for o in &distinct_optima {
+        let g = &o.grid;
+        let key = o.key();
         let (a, f) = g.acceptable_from();
-        let count = g
-            .cells
-            .iter()
-            .flatten()
-            .filter(|c| c.verdict.is_ok())
-            .count();
+        let count = crate::thresholds::count(g, &acc);
         let total = g.cells.iter().flatten().count();
-        ranges.push((name, a, f, count));
-        let _ = writeln!(md, "### {name} damper\n\n{}\nAcceptable from amplitude scale {} (frequency 100 %) and from frequency scale {} (amplitude 100 %); {count} of {total} grid points acceptable.\n\n![{name} RMS](study/robustness_{key}_rms.png)\n![{name} flexion](study/robustness_{key}_flexion.png)\n![{name} duration](study/robustness_{key}_duration.png)\n![{name} trajectories](study/robustness_{key}_knee.png)\n", report::table_4(g, &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]), pct(a), pct(f));
+        let name = sections::title(o);
+        let _ = writeln!(md, "### {name}\n\n{}\nAcceptable from amplitude scale {} (frequency 100 %) and from frequency scale {} (amplitude 100 %); {count} of {total} grid points acceptable.\n\n![{name} RMS](study/robustness_{key}_rms.png)\n![{name} flexion](study/robustness_{key}_flexion.png)\n![{name} duration](study/robustness_{key}_duration.png)\n![{name} trajectories](study/robustness_{key}_knee.png)\n", report::table_4(g, &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]), pct(a), pct(f));
     }
-    if let [(n1, a1, f1, c1), (n2, a2, f2, c2)] = ranges[..] {
-        let more = if c1 >= c2 { n1 } else { n2 };
-        let _ = writeln!(md, "Under this definition the {more} damper is the more robust: {c1} vs {c2} acceptable grid points ({n1}: from {} amplitude and {} frequency; {n2}: from {} and {}). The paper reports MR acceptable from 70 % amplitude and 85 % frequency, hydraulic from 80 % and 85 %; where the figures above differ, this model and definition disagree with it.\n", pct(a1), pct(f1), pct(a2), pct(f2));
-    }
+    let labels: Vec<String> = optima.iter().map(|o| sections::title(o)).collect();
+    let total = optima[0].grid.cells.iter().flatten().count();
+    let _ = writeln!(md, "### How the verdict depends on the thresholds\n\nEach threshold moved on its own, the others at their defaults (no new simulation: the grids above re-judged).\n\n{}", sections::thresholds(&analysis.thresholds, &labels, total));
+    let _ = writeln!(md, "The paper reports MR acceptable from 70 % amplitude and 85 % frequency, hydraulic from 80 % and 85 %; where the figures above differ, this model and definition disagree with it.\n");
     md
 }

@@ -8,6 +8,7 @@ use swingknee_model::{NormalMetrics, SwingMetrics, Trajectory};
 
 use crate::case::{DamperKind, DamperParams};
 use crate::fit::Fit;
+use crate::record::{BoundsSet, FitRecord, MetricsRecord, Role};
 use crate::robustness::Grid;
 
 /// The paper's Table 3 (max flexion deg, duration s, shank velocity at 0.3 s
@@ -19,18 +20,10 @@ pub fn paper_table_3(kind: DamperKind) -> (f64, f64, f64, f64) {
     }
 }
 
-/// The metrics as JSON, with the names of the driver's documented schema.
+/// The metrics as JSON, with the names of the driver's documented schema
+/// ([`MetricsRecord`]).
 pub fn metrics_json(m: &SwingMetrics) -> Value {
-    json!({
-        "max_flexion_deg": m.max_flexion.to_degrees(),
-        "swing_duration_s": m.swing_duration,
-        "shank_velocity_at_0_3_s_rad_s": m.shank_velocity_at_0_3_s,
-        "shank_velocity_at_extension_rad_s": m.shank_velocity_at_extension,
-        "peak_stop_force_n": m.peak_stop_force,
-        "rms_error_deg": m.rms_error.to_degrees(),
-        "mean_abs_error_deg": m.mean_abs_error.to_degrees(),
-        "objective": m.objective,
-    })
+    serde_json::to_value(MetricsRecord::from(m)).unwrap_or(Value::Null)
 }
 
 /// Parameters by the FMU's variable names.
@@ -46,19 +39,11 @@ pub fn parameters_json(d: &DamperParams) -> Value {
     )
 }
 
-/// One fit as JSON.
+/// One fit as JSON: its [`FitRecord`] (a fit of `swingknee fit`, so Table 1
+/// or --bounds, and the optimum it stands for).
 pub fn fit_json(fit: &Fit) -> Value {
-    json!({
-        "damper": fit.options.kind,
-        "parameters": parameters_json(&fit.best.case.damper),
-        "metrics": metrics_json(&fit.best.metrics),
-        "evaluations": fit.evaluations,
-        "generations": fit.generations,
-        "seconds": fit.seconds,
-        "seed": fit.options.de.seed,
-        "bounds": fit.options.bounds,
-        "on_bounds": fit.on_bounds,
-    })
+    serde_json::to_value(FitRecord::of(fit, BoundsSet::Table1, Role::Optimum, 0))
+        .unwrap_or(Value::Null)
 }
 
 fn opt(v: Option<f64>, digits: usize) -> String {

@@ -10,9 +10,10 @@ use crate::study::{Scored, Study, STEP};
 use crate::DriverError;
 
 /// When a swing is acceptable. The paper leaves this undefined; ours:
-/// 1. the knee returns to full extension before heel contact (Winter's heel
-///    contact at 0.3861 s, stretched to 0.3861 / F_s by frequency scaling),
-///    so the foot lands on an extended knee;
+/// 1. the knee returns to full extension at least `heel_contact_margin`
+///    before heel contact (Winter's heel contact at 0.3861 s, stretched to
+///    0.3861 / F_s by frequency scaling), so the foot lands on an extended
+///    knee;
 /// 2. peak flexion within `flexion_band` of normal (60.6 deg) — enough toe
 ///    clearance, no excessive heel rise;
 /// 3. the shank reaches full extension at no more than
@@ -24,15 +25,18 @@ pub struct Acceptance {
     pub flexion_band: (f64, f64),
     /// Largest shank angular velocity at full extension, rad/s.
     pub max_impact_velocity: f64,
+    /// How long before heel contact full extension must come, s.
+    pub heel_contact_margin: f64,
 }
 
 impl Default for Acceptance {
     /// Peak flexion 45 to 75 deg (normal 60.6 +/- about 15), impact at most
-    /// 6 rad/s.
+    /// 6 rad/s, full extension by heel contact (no margin).
     fn default() -> Self {
         Self {
             flexion_band: (45.0, 75.0),
             max_impact_velocity: 6.0,
+            heel_contact_margin: 0.0,
         }
     }
 }
@@ -48,8 +52,15 @@ impl Acceptance {
                     "no full extension by heel contact ({heel_contact:.3} s)"
                 ))
             }
-            Some(t) if t > heel_contact => {
-                return Err(format!("full extension at {t:.3} s, after heel contact"))
+            Some(t) if t > heel_contact - self.heel_contact_margin => {
+                return Err(if self.heel_contact_margin > 0.0 {
+                    format!(
+                        "full extension at {t:.3} s, less than {:.0} ms before heel contact",
+                        self.heel_contact_margin * 1e3
+                    )
+                } else {
+                    format!("full extension at {t:.3} s, after heel contact")
+                })
             }
             Some(_) => {}
         }

@@ -34,6 +34,7 @@ fn study(cwd: &Path, out: &str, report: &str) -> std::process::Output {
         .args(["--fmu", fmu().to_str().unwrap(), "--out", out])
         .args(["study", "--report", report])
         .args(["--population", "8", "--generations", "2"])
+        .args(["--seeds", "1", "--profile-points", "3"])
         .args([
             "--amplitudes",
             "0.9:1.0:0.1",

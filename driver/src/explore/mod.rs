@@ -26,7 +26,7 @@ use std::time::Instant;
 use serde_json::{json, Value};
 use swingknee_model::ForceConvention;
 
-use crate::app::{previous_fits, Context};
+use crate::context::{previous_fits, Context};
 use crate::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
 use crate::report;
 use crate::robustness::Acceptance;

@@ -1,0 +1,428 @@
+//! Identifiability around an optimum: what the data determine.
+//!
+//! * A **profile** of each parameter: it is held at each of a row of values
+//!   across its bounds while the other two are re-fitted (pattern search from
+//!   the neighbouring point), giving the best R and its RMS knee-angle error
+//!   there. The range over which that RMS stays within [`RMS_MARGIN_DEG`] of
+//!   the optimum's is what the data allow for the parameter; a range that
+//!   reaches a bound means the data do not bound it there.
+//! * The **correlation** of the parameters, from the inverse of the Hessian
+//!   of R (central differences in coordinates scaled to the bounds), and a
+//!   map of RMS over the two most correlated ones with the third at the
+//!   optimum.
+//!
+//! The scoring is a callback (`Score`), so this module needs no FMU.
+
+use crate::de::{self, Bounds};
+
+/// How much worse than the optimum an RMS error may be and still count as
+/// fitting the data as well, deg.
+pub const RMS_MARGIN_DEG: f64 = 0.1;
+
+/// Largest number of swings per re-fit of a profile point.
+const PROFILE_EVALUATIONS: usize = 150;
+
+/// Finite-difference step of the Hessian, as a fraction of each range.
+const HESSIAN_STEP: f64 = 0.01;
+
+/// The objective R (rad^2 s) and RMS error (deg) of each parameter vector;
+/// `None` where the swing failed.
+pub type Score<'a> = &'a dyn Fn(&[[f64; 3]]) -> Vec<Option<(f64, f64)>>;
+
+/// One point of a profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfilePoint {
+    /// All three parameters (the profiled one fixed, the others re-fitted), SI.
+    pub parameters: [f64; 3],
+    /// R, rad^2 s.
+    pub objective: f64,
+    /// RMS knee-angle error, deg.
+    pub rms_deg: f64,
+}
+
+/// The profile of one parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// Which parameter (index in name order).
+    pub index: usize,
+    /// Points in increasing value of the parameter (the optimum among them).
+    pub points: Vec<ProfilePoint>,
+    /// The range of the parameter whose RMS is within the margin, SI
+    /// (interpolated linearly at each end).
+    pub range: (f64, f64),
+    /// Whether that range reaches the lower and the upper bound (the data
+    /// do not bound the parameter on that side).
+    pub open: (bool, bool),
+}
+
+/// A map of RMS over two parameters, the third at the optimum.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Map {
+    /// The two parameters (indices in name order): x, y.
+    pub pair: (usize, usize),
+    /// Their values, SI.
+    pub x: Vec<f64>,
+    /// ...
+    pub y: Vec<f64>,
+    /// RMS, deg, `rms[row (y)][column (x)]`.
+    pub rms_deg: Vec<Vec<Option<f64>>>,
+}
+
+/// Everything about one optimum.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identifiability {
+    /// The optimum's RMS, deg.
+    pub rms_deg: f64,
+    /// The profiles, in name order.
+    pub profiles: Vec<Profile>,
+    /// Correlation matrix of the parameters (`None`: the Hessian is not
+    /// positive definite, so no covariance follows from it).
+    pub correlation: Option<[[f64; 3]; 3]>,
+    /// The map over the most correlated pair.
+    pub map: Map,
+}
+
+fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// The others re-fitted with parameter `i` at `value`, from `start`.
+fn refit(
+    score: Score,
+    bounds: &[(f64, f64); 3],
+    i: usize,
+    value: f64,
+    start: [f64; 3],
+) -> Option<ProfilePoint> {
+    let others: Vec<usize> = (0..3).filter(|&j| j != i).collect();
+    let full = |p: &[f64]| {
+        let mut x = start;
+        x[i] = value;
+        for (k, &j) in others.iter().enumerate() {
+            x[j] = p[k];
+        }
+        x
+    };
+    let evaluate = |candidates: &[Vec<f64>]| -> Vec<f64> {
+        let points: Vec<[f64; 3]> = candidates.iter().map(|c| full(c)).collect();
+        score(&points)
+            .into_iter()
+            .map(|r| r.map_or(f64::INFINITY, |(o, _)| o))
+            .collect()
+    };
+    let sub = Bounds(others.iter().map(|&j| bounds[j]).collect());
+    let from: Vec<f64> = others.iter().map(|&j| start[j]).collect();
+    let first = evaluate(&[from.clone()])[0];
+    let best = de::polish(&sub, &from, first, 1e-4, PROFILE_EVALUATIONS, evaluate)
+        .map(|r| r.best)
+        .unwrap_or(from);
+    let x = full(&best);
+    let (objective, rms_deg) = score(&[x])[0]?;
+    Some(ProfilePoint {
+        parameters: x,
+        objective,
+        rms_deg,
+    })
+}
+
+/// The profile of parameter `i` over `n` values across its bounds.
+pub fn profile(
+    score: Score,
+    bounds: &[(f64, f64); 3],
+    optimum: [f64; 3],
+    rms_deg: f64,
+    i: usize,
+    n: usize,
+) -> Profile {
+    let (lo, hi) = bounds[i];
+    let values = linspace(lo, hi, n.max(3));
+    let split = values.partition_point(|v| *v < optimum[i]);
+    let mut up = Vec::new();
+    let mut start = optimum;
+    for &v in &values[split..] {
+        if let Some(p) = refit(score, bounds, i, v, start) {
+            start = p.parameters;
+            up.push(p);
+        }
+    }
+    let mut down = Vec::new();
+    start = optimum;
+    for &v in values[..split].iter().rev() {
+        if let Some(p) = refit(score, bounds, i, v, start) {
+            start = p.parameters;
+            down.push(p);
+        }
+    }
+    let centre = score(&[optimum])[0].map(|(objective, rms)| ProfilePoint {
+        parameters: optimum,
+        objective,
+        rms_deg: rms,
+    });
+    let limit = rms_deg + RMS_MARGIN_DEG;
+    // Walk outward from the optimum to the first point above the limit.
+    let edge = |side: &[ProfilePoint], bound: f64| -> (f64, bool) {
+        let mut last = (optimum[i], rms_deg);
+        for p in side {
+            let (v, r) = (p.parameters[i], p.rms_deg);
+            if r > limit {
+                let t = if r > last.1 {
+                    (limit - last.1) / (r - last.1)
+                } else {
+                    0.0
+                };
+                return (last.0 + t * (v - last.0), false);
+            }
+            last = (v, r);
+        }
+        (bound, true)
+    };
+    let (low, open_low) = edge(&down, lo);
+    let (high, open_high) = edge(&up, hi);
+    let mut points: Vec<ProfilePoint> = down.into_iter().rev().collect();
+    points.extend(centre);
+    points.extend(up);
+    points.sort_by(|a, b| a.parameters[i].total_cmp(&b.parameters[i]));
+    Profile {
+        index: i,
+        points,
+        range: (low, high),
+        open: (open_low, open_high),
+    }
+}
+
+/// The correlation matrix from the Hessian of R at `optimum` (coordinates
+/// scaled to the bounds; a stencil that would leave the bounds is moved
+/// inside by one step), or `None` when it is not positive definite.
+pub fn correlation(
+    score: Score,
+    bounds: &[(f64, f64); 3],
+    optimum: [f64; 3],
+) -> Option<[[f64; 3]; 3]> {
+    let h = HESSIAN_STEP;
+    let width: Vec<f64> = bounds.iter().map(|(lo, hi)| hi - lo).collect();
+    let mut centre = [0.0; 3];
+    for j in 0..3 {
+        let u = (optimum[j] - bounds[j].0) / width[j];
+        centre[j] = u.clamp(h, 1.0 - h);
+    }
+    let point = |d: [f64; 3]| -> [f64; 3] {
+        let mut x = [0.0; 3];
+        for j in 0..3 {
+            x[j] = bounds[j].0 + (centre[j] + d[j]) * width[j];
+        }
+        x
+    };
+    let mut stencil = vec![[0.0; 3]];
+    for i in 0..3 {
+        for s in [h, -h] {
+            let mut d = [0.0; 3];
+            d[i] = s;
+            stencil.push(d);
+        }
+        for j in i + 1..3 {
+            for (a, b) in [(h, h), (h, -h), (-h, h), (-h, -h)] {
+                let mut d = [0.0; 3];
+                d[i] = a;
+                d[j] = b;
+                stencil.push(d);
+            }
+        }
+    }
+    let points: Vec<[f64; 3]> = stencil.iter().map(|d| point(*d)).collect();
+    let values: Vec<f64> = score(&points)
+        .into_iter()
+        .map(|r| r.map_or(f64::NAN, |(o, _)| o))
+        .collect();
+    let f = |d: [f64; 3]| -> f64 {
+        let k = stencil.iter().position(|s| *s == d).unwrap_or(0);
+        values[k]
+    };
+    let mut hess = [[0.0; 3]; 3];
+    for i in 0..3 {
+        let mut p = [0.0; 3];
+        p[i] = h;
+        let mut m = [0.0; 3];
+        m[i] = -h;
+        hess[i][i] = (f(p) - 2.0 * f([0.0; 3]) + f(m)) / (h * h);
+        for j in i + 1..3 {
+            let mut d = [[0.0; 3]; 4];
+            for (k, (a, b)) in [(h, h), (h, -h), (-h, h), (-h, -h)].iter().enumerate() {
+                d[k][i] = *a;
+                d[k][j] = *b;
+            }
+            let v = (f(d[0]) - f(d[1]) - f(d[2]) + f(d[3])) / (4.0 * h * h);
+            hess[i][j] = v;
+            hess[j][i] = v;
+        }
+    }
+    let cov = invert(hess)?;
+    if (0..3).any(|i| !(cov[i][i] > 0.0)) {
+        return None;
+    }
+    let mut corr = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            corr[i][j] = cov[i][j] / (cov[i][i] * cov[j][j]).sqrt();
+        }
+    }
+    Some(corr)
+}
+
+/// The inverse of a symmetric positive-definite 3x3 matrix (Cholesky would
+/// do as well; the adjugate is shorter), or `None` if it is not one.
+fn invert(a: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let minor = |r0: usize, r1: usize, c0: usize, c1: usize| {
+        a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]
+    };
+    let det = a[0][0] * minor(1, 2, 1, 2) - a[0][1] * minor(1, 2, 0, 2)
+        + a[0][2] * minor(1, 2, 0, 1);
+    let positive = a[0][0] > 0.0 && minor(0, 1, 0, 1) > 0.0 && det > 0.0;
+    if !(positive && det.is_finite()) {
+        return None;
+    }
+    let mut inv = [[0.0; 3]; 3];
+    for (i, row) in inv.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            let (r0, r1) = match j {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            let (c0, c1) = match i {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            let sign = if (i + j) % 2 == 0 { 1.0 } else { -1.0 };
+            *v = sign * minor(r0, r1, c0, c1) / det;
+        }
+    }
+    Some(inv)
+}
+
+/// The most correlated pair (largest |correlation|; without a correlation,
+/// the first two parameters).
+pub fn most_correlated(correlation: Option<&[[f64; 3]; 3]>) -> (usize, usize) {
+    let Some(c) = correlation else {
+        return (0, 1);
+    };
+    [(0, 1), (0, 2), (1, 2)]
+        .into_iter()
+        .max_by(|a, b| c[a.0][a.1].abs().total_cmp(&c[b.0][b.1].abs()))
+        .unwrap_or((0, 1))
+}
+
+/// RMS over an `n` x `n` grid of `pair`, each spanning its profile's range
+/// widened by half on each side (within the bounds).
+pub fn map(
+    score: Score,
+    bounds: &[(f64, f64); 3],
+    optimum: [f64; 3],
+    profiles: &[Profile],
+    pair: (usize, usize),
+    n: usize,
+) -> Map {
+    let span = |i: usize| {
+        let (a, b) = profiles[i].range;
+        let pad = 0.5 * (b - a).max(1e-3 * (bounds[i].1 - bounds[i].0));
+        linspace((a - pad).max(bounds[i].0), (b + pad).min(bounds[i].1), n)
+    };
+    let (x, y) = (span(pair.0), span(pair.1));
+    let mut points = Vec::with_capacity(n * n);
+    for &vy in &y {
+        for &vx in &x {
+            let mut p = optimum;
+            p[pair.0] = vx;
+            p[pair.1] = vy;
+            points.push(p);
+        }
+    }
+    let scores = score(&points);
+    let rms_deg = scores
+        .chunks(n)
+        .map(|row| row.iter().map(|r| r.map(|(_, rms)| rms)).collect())
+        .collect();
+    Map {
+        pair,
+        x,
+        y,
+        rms_deg,
+    }
+}
+
+/// Profiles (`points` values each), correlation and map (`points` square)
+/// around `optimum`.
+pub fn analyse(
+    score: Score,
+    bounds: &[(f64, f64); 3],
+    optimum: [f64; 3],
+    rms_deg: f64,
+    points: usize,
+) -> Identifiability {
+    let profiles: Vec<Profile> = (0..3)
+        .map(|i| profile(score, bounds, optimum, rms_deg, i, points))
+        .collect();
+    let correlation = correlation(score, bounds, optimum);
+    let pair = most_correlated(correlation.as_ref());
+    let map = map(score, bounds, optimum, &profiles, pair, points);
+    Identifiability {
+        rms_deg,
+        profiles,
+        correlation,
+        map,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A quadratic bowl with correlated x0, x1 and a flat x2: RMS in "deg"
+    /// is sqrt(R).
+    fn bowl(points: &[[f64; 3]]) -> Vec<Option<(f64, f64)>> {
+        points
+            .iter()
+            .map(|p| {
+                let (a, b) = (p[0] - 0.3, p[1] - 0.6);
+                let r = a * a + b * b + 1.6 * a * b;
+                Some((r, r.sqrt()))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_bowl_is_profiled_and_its_correlation_found() {
+        let bounds = [(0.0, 1.0); 3];
+        let id = analyse(&bowl, &bounds, [0.3, 0.6, 0.5], 0.0, 21);
+        // x2 changes nothing: its range is the whole of its bounds.
+        assert_eq!(id.profiles[2].open, (true, true));
+        // Profile of x0 (x1 re-fitted): R = (1 - 0.64) a^2, so RMS = 0.6 |a|
+        // reaches 0.1 at |a| = 1/6.
+        let (lo, hi) = id.profiles[0].range;
+        assert!((lo - (0.3 - 1.0 / 6.0)).abs() < 0.01, "{lo}");
+        assert!((hi - (0.3 + 1.0 / 6.0)).abs() < 0.01, "{hi}");
+        // The Hessian is singular along x2: no covariance.
+        assert!(id.correlation.is_none());
+    }
+
+    #[test]
+    fn correlation_of_a_definite_bowl() {
+        let score = |points: &[[f64; 3]]| -> Vec<Option<(f64, f64)>> {
+            points
+                .iter()
+                .map(|p| {
+                    let (a, b, c) = (p[0] - 0.5, p[1] - 0.5, p[2] - 0.5);
+                    let r = a * a + b * b + c * c + 1.6 * a * b;
+                    Some((r, r.sqrt()))
+                })
+                .collect()
+        };
+        let c = correlation(&score, &[(0.0, 1.0); 3], [0.5; 3]).unwrap();
+        // Covariance of [[1, .8], [.8, 1]]^-1: correlation -0.8.
+        assert!((c[0][1] + 0.8).abs() < 1e-6, "{c:?}");
+        assert!(c[0][2].abs() < 1e-6);
+        assert_eq!(most_correlated(Some(&c)), (0, 1));
+    }
+}

@@ -1,0 +1,105 @@
+//! The error budget's reference solution (Dormand-Prince 5(4) at 1e-10 on
+//! the model's equation of motion) agrees with the model's RK4 to the RK4's
+//! discretisation error, and with SciPy's independent solution of the
+//! sympy-derived equations (model/tests/data, made by scripts/reference/).
+
+use std::collections::HashMap;
+
+use swingknee_driver::reference;
+use swingknee_model::{
+    simulate, Damper, ExtensionStop, ForceConvention, GaitTable, HydraulicDamper, MrDamper,
+    SwingConfig,
+};
+
+/// Largest knee-angle difference between the model's RK4 at its default
+/// 0.5 ms substep and the reference, rad: RK4's error, 1.0e-5 rad (6e-4
+/// deg) at most over these dampers (printed).
+const RK4_TOLERANCE: f64 = 3e-5;
+
+/// The same with RK4 at a 20 us substep, rad: the two converge to 2.2e-8
+/// rad (limited by the stop contact), so the reference is the limit RK4
+/// approaches.
+const FINE_TOLERANCE: f64 = 1e-7;
+
+/// Largest knee-angle difference to SciPy's solution, rad (3.2e-9 reached).
+const SCIPY_TOLERANCE: f64 = 1e-8;
+
+fn table(name: &str) -> HashMap<String, Vec<f64>> {
+    let path = format!("{}/../model/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut columns: HashMap<String, Vec<f64>> = HashMap::new();
+    for line in lines {
+        for (h, v) in header.iter().zip(line.split(',')) {
+            columns.entry(h.clone()).or_default().push(v.parse().unwrap());
+        }
+    }
+    columns
+}
+
+fn worst(a: &swingknee_model::Trajectory, b: &swingknee_model::Trajectory) -> f64 {
+    assert_eq!(a.samples.len(), b.samples.len());
+    a.samples
+        .iter()
+        .zip(&b.samples)
+        .map(|(x, y)| {
+            assert!((x.t - y.t).abs() < 1e-12);
+            (x.knee_angle - y.knee_angle).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn reference_agrees_with_rk4_and_with_scipy() {
+    let gait = GaitTable::winter();
+    let thigh = gait.thigh().unwrap();
+    let initial = gait.toe_off_state();
+    let dampers = [
+        Damper::Mr(MrDamper::TABLE_2),
+        Damper::Mr(MrDamper {
+            c_o: 923.0,
+            f_c: 0.0,
+            f_o: -97.0,
+        }),
+        Damper::Hydraulic(HydraulicDamper {
+            k: 4630.0,
+            l_o: 0.188,
+            c: 773.0,
+        }),
+    ];
+    for damper in dampers {
+        let config = SwingConfig {
+            damper,
+            ..SwingConfig::default()
+        };
+        let exact = reference::solve(&config, &thigh, initial, gait.end_time(), 1e-3).unwrap();
+        let rk4 = simulate(&config, &thigh, initial, gait.end_time(), 1e-3).unwrap();
+        let fine = SwingConfig {
+            max_substep: 2e-5,
+            ..config
+        };
+        let rk4_fine = simulate(&fine, &thigh, initial, gait.end_time(), 1e-3).unwrap();
+        let (e, f) = (worst(&exact, &rk4), worst(&exact, &rk4_fine));
+        println!("{damper:?}: max |knee RK4 0.5 ms - Dormand-Prince| = {e:.2e} rad, RK4 20 us: {f:.2e} rad");
+        assert!(e < RK4_TOLERANCE, "{damper:?}: {e}");
+        assert!(f < FINE_TOLERANCE, "{damper:?}: {f}");
+    }
+    // SciPy's solve_ivp (rtol 1e-12) on the sympy-derived equations: the MR
+    // damper of Table 2, with the model's default stop.
+    let scipy = table("reference_mr_physical.csv");
+    let config = SwingConfig {
+        damper: Damper::Mr(MrDamper::TABLE_2),
+        convention: ForceConvention::Physical,
+        stop: ExtensionStop::default(),
+        ..SwingConfig::default()
+    };
+    let exact = reference::solve(&config, &thigh, initial, 0.386, 1e-3).unwrap();
+    let mut largest: f64 = 0.0;
+    for (i, s) in exact.samples.iter().enumerate() {
+        assert!((scipy["t"][i] - s.t).abs() < 1e-12);
+        largest = largest.max((s.knee_angle - scipy["knee_angle_rad"][i]).abs());
+    }
+    println!("max |knee Dormand-Prince - SciPy| = {largest:.2e} rad");
+    assert!(largest < SCIPY_TOLERANCE, "{largest}");
+}
