@@ -60,9 +60,12 @@ pub fn check(
         .min_by(|&a, &b| objective(&runs[a]).total_cmp(&objective(&runs[b])))
         .ok_or_else(|| DriverError::Usage("the agreement check needs at least one run".into()))?;
     let optimum = polish(&runs[best])?;
-    let (lo, hi) = runs.iter().map(objective).fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
-        (lo.min(r), hi.max(r))
-    });
+    let (lo, hi) = runs
+        .iter()
+        .map(objective)
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+            (lo.min(r), hi.max(r))
+        });
     let spread = (hi - lo) / lo;
     let mut parameter_ranges = [(f64::INFINITY, f64::NEG_INFINITY); 3];
     for f in &runs {

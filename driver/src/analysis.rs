@@ -6,10 +6,10 @@
 //! `markdown` renders the result, `app` writes the files.
 
 use crate::agreement::{self, Agreement};
-use crate::context::Context;
 use crate::budget::{self, Budget};
 use crate::case::{DamperKind, DamperParams};
 use crate::cli::{self, FitArgs, StudyArgs};
+use crate::context::Context;
 use crate::fit::{self, Fit};
 use crate::identifiability::{self, Identifiability};
 use crate::record::{BoundsSet, FitRecord, Role};
@@ -114,9 +114,9 @@ fn agree(
     agreement::check(
         &agreement::plan(args.fit.seed, args.seeds as usize, population),
         |seed, population| {
-            if let Some(f) = made.take_if(|f| {
-                f.options.de.seed == seed && f.options.de.population == population
-            }) {
+            if let Some(f) =
+                made.take_if(|f| f.options.de.seed == seed && f.options.de.population == population)
+            {
                 return Ok(f);
             }
             context.fit_one(kind, bounds, &with_run(&args.fit, seed, population))
@@ -169,7 +169,12 @@ fn complete(
         fit.best.metrics.rms_error.to_degrees(),
         args.profile_points as usize,
     );
-    let budget = budget::budget(context.study, fit.best.case.damper, context.convention)?;
+    let budget = budget::budget(
+        context.study,
+        fit.best.case.damper,
+        &fit.options.bounds,
+        context.convention,
+    )?;
     let grid = context
         .robustness(
             &[fit.best.case.damper],

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use serde_json::json;
 use swingknee_model::ForceConvention;
 
-pub use crate::context::{previous_fits, Context};
 use crate::case::DamperKind;
 use crate::cli::{self, Cli, Command};
+pub use crate::context::{previous_fits, Context};
 use crate::evaluator::Evaluator;
 use crate::fmu::FmuFile;
 use crate::output::Output;

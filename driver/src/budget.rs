@@ -1,8 +1,8 @@
 //! The error budget: how much each modelling and numerical choice moves a
-//! fitted damper's RMS knee-angle error and its knee trajectory, at the
-//! fitted parameters (not re-fitted: a change far below the gap between two
-//! dampers cannot reverse their comparison, and one near it is flagged by the
-//! report).
+//! fitted damper's RMS knee-angle error and its knee trajectory: at the
+//! fitted parameters, and after re-fitting them under the alternative (a
+//! pattern search from the optimum, so a choice the damper can absorb by
+//! other parameters shows as the smaller re-fitted change).
 //!
 //! Each choice is swapped for an alternative, one at a time, and the swing
 //! simulated in-process by the model (which gives the FMU's numbers bit for
@@ -11,33 +11,42 @@
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use swingknee_model::{
     simulate, swing_metrics, ExtensionStop, ForceConvention, GaitTable, ShankState, SwingConfig,
-    ThighMotion, Trajectory,
+    ThighMotion, Trajectory, Window,
 };
 
 use crate::case::DamperParams;
+use crate::de::{self, Bounds};
 use crate::natural_spline::NaturalThigh;
 use crate::study::{Study, STEP};
 use crate::{reference, DriverError};
 
 /// Random draws of the rounding of Winter's data.
-pub const ROUNDING_DRAWS: usize = 20;
+pub const ROUNDING_DRAWS: usize = 10;
 
 /// Seed of those draws (fixed: the budget is reproducible).
 const ROUNDING_SEED: u64 = 13;
+
+/// Largest number of swings of the re-fit under one alternative.
+const REFIT_EVALUATIONS: usize = 150;
 
 /// One choice swapped for its alternative.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Effect {
     /// The choice and its alternative, e.g. "stop stiffness x 2".
     pub label: String,
-    /// RMS error with the alternative minus the study's, deg (for the
-    /// rounding row: the largest change in absolute value over the draws,
-    /// with its sign).
+    /// RMS error with the alternative minus the study's, deg, at the fitted
+    /// parameters (for the rounding row: the largest change in absolute
+    /// value over the draws, with its sign).
     pub rms_change_deg: f64,
-    /// Largest |knee angle with the alternative - the study's| over the swing,
-    /// deg.
+    /// The same after re-fitting the parameters under the alternative (a
+    /// pattern search from the optimum): how much the choice moves the
+    /// *fitted* RMS.
+    pub refit_change_deg: f64,
+    /// Largest |knee angle with the alternative - the study's| over the swing
+    /// at the fitted parameters, deg.
     pub knee_change_deg: f64,
 }
 
@@ -52,19 +61,30 @@ pub struct Budget {
     pub effects: Vec<Effect>,
 }
 
-/// The study's swing with `config`, `thigh` and `initial` (from the table
-/// `gait`, whose normal gait is the reference), sampled every `step`.
+/// A swing of given damper parameters under one alternative: trajectory,
+/// RMS error (deg), objective R (rad^2 s).
+type Alternative<'a> =
+    Box<dyn Fn(DamperParams) -> Result<(Trajectory, f64, f64), DriverError> + Sync + 'a>;
+
+/// The study's swing with `config` (damper replaced), `thigh` and `initial`
+/// on the table `gait`, whose normal gait is the reference, sampled every
+/// `step`.
 fn run(
     gait: &GaitTable,
     config: &SwingConfig,
     thigh: &impl ThighMotion,
     initial: ShankState,
-    study: &Study,
+    window: Window,
     step: f64,
-) -> Result<(Trajectory, f64), DriverError> {
-    let trajectory = simulate(config, thigh, initial, gait.end_time(), step)?;
-    let metrics = swing_metrics(&trajectory, &gait.normal()?, study.window)?;
-    Ok((trajectory, metrics.rms_error.to_degrees()))
+    damper: DamperParams,
+) -> Result<(Trajectory, f64, f64), DriverError> {
+    let config = SwingConfig {
+        damper: damper.to_model(),
+        ..*config
+    };
+    let trajectory = simulate(&config, thigh, initial, gait.end_time(), step)?;
+    let m = swing_metrics(&trajectory, &gait.normal()?, window)?;
+    Ok((trajectory, m.rms_error.to_degrees(), m.objective))
 }
 
 /// Largest |knee angle difference| over the samples both share, deg.
@@ -102,72 +122,109 @@ fn rounded(gait: &GaitTable, rng: &mut ChaCha8Rng) -> GaitTable {
     }
 }
 
-/// The budget of `damper` on the study's data.
+/// RMS (deg) after re-fitting `damper` under `alternative` within `bounds`.
+fn refit(
+    alternative: &Alternative,
+    damper: DamperParams,
+    bounds: &[(f64, f64); 3],
+) -> Result<f64, DriverError> {
+    let kind = damper.kind();
+    let (_, rms, objective) = alternative(damper)?;
+    let evaluate = |candidates: &[Vec<f64>]| -> Vec<f64> {
+        candidates
+            .par_iter()
+            .map(|p| {
+                alternative(DamperParams::new(kind, [p[0], p[1], p[2]]))
+                    .map_or(f64::INFINITY, |(_, _, r)| r)
+            })
+            .collect()
+    };
+    let polished = de::polish(
+        &Bounds(bounds.to_vec()),
+        &damper.values(),
+        objective,
+        1e-4,
+        REFIT_EVALUATIONS,
+        evaluate,
+    )
+    .map_err(|e| DriverError::Usage(e.to_string()))?;
+    if polished.best_value >= objective {
+        return Ok(rms);
+    }
+    let p = polished.best;
+    Ok(alternative(DamperParams::new(kind, [p[0], p[1], p[2]]))?.1)
+}
+
+/// The budget of `damper` (fitted within `bounds`) on the study's data.
 pub fn budget(
     study: &Study,
     damper: DamperParams,
+    bounds: &[(f64, f64); 3],
     convention: ForceConvention,
 ) -> Result<Budget, DriverError> {
     let gait: &GaitTable = &study.gait;
+    let window = study.window;
     let config = SwingConfig {
-        damper: damper.to_model(),
         convention,
         ..SwingConfig::default()
     };
-    let thigh = gait.thigh()?;
+    let thigh = &gait.thigh()?;
+    let natural = &NaturalThigh::new(gait)?;
     let initial = gait.toe_off_state();
-    let (base, rms_deg) = run(gait, &config, &thigh, initial, study, STEP)?;
-    let mut effects = Vec::new();
-    let mut push = |label: String, (t, rms): (Trajectory, f64)| {
-        effects.push(Effect {
-            label,
-            rms_change_deg: rms - rms_deg,
-            knee_change_deg: knee_change(&base, &t),
-        });
-    };
-
-    let exact = reference::solve(&config, &thigh, initial, gait.end_time(), STEP)?;
-    let exact_rms = swing_metrics(&exact, &study.normal, study.window)?
-        .rms_error
-        .to_degrees();
-    push(
-        format!(
-            "integrator: RK4 at {:.1} ms substeps -> Dormand-Prince 5(4) at tolerance {:.0e}",
-            config.effective_substep() * 1e3,
-            reference::TOLERANCE
-        ),
-        (exact, exact_rms),
-    );
-    push(
-        "metric sampling: 1 ms -> 0.5 ms samples".into(),
-        run(gait, &config, &thigh, initial, study, STEP / 2.0)?,
-    );
-    push(
-        "thigh splines: not-a-knot -> natural end conditions".into(),
-        run(gait, &config, &NaturalThigh::new(gait)?, initial, study, STEP)?,
-    );
+    let normal = &study.normal;
     let spline_velocity = ShankState {
-        shank_angular_velocity: study.normal.shank(initial.t)[1],
+        shank_angular_velocity: normal.shank(initial.t)[1],
         ..initial
     };
-    push(
-        format!(
-            "toe-off shank velocity: tabulated {:.3} -> spline derivative {:.3} rad/s",
-            initial.shank_angular_velocity, spline_velocity.shank_angular_velocity
-        ),
-        run(gait, &config, &thigh, spline_velocity, study, STEP)?,
-    );
     let sharp = SwingConfig {
         friction_velocity: config.friction_velocity / 10.0,
         ..config
     };
-    push(
+    let (base, rms_deg, _) = run(gait, &config, thigh, initial, window, STEP, damper)?;
+    let mut rows: Vec<(String, Alternative)> = Vec::new();
+    let substep = SwingConfig {
+        damper: damper.to_model(),
+        ..config
+    }
+    .effective_substep();
+    rows.push((
+        format!(
+            "integrator: RK4 at {:.1} ms substeps -> Dormand-Prince 5(4) at tolerance {:.0e}",
+            substep * 1e3,
+            reference::TOLERANCE
+        ),
+        Box::new(move |d: DamperParams| {
+            let c = SwingConfig {
+                damper: d.to_model(),
+                ..config
+            };
+            let t = reference::solve(&c, thigh, initial, gait.end_time(), STEP)?;
+            let m = swing_metrics(&t, normal, window)?;
+            Ok((t, m.rms_error.to_degrees(), m.objective))
+        }),
+    ));
+    rows.push((
+        "metric sampling: 1 ms -> 0.5 ms samples".into(),
+        Box::new(move |d| run(gait, &config, thigh, initial, window, STEP / 2.0, d)),
+    ));
+    rows.push((
+        "thigh splines: not-a-knot -> natural end conditions".into(),
+        Box::new(move |d| run(gait, &config, natural, initial, window, STEP, d)),
+    ));
+    rows.push((
+        format!(
+            "toe-off shank velocity: tabulated {:.3} -> spline derivative {:.3} rad/s",
+            initial.shank_angular_velocity, spline_velocity.shank_angular_velocity
+        ),
+        Box::new(move |d| run(gait, &config, thigh, spline_velocity, window, STEP, d)),
+    ));
+    rows.push((
         format!(
             "sgn(v) smoothing: tanh(v / {:.0e} m/s) -> tanh(v / {:.0e} m/s)",
             config.friction_velocity, sharp.friction_velocity
         ),
-        run(gait, &sharp, &thigh, initial, study, STEP)?,
-    );
+        Box::new(move |d| run(gait, &sharp, thigh, initial, window, STEP, d)),
+    ));
     for (what, factor) in [
         ("stop stiffness", 0.5),
         ("stop stiffness", 2.0),
@@ -185,17 +242,21 @@ pub fn budget(
                 ..config.stop
             }
         };
-        push(
+        let c = SwingConfig { stop, ..config };
+        rows.push((
             format!("{what} x {factor}"),
-            run(
-                gait,
-                &SwingConfig { stop, ..config },
-                &thigh,
-                initial,
-                study,
-                STEP,
-            )?,
-        );
+            Box::new(move |d| run(gait, &c, thigh, initial, window, STEP, d)),
+        ));
+    }
+    let mut effects = Vec::new();
+    for (label, alternative) in &rows {
+        let (t, rms, _) = alternative(damper)?;
+        effects.push(Effect {
+            label: label.clone(),
+            rms_change_deg: rms - rms_deg,
+            refit_change_deg: refit(alternative, damper, bounds)? - rms_deg,
+            knee_change_deg: knee_change(&base, &t),
+        });
     }
     let mut rng = ChaCha8Rng::seed_from_u64(ROUNDING_SEED);
     let mut worst = Effect {
@@ -203,13 +264,21 @@ pub fn budget(
             "Winter's rounding: values moved within half their last digit ({ROUNDING_DRAWS} draws, largest change)"
         ),
         rms_change_deg: 0.0,
+        refit_change_deg: 0.0,
         knee_change_deg: 0.0,
     };
     for _ in 0..ROUNDING_DRAWS {
         let g = rounded(gait, &mut rng);
-        let (t, rms) = run(&g, &config, &g.thigh()?, g.toe_off_state(), study, STEP)?;
+        let (g_thigh, g_initial) = (g.thigh()?, g.toe_off_state());
+        let alternative: Alternative =
+            Box::new(|d| run(&g, &config, &g_thigh, g_initial, window, STEP, d));
+        let (t, rms, _) = alternative(damper)?;
         if (rms - rms_deg).abs() > worst.rms_change_deg.abs() {
             worst.rms_change_deg = rms - rms_deg;
+        }
+        let refitted = refit(&alternative, damper, bounds)? - rms_deg;
+        if refitted.abs() > worst.refit_change_deg.abs() {
+            worst.refit_change_deg = refitted;
         }
         worst.knee_change_deg = worst.knee_change_deg.max(knee_change(&base, &t));
     }

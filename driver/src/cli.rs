@@ -209,7 +209,7 @@ pub struct StudyArgs {
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
     /// Points of each identifiability profile (and per side of its RMS map).
-    #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(3..))]
+    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u64).range(3..))]
     pub profile_points: u64,
 }
 

@@ -221,4 +221,3 @@ pub fn previous_fits(path: &Path) -> Vec<(DamperKind, [f64; 3])> {
         .map(|d| (d.kind(), d.values()))
         .collect()
 }
-

@@ -20,7 +20,7 @@ use crate::de::{self, Bounds};
 pub const RMS_MARGIN_DEG: f64 = 0.1;
 
 /// Largest number of swings per re-fit of a profile point.
-const PROFILE_EVALUATIONS: usize = 150;
+const PROFILE_EVALUATIONS: usize = 60;
 
 /// Finite-difference step of the Hessian, as a fraction of each range.
 const HESSIAN_STEP: f64 = 0.01;
@@ -114,7 +114,7 @@ fn refit(
     };
     let sub = Bounds(others.iter().map(|&j| bounds[j]).collect());
     let from: Vec<f64> = others.iter().map(|&j| start[j]).collect();
-    let first = evaluate(&[from.clone()])[0];
+    let first = evaluate(std::slice::from_ref(&from))[0];
     let best = de::polish(&sub, &from, first, 1e-4, PROFILE_EVALUATIONS, evaluate)
         .map(|r| r.best)
         .unwrap_or(from);
@@ -258,7 +258,7 @@ pub fn correlation(
         }
     }
     let cov = invert(hess)?;
-    if (0..3).any(|i| !(cov[i][i] > 0.0)) {
+    if (0..3).any(|i| cov[i][i].is_nan() || cov[i][i] <= 0.0) {
         return None;
     }
     let mut corr = [[0.0; 3]; 3];
@@ -273,11 +273,10 @@ pub fn correlation(
 /// The inverse of a symmetric positive-definite 3x3 matrix (Cholesky would
 /// do as well; the adjugate is shorter), or `None` if it is not one.
 fn invert(a: [[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
-    let minor = |r0: usize, r1: usize, c0: usize, c1: usize| {
-        a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]
-    };
-    let det = a[0][0] * minor(1, 2, 1, 2) - a[0][1] * minor(1, 2, 0, 2)
-        + a[0][2] * minor(1, 2, 0, 1);
+    let minor =
+        |r0: usize, r1: usize, c0: usize, c1: usize| a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
+    let det =
+        a[0][0] * minor(1, 2, 1, 2) - a[0][1] * minor(1, 2, 0, 2) + a[0][2] * minor(1, 2, 0, 1);
     let positive = a[0][0] > 0.0 && minor(0, 1, 0, 1) > 0.0 && det > 0.0;
     if !(positive && det.is_finite()) {
         return None;

@@ -82,10 +82,7 @@ pub fn study(
         let scored: Vec<Scored> = set.iter().map(|o| o.fit().best.clone()).collect();
         for s in &scored {
             out.write(
-                &format!(
-                    "{name}_{}.csv",
-                    s.case.damper.kind().label().to_lowercase()
-                ),
+                &format!("{name}_{}.csv", s.case.damper.kind().label().to_lowercase()),
                 report::trajectory_csv(&s.trajectory).as_bytes(),
             )?;
         }
@@ -308,13 +305,19 @@ fn markdown(
 
     let mut both: Vec<(String, &Scored)> = physical
         .iter()
-        .map(|s| (format!("{} Table 2, physical", s.case.damper.kind().label()), s))
+        .map(|s| {
+            (
+                format!("{} Table 2, physical", s.case.damper.kind().label()),
+                s,
+            )
+        })
         .collect();
-    both.extend(
-        literal
-            .iter()
-            .map(|s| (format!("{} Table 2, literal", s.case.damper.kind().label()), s)),
-    );
+    both.extend(literal.iter().map(|s| {
+        (
+            format!("{} Table 2, literal", s.case.damper.kind().label()),
+            s,
+        )
+    }));
     let _ = writeln!(md, "## 6. The paper's Table 2 in this model\n\n{}\n![Table 2, physical](study/table2_physical_knee.png)\n![Table 2, literal](study/table2_literal_knee.png)\n", context.table_3(&both));
     let _ = writeln!(md, "Neither reading of the paper's force laws makes its Table 2 reproduce its Table 3 here (`docs/model.md`): the published parameters give the errors above, not 3.8-3.9 deg. The hydraulic damper is the same in both conventions.\n");
 

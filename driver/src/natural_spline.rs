@@ -22,7 +22,7 @@ impl NaturalSpline {
     /// Fits the spline (at least 3 strictly increasing knots).
     pub fn new(x: &[f64], y: &[f64]) -> Result<Self, DriverError> {
         let n = x.len();
-        if n < 3 || y.len() != n || x.windows(2).any(|w| !(w[1] > w[0])) {
+        if n < 3 || y.len() != n || x.windows(2).any(|w| w[1].is_nan() || w[1] <= w[0]) {
             return Err(DriverError::Usage(
                 "a natural spline needs at least 3 strictly increasing knots".into(),
             ));
@@ -53,7 +53,11 @@ impl NaturalSpline {
 
     /// Value, first and second derivative at `t` (the end cubics extended).
     pub fn evaluate(&self, t: f64) -> [f64; 3] {
-        let i = self.x.partition_point(|&k| k <= t).clamp(1, self.x.len() - 1) - 1;
+        let i = self
+            .x
+            .partition_point(|&k| k <= t)
+            .clamp(1, self.x.len() - 1)
+            - 1;
         let h = self.x[i + 1] - self.x[i];
         let a = (self.x[i + 1] - t) / h;
         let b = (t - self.x[i]) / h;

@@ -150,7 +150,12 @@ impl FitRecord {
             round,
             parameters: parameters(&damper),
             metrics: Some((&fit.best.metrics).into()),
-            bounds: fit.options.bounds.iter().map(|&(lo, hi)| [lo, hi]).collect(),
+            bounds: fit
+                .options
+                .bounds
+                .iter()
+                .map(|&(lo, hi)| [lo, hi])
+                .collect(),
             on_bounds: fit.on_bounds.iter().map(|s| s.to_string()).collect(),
             seed: fit.options.de.seed,
             population: fit.options.de.population,

@@ -153,7 +153,10 @@ pub fn identifiability(o: &Optimum, figure_dir: &str) -> String {
         }
     }
     if loose.is_empty() {
-        let _ = writeln!(s, "Every parameter is determined by the data within the bounds.\n");
+        let _ = writeln!(
+            s,
+            "Every parameter is determined by the data within the bounds.\n"
+        );
     } else {
         let _ = writeln!(s, "The data do not determine {} on the side(s) shown: any value there follows normal gait within {RMS_MARGIN_DEG} deg of the optimum, so a design may choose it on other grounds (cost, robustness, a damper that can actually produce it).\n", loose.join(" and "));
     }
@@ -167,12 +170,17 @@ pub fn identifiability(o: &Optimum, figure_dir: &str) -> String {
     s
 }
 
-/// The error budget of the optima, one column pair per optimum.
+/// The error budget of the optima: per optimum the RMS change at the fitted
+/// parameters, after re-fitting, and the largest knee-angle change.
 pub fn budget(optima: &[&Optimum]) -> String {
     let mut s = String::from("| Choice -> alternative |");
     let mut rule = String::from("|---|");
     for o in optima {
-        let _ = write!(s, " {}: RMS change (deg) | max knee change (deg) |", title(o));
+        let _ = write!(
+            s,
+            " {}: RMS change, fixed / re-fitted (deg) | max knee change (deg) |",
+            title(o)
+        );
         rule.push_str("---|---|");
     }
     s.push('\n');
@@ -188,7 +196,11 @@ pub fn budget(optima: &[&Optimum]) -> String {
         let _ = write!(s, "| {} |", optima[0].budget.effects[r].label);
         for o in optima {
             let e = &o.budget.effects[r];
-            let _ = write!(s, " {:+.2e} | {:.2e} |", e.rms_change_deg, e.knee_change_deg);
+            let _ = write!(
+                s,
+                " {:+.2e} / {:+.2e} | {:.2e} |",
+                e.rms_change_deg, e.refit_change_deg, e.knee_change_deg
+            );
         }
         s.push('\n');
     }
@@ -288,7 +300,11 @@ pub fn conclusions(table_1: &Verdict, widened: &Verdict) -> String {
     let _ = write!(
         words,
         "On accuracy with bounds that do not bind, we {} the paper{}. ",
-        if agree_accuracy { "agree with" } else { "disagree with" },
+        if agree_accuracy {
+            "agree with"
+        } else {
+            "disagree with"
+        },
         if agree_accuracy {
             ""
         } else {
@@ -298,7 +314,11 @@ pub fn conclusions(table_1: &Verdict, widened: &Verdict) -> String {
     let _ = write!(
         words,
         "On robustness with bounds that do not bind, we {} the paper.",
-        if agree_robust { "agree with" } else { "disagree with" }
+        if agree_robust {
+            "agree with"
+        } else {
+            "disagree with"
+        }
     );
     let _ = writeln!(s, "\n{paper} {words}\n");
     s

@@ -42,7 +42,10 @@ pub fn settings() -> Vec<(String, Acceptance)> {
     }
     for margin in [0.01, 0.02, 0.03] {
         all.push((
-            format!("full extension >= {:.0} ms before heel contact", margin * 1e3),
+            format!(
+                "full extension >= {:.0} ms before heel contact",
+                margin * 1e3
+            ),
             Acceptance {
                 heel_contact_margin: margin,
                 ..base

@@ -14,7 +14,8 @@ pub struct Verdict {
     pub tracks_better: DamperKind,
     /// RMS errors, deg: (MR, hydraulic).
     pub rms_deg: (f64, f64),
-    /// The largest |RMS change| of either damper's error budget, deg.
+    /// The largest |re-fitted RMS change| of either damper's error budget,
+    /// deg.
     pub budget_deg: f64,
     /// Acceptable grid points under the default thresholds: (MR, hydraulic).
     pub acceptable: (usize, usize),
@@ -38,7 +39,7 @@ pub fn verdict(pair: &[Optimum], variations: &[Variation], columns: (usize, usiz
     let rms_deg = (rms(mr), rms(hy));
     let budget_deg = pair
         .iter()
-        .flat_map(|o| o.budget.effects.iter().map(|e| e.rms_change_deg.abs()))
+        .flat_map(|o| o.budget.effects.iter().map(|e| e.refit_change_deg.abs()))
         .fold(0.0, f64::max);
     let default = &variations[0];
     let acceptable = (default.counts[columns.0], default.counts[columns.1]);

@@ -32,7 +32,10 @@ fn table(name: &str) -> HashMap<String, Vec<f64>> {
     let mut columns: HashMap<String, Vec<f64>> = HashMap::new();
     for line in lines {
         for (h, v) in header.iter().zip(line.split(',')) {
-            columns.entry(h.clone()).or_default().push(v.parse().unwrap());
+            columns
+                .entry(h.clone())
+                .or_default()
+                .push(v.parse().unwrap());
         }
     }
     columns

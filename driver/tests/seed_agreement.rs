@@ -45,7 +45,10 @@ fn both_dampers_agree_across_seeds_under_table_1_and_wide_bounds() {
     let wide = [(0.0, 2.0e4), (0.0, 0.416), (0.0, 2000.0)];
     for (kind, bounds) in [
         (DamperKind::Mr, DamperKind::Mr.table_1_bounds()),
-        (DamperKind::Hydraulic, DamperKind::Hydraulic.table_1_bounds()),
+        (
+            DamperKind::Hydraulic,
+            DamperKind::Hydraulic.table_1_bounds(),
+        ),
         (DamperKind::Hydraulic, wide),
     ] {
         let a = check(kind, bounds, 60);

@@ -36,7 +36,11 @@ fn the_report_says_what_the_json_holds() {
             "0.9:1.0:0.1",
         ],
     );
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let summary: Value = serde_json::from_slice(&run.stdout).unwrap();
     let md = std::fs::read_to_string(&report).unwrap();
     let file = FitFile::read(&out.join("fit.json")).unwrap();
@@ -64,7 +68,11 @@ fn the_report_says_what_the_json_holds() {
         assert_eq!(searches, 3 * optima.len(), "{kind:?}");
     }
     // Widened optima sit on physical limits only.
-    for f in file.fits.iter().filter(|f| f.bounds_set == BoundsSet::Widened) {
+    for f in file
+        .fits
+        .iter()
+        .filter(|f| f.bounds_set == BoundsSet::Widened)
+    {
         if f.role != Role::Optimum {
             continue;
         }
@@ -76,7 +84,10 @@ fn the_report_says_what_the_json_holds() {
             let [lo, hi] = f.bounds[i];
             let at_limit = ((value - lo).abs() < 1e-3 * (hi - lo) && lo == limits[i].0)
                 || ((value - hi).abs() < 1e-3 * (hi - lo) && hi == limits[i].1);
-            assert!(at_limit, "{name} = {value} on a non-physical bound {lo}:{hi}");
+            assert!(
+                at_limit,
+                "{name} = {value} on a non-physical bound {lo}:{hi}"
+            );
         }
     }
     // The conclusions' figures are the summary's.
@@ -96,7 +107,10 @@ fn the_report_says_what_the_json_holds() {
     // Table 3 rows carry the optima's RMS from fit.json.
     for f in file.fits.iter().filter(|f| f.role == Role::Optimum) {
         let rms = f.metrics.as_ref().unwrap().rms_error_deg;
-        assert!(md.contains(&format!("| {rms:.3} |")), "RMS {rms:.3} not in the report");
+        assert!(
+            md.contains(&format!("| {rms:.3} |")),
+            "RMS {rms:.3} not in the report"
+        );
     }
     // Each optimum's summary matches its fit.json record.
     for o in summary["table_1"].as_array().unwrap() {

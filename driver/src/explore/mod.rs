@@ -26,8 +26,8 @@ use std::time::Instant;
 use serde_json::{json, Value};
 use swingknee_model::ForceConvention;
 
-use crate::context::{previous_fits, Context};
 use crate::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use crate::context::{previous_fits, Context};
 use crate::report;
 use crate::robustness::Acceptance;
 use crate::study::STEP;
