@@ -5,7 +5,13 @@
 //! elsewhere. It owns the FMU import (`fmu`, on the `fmi` crate), parallel
 //! evaluation (`evaluator`, rayon with one instance per thread), differential
 //! evolution (`de`), the fit, evaluate and robustness studies, the plots
-//! (`plots`, plotters) and the reports. The physics stays in
+//! (`plots`, plotters) and the reports. The study's evidence has one module
+//! per job: `widen` (bounds that do not bind), `agreement` (multi-seed
+//! fits), `identifiability` (profiles, correlation, RMS map), `budget` with
+//! `reference` and `natural_spline` (the error budget), `thresholds` (how
+//! the robustness verdict moves with its thresholds), `verdict`, `analysis`
+//! (runs them all), `sections` and `markdown` (render), `record` (the typed
+//! `fit.json`), `context` (what the subcommands share). The physics stays in
 //! `swingknee-model`, of which the driver only uses the pure metric code and
 //! the gait data.
 
