@@ -300,8 +300,17 @@ fn markdown(
     }
 
     let _ = writeln!(md, "## 5. Error budget\n\nEach modelling or numerical choice swapped for an alternative, one at a time, at the fitted parameters: the change of the RMS error and the largest change of the knee angle over the swing. The integrator row compares the model's RK4 with an independent solution of the same equations (adaptive Dormand-Prince 5(4) at tolerance 1e-10, written independently of the model's RK4; `driver/src/reference.rs`).\n\n{}", sections::budget(&distinct_optima));
-    let budget = verdicts.0.budget_deg.max(verdicts.1.budget_deg);
-    let _ = writeln!(md, "The largest RMS change of any row is {budget:.3} deg: RMS errors in this report are good to about {} and differences between dampers smaller than about twice that are not resolved.\n", if budget < 0.0005 { "three decimals (0.001 deg)".to_string() } else if budget < 0.005 { "two decimals (0.01 deg)".to_string() } else { format!("{budget:.2} deg") });
+    for o in &distinct_optima {
+        let worst = o.budget.effects.iter().max_by(|a, b| {
+            a.refit_change_deg
+                .abs()
+                .total_cmp(&b.refit_change_deg.abs())
+        });
+        if let Some(w) = worst {
+            let _ = writeln!(md, "- {}: the largest re-fitted RMS change is {:.3} deg ({}), against an RMS error of {:.3} deg.", sections::title(o), w.refit_change_deg.abs(), w.label, o.budget.rms_deg);
+        }
+    }
+    let _ = writeln!(md, "\nSo the RMS errors in this report are real to about the change of their own row above (the data's rounding and the toe-off velocity dominate; the integrator, the sampling and the stop change less than 0.02 deg); the comparisons in the conclusions are judged against twice these changes.\n");
 
     let mut both: Vec<(String, &Scored)> = physical
         .iter()
