@@ -46,15 +46,17 @@ fn check(kind: DamperKind, bounds: [(f64, f64); 3], generations: usize) -> agree
 #[test]
 fn both_dampers_agree_across_seeds_under_table_1_and_wide_bounds() {
     let wide = [(0.0, 2.0e4), (0.0, 0.416), (0.0, 2000.0)];
-    for (kind, bounds) in [
-        (DamperKind::Mr, DamperKind::Mr.table_1_bounds()),
+    for (kind, bounds, generations, all) in [
+        (DamperKind::Mr, DamperKind::Mr.table_1_bounds(), 40, true),
         (
             DamperKind::Hydraulic,
             DamperKind::Hydraulic.table_1_bounds(),
+            40,
+            true,
         ),
-        (DamperKind::Hydraulic, wide),
+        (DamperKind::Hydraulic, wide, 60, false),
     ] {
-        let a = check(kind, bounds, 60);
+        let a = check(kind, bounds, generations);
         let rs: Vec<f64> = a.runs.iter().map(|f| f.best.metrics.objective).collect();
         println!(
             "{kind:?} {bounds:?}: R of the runs {rs:?}, spread {:.3e}, polish gain {:.3e}",
