@@ -12,8 +12,8 @@ use serde_json::{json, Value};
 
 use super::limits::{limits, SCALE_LIMITS, WIDEN_LIMIT};
 use super::request::{bad, convention_name, parse_query, ApiError, SimulateRequest, Source};
-use crate::app::{previous_fits, Context};
 use crate::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use crate::context::{previous_fits, Context};
 use crate::report;
 use crate::robustness::Acceptance;
 use crate::study::STEP;
