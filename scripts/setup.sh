@@ -18,21 +18,27 @@ setup_say() { printf '== %s\n' "$*" >&2; }
 setup_apt_install() {
     local why="$1"
     shift
-    setup_say "installing $* with apt-get: $why (once per machine)"
     if [ "$(id -u)" != 0 ] || ! command -v apt-get >/dev/null 2>&1; then
         printf 'setup: missing Debian package(s) %s (%s); install with: sudo apt-get install %s\n' \
             "$*" "$why" "$*" >&2
         exit 1
     fi
+    setup_say "installing $* with apt-get: $why (once per machine)"
     if [ -z "${SETUP_APT_UPDATED:-}" ]; then
         apt-get update -qq >/dev/null
         SETUP_APT_UPDATED=1
     fi
-    if ! DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >/dev/null; then
+    # apt-get's own chatter (debconf notes) is kept for a failure only.
+    local log
+    log=$(mktemp)
+    if ! DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" >"$log" 2>&1; then
+        cat "$log" >&2
+        rm -f "$log"
         printf 'setup: apt-get could not install %s (%s); try: sudo apt-get install %s\n' \
             "$*" "$why" "$*" >&2
         exit 1
     fi
+    rm -f "$log"
 }
 
 # The Debian packages among "$@" that are not installed.
