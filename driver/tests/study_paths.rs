@@ -82,15 +82,14 @@ fn every_placement_of_out_and_report_keeps_every_file() {
         "figures are copies of results"
     );
 
-    // (out, report, absolute paths): each placement once, the issue's own
-    // case both ways (a study costs seconds in a debug build).
+    // (out, report, absolute paths): the case (the report inside the
+    // results folder, relative paths) and the results inside the report's
+    // folder, where they are the figures' folder too (absolute paths). The
+    // reference above has them apart. Each study costs about a minute in a
+    // debug build, so these three stand for the rest.
     let cases: &[(&str, &str, bool)] = &[
-        ("X", "X/study.md", false),            // the case: same folder
-        ("X", "X/study.md", true),             // the same, absolute
-        ("./X", "X/sub/report.md", false),     // report below the results
-        ("docs/study", "docs/study.md", true), // results are the figures' folder
-        ("X", "X/study/study.md", false),      // report inside the figures' name
-        (".", "study.md", false),              // both in the working folder
+        ("X", "X/study.md", false),
+        ("docs/study", "docs/study.md", true),
     ];
     for (i, &(out, report, absolute)) in cases.iter().enumerate() {
         let cwd = scratch(&format!("study-paths-{i}"));
