@@ -8,6 +8,8 @@
 //! the point is a local minimum too. Runs that disagree are reported, never
 //! hidden: the study prints [`Agreement::agrees`] beside every fit.
 
+use rayon::prelude::*;
+
 use crate::fit::Fit;
 use crate::DriverError;
 
@@ -44,15 +46,20 @@ pub struct Agreement {
     pub agrees: bool,
 }
 
-/// Runs `fit_with(seed, population)` for every item of `plan` and polishes
-/// the best with `polish`.
+/// Runs `fit_with(seed, population)` for every item of `plan`, several at
+/// once, and polishes the best with `polish`.
+///
+/// The runs are independent and each is deterministic in its seed, so
+/// running them side by side changes no result; it keeps the cores busy
+/// between one run's generations, which are too small (45 swings) to fill
+/// two cores on their own.
 pub fn check(
     plan: &[(u64, usize)],
-    mut fit_with: impl FnMut(u64, usize) -> Result<Fit, DriverError>,
+    fit_with: impl Fn(u64, usize) -> Result<Fit, DriverError> + Sync,
     polish: impl FnOnce(&Fit) -> Result<Fit, DriverError>,
 ) -> Result<Agreement, DriverError> {
     let runs = plan
-        .iter()
+        .par_iter()
         .map(|&(seed, population)| fit_with(seed, population))
         .collect::<Result<Vec<_>, _>>()?;
     let objective = |f: &Fit| f.best.metrics.objective;

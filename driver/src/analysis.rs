@@ -110,16 +110,14 @@ fn agree(
         .fit
         .population
         .unwrap_or(crate::de::DeConfig::for_dim(3).population);
-    let mut made = made.filter(|f| f.options.bounds == bounds);
+    let made = made.filter(|f| f.options.bounds == bounds);
     agreement::check(
         &agreement::plan(args.fit.seed, args.seeds as usize, population),
-        |seed, population| {
-            if let Some(f) =
-                made.take_if(|f| f.options.de.seed == seed && f.options.de.population == population)
-            {
-                return Ok(f);
+        |seed, population| match &made {
+            Some(f) if f.options.de.seed == seed && f.options.de.population == population => {
+                Ok(f.clone())
             }
-            context.fit_one(kind, bounds, &with_run(&args.fit, seed, population))
+            _ => context.fit_one(kind, bounds, &with_run(&args.fit, seed, population)),
         },
         |best| fit::polish(context.study, context.evaluator, best),
     )
@@ -234,13 +232,15 @@ fn damper(
 
 /// Runs the whole analysis.
 pub fn analyse(context: &Context, args: &StudyArgs) -> Result<Analysis, DriverError> {
-    let mut table_1 = Vec::new();
-    let mut widened = Vec::new();
-    for kind in [DamperKind::Mr, DamperKind::Hydraulic] {
-        let (t, w) = damper(context, args, kind)?;
-        table_1.push(t);
-        widened.push(w);
-    }
+    // The two dampers are independent: side by side, one's analysis fills
+    // the cores while the other's fits wait between generations.
+    let (mr, hydraulic) = rayon::join(
+        || damper(context, args, DamperKind::Mr),
+        || damper(context, args, DamperKind::Hydraulic),
+    );
+    let ((mr_table_1, mr_widened), (hydraulic_table_1, hydraulic_widened)) = (mr?, hydraulic?);
+    let table_1 = vec![mr_table_1, hydraulic_table_1];
+    let widened = vec![mr_widened, hydraulic_widened];
     let grids: Vec<&Grid> = table_1.iter().chain(&widened).map(|o| &o.grid).collect();
     let thresholds = thresholds::sensitivity(&grids);
     Ok(Analysis {

@@ -232,6 +232,15 @@ pub fn parse_events(text: &str) -> Result<Vec<(usize, usize)>, DriverError> {
         .collect()
 }
 
+/// Default `--tolerance`. Stopped there, the study's seeds agree in R to a
+/// few parts in 1e7 before the polish (out/fit.json), far inside the 1 %
+/// agreement test, at 70 to 175 generations instead of the 200 of every
+/// run without it; the polish takes the best point the rest of the way.
+/// Looser is coarser: at 1e-3 (scipy's default is 1e-2) a fit to Winter's
+/// swing stopped with R still 4e-5 (MR) to 3e-4 (hydraulic) above its
+/// minimum, relatively (`swingknee fit --seed 2 --tolerance 1e-3`).
+pub const DEFAULT_FIT_TOLERANCE: f64 = 1e-6;
+
 /// Options of the fit.
 #[derive(Debug, Clone, Args)]
 pub struct FitArgs {
@@ -250,6 +259,10 @@ pub struct FitArgs {
     /// Largest number of generations.
     #[arg(long, default_value_t = 200)]
     pub generations: usize,
+    /// Stop once the population's objective values agree to this relative
+    /// spread (std <= TOL * mean, scipy's rule); 0 runs every generation.
+    #[arg(long, default_value_t = DEFAULT_FIT_TOLERANCE)]
+    pub tolerance: f64,
     /// Largest number of swings to simulate (caps the generations).
     #[arg(long)]
     pub budget: Option<usize>,

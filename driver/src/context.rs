@@ -5,7 +5,9 @@
 
 use std::path::Path;
 
-use indicatif::{ProgressBar, ProgressStyle};
+use std::sync::OnceLock;
+
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use swingknee_model::ForceConvention;
 
 use crate::case::{DamperKind, DamperParams};
@@ -19,6 +21,13 @@ use crate::report::{self, Row};
 use crate::robustness::{self, Acceptance, Grid};
 use crate::study::{Scored, Study};
 use crate::{figures, DriverError};
+
+/// The terminal's progress bars: one set for the process, so that fits
+/// running side by side (`agreement::check`) each keep a line of their own.
+fn bars() -> &'static MultiProgress {
+    static BARS: OnceLock<MultiProgress> = OnceLock::new();
+    BARS.get_or_init(MultiProgress::new)
+}
 
 /// What the subcommands share.
 pub struct Context<'a> {
@@ -54,7 +63,13 @@ impl Context<'_> {
     ) -> Result<Fit, DriverError> {
         let mut de = DeConfig::for_dim(3);
         de.seed = args.seed;
-        de.tolerance = None;
+        if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+            return Err(DriverError::Usage(format!(
+                "--tolerance {} must be a finite number >= 0 (0 runs every generation)",
+                args.tolerance
+            )));
+        }
+        de.tolerance = (args.tolerance > 0.0).then_some(args.tolerance);
         if let Some(p) = args.population {
             de.population = p;
         }
@@ -90,7 +105,7 @@ impl Context<'_> {
         if self.json {
             return ProgressBar::hidden();
         }
-        let bar = ProgressBar::new(total);
+        let bar = bars().add(ProgressBar::new(total));
         bar.set_style(
             ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} swings {elapsed} {msg}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar())

@@ -2,6 +2,8 @@
 //! trajectory, the metric window and how swings are built and scored.
 
 use std::path::Path;
+
+use rayon::prelude::*;
 use std::sync::Arc;
 
 use swingknee_model::{
@@ -127,7 +129,7 @@ impl Study {
     ) -> Vec<Result<Scored, DriverError>> {
         let trajectories = runner.run_all(&cases);
         cases
-            .into_iter()
+            .into_par_iter()
             .zip(trajectories)
             .map(|(case, trajectory)| {
                 let trajectory = trajectory?;

@@ -195,6 +195,13 @@ fn bad_flags_are_refused_in_one_line() {
         "unknown parameter",
         &out,
     );
+    for tolerance in ["--tolerance=-1", "--tolerance=nan", "--tolerance=inf"] {
+        assert_one_line_failure(
+            &["--fmu", f, "--out", &o, "fit", tolerance],
+            "--tolerance",
+            &out,
+        );
+    }
     assert_one_line_failure(
         &["--fmu", f, "--out", &o, "fit", "--damper", "pneumatic"],
         "possible values",

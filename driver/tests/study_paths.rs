@@ -83,13 +83,15 @@ fn every_placement_of_out_and_report_keeps_every_file() {
     );
 
     // (out, report, absolute paths): the case (the report inside the
-    // results folder, relative paths) and the results inside the report's
-    // folder, where they are the figures' folder too (absolute paths). The
-    // reference above has them apart. Each study costs about a minute in a
-    // debug build, so these three stand for the rest.
+    // results folder, relative paths); the results inside the report's
+    // folder, where they are the figures' folder too (absolute paths); the
+    // report's folder below the results; both in the working folder. The
+    // reference above has them apart.
     let cases: &[(&str, &str, bool)] = &[
         ("X", "X/study.md", false),
         ("docs/study", "docs/study.md", true),
+        ("X", "X/study/study.md", false),
+        (".", "study.md", false),
     ];
     for (i, &(out, report, absolute)) in cases.iter().enumerate() {
         let cwd = scratch(&format!("study-paths-{i}"));
