@@ -162,6 +162,8 @@ pub fn robustness(
             value_label,
             marked: &marked,
             marked_label: "acceptable",
+            contours: &[],
+            marker: None,
         };
         plots::heatmap(&stem(out, &format!("robustness_{name}_{key}")), &map)
             .map_err(plot_error)?;
@@ -200,8 +202,8 @@ pub fn robustness(
 /// The profiles of an optimum, one panel per parameter (RMS error of the
 /// re-fitted swing against the profiled value, the limit of the
 /// identifiable range dashed), and its RMS map over the most correlated
-/// pair with the cells within the limit outlined: `profile_<key>` and
-/// `map_<key>`.
+/// pair with the contour of the limit and the optimum marked:
+/// `profile_<key>` and `map_<key>`.
 pub fn identifiability(
     out: &mut Output,
     key: &str,
@@ -255,21 +257,21 @@ pub fn identifiability(
     plots::stacked_line_plots(&stem(out, &format!("profile_{key}")), &title, &panels)
         .map_err(plot_error)?;
     let m = &id.map;
-    let marked: Vec<Vec<bool>> = m
-        .rms_deg
-        .iter()
-        .map(|row| row.iter().map(|v| v.is_some_and(|v| v <= limit)).collect())
-        .collect();
     let (x_label, y_label) = (
         format!("{} ({})", names[m.pair.0], units[m.pair.0]),
         format!("{} ({})", names[m.pair.1], units[m.pair.1]),
     );
     let title = format!(
-        "{} damper: RMS error over {} and {} (third parameter at the optimum)",
+        "{} damper: RMS error over {} and {}",
         kind.label(),
         names[m.pair.0],
         names[m.pair.1]
     );
+    let value_label = format!(
+        "RMS error (deg), {} at the optimum",
+        names[3 - m.pair.0 - m.pair.1]
+    );
+    let contour = format!("optimum + {RMS_MARGIN_DEG} deg");
     let map = Heatmap {
         title: &title,
         x_label: &x_label,
@@ -277,9 +279,11 @@ pub fn identifiability(
         x: &m.x,
         y: &m.y,
         values: &m.rms_deg,
-        value_label: "RMS error (deg)",
-        marked: &marked,
-        marked_label: "within 0.1 deg of the optimum",
+        value_label: &value_label,
+        marked: &[],
+        marked_label: "",
+        contours: &[(limit, &contour)],
+        marker: Some((m.optimum, "optimum")),
     };
     plots::heatmap(&stem(out, &format!("map_{key}")), &map).map_err(plot_error)?;
     Ok(())

@@ -25,6 +25,14 @@ const PROFILE_EVALUATIONS: usize = 60;
 /// Finite-difference step of the Hessian, as a fraction of each range.
 const HESSIAN_STEP: f64 = 0.01;
 
+/// Grid points per side of the map: fine enough for its contours to be
+/// smooth, 1,681 swings (under a second on 2 cores).
+pub const MAP_POINTS: usize = 41;
+
+/// Half-width of the map around the optimum, in half-widths of the
+/// quadratic model's +[`RMS_MARGIN_DEG`] region.
+pub const MAP_SPAN: f64 = 3.0;
+
 /// The objective R (rad^2 s) and RMS error (deg) of each parameter vector;
 /// `None` where the swing failed.
 pub type Score<'a> = &'a dyn Fn(&[[f64; 3]]) -> Vec<Option<(f64, f64)>>;
@@ -60,12 +68,14 @@ pub struct Profile {
 pub struct Map {
     /// The two parameters (indices in name order): x, y.
     pub pair: (usize, usize),
-    /// Their values, SI.
+    /// Grid values of the first parameter of the pair (columns), SI.
     pub x: Vec<f64>,
-    /// ...
+    /// Grid values of the second (rows), SI.
     pub y: Vec<f64>,
     /// RMS, deg, `rms[row (y)][column (x)]`.
     pub rms_deg: Vec<Vec<Option<f64>>>,
+    /// The optimum's values of the pair, SI.
+    pub optimum: (f64, f64),
 }
 
 /// Everything about one optimum.
@@ -192,14 +202,26 @@ pub fn profile(
     }
 }
 
-/// The correlation matrix from the Hessian of R at `optimum` (coordinates
-/// scaled to the bounds; a stencil that would leave the bounds is moved
-/// inside by one step), or `None` when it is not positive definite.
-pub fn correlation(
-    score: Score,
-    bounds: &[(f64, f64); 3],
-    optimum: [f64; 3],
-) -> Option<[[f64; 3]; 3]> {
+/// The correlation matrix from a Hessian of R, or `None` when the Hessian
+/// is not positive definite.
+pub fn correlation(hess: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let cov = invert(*hess)?;
+    if (0..3).any(|i| cov[i][i].is_nan() || cov[i][i] <= 0.0) {
+        return None;
+    }
+    let mut corr = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            corr[i][j] = cov[i][j] / (cov[i][i] * cov[j][j]).sqrt();
+        }
+    }
+    Some(corr)
+}
+
+/// The Hessian of R at `optimum` by central differences, rad^2 s, in
+/// coordinates scaled to the bounds (each parameter's range is 1); a
+/// stencil that would leave the bounds is moved inside by one step.
+pub fn hessian(score: Score, bounds: &[(f64, f64); 3], optimum: [f64; 3]) -> [[f64; 3]; 3] {
     let h = HESSIAN_STEP;
     let width: Vec<f64> = bounds.iter().map(|(lo, hi)| hi - lo).collect();
     let mut centre = [0.0; 3];
@@ -257,17 +279,7 @@ pub fn correlation(
             hess[j][i] = v;
         }
     }
-    let cov = invert(hess)?;
-    if (0..3).any(|i| cov[i][i].is_nan() || cov[i][i] <= 0.0) {
-        return None;
-    }
-    let mut corr = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            corr[i][j] = cov[i][j] / (cov[i][i] * cov[j][j]).sqrt();
-        }
-    }
-    Some(corr)
+    hess
 }
 
 /// The inverse of a symmetric positive-definite 3x3 matrix (Cholesky would
@@ -313,22 +325,66 @@ pub fn most_correlated(correlation: Option<&[[f64; 3]; 3]>) -> (usize, usize) {
         .unwrap_or((0, 1))
 }
 
-/// RMS over an `n` x `n` grid of `pair`, each spanning its profile's range
-/// widened by half on each side (within the bounds).
+/// Half-widths, in scaled coordinates, of the box around the region of the
+/// `pair` plane (third parameter fixed) where R rises by at most `rise`,
+/// from the quadratic model `R - R* = d' H d / 2`: the region is the ellipse
+/// `d' H2 d <= 2 rise`, whose half-width along axis k is
+/// `sqrt(2 rise (H2^-1)_kk)`. `None` unless the 2x2 block is positive
+/// definite.
+fn ellipse_half_widths(hess: &[[f64; 3]; 3], pair: (usize, usize), rise: f64) -> Option<[f64; 2]> {
+    let (a, b, c) = (
+        hess[pair.0][pair.0],
+        hess[pair.0][pair.1],
+        hess[pair.1][pair.1],
+    );
+    let det = a * c - b * b;
+    if !(a > 0.0 && det > 0.0 && rise > 0.0) {
+        return None;
+    }
+    let half = [(2.0 * rise * c / det).sqrt(), (2.0 * rise * a / det).sqrt()];
+    half.iter()
+        .all(|h| h.is_finite() && *h > 0.0)
+        .then_some(half)
+}
+
+/// RMS over an `n` x `n` grid of `pair`, the third parameter at the
+/// optimum. The grid spans [`MAP_SPAN`] times the box of the quadratic
+/// model's +[`RMS_MARGIN_DEG`] region on each side of the optimum (within
+/// the bounds), so the contour of that margin is resolved in the middle of
+/// the map however narrow the valley; without a definite Hessian block, it
+/// spans each profile's range widened by half on each side.
 pub fn map(
     score: Score,
     bounds: &[(f64, f64); 3],
     optimum: [f64; 3],
+    hess: &[[f64; 3]; 3],
     profiles: &[Profile],
     pair: (usize, usize),
     n: usize,
 ) -> Map {
-    let span = |i: usize| {
-        let (a, b) = profiles[i].range;
-        let pad = 0.5 * (b - a).max(1e-3 * (bounds[i].1 - bounds[i].0));
-        linspace((a - pad).max(bounds[i].0), (b + pad).min(bounds[i].1), n)
+    // R is the integral of the squared error over the window, so it scales
+    // as RMS^2: the margin on RMS is a rise of R by the factor below.
+    let centre = score(&[optimum])[0];
+    let rise = centre.map_or(f64::NAN, |(r, rms)| {
+        r * (((rms + RMS_MARGIN_DEG) / rms).powi(2) - 1.0)
+    });
+    let quadratic = ellipse_half_widths(hess, pair, rise);
+    let span = |i: usize, k: usize| {
+        let (lo, hi) = bounds[i];
+        let (a, b) = match quadratic {
+            Some(half) => {
+                let d = MAP_SPAN * half[k] * (hi - lo);
+                (optimum[i] - d, optimum[i] + d)
+            }
+            None => {
+                let (a, b) = profiles[i].range;
+                let pad = 0.5 * (b - a).max(1e-3 * (hi - lo));
+                (a - pad, b + pad)
+            }
+        };
+        linspace(a.max(lo), b.min(hi), n)
     };
-    let (x, y) = (span(pair.0), span(pair.1));
+    let (x, y) = (span(pair.0, 0), span(pair.1, 1));
     let mut points = Vec::with_capacity(n * n);
     for &vy in &y {
         for &vx in &x {
@@ -348,11 +404,12 @@ pub fn map(
         x,
         y,
         rms_deg,
+        optimum: (optimum[pair.0], optimum[pair.1]),
     }
 }
 
-/// Profiles (`points` values each), correlation and map (`points` square)
-/// around `optimum`.
+/// Profiles (`points` values each), correlation and map ([`MAP_POINTS`]
+/// square) around `optimum`.
 pub fn analyse(
     score: Score,
     bounds: &[(f64, f64); 3],
@@ -363,9 +420,10 @@ pub fn analyse(
     let profiles: Vec<Profile> = (0..3)
         .map(|i| profile(score, bounds, optimum, rms_deg, i, points))
         .collect();
-    let correlation = correlation(score, bounds, optimum);
+    let hess = hessian(score, bounds, optimum);
+    let correlation = correlation(&hess);
     let pair = most_correlated(correlation.as_ref());
-    let map = map(score, bounds, optimum, &profiles, pair, points);
+    let map = map(score, bounds, optimum, &hess, &profiles, pair, MAP_POINTS);
     Identifiability {
         rms_deg,
         profiles,
@@ -407,6 +465,29 @@ mod tests {
     }
 
     #[test]
+    fn the_map_window_is_the_box_of_the_quadratic_region() {
+        // The region d' H2 d <= 2 rise, traced ray by ray: along a unit
+        // direction u it reaches t = sqrt(2 rise / u' H2 u).
+        let hess = [[2.0, 1.6, 0.3], [1.6, 2.0, 0.0], [0.3, 0.0, 5.0]];
+        let rise = 0.02;
+        let half = ellipse_half_widths(&hess, (0, 1), rise).unwrap();
+        let (mut max_x, mut max_y) = (0.0f64, 0.0f64);
+        for k in 0..36_000 {
+            let (s, c) = (k as f64 * std::f64::consts::TAU / 36_000.0).sin_cos();
+            let q = hess[0][0] * c * c + 2.0 * hess[0][1] * c * s + hess[1][1] * s * s;
+            let t = (2.0 * rise / q).sqrt();
+            max_x = max_x.max(t * c);
+            max_y = max_y.max(t * s);
+        }
+        assert!((half[0] - max_x).abs() < 1e-6 * max_x, "{half:?} {max_x}");
+        assert!((half[1] - max_y).abs() < 1e-6 * max_y, "{half:?} {max_y}");
+        // An indefinite block, or no rise, gives no window.
+        let saddle = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert!(ellipse_half_widths(&saddle, (0, 1), rise).is_none());
+        assert!(ellipse_half_widths(&hess, (0, 1), 0.0).is_none());
+    }
+
+    #[test]
     fn correlation_of_a_definite_bowl() {
         let score = |points: &[[f64; 3]]| -> Vec<Option<(f64, f64)>> {
             points
@@ -418,7 +499,7 @@ mod tests {
                 })
                 .collect()
         };
-        let c = correlation(&score, &[(0.0, 1.0); 3], [0.5; 3]).unwrap();
+        let c = correlation(&hessian(&score, &[(0.0, 1.0); 3], [0.5; 3])).unwrap();
         // Covariance of [[1, .8], [.8, 1]]^-1: correlation -0.8.
         assert!((c[0][1] + 0.8).abs() < 1e-6, "{c:?}");
         assert!(c[0][2].abs() < 1e-6);

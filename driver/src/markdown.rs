@@ -294,7 +294,7 @@ fn markdown(
         context.table_3(&rows)
     );
 
-    let _ = writeln!(md, "## 4. Identifiability\n\nAround each optimum, each parameter in turn is held at {} values across its bounds while the other two are re-fitted (its profile); the range where the re-fitted RMS error stays within {} deg of the optimum's is what the data allow. The map shows RMS over the two most correlated parameters (from the Hessian of R), the third at the optimum, with the cells within 0.1 deg outlined.\n", optima[0].identifiability.profiles[0].points.len().saturating_sub(1), crate::identifiability::RMS_MARGIN_DEG);
+    let _ = writeln!(md, "## 4. Identifiability\n\nAround each optimum, each parameter in turn is held at {} values across its bounds while the other two are re-fitted (its profile); the range where the re-fitted RMS error stays within {} deg of the optimum's is what the data allow. The map shows RMS over the two most correlated parameters (from the Hessian of R) on a {n} x {n} grid, the third at the optimum, with the contour of the optimum's RMS + {m} deg and the optimum marked; the grid spans {s} times the extent of that region predicted by the Hessian, so a contour that meets the map's edge there is cut by the window (or by a bound), not closed.\n", optima[0].identifiability.profiles[0].points.len().saturating_sub(1), crate::identifiability::RMS_MARGIN_DEG, n = crate::identifiability::MAP_POINTS, m = crate::identifiability::RMS_MARGIN_DEG, s = crate::identifiability::MAP_SPAN);
     for o in &distinct_optima {
         md.push_str(&sections::identifiability(o, "study"));
     }

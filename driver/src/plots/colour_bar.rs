@@ -1,5 +1,6 @@
 //! The column right of a heatmap: the viridis colour bar with its ticks and
-//! label, and the legend for grey and outlined cells.
+//! label, and the legend for grey and outlined cells, contours and the
+//! marked point.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -10,6 +11,19 @@ use super::heatmap::{draw_outline, HeatFigure};
 use super::render::{err, DrawResult};
 use super::text::{fit_text, font, text_width};
 use super::{AXIS_DESC_PX, LEGEND_PX, MISSING_COLOUR, TICK_PX, WIDTH};
+
+/// How a legend entry is drawn.
+#[derive(Clone, Copy)]
+enum Swatch {
+    /// A grey cell.
+    Missing,
+    /// An outlined cell.
+    Outline,
+    /// A contour line.
+    Line,
+    /// The marked point.
+    Marker,
+}
 
 const BAR_LEFT: i32 = 20;
 const BAR_W: i32 = 36;
@@ -23,13 +37,19 @@ impl HeatFigure<'_, '_> {
         (ticks, fmt)
     }
 
-    fn legend_entries(&self) -> Vec<&str> {
+    fn legend_entries(&self) -> Vec<(Swatch, &str)> {
         let mut entries = Vec::new();
         if self.grid.any_missing {
-            entries.push("not computed");
+            entries.push((Swatch::Missing, "not computed"));
         }
         if self.grid.any_marked {
-            entries.push(self.map.marked_label);
+            entries.push((Swatch::Outline, self.map.marked_label));
+        }
+        for &(_, label) in self.map.contours {
+            entries.push((Swatch::Line, label));
+        }
+        if let Some((_, label)) = self.map.marker {
+            entries.push((Swatch::Marker, label));
         }
         entries
     }
@@ -50,7 +70,7 @@ impl HeatFigure<'_, '_> {
         let legend = self
             .legend_entries()
             .iter()
-            .map(|t| (BAR_LEFT + SWATCH_W + 10) as u32 + text_width(root, t, LEGEND_PX) + 16)
+            .map(|(_, t)| (BAR_LEFT + SWATCH_W + 10) as u32 + text_width(root, t, LEGEND_PX) + 16)
             .max()
             .unwrap_or(0);
         bar.max(legend).min(WIDTH / 3)
@@ -133,24 +153,46 @@ impl HeatFigure<'_, '_> {
         .map_err(err)
     }
 
-    /// Swatches for grey and outlined cells, the first centred at `y`.
+    /// Swatches for grey and outlined cells, contour lines and the marked
+    /// point, the first centred at `y`.
     fn draw_cell_legend<DB: DrawingBackend>(
         &self,
         side: &DrawingArea<DB, Shift>,
-        entries: &[&str],
+        entries: &[(Swatch, &str)],
         mut y: i32,
     ) -> DrawResult {
         let (side_w, _) = side.dim_in_pixel();
         let text_max = side_w.saturating_sub((BAR_LEFT + SWATCH_W + 10 + 8) as u32);
-        for (i, entry) in entries.iter().enumerate() {
+        for (swatch, entry) in entries {
             let (a, b) = ((BAR_LEFT, y - 12), (BAR_LEFT + SWATCH_W, y + 12));
-            if self.grid.any_missing && i == 0 {
-                side.draw(&Rectangle::new([a, b], MISSING_COLOUR.filled()))
-                    .map_err(err)?;
-            } else {
-                let fill = ViridisRGB::get_color(0.5f64).filled();
-                side.draw(&Rectangle::new([a, b], fill)).map_err(err)?;
-                draw_outline(side, a, b)?;
+            let fill = ViridisRGB::get_color(0.5f64).filled();
+            match swatch {
+                Swatch::Missing => {
+                    side.draw(&Rectangle::new([a, b], MISSING_COLOUR.filled()))
+                        .map_err(err)?;
+                }
+                Swatch::Outline => {
+                    side.draw(&Rectangle::new([a, b], fill)).map_err(err)?;
+                    draw_outline(side, a, b)?;
+                }
+                Swatch::Line => {
+                    side.draw(&Rectangle::new([a, b], fill)).map_err(err)?;
+                    for (width, colour) in [(6, BLACK), (2, WHITE)] {
+                        side.draw(&PathElement::new(
+                            vec![(a.0 + 2, y), (b.0 - 2, y)],
+                            colour.stroke_width(width),
+                        ))
+                        .map_err(err)?;
+                    }
+                }
+                Swatch::Marker => {
+                    side.draw(&Rectangle::new([a, b], fill)).map_err(err)?;
+                    let centre = ((a.0 + b.0) / 2, y);
+                    for (radius, colour) in [(10, BLACK), (6, WHITE)] {
+                        side.draw(&Circle::new(centre, radius, colour.filled()))
+                            .map_err(err)?;
+                    }
+                }
             }
             let label = fit_text(side, entry, LEGEND_PX, text_max);
             side.draw(&Text::new(

@@ -1,5 +1,5 @@
-//! The heatmap figure: axes, coloured cells, cell values and outlines of
-//! marked cells.
+//! The heatmap figure: axes, coloured cells, cell values, outlines of
+//! marked cells, contour lines and a marked point.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -8,6 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::axes::{
     format_sig, key_points, y_area_width, TickFormat, MARGIN_LEFT, X_TICKS, Y_TICKS,
 };
+use super::contour;
 use super::heat_grid::{min_max, HeatGrid};
 use super::render::{err, DrawResult, Figure};
 use super::text::{bold_font, font, text_width, title_strip};
@@ -184,6 +185,28 @@ impl Figure for HeatFigure<'_, '_> {
                 let (ax, bx) = (px_x[c], px_x[c + 1]);
                 let (ay, by) = (px_y[r], px_y[r + 1]);
                 draw_outline(root, (ax.min(bx), ay.min(by)), (ax.max(bx), ay.max(by)))?;
+            }
+        }
+
+        // Contours: a white line cased in black, visible on every viridis
+        // colour; the marker: a white disc ringed in black.
+        for &(level, _) in map.contours {
+            for ring in contour::lines(map, level) {
+                for (width, colour) in [(6, BLACK), (2, WHITE)] {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            ring.clone(),
+                            colour.stroke_width(width),
+                        )))
+                        .map_err(err)?;
+                }
+            }
+        }
+        if let Some((at, _)) = map.marker {
+            for (radius, colour) in [(10, BLACK), (6, WHITE)] {
+                chart
+                    .draw_series(std::iter::once(Circle::new(at, radius, colour.filled())))
+                    .map_err(err)?;
             }
         }
 

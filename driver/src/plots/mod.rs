@@ -12,6 +12,7 @@
 
 mod axes;
 mod colour_bar;
+mod contour;
 mod heat_grid;
 mod heatmap;
 mod labels;
@@ -256,6 +257,11 @@ pub struct Heatmap<'a> {
     pub marked: &'a [Vec<bool>],
     /// Legend text for outlined cells, e.g. `"acceptable"`.
     pub marked_label: &'a str,
+    /// Contour lines drawn over the cells, each around the region at or
+    /// below its level: (level, legend text). Empty: none.
+    pub contours: &'a [(f64, &'a str)],
+    /// A point to mark, in data coordinates, and its legend text.
+    pub marker: Option<((f64, f64), &'a str)>,
 }
 
 /// Writes `<stem>.png` (1200x800) and `<stem>.svg` with one line plot and

@@ -220,6 +220,8 @@ fn heatmap_writes_png_and_svg() {
         value_label: "RMS error (deg)",
         marked: &marked,
         marked_label: "acceptable",
+        contours: &[(values[0][0].unwrap_or(1.0), "level of cell (0, 0)")],
+        marker: Some(((x[0], y[0]), "the first cell")),
     };
     let [png, svg] = heatmap(&dir.join("heat"), &map).expect("heatmap");
     assert_eq!(png_size(&png), (WIDTH, HEIGHT));
@@ -230,6 +232,8 @@ fn heatmap_writes_png_and_svg() {
         "acceptable",
         "not computed",
         "frequency scale (-)",
+        "level of cell (0, 0)",
+        "the first cell",
     ] {
         assert!(text.contains(needle), "SVG lacks {needle:?}");
     }
@@ -348,6 +352,8 @@ fn degenerate_inputs_do_not_panic() {
         value_label: "v",
         marked: &[],
         marked_label: "m",
+        contours: &[],
+        marker: None,
     };
     heatmap(&dir.join("none"), &base).expect("all-None heatmap");
     let one = vec![vec![Some(4.0)]];
@@ -372,6 +378,27 @@ fn degenerate_inputs_do_not_panic() {
         },
     )
     .expect("constant");
+    // Contours at, below and above a constant, and on a single cell, draw
+    // nothing or the grid's edge, never fail.
+    for level in [2.0, 3.0, 4.0, f64::NAN] {
+        for (x, y, values) in [
+            (&[1.0, 2.0, 3.0][..], &[2.0, 1.0][..], &constant),
+            (&[0.0][..], &[7.0][..], &one),
+        ] {
+            heatmap(
+                &dir.join("contours"),
+                &Heatmap {
+                    x,
+                    y,
+                    values,
+                    contours: &[(level, "c")],
+                    marker: Some(((x[0], y[0]), "p")),
+                    ..base
+                },
+            )
+            .expect("contours of a constant");
+        }
+    }
     let short_row = vec![vec![Some(1.0); 3], vec![Some(1.0); 2]];
     assert!(matches!(
         heatmap(
