@@ -5,10 +5,10 @@
 use crate::case::DamperKind;
 use crate::identifiability::{Identifiability, RMS_MARGIN_DEG};
 use crate::output::Output;
-use crate::plots::{self, Heatmap, LinePlot, LineStyle, Series};
 use crate::robustness::Grid;
 use crate::study::{Scored, Study, STEP};
 use crate::DriverError;
+use swingknee_plots::{self as plots, Heatmap, LinePlot, LineStyle, Series};
 
 /// Registers `<name>.png` and `<name>.svg` in `out` and returns the stem.
 fn stem(out: &mut Output, name: &str) -> std::path::PathBuf {

@@ -12,9 +12,9 @@ use swingknee_model::GaitTable;
 
 use crate::cli::{GaitFlags, SwingChoice};
 use crate::output::Output;
-use crate::plots::{self, LinePlot, LineStyle, Series};
 use crate::study::Study;
 use crate::DriverError;
+use swingknee_plots::{self as plots, LinePlot, LineStyle, Series};
 
 /// A swing that starts or ends within this many seconds of the record's
 /// ends is flagged: the filter and the one-sided differences there make its

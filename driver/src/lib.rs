@@ -4,8 +4,8 @@
 //! SwingKnee FMU, so that what is optimised is exactly what users import
 //! elsewhere. It owns the FMU import (`fmu`, on the `fmi` crate), parallel
 //! evaluation (`evaluator`, rayon with one instance per thread), differential
-//! evolution (`de`), the fit, evaluate and robustness studies, the plots
-//! (`plots`, plotters) and the reports. The study's evidence has one module
+//! evolution (`de`), the fit, evaluate and robustness studies, the figures
+//! (`figures`, drawn by the swingknee-plots crate) and the reports. The study's evidence has one module
 //! per job: `widen` (bounds that do not bind), `agreement` (multi-seed
 //! fits), `identifiability` (profiles, correlation, RMS map), `budget` with
 //! `reference` and `natural_spline` (the error budget), `thresholds` (how
@@ -34,7 +34,6 @@ pub mod identifiability;
 pub mod markdown;
 pub mod natural_spline;
 pub mod output;
-pub mod plots;
 pub mod record;
 pub mod reference;
 pub mod report;

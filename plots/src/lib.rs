@@ -1,5 +1,7 @@
-//! Result plots for the driver: line plots, stacked line plots sharing an x
-//! axis, and heatmaps with a colour bar.
+//! The figures of the SwingKnee study: line plots, stacked line plots
+//! sharing an x axis, and heatmaps with a colour bar, outlined cells and
+//! contour lines. A crate of its own because nothing in it knows about
+//! knees: the driver turns results into these plain descriptions.
 //!
 //! Every plot is written twice, as `<stem>.png` and `<stem>.svg`, and the two
 //! paths are returned. Text is rendered with the DejaVu Sans font embedded by
