@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::line::finite_runs;
+use super::polyline::finite_runs;
 use super::render::{err, Chart, DrawResult};
 use super::text::font;
 use super::{LinePlot, Series, Stroke, REF_COLOUR, REF_LABEL_PX};

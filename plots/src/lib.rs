@@ -20,6 +20,7 @@ mod heatmap;
 mod labels;
 mod legend;
 mod line;
+mod polyline;
 mod render;
 #[cfg(test)]
 mod tests;

@@ -7,6 +7,7 @@ use plotters::prelude::*;
 use super::axes::{key_points, y_area_width, Bounds, TickFormat, MARGIN_LEFT, X_TICKS, Y_TICKS};
 use super::labels::draw_reference_labels;
 use super::legend::{draw_legend, legend_height, legend_layout, series_style};
+use super::polyline::finite_runs;
 use super::render::{err, Chart, DrawResult, Figure};
 use super::text::{bold_font, font, title_strip};
 use super::{
@@ -15,23 +16,6 @@ use super::{
 };
 
 const MARGIN_RIGHT: u32 = 30;
-
-/// Splits a polyline at non-finite points.
-pub(super) fn finite_runs(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
-    let mut runs = Vec::new();
-    let mut current = Vec::new();
-    for &(x, y) in points {
-        if x.is_finite() && y.is_finite() {
-            current.push((x, y));
-        } else if !current.is_empty() {
-            runs.push(std::mem::take(&mut current));
-        }
-    }
-    if !current.is_empty() {
-        runs.push(current);
-    }
-    runs
-}
 
 fn plot_bounds(plot: &LinePlot) -> (Bounds, Bounds) {
     let mut xb = Bounds::default();
