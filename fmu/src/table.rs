@@ -8,8 +8,8 @@
 //! every model in `models`).
 
 use swingknee_xml::{
-    BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec,
-    Variability, VariableKind, VariableSpec,
+    str_eq, BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec,
+    UnitSpec, Variability, VariableKind, VariableSpec,
 };
 
 /// Log categories of both models (FMI 2.0's recommended names plus
@@ -89,22 +89,6 @@ const fn co_simulation(abilities: Abilities) -> CoSimulationCapabilities {
         can_serialize_fmu_state: true,
         provides_directional_derivative: false,
     }
-}
-
-/// `a == b`, usable in `const` code.
-pub const fn str_eq(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
 }
 
 /// A Real variable: one table row per call keeps the tables readable (the

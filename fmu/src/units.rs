@@ -1,7 +1,7 @@
 //! The units the models' tables use: SI, angles in rad with deg display
 //! units. Each model lists those it uses in its modelDescription.xml.
 
-use swingknee_xml::{BaseUnitExponents, DisplayUnitSpec, UnitSpec};
+use swingknee_xml::{str_eq, BaseUnitExponents, DisplayUnitSpec, UnitSpec};
 
 const fn rad_base(rad: i32, s: i32) -> BaseUnitExponents {
     BaseUnitExponents {
@@ -77,7 +77,7 @@ pub const fn display_unit(unit: &str) -> Option<&'static str> {
     let units = [RAD, RAD_PER_S, RAD_PER_S2];
     let mut i = 0;
     while i < units.len() {
-        if crate::table::str_eq(units[i].name, unit) {
+        if str_eq(units[i].name, unit) {
             return Some(units[i].display_units[0].name);
         }
         i += 1;

@@ -4,8 +4,8 @@
 //! every capability flag) rather than left to XSD defaults, so that a reader of the XML
 //! does not need the defaulting rules of section 2.2.7 to know what the FMU does.
 
+use crate::attributes::Causality;
 use crate::guid::guid;
-use crate::rules;
 use crate::schema::{
     BaseUnit, BooleanVariable, Category, CoSimulation, DefaultExperiment, DisplayUnit,
     EnumerationType, EnumerationVariable, FmiModelDescription, IntegerVariable, Item,
@@ -13,8 +13,8 @@ use crate::schema::{
     TypeDefinitions, Unit, UnitDefinitions, Unknown, UnknownList, VariableNamingConvention,
 };
 use crate::table::{
-    BaseUnitExponents, Causality, CoSimulationCapabilities, DefaultExperimentSpec,
-    EnumerationTypeSpec, ModelSpec, UnitSpec, VariableKind, VariableSpec,
+    BaseUnitExponents, CoSimulationCapabilities, DefaultExperimentSpec, EnumerationTypeSpec,
+    ModelSpec, UnitSpec, VariableKind, VariableSpec,
 };
 use crate::validate::SpecError;
 
@@ -231,7 +231,7 @@ fn model_structure(spec: &ModelSpec) -> ModelStructure {
         })
         .collect();
     let initial_unknowns: Vec<Unknown> = indexed()
-        .filter(|(_, v)| rules::is_initial_unknown(v))
+        .filter(|(_, v)| v.is_initial_unknown())
         .map(|(index, _)| Unknown {
             index,
             // No `dependencies`: "If not present, it must be assumed that the Unknown

@@ -34,6 +34,7 @@
 
 #![forbid(unsafe_code)]
 
+mod attributes;
 mod codec;
 mod generate;
 mod guid;
@@ -43,13 +44,13 @@ pub mod table;
 mod validate;
 pub mod xsd;
 
+pub use attributes::{BaseType, Causality, Initial, Variability};
 pub use codec::{from_xml, to_xml, XmlError};
 pub use generate::{model_description, FMI_VERSION};
 pub use guid::{guid, ENCODING_TAG};
 pub use schema::FmiModelDescription;
 pub use table::{
-    BaseType, BaseUnitExponents, Causality, CoSimulationCapabilities, DefaultExperimentSpec,
-    DisplayUnitSpec, EnumItemSpec, EnumerationTypeSpec, Initial, ModelSpec, UnitSpec, Variability,
-    VariableKind, VariableSpec,
+    str_eq, BaseUnitExponents, CoSimulationCapabilities, DefaultExperimentSpec, DisplayUnitSpec,
+    EnumItemSpec, EnumerationTypeSpec, ModelSpec, UnitSpec, VariableKind, VariableSpec,
 };
 pub use validate::SpecError;

@@ -2,7 +2,7 @@
 //! `initial` together, as code. Validation and the default `initial` both read them from
 //! here so that the two cannot disagree.
 
-use crate::table::{Causality, Initial, Variability, VariableSpec};
+use crate::attributes::{Causality, Initial, Variability};
 
 /// Which `initial` values the standard allows for one causality/variability
 /// combination: the cases (A) to (E) of the second table of section 2.2.7.
@@ -71,31 +71,6 @@ pub(crate) fn initial_choice(
             Some(InitialChoice::Absent)
         }
         _ => None,
-    }
-}
-
-/// Whether `v` is a known at Communication Points, i.e. may appear in the `dependencies`
-/// of `ModelStructure/Outputs`: "The Knowns are inputs, continuous states and
-/// independent variable (usually time)" (fmi2VariableDependency.xsd). A Co-Simulation
-/// FMU without `<Derivatives>` exposes no continuous states, so only the first and the
-/// last kind remain.
-pub(crate) fn known_at_communication_points(v: &VariableSpec) -> bool {
-    matches!(v.causality, Causality::Input | Causality::Independent)
-}
-
-/// Whether `v` belongs in `ModelStructure/InitialUnknowns`: "all variables with (1)
-/// causality = output and (initial = approx or calculated), (2) causality =
-/// calculatedParameter, and (3) all continuous-time states and all state derivatives
-/// (defined with element Derivatives from ModelStructure) with initial = (approx or
-/// calculated)" (fmi2ModelDescription.xsd). (3) cannot occur without `<Derivatives>`.
-pub(crate) fn is_initial_unknown(v: &VariableSpec) -> bool {
-    match v.causality {
-        Causality::Output => matches!(
-            v.effective_initial(),
-            Some(Initial::Approx | Initial::Calculated)
-        ),
-        Causality::CalculatedParameter => true,
-        _ => false,
     }
 }
 

@@ -15,7 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::table::{Causality, Initial, Variability};
+use crate::attributes::{Causality, Initial, Variability};
 use crate::xsd::opt_double;
 
 /// The root element `<fmiModelDescription>`.

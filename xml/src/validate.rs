@@ -11,10 +11,9 @@ use std::collections::{HashMap, HashSet};
 
 use thiserror::Error;
 
+use crate::attributes::{BaseType, Causality, Initial, Variability};
 use crate::rules;
-use crate::table::{
-    BaseType, Causality, Initial, ModelSpec, Variability, VariableKind, VariableSpec,
-};
+use crate::table::{ModelSpec, VariableKind, VariableSpec};
 
 /// A way in which a [`ModelSpec`] breaks the FMI 2.0 rules.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -532,7 +531,7 @@ fn check_dependencies(spec: &ModelSpec) -> Result<(), SpecError> {
             if !seen.insert(*dependency) {
                 return Err(SpecError::DuplicateDependency { output, dependency });
             }
-            if !rules::known_at_communication_points(known) {
+            if !known.is_known_at_communication_points() {
                 return Err(SpecError::IllegalDependency { output, dependency });
             }
         }
