@@ -1,7 +1,10 @@
 """`swingknee explore` in a real browser: headless Chromium (Debian's `chromium`
 and `chromium-driver` packages) driven by selenium. Starts the explorer on a free
 port, moves a slider, checks the plot and the metrics against a direct GET of the
-JSON endpoint, measures the time from slider to redrawn plot, and saves a
+JSON endpoint, checks that the text a user reads (the metrics table and the
+verdict with its reason) is those numbers at the page's precision for an
+acceptable and two unacceptable swings, measures the time from slider to redrawn
+plot, and saves a
 screenshot to target/explore.png; with SWINGKNEE_UPDATE_SCREENSHOT=1 it writes
 docs/explore.png (the README's picture) instead, so that a test run does not
 change a committed file."""
@@ -16,6 +19,7 @@ import subprocess
 import threading
 import time
 import urllib.error
+import urllib.parse
 import urllib.request
 from pathlib import Path
 
@@ -132,6 +136,123 @@ def _table(driver):
     return driver.execute_script(
         "return Object.fromEntries([...document.querySelectorAll('#metrics td[id]')]"
         ".map(td => [td.id.slice(2), JSON.parse(td.dataset.value)]))")
+
+
+# The metrics table as page.js writes it: label, key of `metrics` in the JSON
+# answer, and digits shown ("e": toExponential(3)); the first three rows also
+# show the normal gait's value from /api/config.
+ROWS = [
+    ("Peak flexion (deg)", "max_flexion_deg", 2),
+    ("Time to full extension (s)", "swing_duration_s", 3),
+    ("Shank velocity at 0.3 s (rad/s)", "shank_velocity_at_0_3_s_rad_s", 3),
+    ("RMS error (deg)", "rms_error_deg", 3),
+    ("Mean absolute error (deg)", "mean_abs_error_deg", 3),
+    ("Objective R, Eq. (6) (rad\u00b2 s)", "objective", "e"),
+    ("Shank velocity at full extension (rad/s)", "shank_velocity_at_extension_rad_s", 2),
+    ("Peak extension-stop force (N)", "peak_stop_force_n", 1),
+]
+NORMAL_ROWS = 3
+
+
+def _shown(value, digits):
+    """`value` as JavaScript's toFixed(digits) / toExponential(3) writes it ("none"
+    for null). Both round the exact binary value, as Python's format does; they
+    could differ only on an exact binary tie, which a simulated metric is not."""
+    if value is None:
+        return "none"
+    if digits == "e":
+        mantissa, exponent = f"{value:.3e}".split("e")
+        return f"{mantissa}e{int(exponent):+d}"
+    return f"{value:.{digits}f}"
+
+
+def _reason(metrics, heel_contact, rule):
+    """The first rule of docs/study.md's acceptable swing that `metrics` fails, in
+    the words of driver/src/robustness.rs (None: acceptable); written here from the
+    documented rule, not taken from the server's answer, so that the reason the
+    page shows is checked and not merely copied."""
+    t, v = metrics["swing_duration_s"], metrics["shank_velocity_at_extension_rad_s"]
+    assert rule["heel_contact_margin"] == 0.0  # the explorer judges with the default
+    if t is None or v is None:
+        return f"no full extension by heel contact ({heel_contact:.3f} s)"
+    if t > heel_contact:
+        return f"full extension at {t:.3f} s, after heel contact"
+    low, high = rule["flexion_band"]
+    if not low <= metrics["max_flexion_deg"] <= high:
+        return f"peak flexion {metrics['max_flexion_deg']:.1f} deg outside {low:.0f}-{high:.0f} deg"
+    if abs(v) > rule["max_impact_velocity"]:
+        return f"impact at {abs(v):.2f} rad/s > {rule['max_impact_velocity']:.1f} rad/s"
+    return None
+
+
+def _page_text(driver):
+    """What a user reads: the metrics table's rows (rendered text of each cell),
+    the verdict box, and whether the error box is shown."""
+    rows = driver.execute_script(
+        "return [...document.querySelectorAll('#metrics tbody tr')]"
+        ".map(tr => [...tr.cells].map(td => td.innerText))")
+    return rows, driver.find_element("id", "verdict").text, driver.find_element("id", "error").is_displayed()
+
+
+def _check_page_shows(driver, url, config, mr, expect):
+    """The page's text is the API's answer for the MR damper at `mr` on Winter's
+    unscaled thigh, and its verdict is `expect`: "acceptable" or the start of the
+    reason."""
+    query = urllib.parse.urlencode({"damper": "mr", **mr, "convention": "physical",
+                                    "source": "winter", "amplitude": 1, "frequency": 1})
+    status, direct = _get(url + "api/simulate?" + query)
+    assert status == 200, direct
+    rows, verdict, error_shown = _page_text(driver)
+    assert not error_shown
+    metrics, normal = direct["metrics"], config["normal_metrics"]
+    expected_rows = [
+        [label, _shown(metrics[key], digits), _shown(normal[key], digits) if i < NORMAL_ROWS else "-"]
+        for i, (label, key, digits) in enumerate(ROWS)
+    ]
+    assert rows == expected_rows
+
+    rule = config["acceptance"]
+    heel_contact = direct["heel_contact_s"]
+    assert abs(heel_contact - 0.3861) < 1e-9  # Winter's heel contact, unscaled
+    reason = _reason(metrics, heel_contact, rule)
+    assert direct["reason"] == reason and direct["acceptable"] == (reason is None)
+    low, high = rule["flexion_band"]
+    stated = (f"Rule: full extension before heel contact ({heel_contact:.3f} s), peak flexion "
+              f"{low:g}-{high:g} deg, impact at most {rule['max_impact_velocity']:g} rad/s.")
+    if expect == "acceptable":
+        assert reason is None, reason
+        assert verdict == "Acceptable swing\n" + stated
+    else:
+        assert reason is not None and reason.startswith(expect), reason
+        assert verdict == f"Not acceptable\n{reason}. {stated}"
+
+
+def test_page_text_is_the_api_answer(explorer, browser):
+    url, _ = explorer
+    driver = browser
+    driver.get(url)
+    _wait(driver, "return window.explore && window.explore.paintedSeq >= 1")
+    status, config = _get(url + "api/config")
+    assert status == 200
+    assert config["acceptance"] == {"flexion_band": [45.0, 75.0], "max_impact_velocity": 6.0,
+                                    "heel_contact_margin": 0.0}
+    # The page opens on Table 2, whose MR damper hits the stop at 8.6 rad/s.
+    table_2 = {"c_o": 169.845, "f_c": 2.124, "f_o": -153.12}
+    _check_page_shows(driver, url, config, table_2, "impact at ")
+    # The c_o slider moved: softer, still too hard an impact.
+    _move(driver, "p0-range", 600)
+    _check_page_shows(driver, url, config, {**table_2, "c_o": 600}, "impact at ")
+    # The three values typed: the fit of docs/study.md, acceptable.
+    for i, name in enumerate(FIT):
+        _move(driver, f"p{i}-value", FIT[name])
+    _check_page_shows(driver, url, config, FIT, "acceptable")
+    # No damper at all: the knee never comes back (the metrics of the return
+    # to full extension read "none").
+    for i in range(3):
+        _move(driver, f"p{i}-value", 0)
+    _check_page_shows(driver, url, config, {"c_o": 0, "f_c": 0, "f_o": 0}, "no full extension by heel contact")
+    rows, _, _ = _page_text(driver)
+    assert rows[1][1] == "none" and rows[6][1] == "none"
 
 
 def test_explorer_in_chromium(explorer, browser, capsys):
