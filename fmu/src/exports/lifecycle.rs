@@ -1,0 +1,224 @@
+//! Creating, configuring, initialising, ending and freeing an instance.
+
+use super::*;
+
+/// Platform of the binary types.
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// FMI version.
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// Creates an instance; null (with a logged reason) on any problem.
+///
+/// # Safety
+/// Strings must be null or NUL-terminated; `functions` null or valid.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    fmu_resource_location: fmi2String,
+    functions: *const CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    // SAFETY: non-null, and the master passes a valid callback struct.
+    let callbacks = unsafe { *functions };
+    // SAFETY: the strings are null or NUL-terminated per the contract.
+    let (name, given_guid, location) = unsafe {
+        (
+            string(instance_name),
+            string(fmu_guid),
+            string(fmu_resource_location),
+        )
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let model = given_guid.as_deref().and_then(crate::models::by_guid);
+        let logger = Logger::new(
+            callbacks.logger,
+            callbacks.component_environment,
+            name.as_deref()
+                .unwrap_or(model.map_or("FMU", |m| m.spec.model_identifier)),
+            model.map_or(&[], |m| m.spec.log_categories),
+            logging_on != 0,
+        );
+        let refuse = |message: String| {
+            logger.status(ERROR, &format!("fmi2Instantiate: {message}"));
+            None
+        };
+        let Some(_) = name.as_deref().filter(|n| !n.is_empty()) else {
+            return refuse("instanceName must be a non-empty string".into());
+        };
+        if fmu_type != CO_SIMULATION {
+            return refuse(format!(
+                "fmuType = {fmu_type}: this FMU supports Co-Simulation (1) only"
+            ));
+        }
+        let Some(model) = model else {
+            let known: Vec<String> = crate::models::MODELS
+                .iter()
+                .map(|m| format!("{} {}", m.spec.model_identifier, (m.guid)()))
+                .collect();
+            return refuse(format!(
+                "GUID {:?} is none of this binary's ({}): modelDescription.xml and binary from different builds?",
+                given_guid.as_deref().unwrap_or("(null)"),
+                known.join(", ")
+            ));
+        };
+        let gait = match location.as_deref() {
+            None | Some("") => {
+                logger.status(
+                    WARNING,
+                    "fmi2Instantiate: no fmuResourceLocation given; using the Winter data built into the binary",
+                );
+                GaitTable::winter()
+            }
+            Some(url) => match crate::resources::gait_table(url) {
+                Ok(gait) => gait,
+                Err(e) => return refuse(e),
+            },
+        };
+        match (model.instantiate)(&gait) {
+            Ok(slave) => Some(Box::new(Instance { logger, slave })),
+            Err(e) => refuse(e),
+        }
+    }));
+    match result {
+        Ok(Some(instance)) => Box::into_raw(instance) as fmi2Component,
+        _ => std::ptr::null_mut(),
+    }
+}
+
+/// Frees an instance.
+///
+/// # Safety
+/// `c` is null or a live instance, not used after this call.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(|| {
+        // SAFETY: `c` came from Box::into_raw in fmi2Instantiate and is freed once.
+        drop(unsafe { Box::from_raw(c as *mut Instance) });
+    });
+}
+
+fmi_function! {
+    /// Switches log categories.
+    ///
+    /// # Safety
+    /// `c` live; `categories` points to `n` C strings.
+    fn fmi2SetDebugLogging(
+        c,
+        logging_on: fmi2Boolean,
+        n: usize,
+        categories: *const fmi2String,
+    ) under state::ANY_BUT_FATAL => |i| {
+        let names = slice(categories, n, "categories")?;
+        let mut list = Vec::with_capacity(n);
+        for &p in names {
+            list.push(string(p).ok_or_else(|| {
+                Failure::Error("fmi2SetDebugLogging: a category is a null pointer".into())
+            })?);
+        }
+        i.logger
+            .set_categories(logging_on != 0, &list)
+            .map_err(|name| {
+                Failure::Error(format!(
+                    "fmi2SetDebugLogging: unknown log category {name:?}"
+                ))
+            })?;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Start and stop time (tolerance is unused: both models step with fixed
+    /// substeps or not at all).
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2SetupExperiment(
+        c,
+        _tolerance_defined: fmi2Boolean,
+        _tolerance: fmi2Real,
+        start_time: fmi2Real,
+        stop_time_defined: fmi2Boolean,
+        stop_time: fmi2Real,
+    ) under state::BEFORE_INITIALIZATION => |i| {
+        if !start_time.is_finite() {
+            return Err(Failure::Error(format!(
+                "fmi2SetupExperiment: startTime = {start_time} is not finite"
+            )));
+        }
+        let stop = (stop_time_defined != 0).then_some(stop_time);
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(Failure::Error(format!(
+                "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start_time}"
+            )));
+            }
+        }
+        let e = i.slave.experiment();
+        e.start_time = start_time;
+        e.time = start_time;
+        e.stop_time = stop;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Enters initialization mode.
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2EnterInitializationMode(c) under state::BEFORE_INITIALIZATION => |i| {
+        i.slave.experiment().state = State::InitializationMode;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Leaves initialization mode: the simulation starts from the values set
+    /// (SwingKnee: the swing starts from the start values).
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2ExitInitializationMode(c) under state::INITIALIZATION => |i| {
+        i.slave.exit_initialization()?;
+        i.slave.experiment().state = State::StepComplete;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Ends the simulation.
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2Terminate(c) under state::TERMINATE => |i| {
+        i.slave.experiment().state = State::Terminated;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Back to the state after fmi2Instantiate (logging settings are kept).
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2Reset(c) under state::ANY_BUT_FATAL => |i| {
+        i.slave.reset();
+        Ok(OK)
+    }
+}

@@ -1,0 +1,192 @@
+//! Stepping, its status, and input and output derivatives.
+
+use super::*;
+
+fmi_function! {
+    /// Not provided (providesDirectionalDerivative = false).
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2GetDirectionalDerivative(
+        c,
+        _unknown: *const fmi2ValueReference,
+        _n_unknown: usize,
+        _known: *const fmi2ValueReference,
+        _n_known: usize,
+        _dv_known: *const fmi2Real,
+        _dv_unknown: *mut fmi2Real,
+    ) under state::GET => |_| {
+        unsupported(
+            "fmi2GetDirectionalDerivative",
+            "providesDirectionalDerivative is false",
+        )
+    }
+}
+
+fmi_function! {
+    /// Derivatives of the inputs for the next step (SwingKnee: orders 1 and 2;
+    /// GaitSource has no inputs).
+    ///
+    /// # Safety
+    /// `c` live; the arrays point to `nvr` elements.
+    fn fmi2SetRealInputDerivatives(
+        c,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        order: *const fmi2Integer,
+        value: *const fmi2Real,
+    ) under state::SET => |i| {
+        let refs = slice(vr, nvr, "fmi2SetRealInputDerivatives: vr")?;
+        let orders = slice(order, nvr, "fmi2SetRealInputDerivatives: order")?;
+        let values = slice(value, nvr, "fmi2SetRealInputDerivatives: value")?;
+        let changes: Vec<(u32, i32, f64)> =
+            (0..nvr).map(|k| (refs[k], orders[k], values[k])).collect();
+        i.slave.set_input_derivatives(&changes)?;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Time derivatives of outputs at the current communication point
+    /// (GaitSource: orders 1 and 2; SwingKnee: none, maxOutputDerivativeOrder = 0).
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2GetRealOutputDerivatives(
+        c,
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        order: *const fmi2Integer,
+        value: *mut fmi2Real,
+    ) under state::AFTER_STEP => |i| {
+        let refs = slice(vr, nvr, "fmi2GetRealOutputDerivatives: vr")?;
+        let orders = slice(order, nvr, "fmi2GetRealOutputDerivatives: order")?;
+        let out = slice_mut(value, nvr, "fmi2GetRealOutputDerivatives: value")?;
+        i.slave.get_output_derivatives(refs, orders, out)?;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Advances from `t` by `h`.
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2DoStep(
+        c,
+        t: fmi2Real,
+        h: fmi2Real,
+        _no_set_fmu_state_prior: fmi2Boolean,
+    ) under state::DO_STEP => |i| {
+        for note in i.slave.do_step(t, h)? {
+            match note {
+                StepNote::Event(event) => i.logger.debug("logEvents", &event),
+                StepNote::Warning(warning) => {
+                    i.logger.status(WARNING, &format!("fmi2DoStep: {warning}"))
+                }
+            }
+        }
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Steps are synchronous: there is never a step to cancel.
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2CancelStep(c) under state::CANCEL_STEP => |_| { Ok(OK) }
+}
+
+fmi_function! {
+    /// fmi2DoStepStatus: always fmi2OK (steps are synchronous).
+    ///
+    /// # Safety
+    /// `c` live; `value` valid.
+    fn fmi2GetStatus(
+        c,
+        kind: fmi2StatusKind,
+        value: *mut fmi2Status,
+    ) under state::AFTER_STEP => |_| {
+        if kind != DO_STEP_STATUS {
+            return Err(Failure::Discard(format!(
+                "fmi2GetStatus: status kind {kind} is not available"
+            )));
+        }
+        slice_mut(value, 1, "fmi2GetStatus: value")?[0] = OK;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// fmi2LastSuccessfulTime: the current communication point.
+    ///
+    /// # Safety
+    /// `c` live; `value` valid.
+    fn fmi2GetRealStatus(
+        c,
+        kind: fmi2StatusKind,
+        value: *mut fmi2Real,
+    ) under state::AFTER_STEP => |i| {
+        if kind != LAST_SUCCESSFUL_TIME {
+            return Err(Failure::Discard(format!(
+                "fmi2GetRealStatus: status kind {kind} is not available"
+            )));
+        }
+        slice_mut(value, 1, "fmi2GetRealStatus: value")?[0] = i.slave.experiment().time;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// No Integer status is defined.
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2GetIntegerStatus(
+        c,
+        kind: fmi2StatusKind,
+        _value: *mut fmi2Integer,
+    ) under state::AFTER_STEP => |_| {
+        Err(Failure::Discard(format!(
+            "fmi2GetIntegerStatus: status kind {kind} is not available"
+        )))
+    }
+}
+
+fmi_function! {
+    /// fmi2Terminated: false (the FMU never asks to end the simulation).
+    ///
+    /// # Safety
+    /// `c` live; `value` valid.
+    fn fmi2GetBooleanStatus(
+        c,
+        kind: fmi2StatusKind,
+        value: *mut fmi2Boolean,
+    ) under state::AFTER_STEP => |_| {
+        if kind != TERMINATED {
+            return Err(Failure::Discard(format!(
+                "fmi2GetBooleanStatus: status kind {kind} is not available"
+            )));
+        }
+        slice_mut(value, 1, "fmi2GetBooleanStatus: value")?[0] = 0;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// fmi2PendingStatus is never available (no asynchronous steps).
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi2GetStringStatus(
+        c,
+        kind: fmi2StatusKind,
+        _value: *mut fmi2String,
+    ) under state::AFTER_STEP => |_| {
+        let _ = PENDING_STATUS;
+        Err(Failure::Discard(format!(
+            "fmi2GetStringStatus: status kind {kind} is not available"
+        )))
+    }
+}
