@@ -12,11 +12,11 @@ use crate::schema::{
     LogCategories, ModelStructure, ModelVariables, RealVariable, ScalarVariable, SimpleType,
     TypeDefinitions, Unit, UnitDefinitions, Unknown, UnknownList, VariableNamingConvention,
 };
+use crate::spec_error::SpecError;
 use crate::table::{
     BaseUnitExponents, CoSimulationCapabilities, DefaultExperimentSpec, EnumerationTypeSpec,
     ModelSpec, UnitSpec, VariableKind, VariableSpec,
 };
-use crate::validate::SpecError;
 
 /// The `fmiVersion` this crate writes.
 pub const FMI_VERSION: &str = "2.0";

@@ -40,6 +40,7 @@ mod generate;
 mod guid;
 mod rules;
 pub mod schema;
+mod spec_error;
 pub mod table;
 mod validate;
 pub mod xsd;
@@ -49,8 +50,8 @@ pub use codec::{from_xml, to_xml, XmlError};
 pub use generate::{model_description, FMI_VERSION};
 pub use guid::{guid, ENCODING_TAG};
 pub use schema::FmiModelDescription;
+pub use spec_error::SpecError;
 pub use table::{
     str_eq, BaseUnitExponents, CoSimulationCapabilities, DefaultExperimentSpec, DisplayUnitSpec,
     EnumItemSpec, EnumerationTypeSpec, ModelSpec, UnitSpec, VariableKind, VariableSpec,
 };
-pub use validate::SpecError;
