@@ -95,8 +95,14 @@ fn endpoint_matches_evaluate_and_survives_bad_requests() {
     // The page and its assets, served by the binary.
     let (status, page) = request(addr, "GET", "/");
     assert_eq!(status, 200);
-    assert!(page.contains("<canvas") && page.contains("/explore.js"));
-    for asset in ["/explore.js", "/explore.css", "/api/config", "/api/fits"] {
+    assert!(page.contains("<canvas") && page.contains("/explore.js") && page.contains("/plot.js"));
+    for asset in [
+        "/explore.js",
+        "/plot.js",
+        "/explore.css",
+        "/api/config",
+        "/api/fits",
+    ] {
         assert_eq!(request(addr, "GET", asset).0, 200, "{asset}");
     }
     let (_, fits) = get_json(addr, "/api/fits");

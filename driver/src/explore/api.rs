@@ -21,6 +21,7 @@ use crate::DriverError;
 
 const PAGE: &str = include_str!("page.html");
 const SCRIPT: &str = include_str!("page.js");
+const PLOT_SCRIPT: &str = include_str!("plot.js");
 const STYLE: &str = include_str!("page.css");
 
 /// An answer: status, content type, body.
@@ -97,6 +98,7 @@ impl<'a> Explorer<'a> {
         match path {
             "/" | "/index.html" => Reply::text("text/html; charset=utf-8", PAGE),
             "/explore.js" => Reply::text("text/javascript; charset=utf-8", SCRIPT),
+            "/plot.js" => Reply::text("text/javascript; charset=utf-8", PLOT_SCRIPT),
             "/explore.css" => Reply::text("text/css; charset=utf-8", STYLE),
             "/api/config" => Reply::json(200, &self.config()),
             "/api/fits" => Reply::json(200, &self.fits()),

@@ -10,7 +10,7 @@
 //! binary, so the explorer works offline.
 //!
 //! Endpoints (all `GET`):
-//! - `/`, `/explore.js`, `/explore.css`: the page;
+//! - `/`, `/explore.js`, `/plot.js`, `/explore.css`: the page;
 //! - `/api/config`: dampers (names, units, Table 1 bounds, Table 2 values,
 //!   the limits the server accepts), the normal metrics, the acceptance rule;
 //! - `/api/fits`: the driver's last fit (`--out`/fit.json), re-read each time;
