@@ -234,7 +234,7 @@ pub fn parse_events(text: &str) -> Result<Vec<(usize, usize)>, DriverError> {
 
 /// Default `--tolerance`. Stopped there, the study's seeds agree in R to a
 /// few parts in 1e7 before the polish (out/fit.json), far inside the 1 %
-/// agreement test, at 70 to 175 generations instead of the 200 of every
+/// agreement test, at 64 to 175 generations instead of the 200 of every
 /// run without it; the polish takes the best point the rest of the way.
 /// Looser is coarser: at 1e-3 (scipy's default is 1e-2) a fit to Winter's
 /// swing stopped with R still 4e-5 (MR) to 3e-4 (hydraulic) above its
