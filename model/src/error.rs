@@ -23,6 +23,18 @@ pub enum ModelError {
     /// A step that is not positive and finite.
     #[error("step size {0} s is invalid: it must be positive and finite")]
     InvalidStep(f64),
+    /// A step that would take more substeps than a step may.
+    #[error("a step of {dt} s would take {substeps} RK4 substeps of {substep} s (the limit is {limit}): take smaller steps")]
+    TooManySubsteps {
+        /// The step, s.
+        dt: f64,
+        /// The substep, s.
+        substep: f64,
+        /// The substeps it would take.
+        substeps: u64,
+        /// The most a step may take.
+        limit: u64,
+    },
     /// The solution left the finite numbers (a blow-up).
     #[error("the solution is no longer finite at t = {t} s ({what})")]
     NotFinite {

@@ -61,7 +61,7 @@ pub use metrics::{
 pub use params::LegParams;
 pub use simulate::{simulate, Sample, Trajectory};
 pub use stop::ExtensionStop;
-pub use swing::{FullExtension, ShankState, Swing, SwingEvents};
+pub use swing::{FullExtension, ShankState, StepReport, Swing, SwingEvents, MAX_SUBSTEPS_PER_STEP};
 pub use thigh::{
     ExtrapolatedInputs, HarmonicThigh, SampledThigh, Scaled, ThighInputs, ThighMotion, ThighRates,
 };

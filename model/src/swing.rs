@@ -51,6 +51,23 @@ pub struct FullExtension {
     pub knee_rate: f64,
 }
 
+/// The most RK4 substeps one [`Swing::step`] may take: about a second of
+/// work (a 1 s step at the default 0.5 ms substep takes 2000), so that a
+/// finite but huge step, or a tiny `max_substep`, is refused instead of
+/// looping for up to `u64::MAX` substeps.
+pub const MAX_SUBSTEPS_PER_STEP: u64 = 10_000_000;
+
+/// What one [`Swing::step`] produced, besides the new state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// The thigh motion at the end of the step.
+    pub thigh: ThighInputs,
+    /// The loads at the end of the step (from the new state and `thigh`).
+    pub loads: KneeLoads,
+    /// How many RK4 substeps the step took.
+    pub substeps: u64,
+}
+
 /// A swing in progress: configuration, state and events.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Swing {
@@ -123,12 +140,23 @@ impl Swing {
         )
     }
 
-    /// Advances by `dt` seconds. On error the state is left as it was.
-    pub fn step(&mut self, dt: f64, thigh: &impl ThighMotion) -> Result<(), ModelError> {
+    /// Advances by `dt` seconds and reports what the step produced. On error
+    /// the state is left as it was; a step that would take more than
+    /// [`MAX_SUBSTEPS_PER_STEP`] substeps is refused before any work.
+    pub fn step(&mut self, dt: f64, thigh: &impl ThighMotion) -> Result<StepReport, ModelError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(ModelError::InvalidStep(dt));
         }
-        let substeps = substep_count(dt, self.config.effective_substep());
+        let substep = self.config.effective_substep();
+        let substeps = substep_count(dt, substep);
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(ModelError::TooManySubsteps {
+                dt,
+                substep,
+                substeps,
+                limit: MAX_SUBSTEPS_PER_STEP,
+            });
+        }
         let h = dt / substeps as f64;
         let (mut state, mut events) = (self.state, self.events);
         let t0 = state.t;
@@ -159,9 +187,38 @@ impl Swing {
             events.record(&after, Some(&before));
             before = after;
         }
+        let loads = knee_loads(
+            &self.config,
+            &u,
+            state.shank_angle,
+            state.shank_angular_velocity,
+        );
         self.state = state;
         self.events = events;
-        Ok(())
+        Ok(StepReport {
+            thigh: u,
+            loads,
+            substeps,
+        })
+    }
+
+    /// [`Swing::step`] from the caller's clock `t` (s): an FMU's
+    /// communication point, which agrees with the state's time only to
+    /// rounding, is taken as the state's time first, so that the step ends
+    /// exactly at `t + dt`. On error nothing changes, the time included.
+    pub fn step_from(
+        &mut self,
+        t: f64,
+        dt: f64,
+        thigh: &impl ThighMotion,
+    ) -> Result<StepReport, ModelError> {
+        let clock = self.state.t;
+        self.state.t = t;
+        let report = self.step(dt, thigh);
+        if report.is_err() {
+            self.state.t = clock;
+        }
+        report
     }
 
     /// One RK4 substep. When it carries the knee into the extension stop, the
@@ -347,5 +404,61 @@ mod tests {
         assert_eq!(substep_count(0.1 * 0.01, 0.00025), 4);
         assert_eq!(substep_count(0.0010001, 0.00025), 5);
         assert_eq!(substep_count(1e-9, 0.00025), 1);
+    }
+
+    /// The thigh held at 0.3 rad.
+    struct Still;
+    impl ThighMotion for Still {
+        fn at(&self, _t: f64) -> ThighInputs {
+            ThighInputs {
+                angle: 0.3,
+                ..ThighInputs::default()
+            }
+        }
+    }
+
+    fn swing() -> Swing {
+        let initial = ShankState {
+            t: 0.0,
+            shank_angle: -0.2,
+            shank_angular_velocity: 1.0,
+        };
+        Swing::new(SwingConfig::default(), initial).unwrap()
+    }
+
+    #[test]
+    fn a_step_reports_its_substeps_and_the_loads_it_ends_with() {
+        let mut s = swing();
+        let report = s.step(1e-3, &Still).unwrap();
+        let substeps = substep_count(1e-3, SwingConfig::default().effective_substep());
+        assert_eq!(report.substeps, substeps);
+        assert!(substeps >= 1);
+        assert_eq!(report.thigh, Still.at(1e-3));
+        assert_eq!(report.loads, s.loads(&Still));
+    }
+
+    #[test]
+    fn a_step_over_the_substep_limit_is_refused_and_changes_nothing() {
+        let mut s = swing();
+        let before = s.clone();
+        let dt = 1.01 * MAX_SUBSTEPS_PER_STEP as f64 * s.config().effective_substep();
+        let e = s.step(dt, &Still).unwrap_err();
+        assert!(
+            matches!(e, ModelError::TooManySubsteps { substeps, limit, .. } if substeps > limit),
+            "{e}"
+        );
+        assert_eq!(s, before);
+    }
+
+    #[test]
+    fn step_from_takes_the_callers_clock_and_keeps_its_own_on_error() {
+        let mut s = swing();
+        s.step(1e-3, &Still).unwrap();
+        let clock = 1e-3 * (1.0 + 1e-12);
+        s.step_from(clock, 1e-3, &Still).unwrap();
+        assert_eq!(s.state().t, clock + 1e-3);
+        let before = s.clone();
+        assert!(s.step_from(0.5, f64::NAN, &Still).is_err());
+        assert_eq!(s, before);
     }
 }
