@@ -4,17 +4,21 @@
 //! over `swingknee-model`, which holds all the physics. It serves two models
 //! from one binary, packaged as two FMUs: `SwingKnee` (the knee) and
 //! `GaitSource` (the thigh and hip motion a gait model would give it);
-//! fmi2Instantiate picks the model by GUID ([`models`]). This crate owns the
-//! C boundary only:
+//! fmi2Instantiate picks the model by GUID ([`registry`]). This crate owns the
+//! C boundary only, in layers that import only downward:
 //!
 //! * `exports`: the C functions, each behind one guard (null check, state
-//!   mask, `catch_unwind`, status mapping, logging), over a [`slave::Slave`];
+//!   mask, `catch_unwind`, status mapping, logging with the function's
+//!   name), over a [`slave::Slave`];
+//! * [`instance`]: the FMI layer every model shares (lifecycle, the typed
+//!   value store and its checks, FMU states), generic over a
+//!   [`model::Model`];
 //! * [`swingknee`], [`gaitsource`]: each model's variable table (the single
 //!   source of truth for its value references, get/set and
-//!   modelDescription.xml, written by `scripts/package` from the same table),
-//!   values, checked parameters and stepping;
-//! * shared by both: [`table`] (lookups and start values over a table),
-//!   `units`, `sources` (the built-in thigh motions), `state` (the FMI state
+//!   modelDescription.xml, written by `scripts/package` from the same table)
+//!   and its equations, as a [`model::Model`];
+//! * shared by both: [`table`] (the table builders and lookups), `units`,
+//!   `sources` (the built-in thigh motions), `state` (the FMI state
 //!   machine), `snapshot` (the serialized FMU state's frame), `logger`,
 //!   `resources`, `ffi`.
 //!
@@ -26,8 +30,10 @@
 pub mod exports;
 pub mod ffi;
 pub mod gaitsource;
+pub mod instance;
 mod logger;
-pub mod models;
+pub mod model;
+pub mod registry;
 mod resources;
 pub mod slave;
 mod snapshot;

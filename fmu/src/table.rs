@@ -1,11 +1,13 @@
-//! What every model's variable table provides the FMU layer: lookups by name
-//! at compile time, counts and start values per base type, and the range
-//! check of Integer selectors. Generic over the table so that SwingKnee and
-//! GaitSource share them.
+//! How this project writes a model's variable table: the shared parts of its
+//! model description (log categories, default experiment, capabilities),
+//! one builder per kind of row, and the lookups by name at compile time and
+//! counts per base type. Generic over the table so that every model shares
+//! them; the start values and the checks of a set are the FMI layer's
+//! ([`crate::instance::Values`]).
 //!
 //! A table's value references are contiguous from 0 per base type, so an
-//! instance keeps its values in arrays indexed by value reference (tested for
-//! every model in `models`).
+//! instance keeps its values in columns indexed by value reference (tested
+//! for every model in `registry`).
 
 use swingknee_xml::{
     str_eq, BaseType, Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec,
@@ -219,57 +221,4 @@ pub const fn real_rows<const N: usize>(table: &[VariableSpec]) -> [usize; N] {
         i += 1;
     }
     rows
-}
-
-/// Real start values indexed by value reference (0 where there is none).
-pub fn real_starts<const N: usize>(table: &[VariableSpec]) -> [f64; N] {
-    let mut out = [0.0; N];
-    for v in table {
-        if let VariableKind::Real { start, .. } = v.kind {
-            out[v.value_reference as usize] = start.unwrap_or(0.0);
-        }
-    }
-    out
-}
-
-/// Integer and Enumeration start values indexed by value reference.
-pub fn integer_starts<const N: usize>(table: &[VariableSpec]) -> [i32; N] {
-    let mut out = [0; N];
-    for v in table {
-        match v.kind {
-            VariableKind::Integer { start, .. } | VariableKind::Enumeration { start, .. } => {
-                out[v.value_reference as usize] = start.unwrap_or(0)
-            }
-            _ => {}
-        }
-    }
-    out
-}
-
-/// Boolean start values indexed by value reference.
-pub fn boolean_starts<const N: usize>(table: &[VariableSpec]) -> [bool; N] {
-    let mut out = [false; N];
-    for v in table {
-        if let VariableKind::Boolean { start } = v.kind {
-            out[v.value_reference as usize] = start.unwrap_or(false);
-        }
-    }
-    out
-}
-
-/// Checks that an Integer's value is within its declared min and max.
-pub fn check_integer(model: &ModelSpec, value_reference: u32, value: i32) -> Result<(), String> {
-    let Some(spec) = model.variable(BaseType::Integer, value_reference) else {
-        return Err(format!("unknown Integer value reference {value_reference}"));
-    };
-    if let VariableKind::Integer { min, max, .. } = spec.kind {
-        let (lo, hi) = (min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX));
-        if !(lo..=hi).contains(&value) {
-            return Err(format!(
-                "{} = {value} is invalid: must be from {lo} to {hi} ({})",
-                spec.name, spec.description
-            ));
-        }
-    }
-    Ok(())
 }

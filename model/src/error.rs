@@ -24,7 +24,7 @@ pub enum ModelError {
     #[error("step size {0} s is invalid: it must be positive and finite")]
     InvalidStep(f64),
     /// A step that would take more substeps than a step may.
-    #[error("a step of {dt} s would take {substeps} RK4 substeps of {substep} s (the limit is {limit}): take smaller steps")]
+    #[error("a step of {dt} s would take {substeps} RK4 substeps of {substep} s (the limit is {limit}): take smaller communication steps")]
     TooManySubsteps {
         /// The step, s.
         dt: f64,

@@ -10,7 +10,7 @@ fmi_function! {
     fn fmi2GetFMUstate(c, state: *mut fmi2FMUstate) under state::ANY_BUT_FATAL => |i| {
         if state.is_null() {
             return Err(Failure::Error(
-                "fmi2GetFMUstate: FMUstate is a null pointer".into(),
+                "FMUstate is a null pointer".into(),
             ));
         }
         store(state, i.slave.save());
@@ -41,7 +41,7 @@ fmi_function! {
     fn fmi2SetFMUstate(c, state: fmi2FMUstate) under state::ANY_BUT_FATAL => |i| {
         if state.is_null() {
             return Err(Failure::Error(
-                "fmi2SetFMUstate: FMUstate is a null pointer".into(),
+                "FMUstate is a null pointer".into(),
             ));
         }
         i.slave.restore(&*(state as *const Saved))?;
@@ -65,11 +65,9 @@ fmi_function! {
 
 /// # Safety
 /// `state` null or a saved state.
-unsafe fn saved<'a>(state: fmi2FMUstate, function: &str) -> Outcome<&'a Saved> {
+unsafe fn saved<'a>(state: fmi2FMUstate) -> Outcome<&'a Saved> {
     if state.is_null() {
-        return Err(Failure::Error(format!(
-            "{function}: FMUstate is a null pointer"
-        )));
+        return Err(Failure::Error("FMUstate is a null pointer".into()));
     }
     // SAFETY: per the contract.
     Ok(unsafe { &*(state as *const Saved) })
@@ -85,8 +83,8 @@ fmi_function! {
         state: fmi2FMUstate,
         size: *mut usize,
     ) under state::ANY_BUT_FATAL => |i| {
-        let data = saved(state, "fmi2SerializedFMUstateSize")?;
-        let out = slice_mut(size, 1, "fmi2SerializedFMUstateSize: size")?;
+        let data = saved(state)?;
+        let out = slice_mut(size, 1, "size")?;
         out[0] = i.slave.serialize(data)?.len();
         Ok(OK)
     }
@@ -103,17 +101,17 @@ fmi_function! {
         bytes: *mut fmi2Byte,
         size: usize,
     ) under state::ANY_BUT_FATAL => |i| {
-        let blob = i.slave.serialize(saved(state, "fmi2SerializeFMUstate")?)?;
+        let blob = i.slave.serialize(saved(state)?)?;
         if size != blob.len() {
             return Err(Failure::Error(format!(
-                "fmi2SerializeFMUstate: size = {size} but the state takes {} bytes (fmi2SerializedFMUstateSize)",
+                "size = {size} but the state takes {} bytes (fmi2SerializedFMUstateSize)",
                 blob.len()
             )));
         }
         let out = slice_mut(
             bytes as *mut u8,
             size,
-            "fmi2SerializeFMUstate: serializedState",
+            "serializedState",
         )?;
         out.copy_from_slice(&blob);
         Ok(OK)
@@ -134,11 +132,11 @@ fmi_function! {
         let blob = slice(
             bytes as *const u8,
             size,
-            "fmi2DeSerializeFMUstate: serializedState",
+            "serializedState",
         )?;
         if state.is_null() {
             return Err(Failure::Error(
-                "fmi2DeSerializeFMUstate: FMUstate is a null pointer".into(),
+                "FMUstate is a null pointer".into(),
             ));
         }
         store(state, i.slave.deserialize(blob)?);

@@ -42,7 +42,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         )
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let model = given_guid.as_deref().and_then(crate::models::by_guid);
+        let model = given_guid.as_deref().and_then(crate::registry::by_guid);
         let logger = Logger::new(
             callbacks.logger,
             callbacks.component_environment,
@@ -64,7 +64,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             ));
         }
         let Some(model) = model else {
-            let known: Vec<String> = crate::models::MODELS
+            let known: Vec<String> = crate::registry::MODELS
                 .iter()
                 .map(|m| format!("{} {}", m.spec.model_identifier, (m.guid)()))
                 .collect();
@@ -128,14 +128,14 @@ fmi_function! {
         let mut list = Vec::with_capacity(n);
         for &p in names {
             list.push(string(p).ok_or_else(|| {
-                Failure::Error("fmi2SetDebugLogging: a category is a null pointer".into())
+                Failure::Error("a category is a null pointer".into())
             })?);
         }
         i.logger
             .set_categories(logging_on != 0, &list)
             .map_err(|name| {
                 Failure::Error(format!(
-                    "fmi2SetDebugLogging: unknown log category {name:?}"
+                    "unknown log category {name:?}"
                 ))
             })?;
         Ok(OK)
@@ -158,14 +158,14 @@ fmi_function! {
     ) under state::BEFORE_INITIALIZATION => |i| {
         if !start_time.is_finite() {
             return Err(Failure::Error(format!(
-                "fmi2SetupExperiment: startTime = {start_time} is not finite"
+                "startTime = {start_time} is not finite"
             )));
         }
         let stop = (stop_time_defined != 0).then_some(stop_time);
         if let Some(stop) = stop {
             if !(stop.is_finite() && stop >= start_time) {
                 return Err(Failure::Error(format!(
-                "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start_time}"
+                "stopTime = {stop} must be finite and >= startTime = {start_time}"
             )));
             }
         }

@@ -4,7 +4,8 @@
 //! Every function goes through `guard`: a null-instance check, the state
 //! mask of FMI 2.0 section 4.2.4 ("illegal call sequence" otherwise),
 //! `catch_unwind` so that no panic crosses the C boundary, and the mapping of
-//! the outcome to a status with a message through the logger. fmi2Error
+//! the outcome to a status with a message through the logger, prefixed with
+//! the function's name (so that nothing below this layer writes one). fmi2Error
 //! leaves the instance Terminated (only get, reset, FMU state and free
 //! remain), fmi2Discard from fmi2DoStep leaves it StepFailed, a panic leaves it Fatal.
 //!
@@ -17,11 +18,11 @@ use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use swingknee_model::GaitTable;
-use swingknee_xml::BaseType;
 
 use crate::ffi::*;
 use crate::logger::Logger;
-use crate::slave::{Failure, Outcome, Saved, Slave, StepNote};
+use crate::model::StepNote;
+use crate::slave::{Failure, Outcome, Saved, Slave};
 use crate::state::{self, Mask, State};
 
 /// What an fmi2Component points to.
@@ -55,7 +56,7 @@ unsafe fn guard(
         let state = instance.slave.experiment().state;
         if !allowed.allows(state) {
             return Err(Failure::Error(format!(
-                "{function}: illegal call sequence (the instance is in state {state:?})"
+                "illegal call sequence (the instance is in state {state:?})"
             )));
         }
         instance.logger.debug("logCalls", function);
@@ -66,14 +67,18 @@ unsafe fn guard(
     match result {
         Ok(Ok(status)) => status,
         Ok(Err(Failure::Error(message))) => {
-            instance.logger.status(ERROR, &message);
+            instance
+                .logger
+                .status(ERROR, &format!("{function}: {message}"));
             if instance.slave.experiment().state != State::Fatal {
                 instance.slave.experiment().state = State::Terminated;
             }
             ERROR
         }
         Ok(Err(Failure::Discard(message))) => {
-            instance.logger.status(DISCARD, &message);
+            instance
+                .logger
+                .status(DISCARD, &format!("{function}: {message}"));
             // Only a discarded step enters stepFailed (FMI 2.0 section 4.2.4);
             // fmi2Get*Status also answer fmi2Discard ("status not
             // available"), which leaves the state as it was.
@@ -156,10 +161,8 @@ unsafe fn string(s: fmi2String) -> Option<String> {
     (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
 }
 
-fn unsupported(function: &str, why: &str) -> Outcome<fmi2Status> {
-    Err(Failure::Error(format!(
-        "{function} is not supported: {why}"
-    )))
+fn unsupported(why: &str) -> Outcome<fmi2Status> {
+    Err(Failure::Error(format!("not supported: {why}")))
 }
 
 mod fmu_state;

@@ -16,10 +16,7 @@ fmi_function! {
         _dv_known: *const fmi2Real,
         _dv_unknown: *mut fmi2Real,
     ) under state::GET => |_| {
-        unsupported(
-            "fmi2GetDirectionalDerivative",
-            "providesDirectionalDerivative is false",
-        )
+        unsupported("providesDirectionalDerivative is false")
     }
 }
 
@@ -36,9 +33,9 @@ fmi_function! {
         order: *const fmi2Integer,
         value: *const fmi2Real,
     ) under state::SET => |i| {
-        let refs = slice(vr, nvr, "fmi2SetRealInputDerivatives: vr")?;
-        let orders = slice(order, nvr, "fmi2SetRealInputDerivatives: order")?;
-        let values = slice(value, nvr, "fmi2SetRealInputDerivatives: value")?;
+        let refs = slice(vr, nvr, "vr")?;
+        let orders = slice(order, nvr, "order")?;
+        let values = slice(value, nvr, "value")?;
         let changes: Vec<(u32, i32, f64)> =
             (0..nvr).map(|k| (refs[k], orders[k], values[k])).collect();
         i.slave.set_input_derivatives(&changes)?;
@@ -59,9 +56,9 @@ fmi_function! {
         order: *const fmi2Integer,
         value: *mut fmi2Real,
     ) under state::AFTER_STEP => |i| {
-        let refs = slice(vr, nvr, "fmi2GetRealOutputDerivatives: vr")?;
-        let orders = slice(order, nvr, "fmi2GetRealOutputDerivatives: order")?;
-        let out = slice_mut(value, nvr, "fmi2GetRealOutputDerivatives: value")?;
+        let refs = slice(vr, nvr, "vr")?;
+        let orders = slice(order, nvr, "order")?;
+        let out = slice_mut(value, nvr, "value")?;
         i.slave.get_output_derivatives(refs, orders, out)?;
         Ok(OK)
     }
@@ -110,10 +107,10 @@ fmi_function! {
     ) under state::AFTER_STEP => |_| {
         if kind != DO_STEP_STATUS {
             return Err(Failure::Discard(format!(
-                "fmi2GetStatus: status kind {kind} is not available"
+                "status kind {kind} is not available"
             )));
         }
-        slice_mut(value, 1, "fmi2GetStatus: value")?[0] = OK;
+        slice_mut(value, 1, "value")?[0] = OK;
         Ok(OK)
     }
 }
@@ -130,10 +127,10 @@ fmi_function! {
     ) under state::AFTER_STEP => |i| {
         if kind != LAST_SUCCESSFUL_TIME {
             return Err(Failure::Discard(format!(
-                "fmi2GetRealStatus: status kind {kind} is not available"
+                "status kind {kind} is not available"
             )));
         }
-        slice_mut(value, 1, "fmi2GetRealStatus: value")?[0] = i.slave.experiment().time;
+        slice_mut(value, 1, "value")?[0] = i.slave.experiment().time;
         Ok(OK)
     }
 }
@@ -149,7 +146,7 @@ fmi_function! {
         _value: *mut fmi2Integer,
     ) under state::AFTER_STEP => |_| {
         Err(Failure::Discard(format!(
-            "fmi2GetIntegerStatus: status kind {kind} is not available"
+            "status kind {kind} is not available"
         )))
     }
 }
@@ -166,10 +163,10 @@ fmi_function! {
     ) under state::AFTER_STEP => |_| {
         if kind != TERMINATED {
             return Err(Failure::Discard(format!(
-                "fmi2GetBooleanStatus: status kind {kind} is not available"
+                "status kind {kind} is not available"
             )));
         }
-        slice_mut(value, 1, "fmi2GetBooleanStatus: value")?[0] = 0;
+        slice_mut(value, 1, "value")?[0] = 0;
         Ok(OK)
     }
 }
@@ -186,7 +183,7 @@ fmi_function! {
     ) under state::AFTER_STEP => |_| {
         let _ = PENDING_STATUS;
         Err(Failure::Discard(format!(
-            "fmi2GetStringStatus: status kind {kind} is not available"
+            "status kind {kind} is not available"
         )))
     }
 }

@@ -13,8 +13,8 @@ fmi_function! {
         nvr: usize,
         value: *mut fmi2Real,
     ) under state::GET => |i| {
-        let refs = slice(vr, nvr, "fmi2GetReal: vr")?;
-        let out = slice_mut(value, nvr, "fmi2GetReal: value")?;
+        let refs = slice(vr, nvr, "vr")?;
+        let out = slice_mut(value, nvr, "value")?;
         i.slave.get_reals(refs, out)?;
         Ok(OK)
     }
@@ -31,10 +31,9 @@ fmi_function! {
         nvr: usize,
         value: *mut fmi2Integer,
     ) under state::GET => |i| {
-        let refs = slice(vr, nvr, "fmi2GetInteger: vr")?;
-        let out = slice_mut(value, nvr, "fmi2GetInteger: value")?;
-        let values = read(refs, "fmi2GetInteger", |r| i.slave.get_integer(r))?;
-        out.copy_from_slice(&values);
+        let refs = slice(vr, nvr, "vr")?;
+        let out = slice_mut(value, nvr, "value")?;
+        i.slave.get_integers(refs, out)?;
         Ok(OK)
     }
 }
@@ -50,27 +49,11 @@ fmi_function! {
         nvr: usize,
         value: *mut fmi2Boolean,
     ) under state::GET => |i| {
-        let refs = slice(vr, nvr, "fmi2GetBoolean: vr")?;
-        let out = slice_mut(value, nvr, "fmi2GetBoolean: value")?;
-        let values = read(refs, "fmi2GetBoolean", |r| {
-            i.slave.get_boolean(r).map(fmi2Boolean::from)
-        })?;
-        out.copy_from_slice(&values);
+        let refs = slice(vr, nvr, "vr")?;
+        let out = slice_mut(value, nvr, "value")?;
+        i.slave.get_booleans(refs, out)?;
         Ok(OK)
     }
-}
-
-/// The values of `refs`, all or none (an unknown reference is an error).
-fn read<T>(
-    refs: &[fmi2ValueReference],
-    function: &str,
-    get: impl Fn(u32) -> Option<T>,
-) -> Outcome<Vec<T>> {
-    refs.iter()
-        .map(|&r| {
-            get(r).ok_or_else(|| Failure::Error(format!("{function}: unknown value reference {r}")))
-        })
-        .collect()
 }
 
 fmi_function! {
@@ -84,22 +67,18 @@ fmi_function! {
         nvr: usize,
         _value: *mut fmi2String,
     ) under state::GET => |_| {
-        no_strings("fmi2GetString", vr, nvr)
+        no_strings(vr, nvr)
     }
 }
 
 /// # Safety
 /// `vr` points to `nvr` elements.
-unsafe fn no_strings(
-    function: &str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-) -> Outcome<fmi2Status> {
+unsafe fn no_strings(vr: *const fmi2ValueReference, nvr: usize) -> Outcome<fmi2Status> {
     // SAFETY: per the contract.
     match unsafe { slice(vr, nvr, "vr") }?.first() {
         None => Ok(OK),
         Some(r) => Err(Failure::Error(format!(
-            "{function}: unknown value reference {r} (this FMU has no String variables)"
+            "unknown value reference {r} (this FMU has no String variables)"
         ))),
     }
 }
@@ -115,12 +94,9 @@ fmi_function! {
         nvr: usize,
         value: *const fmi2Real,
     ) under state::SET => |i| {
-        let refs = slice(vr, nvr, "fmi2SetReal: vr")?;
-        let values = slice(value, nvr, "fmi2SetReal: value")?;
-        let changes: Vec<(u32, f64)> =
-            refs.iter().copied().zip(values.iter().copied()).collect();
-        i.slave
-            .set_values("fmi2SetReal", BaseType::Real, &changes)?;
+        let refs = slice(vr, nvr, "vr")?;
+        let values = slice(value, nvr, "value")?;
+        i.slave.set_reals(refs, values)?;
         Ok(OK)
     }
 }
@@ -136,15 +112,9 @@ fmi_function! {
         nvr: usize,
         value: *const fmi2Integer,
     ) under state::SET => |i| {
-        let refs = slice(vr, nvr, "fmi2SetInteger: vr")?;
-        let values = slice(value, nvr, "fmi2SetInteger: value")?;
-        let changes: Vec<(u32, f64)> = refs
-            .iter()
-            .zip(values)
-            .map(|(&r, &v)| (r, v as f64))
-            .collect();
-        i.slave
-            .set_values("fmi2SetInteger", BaseType::Integer, &changes)?;
+        let refs = slice(vr, nvr, "vr")?;
+        let values = slice(value, nvr, "value")?;
+        i.slave.set_integers(refs, values)?;
         Ok(OK)
     }
 }
@@ -160,15 +130,10 @@ fmi_function! {
         nvr: usize,
         value: *const fmi2Boolean,
     ) under state::SET => |i| {
-        let refs = slice(vr, nvr, "fmi2SetBoolean: vr")?;
-        let values = slice(value, nvr, "fmi2SetBoolean: value")?;
-        let changes: Vec<(u32, f64)> = refs
-            .iter()
-            .zip(values)
-            .map(|(&r, &v)| (r, if v != 0 { 1.0 } else { 0.0 }))
-            .collect();
-        i.slave
-            .set_values("fmi2SetBoolean", BaseType::Boolean, &changes)?;
+        let refs = slice(vr, nvr, "vr")?;
+        let values = slice(value, nvr, "value")?;
+        let values: Vec<bool> = values.iter().map(|&v| v != 0).collect();
+        i.slave.set_booleans(refs, &values)?;
         Ok(OK)
     }
 }
@@ -184,6 +149,6 @@ fmi_function! {
         nvr: usize,
         _value: *const fmi2String,
     ) under state::SET => |_| {
-        no_strings("fmi2SetString", vr, nvr)
+        no_strings(vr, nvr)
     }
 }

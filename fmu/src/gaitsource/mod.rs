@@ -1,4 +1,4 @@
-//! The GaitSource model as a [`Slave`]: the thigh and hip motion of the
+//! The GaitSource model: the thigh and hip motion of the
 //! swing, Winter's data or Eq. (7), scaled by amplitude_scale and
 //! frequency_scale, as outputs named like SwingKnee's inputs. It stands for
 //! the larger gait model a user couples SwingKnee with, and has no state:
@@ -13,12 +13,13 @@ pub mod variables;
 use std::sync::OnceLock;
 
 use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion, ThighRates};
-use swingknee_xml::{BaseType, Causality};
+use swingknee_xml::{ModelSpec, VariableSpec};
 
-use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Slave, StepNote};
+use crate::instance::{Experiment, Values};
+use crate::model::{Model, StepNote};
 use crate::snapshot::{Reader, Writer};
 use crate::sources::{Builtin, Sources};
-use variables::{vr, MODEL, N_BOOLEAN, N_INTEGER, N_REAL, VARIABLES};
+use variables::{vr, MODEL};
 
 /// The GUID of GaitSource's interface (a hash of its variable table).
 pub fn guid() -> &'static str {
@@ -35,31 +36,22 @@ const ACCELERATION: usize = vr("thigh_angular_acceleration") as usize;
 const HIP_X: usize = vr("hip_acceleration_x") as usize;
 const HIP_Y: usize = vr("hip_acceleration_y") as usize;
 
-/// Everything that fmi2GetFMUstate saves and fmi2Reset restores.
-#[derive(Debug, Clone, PartialEq)]
-struct Data {
-    experiment: Experiment,
-    reals: [f64; N_REAL],
-    integers: [i32; N_INTEGER],
-    /// The checked meaning of the parameters.
-    settings: Settings,
-}
-
-/// The parameters, checked.
+/// GaitSource's state: the checked meaning of its parameters (it has no
+/// other; the values hold the rest).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Settings {
+pub struct GaitSource {
     source: Builtin,
     amplitude: f64,
     frequency: f64,
 }
 
-impl Settings {
+impl GaitSource {
     /// The meaning of the values, or a message naming the value out of range.
-    fn from_values(reals: &[f64; N_REAL], integers: &[i32; N_INTEGER]) -> Result<Self, String> {
-        let (amplitude, frequency) = (reals[AMPLITUDE], reals[FREQUENCY]);
+    fn from_values(values: &Values) -> Result<Self, String> {
+        let (amplitude, frequency) = (values.reals[AMPLITUDE], values.reals[FREQUENCY]);
         // Scaled::new checks that both factors are positive and finite.
         Scaled::new((), amplitude, frequency).map_err(|e| e.to_string())?;
-        let source = match integers[SOURCE] {
+        let source = match values.integers[SOURCE] {
             1 => Builtin::Winter,
             _ => Builtin::Harmonic,
         };
@@ -69,180 +61,93 @@ impl Settings {
             frequency,
         })
     }
-}
 
-impl Data {
-    fn initial() -> Self {
-        let reals = crate::table::real_starts(VARIABLES);
-        let integers = crate::table::integer_starts(VARIABLES);
-        Self {
-            experiment: Experiment::INITIAL,
-            settings: Settings::from_values(&reals, &integers)
-                .expect("the table's start values are valid (tested)"),
-            reals,
-            integers,
-        }
+    /// The motion at time `t`.
+    fn at(&self, sources: &Sources, t: f64) -> ThighInputs {
+        sources
+            .motion(self.source, self.amplitude, self.frequency)
+            .at(t)
     }
 }
 
-/// A GaitSource instance.
-pub struct GaitSource {
-    sources: Sources,
-    data: Data,
-}
+impl Model for GaitSource {
+    type Fixed = Sources;
 
-impl GaitSource {
-    /// A new instance with the motions of `gait`.
-    pub fn new(gait: &GaitTable) -> Result<Self, String> {
-        Ok(Self {
-            sources: Sources::new(gait)?,
-            data: Data::initial(),
-        })
+    const SPEC: &'static ModelSpec = &MODEL;
+    const DOCUMENTATION: Option<&'static str> = Some(include_str!("documentation.html"));
+    fn guid() -> &'static str {
+        guid()
     }
-
-    /// The motion at the current communication point.
-    fn now(&self) -> ThighInputs {
-        let s = &self.data.settings;
-        self.sources
-            .motion(s.source, s.amplitude, s.frequency)
-            .at(self.data.experiment.time)
+    fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
+        variables::real_variable(vr)
     }
-}
-
-impl Slave for GaitSource {
-    fn experiment(&mut self) -> &mut Experiment {
-        &mut self.data.experiment
+    fn fixed(gait: &GaitTable) -> Result<Sources, String> {
+        Sources::new(gait)
     }
-    fn exit_initialization(&mut self) -> Outcome {
-        let e = &mut self.data.experiment;
-        e.time = e.start_time;
-        match self.now().first_non_finite() {
+    fn new(values: &Values) -> Self {
+        Self::from_values(values).expect("the table's start values are valid (tested)")
+    }
+    fn parameters_changed(&mut self, values: &Values, _: &Experiment) -> Result<(), String> {
+        *self = Self::from_values(values)?;
+        Ok(())
+    }
+    fn start(&mut self, sources: &Sources, _: &Values, e: &Experiment) -> Result<(), String> {
+        match self.at(sources, e.start_time).first_non_finite() {
             None => Ok(()),
-            Some((name, value)) => error(format!(
-                "fmi2ExitInitializationMode: {name} would be {value} at the start time (parameters out of range?)"
+            Some((name, value)) => Err(format!(
+                "{name} would be {value} at the start time (parameters out of range?)"
             )),
         }
     }
-    fn reset(&mut self) {
-        self.data = Data::initial();
+    fn output(
+        &self,
+        sources: &Sources,
+        _: &Values,
+        e: &Experiment,
+        spec: &VariableSpec,
+    ) -> Result<f64, String> {
+        Ok(output(&self.at(sources, e.time), spec.value_reference))
     }
-    fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
-        let motion = self.now();
-        let mut values = Vec::with_capacity(refs.len());
-        for &r in refs {
-            let Some(spec) = variables::real_variable(r) else {
-                return error(format!("fmi2GetReal: unknown value reference {r}"));
-            };
-            let value = if spec.causality == Causality::Output {
-                output(&motion, r)
-            } else {
-                self.data.reals[r as usize]
-            };
-            if !value.is_finite() {
-                return error(format!(
-                    "fmi2GetReal: output {} = {value} is not finite at t = {} (parameters out of range?)",
-                    spec.name, self.data.experiment.time
-                ));
-            }
-            values.push(value);
-        }
-        out.copy_from_slice(&values);
-        Ok(())
+    fn output_derivative(
+        &self,
+        sources: &Sources,
+        _: &Values,
+        e: &Experiment,
+        spec: &VariableSpec,
+        order: i32,
+    ) -> Result<f64, String> {
+        let rates = sources
+            .motion(self.source, self.amplitude, self.frequency)
+            .rates(e.time);
+        Ok(output(&rates[order as usize - 1], spec.value_reference))
     }
-    fn get_integer(&self, value_reference: u32) -> Option<i32> {
-        self.data.integers.get(value_reference as usize).copied()
-    }
-    fn get_boolean(&self, _value_reference: u32) -> Option<bool> {
-        None
-    }
-    fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome {
-        let (mut reals, mut integers) = (self.data.reals, self.data.integers);
-        let mut booleans = [false; N_BOOLEAN];
-        let touched = apply_changes(
-            &MODEL,
-            variables::real_variable,
-            self.data.experiment.state,
-            function,
-            base,
-            changes,
-            &mut reals,
-            &mut integers,
-            &mut booleans,
-        )?;
-        if touched.parameters {
-            self.data.settings = Settings::from_values(&reals, &integers)
-                .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
-        }
-        self.data.reals = reals;
-        self.data.integers = integers;
-        Ok(())
-    }
-    fn get_output_derivatives(&self, refs: &[u32], orders: &[i32], out: &mut [f64]) -> Outcome {
-        let s = &self.data.settings;
-        let rates = self
-            .sources
-            .motion(s.source, s.amplitude, s.frequency)
-            .rates(self.data.experiment.time);
-        let mut values = Vec::with_capacity(refs.len());
-        for (&r, &order) in refs.iter().zip(orders) {
-            let Some(spec) =
-                variables::real_variable(r).filter(|v| v.causality == Causality::Output)
-            else {
-                return error(format!(
-                    "fmi2GetRealOutputDerivatives: value reference {r} is not a Real output"
-                ));
-            };
-            if !(1..=2).contains(&order) {
-                return error(format!(
-                    "fmi2GetRealOutputDerivatives: order {order} of {} is not available (1 or 2: maxOutputDerivativeOrder is 2)",
-                    spec.name
-                ));
-            }
-            let value = output(&rates[order as usize - 1], r);
-            if !value.is_finite() {
-                return error(format!(
-                    "fmi2GetRealOutputDerivatives: derivative {order} of {} = {value} is not finite (parameters out of range?)",
-                    spec.name
-                ));
-            }
-            values.push(value);
-        }
-        out.copy_from_slice(&values);
-        Ok(())
-    }
-    fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
-        match changes.first() {
-            None => Ok(()),
-            Some((r, _, _)) => error(format!(
-                "fmi2SetRealInputDerivatives: value reference {r} is not a Real input (GaitSource has no inputs)"
-            )),
-        }
-    }
-    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
-        self.data.experiment.check_step(t, h)?;
-        let s = self.data.settings;
-        let end = self
-            .sources
-            .motion(s.source, s.amplitude, s.frequency)
-            .at(t + h);
+    fn step(
+        &mut self,
+        sources: &Sources,
+        _: &mut Values,
+        e: &Experiment,
+        h: f64,
+    ) -> Result<Vec<StepNote>, String> {
+        let (t, end) = (e.time, e.time + h);
         // Finite parameters far out of range (amplitude_scale = 1e300) or a
         // time far past the data can overflow the motion: refuse the step
         // rather than hand inf on to the model the outputs feed.
-        if let Some((name, value)) = end.first_non_finite() {
-            return Err(Failure::Discard(format!(
-                "fmi2DoStep at t = {t}: {name} would be {value} at t = {} (parameters out of range?)",
-                t + h
-            )));
+        if let Some((name, value)) = self.at(sources, end).first_non_finite() {
+            return Err(format!(
+                "{name} would be {value} at t = {end} (parameters out of range?)"
+            ));
         }
-        self.data.experiment.time = t + h;
-        Ok(self
-            .sources
-            .leaves_the_data(s.frequency, t, t + h)
+        Ok(sources
+            .leaves_the_data(self.frequency, t, end)
             .map(StepNote::Warning)
             .into_iter()
             .collect())
     }
-    crate::slave::saved_state_methods!(Data, guid, write, read);
+    /// Nothing: the parameters' meaning is read back from the values.
+    fn write(&self, _: &mut Writer) {}
+    fn read(_: &mut Reader, values: &Values, _: &Experiment) -> Result<Self, String> {
+        Self::from_values(values)
+    }
 }
 
 /// The field of `u` that the output with value reference `vr` carries (the
@@ -258,39 +163,20 @@ fn output(u: &ThighInputs, vr: u32) -> f64 {
     }
 }
 
-fn write(w: &mut Writer, d: &Data) {
-    d.experiment.write(w);
-    w.f64s(&d.reals);
-    w.i32s(&d.integers);
-}
-
-fn read(r: &mut Reader) -> Result<Data, String> {
-    let experiment = Experiment::read(r)?;
-    let mut reals = [0.0; N_REAL];
-    r.f64s(&mut reals)?;
-    let mut integers = [0; N_INTEGER];
-    r.i32s(&mut integers)?;
-    for (vr, &v) in integers.iter().enumerate() {
-        crate::table::check_integer(&MODEL, vr as u32, v)?;
-    }
-    Ok(Data {
-        experiment,
-        settings: Settings::from_values(&reals, &integers)?,
-        reals,
-        integers,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::instance::Instance;
+    use crate::slave::{Failure, Slave};
     use crate::state::State;
+    use swingknee_xml::Causality;
+    use variables::VARIABLES;
 
-    fn instance() -> GaitSource {
-        GaitSource::new(&GaitTable::winter()).unwrap()
+    fn instance() -> Instance<GaitSource> {
+        Instance::new(&GaitTable::winter()).unwrap()
     }
 
-    fn outputs(g: &GaitSource) -> [f64; 5] {
+    fn outputs(g: &Instance<GaitSource>) -> [f64; 5] {
         let mut out = [0.0; 5];
         let refs = [ANGLE, VELOCITY, ACCELERATION, HIP_X, HIP_Y].map(|r| r as u32);
         g.get_reals(&refs, &mut out).unwrap();
@@ -301,14 +187,9 @@ mod tests {
     fn outputs_are_the_scaled_motion_at_the_communication_point() {
         let gait = GaitTable::winter();
         let mut g = instance();
-        g.set_values(
-            "set",
-            BaseType::Real,
-            &[(AMPLITUDE as u32, 1.2), (FREQUENCY as u32, 0.9)],
-        )
-        .unwrap();
-        g.set_values("set", BaseType::Integer, &[(SOURCE as u32, 2.0)])
+        g.set_reals(&[AMPLITUDE as u32, FREQUENCY as u32], &[1.2, 0.9])
             .unwrap();
+        g.set_integers(&[SOURCE as u32], &[2]).unwrap();
         g.exit_initialization().unwrap();
         g.experiment().state = State::StepComplete;
         for _ in 0..7 {
@@ -352,28 +233,18 @@ mod tests {
     #[test]
     fn bad_parameters_are_refused_and_change_nothing() {
         let mut g = instance();
-        let before = g.data.clone();
+        let before = g.data().clone();
         let e = g
-            .set_values(
-                "fmi2SetReal",
-                BaseType::Real,
-                &[(FREQUENCY as u32, 2.0), (AMPLITUDE as u32, -1.0)],
-            )
+            .set_reals(&[FREQUENCY as u32, AMPLITUDE as u32], &[2.0, -1.0])
             .unwrap_err();
         assert!(
             matches!(&e, Failure::Error(m) if m.contains("amplitude_scale")),
             "{e:?}"
         );
-        assert!(g
-            .set_values("fmi2SetInteger", BaseType::Integer, &[(SOURCE as u32, 3.0)])
-            .is_err());
-        assert!(g
-            .set_values("fmi2SetReal", BaseType::Real, &[(ANGLE as u32, 0.1)])
-            .is_err());
-        assert!(g
-            .set_values("fmi2SetBoolean", BaseType::Boolean, &[(0, 1.0)])
-            .is_err());
-        assert_eq!(g.data, before);
+        assert!(g.set_integers(&[SOURCE as u32], &[3]).is_err());
+        assert!(g.set_reals(&[ANGLE as u32], &[0.1]).is_err());
+        assert!(g.set_booleans(&[0], &[true]).is_err());
+        assert_eq!(*g.data(), before);
     }
 
     #[test]
@@ -388,7 +259,7 @@ mod tests {
         let mut other = instance();
         let saved = other.deserialize(&bytes).unwrap();
         other.restore(&saved).unwrap();
-        assert_eq!(other.data, g.data);
+        assert_eq!(other.data(), g.data());
         assert_eq!(outputs(&other), outputs(&g));
     }
 }

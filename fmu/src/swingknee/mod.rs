@@ -1,35 +1,35 @@
-//! The SwingKnee model as a [`Slave`]: an instance's values, its swing and
-//! what a step needs. No FFI here; `exports` turns these results into
-//! statuses and log messages.
+//! The SwingKnee model: the knee's swing under a thigh motion (the inputs
+//! or a built-in source), its outputs and their loads. What every model
+//! shares (lifecycle, value store, checks, FMU state) is the FMI layer's
+//! ([`crate::instance`]); no FFI and no C function names here.
 
 pub mod settings;
 mod snapshot;
 pub mod variables;
 
+use std::cell::Cell;
 use std::sync::OnceLock;
 use swingknee_model::loads::{limb_loads, LimbLoads};
 use swingknee_model::{
-    AngleHistory, ExtrapolatedInputs, GaitTable, KneeLoads, ShankState, Swing, ThighInputs,
-    ThighMotion,
+    AngleHistory, ExtrapolatedInputs, GaitTable, ShankState, Swing, ThighInputs, ThighMotion,
 };
+use swingknee_xml::{ModelSpec, VariableSpec};
 
-use swingknee_xml::{BaseType, Causality};
-
-use crate::slave::{apply_changes, error, Experiment, Failure, Outcome, Slave, StepNote};
+use crate::instance::{Experiment, Values};
+use crate::model::{Model, StepNote};
 use crate::slot;
+use crate::snapshot::{Reader, Writer};
 use crate::sources::{BuiltinMotion, Sources};
-use settings::{DerivativeMode, Settings, ThighSource, Values};
+use settings::{DerivativeMode, Settings, ThighSource};
 use variables::MODEL;
+
+pub use swingknee_model::MAX_SUBSTEPS_PER_STEP;
 
 /// The GUID of SwingKnee's interface (a hash of its variable table).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
     GUID.get_or_init(|| swingknee_xml::guid(&MODEL))
 }
-
-/// The most RK4 substeps one fmi2DoStep may take (about a second of work; a
-/// 1 s step at the default 0.5 ms substep takes 2000).
-pub const MAX_SUBSTEPS_PER_STEP: u64 = 10_000_000;
 
 const KNEE_ANGLE: usize = slot!("knee_angle");
 const SHANK_ANGLE: usize = slot!("shank_angle");
@@ -44,13 +44,6 @@ const KNEE_FORCE_Y: usize = slot!("knee_force_y");
 const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
 const HIP_TORQUE: usize = slot!("hip_torque");
 
-/// What one fmi2GetReal call has computed so far of the outputs.
-#[derive(Debug, Default)]
-struct OutputCache {
-    knee: Option<KneeLoads>,
-    limb: Option<LimbLoads>,
-}
-
 /// The five thigh inputs in value-reference order.
 const INPUTS: [usize; 5] = [
     slot!("thigh_angle"),
@@ -60,14 +53,24 @@ const INPUTS: [usize; 5] = [
     slot!("hip_acceleration_y"),
 ];
 
-/// Everything that fmi2GetFMUstate saves and fmi2Reset restores.
+/// The loads at the current communication point once computed, None until
+/// then and again after anything they depend on changes: the one dirty flag
+/// between the values and the outputs. A cache, not a state: it compares
+/// equal whatever it holds, and is not serialized.
+#[derive(Debug, Clone, Default)]
+pub struct LoadsCache(Cell<Option<LimbLoads>>);
+
+impl PartialEq for LoadsCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+/// SwingKnee's state besides its values: what the values mean, the input
+/// derivatives, the estimator's history and the swing.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Data {
-    /// The state machine and the experiment's times.
-    pub experiment: Experiment,
-    /// Variable values.
-    pub values: Values,
-    /// Their checked meaning, kept in step with `values`.
+pub struct SwingKnee {
+    /// The values' checked meaning, kept in step with them.
     pub settings: Settings,
     /// Input derivatives of order 1 and 2 (fmi2SetRealInputDerivatives), per input.
     pub input_derivatives: [[f64; 2]; 5],
@@ -77,31 +80,8 @@ pub struct Data {
     pub history: AngleHistory,
     /// The swing, from fmi2ExitInitializationMode on.
     pub swing: Option<Swing>,
-    /// The knee-level loads at the current communication point, computed by
-    /// fmi2DoStep (which checks them) and kept for fmi2GetReal until any value
-    /// or input derivative changes. Always equal to what [`SwingKnee::loads`]
-    /// computes from the values (a cache, not a second truth). (The limb
-    /// loads are computed when asked for.)
-    pub outputs: Option<KneeLoads>,
-}
-
-impl Data {
-    /// The state right after fmi2Instantiate.
-    pub fn initial() -> Self {
-        let values = Values::start();
-        Self {
-            experiment: Experiment::INITIAL,
-            settings: values
-                .settings(0.0)
-                .expect("the table's start values are valid (tested)"),
-            values,
-            input_derivatives: [[0.0; 2]; 5],
-            angle_derivatives_given: false,
-            history: AngleHistory::default(),
-            swing: None,
-            outputs: None,
-        }
-    }
+    /// The outputs' loads.
+    pub loads: LoadsCache,
 }
 
 /// The five fields of a thigh motion, in input order.
@@ -115,12 +95,9 @@ fn end_fields(u: &ThighInputs) -> [f64; 5] {
     ]
 }
 
-/// A SwingKnee instance.
-pub struct SwingKnee {
-    /// Built-in thigh motions.
-    sources: Sources,
-    /// The saved-and-restored part.
-    data: Data,
+/// The five thigh inputs' values.
+fn inputs(values: &Values) -> [f64; 5] {
+    INPUTS.map(|i| values.reals[i])
 }
 
 /// The thigh motion for one step or one instant.
@@ -138,336 +115,270 @@ impl ThighMotion for Motion<'_> {
     }
 }
 
-/// The motion implied by the settings, the inputs and their derivatives at
-/// the current communication point (`history` includes its angle); borrows
-/// only `sources`, so that the caller may change `data` meanwhile.
-fn motion<'a>(sources: &'a Sources, data: &Data, history: &AngleHistory) -> Motion<'a> {
-    let d = data;
-    let s = &d.settings;
-
-    match s.source {
-        ThighSource::Builtin(which) => {
-            Motion::Builtin(sources.motion(which, s.amplitude, s.frequency))
-        }
-        ThighSource::Inputs => {
-            let v = |i: usize| d.values.reals[INPUTS[i]];
-            let der = &d.input_derivatives;
-            let (angle, velocity, acceleration, jerk) = match s.derivatives {
-                DerivativeMode::Inputs => (v(0), v(1), v(2), der[2][0]),
-                DerivativeMode::Estimated if d.angle_derivatives_given => {
-                    (v(0), der[0][0], der[0][1], 0.0)
-                }
-                DerivativeMode::Estimated => {
-                    let (_, w, a) = history.estimate().unwrap_or((v(0), 0.0, 0.0));
-                    (v(0), w, a, 0.0)
-                }
-            };
-            // A Taylor expansion about the communication point: the angle
-            // moves with its velocity and acceleration, so that the inputs
-            // stay consistent within the step.
-            Motion::Inputs(ExtrapolatedInputs {
-                at_t0: ThighInputs {
-                    angle,
-                    angular_velocity: velocity,
-                    angular_acceleration: acceleration,
-                    hip_acceleration_x: v(3),
-                    hip_acceleration_y: v(4),
-                },
-                rate: ThighInputs {
-                    angle: velocity,
-                    angular_velocity: acceleration,
-                    angular_acceleration: jerk,
-                    hip_acceleration_x: der[3][0],
-                    hip_acceleration_y: der[4][0],
-                },
-                rate2: ThighInputs {
-                    angle: acceleration,
-                    angular_velocity: jerk,
-                    angular_acceleration: der[2][1],
-                    hip_acceleration_x: der[3][1],
-                    hip_acceleration_y: der[4][1],
-                },
-                t0: d.experiment.time,
-            })
-        }
-    }
-}
-
 impl SwingKnee {
-    /// A new instance with the built-in sources from `gait`.
-    pub fn new(gait: &GaitTable) -> Result<Self, String> {
-        Ok(Self {
-            sources: Sources::new(gait)?,
-            data: Data::initial(),
-        })
+    /// The motion implied by the settings, the thigh inputs `v` and their
+    /// derivatives at the communication point `t0` (`history` includes its
+    /// angle).
+    fn motion<'a>(
+        &self,
+        sources: &'a Sources,
+        v: &[f64; 5],
+        history: &AngleHistory,
+        t0: f64,
+    ) -> Motion<'a> {
+        let s = &self.settings;
+        match s.source {
+            ThighSource::Builtin(which) => {
+                Motion::Builtin(sources.motion(which, s.amplitude, s.frequency))
+            }
+            ThighSource::Inputs => {
+                let der = &self.input_derivatives;
+                let (angle, velocity, acceleration, jerk) = match s.derivatives {
+                    DerivativeMode::Inputs => (v[0], v[1], v[2], der[2][0]),
+                    DerivativeMode::Estimated if self.angle_derivatives_given => {
+                        (v[0], der[0][0], der[0][1], 0.0)
+                    }
+                    DerivativeMode::Estimated => {
+                        let (_, w, a) = history.estimate().unwrap_or((v[0], 0.0, 0.0));
+                        (v[0], w, a, 0.0)
+                    }
+                };
+                // A Taylor expansion about the communication point: the angle
+                // moves with its velocity and acceleration, so that the inputs
+                // stay consistent within the step.
+                Motion::Inputs(ExtrapolatedInputs {
+                    at_t0: ThighInputs {
+                        angle,
+                        angular_velocity: velocity,
+                        angular_acceleration: acceleration,
+                        hip_acceleration_x: v[3],
+                        hip_acceleration_y: v[4],
+                    },
+                    rate: ThighInputs {
+                        angle: velocity,
+                        angular_velocity: acceleration,
+                        angular_acceleration: jerk,
+                        hip_acceleration_x: der[3][0],
+                        hip_acceleration_y: der[4][0],
+                    },
+                    rate2: ThighInputs {
+                        angle: acceleration,
+                        angular_velocity: jerk,
+                        angular_acceleration: der[2][1],
+                        hip_acceleration_x: der[3][1],
+                        hip_acceleration_y: der[4][1],
+                    },
+                    t0,
+                })
+            }
+        }
     }
 
-    /// The motion implied by the settings, the inputs and their derivatives
-    /// at the current communication point (`history` includes its angle).
-    fn motion(&self, history: &AngleHistory) -> Motion<'_> {
-        motion(&self.sources, &self.data, history)
-    }
-    /// The history with the current thigh_angle as its newest sample.
-    fn history_now(&self) -> AngleHistory {
-        let mut h = self.data.history;
-        h.push(self.data.experiment.time, self.data.values.reals[INPUTS[0]]);
+    /// The history with the thigh angle `angle` at `t` as its newest sample.
+    fn history_at(&self, t: f64, angle: f64) -> AngleHistory {
+        let mut h = self.history;
+        h.push(t, angle);
         h
     }
 
-    /// The loads at the current communication point: a function of the
-    /// shank's state, the values (inputs included), the input derivatives and
-    /// the estimator's history only, so that every output is consistent with
-    /// the inputs read back (knee_angle = thigh_angle - shank_angle) and
+    /// The loads at the communication point `t` with the thigh inputs `v`:
+    /// a function of the shank's state, the inputs, the input derivatives
+    /// and the estimator's history only, so that every output is consistent
+    /// with the inputs read back (knee_angle = thigh_angle - shank_angle) and
     /// depends on no input that ModelStructure does not declare.
-    fn loads(&self) -> LimbLoads {
-        let d = &self.data;
+    fn loads_at(&self, sources: &Sources, v: &[f64; 5], t: f64) -> LimbLoads {
         // (Only the angle and velocity matter: the loads do not depend on t.)
-        let state = d.swing.as_ref().map_or(d.settings.initial, |s| s.state());
-        let thigh = self.motion(&self.history_now()).at(d.experiment.time);
+        let state = self.shank();
+        let thigh = self.motion(sources, v, &self.history_at(t, v[0]), t).at(t);
         limb_loads(
-            &d.settings.config,
-            &d.settings.thigh,
+            &self.settings.config,
+            &self.settings.thigh,
             &thigh,
             state.shank_angle,
             state.shank_angular_velocity,
         )
     }
 
-    /// The value of a Real variable; `cache` holds what one fmi2GetReal call
-    /// has computed so far.
-    fn get_real(&self, value_reference: u32, cache: &mut OutputCache) -> Outcome<f64> {
-        let Some(spec) = variables::real_variable(value_reference) else {
-            return error(format!(
-                "fmi2GetReal: unknown value reference {value_reference}"
-            ));
-        };
-        if spec.causality != Causality::Output {
-            return Ok(self.data.values.reals[value_reference as usize]);
+    /// The loads at the current communication point, from the cache when it
+    /// holds them.
+    fn loads(&self, sources: &Sources, values: &Values, t: f64) -> LimbLoads {
+        if let Some(l) = self.loads.0.get() {
+            return l;
         }
-        let shank = self
-            .data
-            .swing
-            .as_ref()
-            .map_or(self.data.settings.initial, |s| s.state());
-        let knee = |cache: &mut OutputCache| {
-            *cache.knee.get_or_insert_with(|| {
-                self.data
-                    .outputs
-                    .unwrap_or_else(|| cache.limb.get_or_insert_with(|| self.loads()).knee)
-            })
-        };
-        let limb = |cache: &mut OutputCache| *cache.limb.get_or_insert_with(|| self.loads());
-        let value = match value_reference as usize {
-            KNEE_ANGLE => knee(cache).knee_angle,
-            SHANK_ANGLE => shank.shank_angle,
-            SHANK_ANGULAR_VELOCITY => shank.shank_angular_velocity,
-            DAMPER_LENGTH => knee(cache).damper_length,
-            DAMPER_VELOCITY => knee(cache).damper_velocity,
-            DAMPER_FORCE => knee(cache).damper_force,
-            KNEE_TORQUE => knee(cache).knee_torque,
-            STOP_FORCE => knee(cache).stop_force,
-            KNEE_FORCE_X => limb(cache).knee_force_x,
-            KNEE_FORCE_Y => limb(cache).knee_force_y,
-            KNEE_MOMENT_ON_THIGH => limb(cache).knee_moment_on_thigh,
-            HIP_TORQUE => limb(cache).hip_torque,
-            _ => return error(format!("fmi2GetReal: output {} is not computed", spec.name)),
-        };
-        // Finite inputs far out of range (say thigh_angular_velocity = 1e308)
-        // can overflow the loads: refuse rather than return inf or NaN.
-        if !value.is_finite() {
-            return error(format!(
-                "fmi2GetReal: output {} = {value} is not finite at t = {} (inputs out of range?)",
-                spec.name, self.data.experiment.time
-            ));
-        }
-        Ok(value)
+        let l = self.loads_at(sources, &inputs(values), t);
+        self.loads.0.set(Some(l));
+        l
     }
 
-    /// fmi2ExitInitializationMode: the swing starts.
-    fn start_swing(&mut self) -> Outcome {
-        let d = &mut self.data;
-        let settings = d
-            .values
-            .settings(d.experiment.start_time)
-            .map_err(Failure::Error)?;
-        let swing = Swing::new(settings.config, settings.initial)
-            .map_err(|e| Failure::Error(e.to_string()))?;
-        d.settings = settings;
-        d.swing = Some(swing);
-        d.experiment.time = d.experiment.start_time;
-        Ok(())
+    /// The shank's state: the swing's, or the initial one before it starts.
+    fn shank(&self) -> ShankState {
+        self.swing
+            .as_ref()
+            .map_or(self.settings.initial, |s| s.state())
+    }
+
+    /// Marks the loads as out of date.
+    fn changed(&mut self) {
+        self.loads = LoadsCache::default();
     }
 }
 
-impl Slave for SwingKnee {
-    fn experiment(&mut self) -> &mut Experiment {
-        &mut self.data.experiment
+impl Model for SwingKnee {
+    type Fixed = Sources;
+
+    const SPEC: &'static ModelSpec = &MODEL;
+    const DOCUMENTATION: Option<&'static str> = Some(include_str!("documentation.html"));
+    fn guid() -> &'static str {
+        guid()
     }
-    fn exit_initialization(&mut self) -> Outcome {
-        self.start_swing()
+    fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
+        variables::real_variable(vr)
     }
-    fn reset(&mut self) {
-        self.data = Data::initial();
+    fn fixed(gait: &GaitTable) -> Result<Sources, String> {
+        Sources::new(gait)
     }
-    fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
-        let mut cache = OutputCache::default();
-        let mut values = Vec::with_capacity(refs.len());
-        for &r in refs {
-            values.push(self.get_real(r, &mut cache)?);
+    fn new(values: &Values) -> Self {
+        Self {
+            settings: Settings::from_values(values, 0.0)
+                .expect("the table's start values are valid (tested)"),
+            input_derivatives: [[0.0; 2]; 5],
+            angle_derivatives_given: false,
+            history: AngleHistory::default(),
+            swing: None,
+            loads: LoadsCache::default(),
         }
-        out.copy_from_slice(&values);
+    }
+    fn parameters_changed(&mut self, values: &Values, e: &Experiment) -> Result<(), String> {
+        let settings = Settings::from_values(values, e.start_time)?;
+        if let Some(swing) = self.swing.as_mut() {
+            swing
+                .reconfigure(settings.config)
+                .map_err(|e| e.to_string())?;
+        }
+        self.settings = settings;
+        self.changed();
         Ok(())
     }
-    fn get_integer(&self, value_reference: u32) -> Option<i32> {
-        self.data
-            .values
-            .integers
-            .get(value_reference as usize)
-            .copied()
+    fn inputs_changed(&mut self) {
+        self.changed();
     }
-    fn get_boolean(&self, value_reference: u32) -> Option<bool> {
-        self.data
-            .values
-            .booleans
-            .get(value_reference as usize)
-            .copied()
-    }
-    fn set_values(&mut self, function: &str, base: BaseType, changes: &[(u32, f64)]) -> Outcome {
-        let mut values = self.data.values;
-        let touched = apply_changes(
-            &MODEL,
-            variables::real_variable,
-            self.data.experiment.state,
-            function,
-            base,
-            changes,
-            &mut values.reals,
-            &mut values.integers,
-            &mut values.booleans,
-        )?;
-        if touched.parameters {
-            let settings = values
-                .settings(self.data.experiment.start_time)
-                .map_err(|m| Failure::Error(format!("{function}: {m}")))?;
-            if let Some(swing) = self.data.swing.as_mut() {
-                swing
-                    .reconfigure(settings.config)
-                    .map_err(|e| Failure::Error(format!("{function}: {e}")))?;
-            }
-            self.data.settings = settings;
-        }
-        self.data.values = values;
-        self.data.outputs = None;
+    fn start(&mut self, _: &Sources, values: &Values, e: &Experiment) -> Result<(), String> {
+        let settings = Settings::from_values(values, e.start_time)?;
+        let swing = Swing::new(settings.config, settings.initial).map_err(|e| e.to_string())?;
+        self.settings = settings;
+        self.swing = Some(swing);
+        self.changed();
         Ok(())
     }
-    fn get_output_derivatives(&self, _: &[u32], _: &[i32], _: &mut [f64]) -> Outcome {
-        error("fmi2GetRealOutputDerivatives is not supported: maxOutputDerivativeOrder is 0")
+    fn output(
+        &self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+        spec: &VariableSpec,
+    ) -> Result<f64, String> {
+        let shank = self.shank();
+        let loads = || self.loads(sources, values, e.time);
+        Ok(match spec.value_reference as usize {
+            KNEE_ANGLE => loads().knee.knee_angle,
+            SHANK_ANGLE => shank.shank_angle,
+            SHANK_ANGULAR_VELOCITY => shank.shank_angular_velocity,
+            DAMPER_LENGTH => loads().knee.damper_length,
+            DAMPER_VELOCITY => loads().knee.damper_velocity,
+            DAMPER_FORCE => loads().knee.damper_force,
+            KNEE_TORQUE => loads().knee.knee_torque,
+            STOP_FORCE => loads().knee.stop_force,
+            KNEE_FORCE_X => loads().knee_force_x,
+            KNEE_FORCE_Y => loads().knee_force_y,
+            KNEE_MOMENT_ON_THIGH => loads().knee_moment_on_thigh,
+            HIP_TORQUE => loads().hip_torque,
+            _ => return Err(format!("output {} is not computed", spec.name)),
+        })
     }
-    fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
-        let mut derivatives = self.data.input_derivatives;
-        let mut angle_given = self.data.angle_derivatives_given;
-        for &(vr, order, value) in changes {
-            let Some(input) = INPUTS.iter().position(|&i| i as u32 == vr) else {
-                return error(format!(
-                    "fmi2SetRealInputDerivatives: value reference {vr} is not a Real input"
-                ));
-            };
-            if !(1..=2).contains(&order) {
-                return error(format!(
-                    "fmi2SetRealInputDerivatives: order {order} is not supported (1 or 2)"
-                ));
-            }
-            if !value.is_finite() {
-                return error(format!(
-                    "fmi2SetRealInputDerivatives: derivative {order} of value reference {vr} = {value} is not finite"
-                ));
-            }
-            derivatives[input][order as usize - 1] = value;
-            angle_given |= input == 0;
+    fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), String> {
+        let input = INPUTS
+            .iter()
+            .position(|&i| i as u32 == vr)
+            .ok_or_else(|| format!("value reference {vr} is not a Real input"))?;
+        if !(1..=2).contains(&order) {
+            return Err(format!("order {order} is not supported (1 or 2)"));
         }
-        self.data.input_derivatives = derivatives;
-        self.data.angle_derivatives_given = angle_given;
-        self.data.outputs = None;
+        self.input_derivatives[input][order as usize - 1] = value;
+        self.angle_derivatives_given |= input == 0;
+        self.changed();
         Ok(())
     }
-    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
-        let d = &self.data;
-        d.experiment.check_step(t, h)?;
-        // A finite but huge step (or a tiny max_substep) would loop for
-        // ceil(h / max_substep) substeps, up to u64::MAX: refuse it up front.
-        let substep = d.settings.config.effective_substep();
-        let substeps = swingknee_model::swing::substep_count(h, substep);
-        if substeps > MAX_SUBSTEPS_PER_STEP {
-            return Err(Failure::Discard(format!(
-                "fmi2DoStep at t = {t}: h = {h} s would take {substeps} RK4 substeps of {substep} s (the limit is {MAX_SUBSTEPS_PER_STEP}): take smaller communication steps"
-            )));
-        }
-        let history = self.history_now();
-        let before = self.data.clone();
+    fn step(
+        &mut self,
+        sources: &Sources,
+        values: &mut Values,
+        e: &Experiment,
+        h: f64,
+    ) -> Result<Vec<StepNote>, String> {
+        let (t, v) = (e.time, inputs(values));
+        let history = self.history_at(t, v[0]);
+        let mut swing = self
+            .swing
+            .clone()
+            .ok_or("the swing has not been initialized")?;
+        let was_extended = swing.events().full_extension.is_some();
+        // The motion at the end of the step is taken at the master's time
+        // t + h (the swing's own clock, t plus the substeps, may differ from
+        // it in the last bit).
         let end = {
-            let SwingKnee { sources, data } = &mut *self;
-            let motion = motion(sources, data, &history);
-            let Some(swing) = data.swing.as_mut() else {
-                return error("fmi2DoStep: the swing has not been initialized");
-            };
-            // The time is aligned to the master's communication point (they
-            // agree to 1e-9 s). Swing::step changes nothing when it fails.
-            let aligned = ShankState { t, ..swing.state() };
-            swing.restore(aligned, swing.events());
-            if let Err(e) = swing.step(h, &motion) {
-                self.data = before;
-                return Err(Failure::Discard(format!("fmi2DoStep at t = {t}: {e}")));
-            }
+            let motion = self.motion(sources, &v, &history, t);
+            swing.step_from(t, h, &motion).map_err(|e| e.to_string())?;
             motion.at(t + h)
         };
-        let d = &mut self.data;
+        let next = Self {
+            swing: Some(swing),
+            history,
+            input_derivatives: [[0.0; 2]; 5],
+            angle_derivatives_given: false,
+            loads: LoadsCache::default(),
+            ..self.clone()
+        };
         // With thigh_source = inputs the inputs now hold the motion the step
         // integrated to, extrapolated to its end (canInterpolateInputs), until
         // the master sets them: the outputs read before then are those of
         // that motion, and knee_angle = thigh_angle - shank_angle holds
         // whenever it is read (docs/reliability.md, "Outputs between steps").
-        if d.settings.source == ThighSource::Inputs {
-            for (slot, v) in INPUTS.iter().zip(end_fields(&end)) {
-                d.values.reals[*slot] = v;
-            }
-        }
-        d.history = history;
-        d.experiment.time = t + h;
-        d.input_derivatives = [[0.0; 2]; 5];
-        d.angle_derivatives_given = false;
-        let l = self.loads().knee;
-        let finite = [l.knee_angle, l.damper_force, l.stop_force, l.knee_torque]
+        let end_inputs = match self.settings.source {
+            ThighSource::Inputs => end_fields(&end),
+            ThighSource::Builtin(_) => v,
+        };
+        let l = next.loads_at(sources, &end_inputs, t + h);
+        let k = l.knee;
+        let finite = [k.knee_angle, k.damper_force, k.stop_force, k.knee_torque]
             .iter()
             .chain(&end_fields(&end))
             .all(|v| v.is_finite());
         if !finite {
-            self.data = before;
-            return Err(Failure::Discard(format!(
-                "fmi2DoStep at t = {t}: the outputs are no longer finite"
-            )));
+            return Err("the outputs are no longer finite".into());
         }
         let mut notes = Vec::new();
-        let events = self.data.swing.as_ref().map(|s| s.events());
-        let was = before
-            .swing
-            .as_ref()
-            .and_then(|s| s.events().full_extension);
-        if let (None, Some(e)) = (was, events.and_then(|e| e.full_extension)) {
+        let events = next.swing.as_ref().map(|s| s.events());
+        if let (false, Some(f)) = (was_extended, events.and_then(|e| e.full_extension)) {
             notes.push(StepNote::Event(format!(
                 "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
-                e.t, e.shank_angular_velocity
+                f.t, f.shank_angular_velocity
             )));
         }
-        if let ThighSource::Builtin(_) = self.data.settings.source {
-            let f = self.data.settings.frequency;
-            notes.extend(
-                self.sources
-                    .leaves_the_data(f, t, t + h)
-                    .map(StepNote::Warning),
-            );
+        if let ThighSource::Builtin(_) = self.settings.source {
+            let f = self.settings.frequency;
+            notes.extend(sources.leaves_the_data(f, t, t + h).map(StepNote::Warning));
         }
-        self.data.outputs = Some(l);
+        *self = next;
+        self.loads.0.set(Some(l));
+        for (slot, v) in INPUTS.iter().zip(end_inputs) {
+            values.reals[*slot] = v;
+        }
         Ok(notes)
     }
-    crate::slave::saved_state_methods!(Data, guid, snapshot::write, snapshot::read);
+    fn write(&self, w: &mut Writer) {
+        snapshot::write(w, self);
+    }
+    fn read(r: &mut Reader, values: &Values, e: &Experiment) -> Result<Self, String> {
+        snapshot::read(r, values, e)
+    }
 }

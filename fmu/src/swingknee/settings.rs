@@ -1,10 +1,9 @@
 //! From the variables' values to the model's configuration, with the physical
 //! range checks: the one place that knows what each parameter means.
 
-use super::variables::{N_BOOLEAN, N_INTEGER, N_REAL, VARIABLES};
+use crate::instance::Values;
 use crate::slot;
 use crate::sources::Builtin;
-use crate::table;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
     Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
@@ -48,33 +47,13 @@ pub struct Settings {
     pub initial: ShankState,
 }
 
-/// The values of all variables, indexed by value reference per base type.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Values {
-    /// Reals.
-    pub reals: [f64; N_REAL],
-    /// Integers and enumerations.
-    pub integers: [i32; N_INTEGER],
-    /// Booleans.
-    pub booleans: [bool; N_BOOLEAN],
-}
-
-impl Values {
-    /// The table's start values.
-    pub fn start() -> Self {
-        Self {
-            reals: table::real_starts(VARIABLES),
-            integers: table::integer_starts(VARIABLES),
-            booleans: table::boolean_starts(VARIABLES),
-        }
-    }
-
-    /// The checked meaning of these values, or a message naming the first
+impl Settings {
+    /// The checked meaning of `values`, or a message naming the first
     /// variable out of its physical range and its value.
-    pub fn settings(&self, start_time: f64) -> Result<Settings, String> {
+    pub fn from_values(values: &Values, start_time: f64) -> Result<Self, String> {
         macro_rules! r {
             ($name:literal) => {
-                self.reals[slot!($name)]
+                values.reals[slot!($name)]
             };
         }
         let mr = MrDamper {
@@ -92,11 +71,11 @@ impl Values {
         for d in [Damper::Mr(mr), Damper::Hydraulic(hydraulic)] {
             d.validate().map_err(|e| e.to_string())?;
         }
-        let damper = match self.integers[DAMPER] {
+        let damper = match values.integers[DAMPER] {
             1 => Damper::Mr(mr),
             _ => Damper::Hydraulic(hydraulic),
         };
-        let convention = match self.integers[CONVENTION] {
+        let convention = match values.integers[CONVENTION] {
             1 => ForceConvention::Physical,
             _ => ForceConvention::PaperLiteral,
         };
@@ -113,7 +92,7 @@ impl Values {
             damper,
             convention,
             stop: ExtensionStop {
-                enabled: self.booleans[STOP_ENABLED],
+                enabled: values.booleans[STOP_ENABLED],
                 stiffness: r!("stop_stiffness"),
                 damping: r!("stop_damping"),
                 lever_arm: r!("stop_lever_arm"),
@@ -148,12 +127,12 @@ impl Values {
                 return Err(format!("{name} = {v} is invalid: must be finite and > 0"));
             }
         }
-        let source = match self.integers[SOURCE] {
+        let source = match values.integers[SOURCE] {
             1 => ThighSource::Inputs,
             2 => ThighSource::Builtin(Builtin::Winter),
             _ => ThighSource::Builtin(Builtin::Harmonic),
         };
-        let derivatives = match self.integers[DERIVATIVES] {
+        let derivatives = match values.integers[DERIVATIVES] {
             1 => DerivativeMode::Inputs,
             _ => DerivativeMode::Estimated,
         };
@@ -182,10 +161,11 @@ const STOP_ENABLED: usize = slot!("stop_enabled");
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::swingknee::variables::MODEL;
 
     #[test]
     fn start_values_are_valid_and_mean_the_papers_setup() {
-        let s = Values::start().settings(0.0).unwrap();
+        let s = Settings::from_values(&Values::start(&MODEL), 0.0).unwrap();
         assert_eq!(s.config.damper, Damper::Mr(MrDamper::TABLE_2));
         assert_eq!(s.source, ThighSource::Inputs);
         assert_eq!(s.config, SwingConfig::default());
@@ -193,16 +173,15 @@ mod tests {
 
     #[test]
     fn out_of_range_values_are_named() {
-        let mut v = Values::start();
+        let mut v = Values::start(&MODEL);
         v.reals[slot!("m2")] = -1.0;
         assert_eq!(
-            v.settings(0.0).unwrap_err(),
+            Settings::from_values(&v, 0.0).unwrap_err(),
             "m2 = -1 is invalid: must be finite and > 0"
         );
-        assert!(
-            table::check_integer(&super::super::variables::MODEL, slot!("damper") as u32, 3)
-                .unwrap_err()
-                .contains("damper = 3 is invalid")
-        );
+        let damper = MODEL.by_name("damper").unwrap();
+        assert!(crate::instance::check_integer(damper, 3)
+            .unwrap_err()
+            .contains("damper = 3 is invalid"));
     }
 }

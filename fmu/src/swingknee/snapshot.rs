@@ -1,23 +1,17 @@
-//! SwingKnee's payload of a serialized FMU state (the frame, with its GUID
-//! and CRC, is [`crate::snapshot`]'s): the state machine, the experiment's
-//! times, every value, the input derivatives, the estimator's history, the
-//! swing and the held inputs.
+//! SwingKnee's part of a serialized FMU state, after the lifecycle and the
+//! values the FMI layer writes (the frame, with its GUID and CRC, is
+//! [`crate::snapshot`]'s): the input derivatives, the estimator's history
+//! and the swing.
 
 use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents};
 
-use super::settings::Values;
-use super::variables::N_BOOLEAN;
-use super::Data;
-use crate::slave::Experiment;
+use super::settings::Settings;
+use super::{LoadsCache, SwingKnee};
+use crate::instance::{Experiment, Values};
 use crate::snapshot::{Reader, Writer};
 
-/// Appends SwingKnee's payload.
-pub fn write(w: &mut Writer, data: &Data) {
-    data.experiment.write(w);
-    w.f64s(&data.values.reals);
-    w.i32s(&data.values.integers);
-    w.u32(N_BOOLEAN as u32);
-    data.values.booleans.iter().for_each(|&v| w.u8(v as u8));
+/// Appends SwingKnee's part.
+pub fn write(w: &mut Writer, data: &SwingKnee) {
     data.input_derivatives
         .iter()
         .flatten()
@@ -53,19 +47,9 @@ pub fn write(w: &mut Writer, data: &Data) {
     }
 }
 
-/// Reads what [`write`] wrote, checking every field.
-pub fn read(r: &mut Reader) -> Result<Data, String> {
-    let experiment = Experiment::read(r)?;
-    let mut values = Values::start();
-    r.f64s(&mut values.reals)?;
-    r.i32s(&mut values.integers)?;
-    for (vr, &v) in values.integers.iter().enumerate() {
-        crate::table::check_integer(&super::variables::MODEL, vr as u32, v)?;
-    }
-    r.expect_count(N_BOOLEAN)?;
-    for v in values.booleans.iter_mut() {
-        *v = r.u8()? != 0;
-    }
+/// Reads what [`write`] wrote, checking every field; `values` and
+/// `experiment` were read before it.
+pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<SwingKnee, String> {
     let mut input_derivatives = [[0.0; 2]; 5];
     for v in input_derivatives.iter_mut().flatten() {
         *v = r.f64()?;
@@ -79,7 +63,7 @@ pub fn read(r: &mut Reader) -> Result<Data, String> {
     for _ in 0..n {
         samples.push((r.f64()?, r.f64()?));
     }
-    let settings = values.settings(experiment.start_time)?;
+    let settings = Settings::from_values(values, experiment.start_time)?;
     let swing = match r.u8()? {
         0 => None,
         1 => {
@@ -113,40 +97,40 @@ pub fn read(r: &mut Reader) -> Result<Data, String> {
         }
         other => return Err(format!("bad swing flag {other}")),
     };
-    Ok(Data {
-        experiment,
-        values,
+    Ok(SwingKnee {
         settings,
         input_derivatives,
         angle_derivatives_given,
         history: AngleHistory::from_samples(&samples),
         swing,
-        outputs: None,
+        loads: LoadsCache::default(),
     })
 }
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::instance::Data;
     use crate::snapshot::{frame, unframe};
-
-    fn serialize(data: &Data, guid: &str) -> Vec<u8> {
-        frame(guid, |w| write(w, data))
-    }
-
-    fn deserialize(bytes: &[u8], guid: &str) -> Result<Data, String> {
-        unframe(bytes, guid, read)
-    }
     use crate::state::State;
+    use crate::swingknee::SwingKnee;
 
-    fn sample() -> Data {
-        let mut d = Data::initial();
+    fn serialize(data: &Data<SwingKnee>, guid: &str) -> Vec<u8> {
+        frame(guid, |w| data.write(w))
+    }
+
+    fn deserialize(bytes: &[u8], guid: &str) -> Result<Data<SwingKnee>, String> {
+        unframe(bytes, guid, Data::read)
+    }
+
+    fn sample() -> Data<SwingKnee> {
+        let mut d = Data::<SwingKnee>::initial();
         d.experiment.state = State::StepComplete;
         d.experiment.time = 0.1;
         d.experiment.stop_time = Some(0.344);
-        d.history.push(0.099, 0.2);
-        d.history.push(0.1, 0.21);
-        d.swing = Some(swingknee_model::Swing::new(d.settings.config, d.settings.initial).unwrap());
+        let m = &mut d.model;
+        m.history.push(0.099, 0.2);
+        m.history.push(0.1, 0.21);
+        m.swing = Some(swingknee_model::Swing::new(m.settings.config, m.settings.initial).unwrap());
         d
     }
 
@@ -161,7 +145,7 @@ mod tests {
 
     #[test]
     fn refuses_what_no_saved_state_can_hold() {
-        type Spoil = fn(&mut Data);
+        type Spoil = fn(&mut Data<SwingKnee>);
         let cases: [(&str, Spoil); 4] = [
             ("damper = 7 is invalid", |d| {
                 d.values.integers[crate::slot!("damper")] = 7

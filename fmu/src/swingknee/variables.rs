@@ -152,8 +152,8 @@ macro_rules! slot {
 table::lookups!();
 
 /// Real start values, indexed by value reference.
-pub fn real_starts() -> [f64; N_REAL] {
-    table::real_starts(VARIABLES)
+pub fn real_starts() -> Vec<f64> {
+    crate::instance::Values::start(&MODEL).reals
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
-//! `documentation/index.html`: a committed template (`templates/index.html` for
-//! SwingKnee, `templates/gaitsource.html` for GaitSource, both opening with
-//! `templates/header.html`) with the parts that describe the interface generated from
-//! the variable table, so that the documentation cannot drift from the binary either.
+//! `documentation/index.html`: the model's own template (`documentation.html` beside
+//! its code in the FMU crate, found through the registry) or, for a model without
+//! one, `templates/model.html`, both opening with `templates/header.html`, with the
+//! parts that describe the interface generated from the variable table, so that the
+//! documentation cannot drift from the binary either.
 //!
 //! The template holds the prose; it refers to generated parts by `{{name}}`
 //! placeholders (see [`PLACEHOLDERS`]). An unknown or unclosed placeholder is an error,
@@ -13,10 +14,8 @@ use swingknee_xml::{ModelSpec, VariableKind, VariableSpec};
 
 use crate::PackageError;
 
-/// SwingKnee's template.
-pub const TEMPLATE: &str = include_str!("../templates/index.html");
-/// GaitSource's template.
-pub const GAIT_SOURCE_TEMPLATE: &str = include_str!("../templates/gaitsource.html");
+/// The page of a model without its own template: the generated parts alone.
+pub const GENERIC_TEMPLATE: &str = include_str!("../templates/model.html");
 /// The page head, style and title block both templates open with.
 pub const HEADER: &str = include_str!("../templates/header.html");
 
@@ -44,17 +43,12 @@ pub const PLACEHOLDERS: &[(&str, &str)] = &[
     ),
 ];
 
-/// The documentation page of `spec` from its model's template.
+/// The documentation page of `spec` from its model's template (the registry's),
+/// or the generic page.
 pub fn index_html(spec: &ModelSpec) -> Result<String, PackageError> {
-    let template = match spec.model_identifier {
-        "SwingKnee" => TEMPLATE,
-        "GaitSource" => GAIT_SOURCE_TEMPLATE,
-        other => {
-            return Err(PackageError::Template(format!(
-                "no documentation template for model {other}"
-            )))
-        }
-    };
+    let template = swingknee_fmu::registry::by_identifier(spec.model_identifier)
+        .and_then(|entry| entry.documentation)
+        .unwrap_or(GENERIC_TEMPLATE);
     render(template, spec)
 }
 
@@ -374,6 +368,17 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("cannot include"), "{err}");
+    }
+
+    #[test]
+    fn a_model_without_its_own_page_gets_the_generated_one() {
+        let mut spec = MODEL;
+        spec.model_identifier = "NotRegistered";
+        let html = index_html(&spec).unwrap();
+        assert!(html.starts_with("<!DOCTYPE html>"));
+        assert!(html.contains(&escape(MODEL.description)));
+        assert!(html.contains("<tr id=\"var-c_o\""));
+        assert!(!html.contains("{{"));
     }
 
     #[test]

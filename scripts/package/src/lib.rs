@@ -9,7 +9,7 @@
 //! | `binaries/linux64/<modelIdentifier>.so` | the FMU crate's cdylib, copied unchanged |
 //! | `resources/winter_swing.csv` | the Winter data the model crate embeds (`model/data/`) |
 //! | `resources/PROVENANCE.md` | `model/data/PROVENANCE.md` |
-//! | `documentation/index.html` | `templates/index.html` with the variables table generated from the same table |
+//! | `documentation/index.html` | the model's template (or `templates/model.html`) with the variables table generated from the same table |
 //!
 //! Every entry is deflate-compressed, named with forward slashes, and stamped with the
 //! zip epoch (1980-01-01), so the same inputs give the same bytes.

@@ -1,18 +1,22 @@
-//! `package-fmu`: writes `SwingKnee.fmu` or `GaitSource.fmu` from the FMU crate's
-//! shared library (which serves both models).
+//! `package-fmu`: writes one FMU per model of the FMU crate's registry (`--all`), or
+//! one model's (`--model`), from the crate's shared library (which serves them all).
 //!
 //! ```text
+//! cargo run --release -p swingknee-package --bin package-fmu -- --all \
+//!     --library target/release/libswingknee_fmu.so --dir target/fmu
 //! cargo run --release -p swingknee-package --bin package-fmu -- --model SwingKnee \
 //!     --library target/release/libswingknee_fmu.so --out target/fmu/SwingKnee.fmu
 //! ```
 //!
-//! Prints the path written. `scripts/build-fmu` builds the library and runs this.
+//! Prints the paths written. `scripts/build-fmu` builds the library and runs this
+//! with `--all`, so a model added to the registry is packaged with no other change.
 
 use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::Parser;
-use swingknee_fmu::models::{self, MODELS};
+use swingknee_fmu::registry::{self, MODELS};
+use swingknee_xml::ModelSpec;
 
 /// Packs an FMI 2.0 Co-Simulation FMU of the SwingKnee project: modelDescription.xml
 /// and documentation/index.html generated from the model's variable table, the shared
@@ -23,6 +27,12 @@ struct Cli {
     /// Which model: SwingKnee or GaitSource (its modelIdentifier).
     #[arg(long, default_value = "SwingKnee", value_parser = model_identifier)]
     model: String,
+    /// Every model of the registry, each as `<model>.fmu` in `--dir`.
+    #[arg(long, conflicts_with_all = ["model", "out"], requires = "dir")]
+    all: bool,
+    /// The folder `--all` writes to.
+    #[arg(long, value_name = "DIR", requires = "all")]
+    dir: Option<PathBuf>,
     /// The FMU crate's cdylib (`cargo build --release -p swingknee-fmu` writes
     /// target/release/libswingknee_fmu.so); stored as binaries/linux64/<model>.so.
     #[arg(long, value_name = "PATH")]
@@ -35,19 +45,31 @@ struct Cli {
 
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
-    let model = models::by_identifier(&cli.model).expect("checked by the parser");
-    let out = cli
-        .out
-        .unwrap_or_else(|| PathBuf::from(format!("{}.fmu", model.spec.model_identifier)));
-    swingknee_package::write_fmu(model.spec, &cli.library, &out)
-        .with_context(|| format!("packaging {}", out.display()))?;
-    println!("{}", out.display());
+    let jobs: Vec<(&ModelSpec, PathBuf)> = match &cli.dir {
+        Some(dir) if cli.all => MODELS
+            .iter()
+            .map(|m| (m.spec, dir.join(format!("{}.fmu", m.spec.model_identifier))))
+            .collect(),
+        _ => {
+            let model = registry::by_identifier(&cli.model).expect("checked by the parser");
+            let out = cli
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from(format!("{}.fmu", model.spec.model_identifier)));
+            vec![(model.spec, out)]
+        }
+    };
+    for (spec, out) in jobs {
+        swingknee_package::write_fmu(spec, &cli.library, &out)
+            .with_context(|| format!("packaging {}", out.display()))?;
+        println!("{}", out.display());
+    }
     Ok(())
 }
 
 /// Accepts the modelIdentifier of a model this library serves.
 fn model_identifier(name: &str) -> Result<String, String> {
-    match models::by_identifier(name) {
+    match registry::by_identifier(name) {
         Some(_) => Ok(name.to_owned()),
         None => {
             let known: Vec<&str> = MODELS.iter().map(|m| m.spec.model_identifier).collect();

@@ -1,46 +1,56 @@
-//! The models this library serves. One binary serves both: packaged as
-//! SwingKnee.fmu and as GaitSource.fmu (each with its own
-//! modelDescription.xml), it picks the model in fmi2Instantiate by the GUID
-//! the master read from that file.
+//! The models this library serves: one line per model. One binary serves
+//! them all, packaged as one FMU each (its own modelDescription.xml, from
+//! its table); fmi2Instantiate picks the model by the GUID the master read
+//! from that file, and `scripts/build-fmu` packages every model listed here.
+//!
+//! Adding a model: its table (`variables.rs`) and its equations (`mod.rs`,
+//! a [`Model`]) in a module of its own, and a line in [`MODELS`]; a page of
+//! documentation (`documentation.html`, [`Model::DOCUMENTATION`]) if it
+//! needs more than the generated one.
 
 use swingknee_model::GaitTable;
 use swingknee_xml::ModelSpec;
 
-use crate::gaitsource::{self, GaitSource};
+use crate::gaitsource::GaitSource;
+use crate::instance::Instance;
+use crate::model::Model;
 use crate::slave::Slave;
-use crate::swingknee::{self, SwingKnee};
+use crate::swingknee::SwingKnee;
 
-/// A model: its table, its GUID and how to make an instance.
-pub struct Model {
+/// A model as the C layer and the packager see it.
+pub struct Entry {
     /// The variable table.
     pub spec: &'static ModelSpec,
     /// The GUID of its modelDescription.xml.
     pub guid: fn() -> &'static str,
     /// An instance with the built-in motions of a gait table.
     pub instantiate: fn(&GaitTable) -> Result<Box<dyn Slave>, String>,
+    /// Its documentation page's template, if it has its own.
+    pub documentation: Option<&'static str>,
+}
+
+impl Entry {
+    /// The entry of the model `M`.
+    pub const fn of<M: Model>() -> Self {
+        Self {
+            spec: M::SPEC,
+            guid: M::guid,
+            instantiate: Instance::<M>::boxed,
+            documentation: M::DOCUMENTATION,
+        }
+    }
 }
 
 /// Every model, SwingKnee first.
-pub static MODELS: [Model; 2] = [
-    Model {
-        spec: &swingknee::variables::MODEL,
-        guid: swingknee::guid,
-        instantiate: |gait| Ok(Box::new(SwingKnee::new(gait)?)),
-    },
-    Model {
-        spec: &gaitsource::variables::MODEL,
-        guid: gaitsource::guid,
-        instantiate: |gait| Ok(Box::new(GaitSource::new(gait)?)),
-    },
-];
+pub static MODELS: [Entry; 2] = [Entry::of::<SwingKnee>(), Entry::of::<GaitSource>()];
 
 /// The model whose GUID is `guid`.
-pub fn by_guid(guid: &str) -> Option<&'static Model> {
+pub fn by_guid(guid: &str) -> Option<&'static Entry> {
     MODELS.iter().find(|m| (m.guid)() == guid)
 }
 
 /// The model whose modelIdentifier is `identifier`.
-pub fn by_identifier(identifier: &str) -> Option<&'static Model> {
+pub fn by_identifier(identifier: &str) -> Option<&'static Entry> {
     MODELS
         .iter()
         .find(|m| m.spec.model_identifier == identifier)

@@ -1,0 +1,87 @@
+//! The lifecycle every instance shares, whatever its model: the FMI state
+//! machine's current state and the experiment's times, with the checks of
+//! fmi2DoStep's arguments against them. Saved and restored with the values.
+
+use crate::snapshot::{Reader, Writer};
+use crate::state::State;
+
+/// The FMI state and the experiment's times: what every model keeps besides its
+/// own values, saved and restored with them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Experiment {
+    /// The state machine.
+    pub state: State,
+    /// fmi2SetupExperiment's start time, s.
+    pub start_time: f64,
+    /// fmi2SetupExperiment's stop time, if defined, s.
+    pub stop_time: Option<f64>,
+    /// The current communication point, s.
+    pub time: f64,
+}
+
+impl Experiment {
+    /// Right after fmi2Instantiate: start time 0, no stop time.
+    pub const INITIAL: Self = Self {
+        state: State::Instantiated,
+        start_time: 0.0,
+        stop_time: None,
+        time: 0.0,
+    };
+
+    /// Checks fmi2DoStep's arguments against the current time and the stop
+    /// time.
+    pub fn check_step(&self, t: f64, h: f64) -> Result<(), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "communicationStepSize = {h} must be positive and finite"
+            ));
+        }
+        let now = self.time;
+        let tolerance = 1e-9 * now.abs().max(1.0);
+        if !t.is_finite() || (t - now).abs() > tolerance {
+            return Err(format!(
+                "currentCommunicationPoint = {t} but the FMU is at t = {now}"
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+                return Err(format!("t + h = {} is past the stop time {stop}", t + h));
+            }
+        }
+        Ok(())
+    }
+
+    /// Appends the serialized form (state code, start, time, stop).
+    pub fn write(&self, w: &mut Writer) {
+        w.u8(self.state as u8);
+        w.f64(self.start_time);
+        w.f64(self.time);
+        w.option(self.stop_time);
+    }
+
+    /// Reads what [`Experiment::write`] wrote, refusing what no saved state
+    /// can hold: the Fatal state (fmi2GetFMUstate is refused there) and
+    /// times that are not finite or out of order.
+    pub fn read(r: &mut Reader) -> Result<Self, String> {
+        let state = State::from_code(r.u8()?)
+            .filter(|s| *s != State::Fatal)
+            .ok_or("unknown state code")?;
+        let (start_time, time) = (r.f64()?, r.f64()?);
+        let stop_time = r.option()?;
+        let ordered = start_time.is_finite()
+            && time.is_finite()
+            && time >= start_time
+            && stop_time.is_none_or(|stop| stop.is_finite() && stop >= start_time);
+        if !ordered {
+            return Err(format!(
+                "bad times in the FMU state: start {start_time}, time {time}, stop {stop_time:?}"
+            ));
+        }
+        Ok(Self {
+            state,
+            start_time,
+            time,
+            stop_time,
+        })
+    }
+}

@@ -1,0 +1,289 @@
+//! The FMI layer every model shares: an [`Instance`] of a [`Model`] holds the
+//! lifecycle ([`Experiment`]), the typed value store ([`Values`]) and the
+//! model's own state, and does once, for every model, what a call has to
+//! check: value references, causality and variability against the state,
+//! finiteness, Integer ranges, fmi2DoStep's arguments, outputs that are not
+//! finite, FMU states saved by another model. Every operation is all or
+//! nothing. `exports` reaches an instance through the object-safe
+//! [`Slave`] trait, so one binary serves every model of the registry.
+
+mod experiment;
+mod values;
+
+pub use experiment::Experiment;
+pub use values::{check_integer, check_settable, Scalar, Touched, Values};
+
+use swingknee_model::GaitTable;
+use swingknee_xml::{BaseType, Causality, VariableSpec};
+
+use crate::model::{Model, StepNote};
+use crate::slave::{error, Failure, Outcome, Saved, Slave};
+use crate::snapshot::{Reader, Writer};
+
+/// Everything fmi2GetFMUstate saves and fmi2Reset rebuilds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Data<M> {
+    /// The state machine and the experiment's times.
+    pub experiment: Experiment,
+    /// Every variable's value.
+    pub values: Values,
+    /// The model's own state.
+    pub model: M,
+}
+
+impl<M: Model> Data<M> {
+    /// Right after fmi2Instantiate.
+    pub fn initial() -> Self {
+        let values = Values::start(M::SPEC);
+        Self {
+            experiment: Experiment::INITIAL,
+            model: M::new(&values),
+            values,
+        }
+    }
+
+    /// The serialized form: lifecycle, values, then the model's part.
+    pub(crate) fn write(&self, w: &mut Writer) {
+        self.experiment.write(w);
+        self.values.write(w);
+        self.model.write(w);
+    }
+
+    /// Reads what [`Data::write`] wrote.
+    pub(crate) fn read(r: &mut Reader) -> Result<Self, String> {
+        let experiment = Experiment::read(r)?;
+        let values = Values::read(M::SPEC, r)?;
+        let model = M::read(r, &values, &experiment)?;
+        Ok(Self {
+            experiment,
+            values,
+            model,
+        })
+    }
+}
+
+/// An instance of the model `M`.
+pub struct Instance<M: Model> {
+    /// Built from the resources, never saved.
+    fixed: M::Fixed,
+    /// The saved-and-restored part.
+    data: Data<M>,
+}
+
+impl<M: Model> Instance<M> {
+    /// A new instance with the resources' gait table.
+    pub fn new(gait: &GaitTable) -> Result<Self, String> {
+        Ok(Self {
+            fixed: M::fixed(gait)?,
+            data: Data::initial(),
+        })
+    }
+
+    /// A new instance behind the trait `exports` uses.
+    pub fn boxed(gait: &GaitTable) -> Result<Box<dyn Slave>, String> {
+        Ok(Box::new(Self::new(gait)?))
+    }
+
+    /// The saved-and-restored part (for tests of the models).
+    pub fn data(&self) -> &Data<M> {
+        &self.data
+    }
+
+    /// The variable of base type `base` with value reference `vr`.
+    fn variable(base: BaseType, vr: u32) -> Option<&'static VariableSpec> {
+        match base {
+            BaseType::Real => M::real_variable(vr),
+            _ => M::SPEC.variable(base, vr),
+        }
+    }
+
+    /// fmi2Set{Real,Integer,Boolean}: checks every change, then applies them
+    /// all, or none when the model refuses the parameters they make.
+    fn set<T: Scalar>(&mut self, refs: &[u32], new: &[T]) -> Outcome {
+        let d = &mut self.data;
+        let touched =
+            Values::check(Self::variable, d.experiment.state, refs, new).map_err(Failure::Error)?;
+        if touched.parameters {
+            let mut values = d.values.clone();
+            values.apply(refs, new);
+            d.model
+                .parameters_changed(&values, &d.experiment)
+                .map_err(Failure::Error)?;
+            d.values = values;
+        } else {
+            d.values.apply(refs, new);
+        }
+        if touched.inputs {
+            d.model.inputs_changed();
+        }
+        Ok(())
+    }
+
+    /// The values of `refs` (base type `T`, read from the store), all or none.
+    fn get_stored<T: Scalar, U>(
+        &self,
+        refs: &[u32],
+        out: &mut [U],
+        convert: fn(T) -> U,
+    ) -> Outcome {
+        let column = T::column(&self.data.values);
+        let mut got = Vec::with_capacity(refs.len());
+        for &r in refs {
+            match column.get(r as usize) {
+                Some(&v) => got.push(convert(v)),
+                None => return error(format!("unknown value reference {r}")),
+            }
+        }
+        out.iter_mut().zip(got).for_each(|(o, v)| *o = v);
+        Ok(())
+    }
+
+    /// A model's value, refused when it is not finite.
+    fn finite(&self, spec: &VariableSpec, what: String, value: f64) -> Outcome<f64> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            // The likelier cause: inputs far out of range, or, for a model
+            // without inputs, parameters.
+            let has_inputs = M::SPEC
+                .variables
+                .iter()
+                .any(|v| v.causality == Causality::Input);
+            let suspect = if has_inputs { "inputs" } else { "parameters" };
+            error(format!(
+                "{what} {} = {value} is not finite at t = {} ({suspect} out of range?)",
+                spec.name, self.data.experiment.time
+            ))
+        }
+    }
+}
+
+impl<M: Model> Slave for Instance<M> {
+    fn experiment(&mut self) -> &mut Experiment {
+        &mut self.data.experiment
+    }
+    fn exit_initialization(&mut self) -> Outcome {
+        let d = &mut self.data;
+        d.experiment.time = d.experiment.start_time;
+        d.model
+            .start(&self.fixed, &d.values, &d.experiment)
+            .map_err(Failure::Error)
+    }
+    fn reset(&mut self) {
+        self.data = Data::initial();
+    }
+    fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
+        let d = &self.data;
+        let mut values = Vec::with_capacity(refs.len());
+        for &r in refs {
+            let Some(spec) = M::real_variable(r) else {
+                return error(format!("unknown value reference {r}"));
+            };
+            values.push(if spec.causality == Causality::Output {
+                let v = d
+                    .model
+                    .output(&self.fixed, &d.values, &d.experiment, spec)
+                    .map_err(Failure::Error)?;
+                self.finite(spec, "output".into(), v)?
+            } else {
+                d.values.reals[r as usize]
+            });
+        }
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+    fn get_integers(&self, refs: &[u32], out: &mut [i32]) -> Outcome {
+        self.get_stored::<i32, i32>(refs, out, |v| v)
+    }
+    fn get_booleans(&self, refs: &[u32], out: &mut [i32]) -> Outcome {
+        self.get_stored::<bool, i32>(refs, out, i32::from)
+    }
+    fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Outcome {
+        self.set(refs, values)
+    }
+    fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Outcome {
+        self.set(refs, values)
+    }
+    fn set_booleans(&mut self, refs: &[u32], values: &[bool]) -> Outcome {
+        self.set(refs, values)
+    }
+    fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
+        let mut model = self.data.model.clone();
+        for &(vr, order, value) in changes {
+            let Some(spec) = M::real_variable(vr).filter(|v| v.causality == Causality::Input)
+            else {
+                return error(format!("value reference {vr} is not a Real input"));
+            };
+            if !value.is_finite() {
+                return error(format!(
+                    "derivative {order} of {} = {value} is not finite",
+                    spec.name
+                ));
+            }
+            model
+                .set_input_derivative(vr, order, value)
+                .map_err(Failure::Error)?;
+        }
+        self.data.model = model;
+        Ok(())
+    }
+    fn get_output_derivatives(&self, refs: &[u32], orders: &[i32], out: &mut [f64]) -> Outcome {
+        let d = &self.data;
+        let max = M::SPEC.capabilities.max_output_derivative_order;
+        if max == 0 {
+            return error("not supported: maxOutputDerivativeOrder is 0");
+        }
+        let mut values = Vec::with_capacity(refs.len());
+        for (&r, &order) in refs.iter().zip(orders) {
+            let Some(spec) = M::real_variable(r).filter(|v| v.causality == Causality::Output)
+            else {
+                return error(format!("value reference {r} is not a Real output"));
+            };
+            if !(order >= 1 && order as u32 <= max) {
+                return error(format!(
+                    "order {order} of {} is not available (maxOutputDerivativeOrder is {max})",
+                    spec.name
+                ));
+            }
+            let v = d
+                .model
+                .output_derivative(&self.fixed, &d.values, &d.experiment, spec, order)
+                .map_err(Failure::Error)?;
+            values.push(self.finite(spec, format!("derivative {order} of"), v)?);
+        }
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
+        let d = &mut self.data;
+        d.experiment.check_step(t, h).map_err(Failure::Error)?;
+        // The master's communication point agrees with the FMU's time to
+        // 1e-9 (checked): the step starts at the master's.
+        let experiment = Experiment {
+            time: t,
+            ..d.experiment
+        };
+        let notes = d
+            .model
+            .step(&self.fixed, &mut d.values, &experiment, h)
+            .map_err(|e| Failure::Discard(format!("the step from t = {t} by h = {h}: {e}")))?;
+        d.experiment.time = t + h;
+        Ok(notes)
+    }
+    fn save(&self) -> Saved {
+        Saved::of(&self.data)
+    }
+    fn restore(&mut self, saved: &Saved) -> Outcome {
+        self.data = saved.get::<Data<M>>()?.clone();
+        Ok(())
+    }
+    fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>> {
+        let data = saved.get::<Data<M>>()?;
+        Ok(crate::snapshot::frame(M::guid(), |w| data.write(w)))
+    }
+    fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {
+        let data =
+            crate::snapshot::unframe(bytes, M::guid(), Data::<M>::read).map_err(Failure::Error)?;
+        Ok(Saved::of(&data))
+    }
+}
