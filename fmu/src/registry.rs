@@ -73,7 +73,7 @@ mod tests {
         for (spec, real_variable, n_real) in tables {
             spec.validate().unwrap();
             for base in [BaseType::Real, BaseType::Integer, BaseType::Boolean] {
-                let n = crate::table::count(spec.variables, base) as u32;
+                let n = swingknee_xml::lookup::count(spec.variables, base) as u32;
                 for vr in 0..n {
                     assert!(spec.variable(base, vr).is_some(), "{base:?} {vr} missing");
                 }

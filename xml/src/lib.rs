@@ -1,6 +1,8 @@
 //! `modelDescription.xml` of the SwingKnee FMI 2.0 Co-Simulation FMU.
 //!
 //! This crate owns everything about the FMU's XML interface:
+//! - [`lookup`]: compile-time lookups over a table (value references by name, counts,
+//!   a row index), for the crate that declares it.
 //! - [`table`]: the variable table ([`ModelSpec`] and friends), `const`-constructible so
 //!   that the FMU crate declares its interface once, as a `static`, and uses the same
 //!   table for `fmi2Get*`/`fmi2Set*` dispatch and for the XML. The two cannot drift.
@@ -38,6 +40,7 @@ mod attributes;
 mod codec;
 mod generate;
 mod guid;
+pub mod lookup;
 mod rules;
 pub mod schema;
 mod spec_error;

@@ -5,7 +5,7 @@
 //! The outputs carry SwingKnee's input names, units and sign conventions, so
 //! that a system connects them one to one.
 
-use swingknee_xml::{BaseType, Causality, ModelSpec, UnitSpec, Variability, VariableSpec};
+use swingknee_xml::{Causality, ModelSpec, UnitSpec, Variability, VariableSpec};
 
 use crate::table::{self, real, selector};
 use crate::units;
@@ -124,7 +124,7 @@ pub static MODEL: ModelSpec = table::model(
     },
 );
 
-table::lookups!();
+swingknee_xml::lookups!();
 
 #[cfg(test)]
 mod tests {

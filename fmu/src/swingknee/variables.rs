@@ -8,9 +8,7 @@
 //! values in one array indexed by value reference (likewise Integers and
 //! Booleans); `tests` check this.
 
-use swingknee_xml::{
-    BaseType, Causality, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec,
-};
+use swingknee_xml::{Causality, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec};
 
 use crate::table::{self, real, selector};
 use crate::units;
@@ -149,7 +147,7 @@ macro_rules! slot {
     };
 }
 
-table::lookups!();
+swingknee_xml::lookups!();
 
 /// Real start values, indexed by value reference.
 pub fn real_starts() -> Vec<f64> {
