@@ -17,7 +17,7 @@
 //!   source of truth for its value references, get/set and
 //!   modelDescription.xml, written by `scripts/package` from the same table)
 //!   and its equations, as a [`model::Model`];
-//! * shared by both: [`table`] (the table builders and lookups), `units`,
+//! * shared by both: [`table`] (what every model description shares),
 //!   `sources` (the built-in thigh motions), `state` (the FMI state
 //!   machine), `snapshot` (the serialized FMU state's frame), `logger`,
 //!   `resources`, `ffi`.
@@ -41,4 +41,3 @@ mod sources;
 mod state;
 pub mod swingknee;
 pub mod table;
-mod units;

@@ -1,17 +1,16 @@
-//! How this project writes a model's variable table: the shared parts of its
-//! model description (log categories, default experiment, capabilities),
-//! one builder per kind of row, and the lookups by name at compile time and
-//! counts per base type. Generic over the table so that every model shares
-//! them; the start values and the checks of a set are the FMI layer's
-//! ([`crate::instance::Values`]).
+//! What every model description of this project shares: the log
+//! categories, the default experiment, the author and version, and the
+//! Co-Simulation capabilities of this FMU layer. The rows of a table are
+//! written with `swingknee_xml::rows` and its units come from
+//! `swingknee_xml::units`; the start values and the checks of a set are the
+//! FMI layer's ([`crate::instance::Values`]).
 //!
 //! A table's value references are contiguous from 0 per base type, so an
 //! instance keeps its values in columns indexed by value reference (tested
 //! for every model in `registry`).
 
 use swingknee_xml::{
-    Causality, CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec, Variability,
-    VariableKind, VariableSpec,
+    CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec, VariableSpec,
 };
 
 /// Log categories of both models (FMI 2.0's recommended names plus
@@ -90,65 +89,5 @@ const fn co_simulation(abilities: Abilities) -> CoSimulationCapabilities {
         can_get_and_set_fmu_state: true,
         can_serialize_fmu_state: true,
         provides_directional_derivative: false,
-    }
-}
-
-/// A Real variable: one table row per call keeps the tables readable (the
-/// arguments are the columns); angle units get their deg display unit.
-#[allow(clippy::too_many_arguments)]
-pub const fn real(
-    name: &'static str,
-    value_reference: u32,
-    causality: Causality,
-    variability: Variability,
-    unit: Option<&'static str>,
-    start: Option<f64>,
-    min: Option<f64>,
-    description: &'static str,
-) -> VariableSpec {
-    let display_unit = match unit {
-        Some(u) => crate::units::display_unit(u),
-        None => None,
-    };
-    VariableSpec {
-        name,
-        value_reference,
-        description,
-        causality,
-        variability,
-        initial: None,
-        kind: VariableKind::Real {
-            unit,
-            display_unit,
-            start,
-            min,
-            max: None,
-        },
-    }
-}
-
-/// A selector parameter. Declared as an Integer with min/max rather than an
-/// Enumeration: OSP's libcosim (libcosimpy 0.0.6) ignores FMI 2.0
-/// Enumeration variables, so an enumeration could not be set there. The
-/// values and their meaning are in the description.
-pub const fn selector(
-    name: &'static str,
-    value_reference: u32,
-    start: i32,
-    max: i32,
-    description: &'static str,
-) -> VariableSpec {
-    VariableSpec {
-        name,
-        value_reference,
-        description,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        kind: VariableKind::Integer {
-            start: Some(start),
-            min: Some(1),
-            max: Some(max),
-        },
     }
 }

@@ -1,6 +1,8 @@
 //! `modelDescription.xml` of the SwingKnee FMI 2.0 Co-Simulation FMU.
 //!
 //! This crate owns everything about the FMU's XML interface:
+//! - [`rows`] and [`units`]: builders of a table's rows and its SI units (rad with
+//!   deg display units).
 //! - [`lookup`]: compile-time lookups over a table (value references by name, counts,
 //!   a row index), for the crate that declares it.
 //! - [`table`]: the variable table ([`ModelSpec`] and friends), `const`-constructible so
@@ -41,10 +43,12 @@ mod codec;
 mod generate;
 mod guid;
 pub mod lookup;
+pub mod rows;
 mod rules;
 pub mod schema;
 mod spec_error;
 pub mod table;
+pub mod units;
 mod validate;
 pub mod xsd;
 

@@ -7,8 +7,9 @@
 
 use swingknee_xml::{Causality, ModelSpec, UnitSpec, Variability, VariableSpec};
 
-use crate::table::{self, real, selector};
-use crate::units;
+use crate::table;
+use swingknee_xml::rows::{real, selector};
+use swingknee_xml::units;
 
 use Causality::{Output, Parameter};
 use Variability::{Continuous, Fixed};

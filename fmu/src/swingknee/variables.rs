@@ -10,11 +10,12 @@
 
 use swingknee_xml::{Causality, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec};
 
-use crate::table::{self, real, selector};
-use crate::units;
+use crate::table;
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP};
+use swingknee_xml::rows::{real, selector};
+use swingknee_xml::units;
 
 use Causality::{Input, Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};

@@ -1,7 +1,7 @@
-//! The units the models' tables use: SI, angles in rad with deg display
-//! units. Each model lists those it uses in its modelDescription.xml.
+//! Units for a table: SI, angles in rad with deg display units. Each model
+//! lists those it uses in its modelDescription.xml.
 
-use swingknee_xml::{str_eq, BaseUnitExponents, DisplayUnitSpec, UnitSpec};
+use crate::{str_eq, BaseUnitExponents, DisplayUnitSpec, UnitSpec};
 
 const fn rad_base(rad: i32, s: i32) -> BaseUnitExponents {
     BaseUnitExponents {
