@@ -51,7 +51,8 @@ impl Saved {
 pub trait Slave: Send {
     /// The state machine and the times (the C layer runs the state machine).
     fn experiment(&mut self) -> &mut Experiment;
-    /// fmi2ExitInitializationMode: the simulation starts from the values set.
+    /// fmi2ExitInitializationMode: the simulation starts from the values set
+    /// and the instance is ready to step.
     fn exit_initialization(&mut self) -> Outcome;
     /// fmi2Reset: back to the values after fmi2Instantiate.
     fn reset(&mut self);

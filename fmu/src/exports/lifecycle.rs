@@ -156,23 +156,8 @@ fmi_function! {
         stop_time_defined: fmi2Boolean,
         stop_time: fmi2Real,
     ) under state::BEFORE_INITIALIZATION => |i| {
-        if !start_time.is_finite() {
-            return Err(Failure::Error(format!(
-                "startTime = {start_time} is not finite"
-            )));
-        }
         let stop = (stop_time_defined != 0).then_some(stop_time);
-        if let Some(stop) = stop {
-            if !(stop.is_finite() && stop >= start_time) {
-                return Err(Failure::Error(format!(
-                "stopTime = {stop} must be finite and >= startTime = {start_time}"
-            )));
-            }
-        }
-        let e = i.slave.experiment();
-        e.start_time = start_time;
-        e.time = start_time;
-        e.stop_time = stop;
+        i.slave.experiment().setup(start_time, stop).map_err(Failure::Error)?;
         Ok(OK)
     }
 }
@@ -196,7 +181,6 @@ fmi_function! {
     /// `c` live.
     fn fmi2ExitInitializationMode(c) under state::INITIALIZATION => |i| {
         i.slave.exit_initialization()?;
-        i.slave.experiment().state = State::StepComplete;
         Ok(OK)
     }
 }

@@ -28,6 +28,25 @@ impl Experiment {
         time: 0.0,
     };
 
+    /// fmi2SetupExperiment: the start time and the stop time, if any,
+    /// checked (finite, stop not before start).
+    pub fn setup(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<(), String> {
+        if !start_time.is_finite() {
+            return Err(format!("startTime = {start_time} is not finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(format!(
+                    "stopTime = {stop} must be finite and >= startTime = {start_time}"
+                ));
+            }
+        }
+        self.start_time = start_time;
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Ok(())
+    }
+
     /// Checks fmi2DoStep's arguments against the current time and the stop
     /// time.
     pub fn check_step(&self, t: f64, h: f64) -> Result<(), String> {

@@ -19,6 +19,7 @@ use swingknee_xml::{BaseType, Causality, VariableSpec};
 use crate::model::{Model, StepNote};
 use crate::slave::{error, Failure, Outcome, Saved, Slave};
 use crate::snapshot::{Reader, Writer};
+use crate::state::State;
 
 /// Everything fmi2GetFMUstate saves and fmi2Reset rebuilds.
 #[derive(Debug, Clone, PartialEq)]
@@ -167,7 +168,9 @@ impl<M: Model> Slave for Instance<M> {
         d.experiment.time = d.experiment.start_time;
         d.model
             .start(&self.fixed, &d.values, &d.experiment)
-            .map_err(Failure::Error)
+            .map_err(Failure::Error)?;
+        d.experiment.state = State::StepComplete;
+        Ok(())
     }
     fn reset(&mut self) {
         self.data = Data::initial();
