@@ -134,6 +134,31 @@ impl Damper {
         }
     }
 
+    /// The partial derivatives of [`Damper::force`]'s tension with respect to
+    /// the length x (N/m) and to the lengthening rate x' (N s/m).
+    pub fn tension_gradient(
+        &self,
+        convention: ForceConvention,
+        friction_velocity: f64,
+        x_dot: f64,
+    ) -> (f64, f64) {
+        match *self {
+            Damper::None => (0.0, 0.0),
+            Damper::Mr(MrDamper { c_o, f_c, .. }) => {
+                let sign = match convention {
+                    ForceConvention::Physical => 1.0,
+                    ForceConvention::PaperLiteral => -1.0,
+                };
+                let tanh = (x_dot / friction_velocity).tanh();
+                (
+                    0.0,
+                    sign * (f_c * (1.0 - tanh * tanh) / friction_velocity + c_o),
+                )
+            }
+            Damper::Hydraulic(HydraulicDamper { k, c, .. }) => (k, c),
+        }
+    }
+
     /// Rejects negative or non-finite coefficients (f_o may have either sign).
     pub fn validate(&self) -> Result<(), ModelError> {
         match *self {

@@ -34,6 +34,14 @@ pub fn length_and_arm(leg: &LegParams, sin_knee: f64, cos_knee: f64) -> (f64, f6
     (x, leg.s * leg.b * cos_knee / x)
 }
 
+/// The derivative of the moment arm with respect to the knee angle, m/rad,
+/// from the length `x` and arm `arm` at the knee angle whose sine is
+/// `sin_knee`: `dr/dtheta_k = (r^2 - s b sin(theta_k)) / x`.
+#[inline]
+pub fn arm_slope(leg: &LegParams, sin_knee: f64, x: f64, arm: f64) -> f64 {
+    (arm * arm - leg.s * leg.b * sin_knee) / x
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -58,6 +66,21 @@ mod tests {
             let q = deg.to_radians();
             let fd = (damper_length(&leg, q + h) - damper_length(&leg, q - h)) / (2.0 * h);
             assert!((moment_arm(&leg, q) + fd).abs() < 1e-9, "at {deg} deg");
+        }
+    }
+
+    #[test]
+    fn arm_slope_is_the_derivative_of_the_arm() {
+        let leg = LegParams::default();
+        let h = 1e-6;
+        for deg in [-5.0_f64, 0.0, 20.0, 45.0, 70.0, 100.0] {
+            let q = deg.to_radians();
+            let (x, r) = length_and_arm(&leg, q.sin(), q.cos());
+            let fd = (moment_arm(&leg, q + h) - moment_arm(&leg, q - h)) / (2.0 * h);
+            assert!(
+                (arm_slope(&leg, q.sin(), x, r) - fd).abs() < 1e-8,
+                "at {deg} deg"
+            );
         }
     }
 

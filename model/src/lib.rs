@@ -39,6 +39,7 @@ mod error;
 mod estimator;
 pub mod gait_data;
 pub mod geometry;
+pub mod gradient;
 pub mod harmonic;
 pub mod loads;
 pub mod metrics;
@@ -54,6 +55,7 @@ pub use dynamics::{knee_loads, KneeLoads};
 pub use error::ModelError;
 pub use estimator::AngleHistory;
 pub use gait_data::{GaitTable, NormalGait, WINTER_STRIDE_PERIOD};
+pub use gradient::{acceleration_gradient, AccelerationGradient};
 pub use harmonic::HarmonicFit;
 pub use metrics::{
     normal_metrics, swing_metrics, NormalMetrics, SwingMetrics, Window, DEFAULT_WINDOW,

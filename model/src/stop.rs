@@ -53,6 +53,21 @@ impl ExtensionStop {
         (self.stiffness * delta + self.damping * delta_rate).max(0.0)
     }
 
+    /// The partial derivatives of [`ExtensionStop::force`] with respect to the
+    /// knee angle (N/rad) and the knee rate (N s/rad), on the side of the
+    /// contact the arguments are on (0 off contact or while the pad would pull;
+    /// the force has a kink where those begin).
+    pub fn force_gradient(&self, knee_angle: f64, knee_rate: f64) -> (f64, f64) {
+        if self.force(knee_angle, knee_rate) > 0.0 {
+            (
+                -self.stiffness * self.lever_arm,
+                -self.damping * self.lever_arm,
+            )
+        } else {
+            (0.0, 0.0)
+        }
+    }
+
     /// Rejects non-physical values.
     pub fn validate(&self) -> Result<(), ModelError> {
         non_negative("stop_stiffness", self.stiffness)?;
