@@ -57,9 +57,11 @@ pub struct FullExtension {
 /// looping for up to `u64::MAX` substeps.
 pub const MAX_SUBSTEPS_PER_STEP: u64 = 10_000_000;
 
-/// What one [`Swing::step`] produced, besides the new state.
+/// What one [`Swing::step`] produced.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
+    /// The shank's state at the end of the step.
+    pub state: ShankState,
     /// The thigh motion at the end of the step.
     pub thigh: ThighInputs,
     /// The loads at the end of the step (from the new state and `thigh`).
@@ -196,6 +198,7 @@ impl Swing {
         self.state = state;
         self.events = events;
         Ok(StepReport {
+            state,
             thigh: u,
             loads,
             substeps,
@@ -435,6 +438,7 @@ mod tests {
         assert!(substeps >= 1);
         assert_eq!(report.thigh, Still.at(1e-3));
         assert_eq!(report.loads, s.loads(&Still));
+        assert_eq!(report.state, s.state());
     }
 
     #[test]
