@@ -290,3 +290,6 @@ impl<M: Model> Slave for Instance<M> {
         Ok(Saved::of(&data))
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,262 @@
+//! The FMI layer on a model of its own, so that what it checks is tested
+//! apart from SwingKnee's physics: exponential decay y(t) = y0 exp(-k t),
+//! with a tunable rate k that must not be negative, an output y, an Integer
+//! selector and a Boolean, stepped exactly.
+
+use super::*;
+use crate::state::State;
+use crate::table::{model, Abilities};
+use swingknee_xml::rows::{real, selector};
+use swingknee_xml::{ModelSpec, Variability, VariableKind};
+
+use Causality::{Output, Parameter};
+use Variability::{Continuous, Fixed, Tunable};
+
+const VARIABLES: &[VariableSpec] = &[
+    real(
+        "k",
+        0,
+        Parameter,
+        Tunable,
+        None,
+        Some(2.0),
+        None,
+        "decay rate (>= 0)",
+    ),
+    real(
+        "y0",
+        1,
+        Parameter,
+        Fixed,
+        None,
+        Some(1.5),
+        None,
+        "start value",
+    ),
+    real("y", 2, Output, Continuous, None, None, None, "the value"),
+    selector("mode", 0, 1, 2, "1 or 2"),
+    VariableSpec {
+        name: "flag",
+        value_reference: 0,
+        description: "a flag",
+        causality: Parameter,
+        variability: Fixed,
+        initial: None,
+        kind: VariableKind::Boolean { start: Some(false) },
+    },
+];
+
+static DECAY: ModelSpec = model(
+    "Decay",
+    "Exponential decay",
+    &[],
+    VARIABLES,
+    &[("y", &[])],
+    Abilities {
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+    },
+);
+
+/// The model's state: the value now.
+#[derive(Debug, Clone, PartialEq)]
+struct Decay {
+    y: f64,
+}
+
+impl Model for Decay {
+    type Fixed = ();
+    const SPEC: &'static ModelSpec = &DECAY;
+    fn guid() -> &'static str {
+        "{decay}"
+    }
+    fn real_variable(vr: u32) -> Option<&'static VariableSpec> {
+        DECAY.variable(BaseType::Real, vr)
+    }
+    fn fixed(_: &GaitTable) -> Result<(), String> {
+        Ok(())
+    }
+    fn new(values: &Values) -> Self {
+        Self { y: values.reals[1] }
+    }
+    fn parameters_changed(&mut self, values: &Values, _: &Experiment) -> Result<(), String> {
+        match values.reals[0] {
+            k if k >= 0.0 => Ok(()),
+            k => Err(format!("k = {k} is invalid: must be >= 0")),
+        }
+    }
+    fn start(&mut self, _: &(), values: &Values, _: &Experiment) -> Result<(), String> {
+        self.y = values.reals[1];
+        Ok(())
+    }
+    fn output(&self, _: &(), _: &Values, _: &Experiment, _: &VariableSpec) -> Result<f64, String> {
+        Ok(self.y)
+    }
+    fn step(
+        &mut self,
+        _: &(),
+        values: &mut Values,
+        _: &Experiment,
+        h: f64,
+    ) -> Result<Vec<StepNote>, String> {
+        let y = self.y * (-values.reals[0] * h).exp();
+        if y < 1e-300 {
+            return Err("y would underflow".into());
+        }
+        self.y = y;
+        Ok(vec![])
+    }
+    fn write(&self, w: &mut Writer) {
+        w.f64(self.y);
+    }
+    fn read(r: &mut Reader, _: &Values, _: &Experiment) -> Result<Self, String> {
+        Ok(Self { y: r.f64()? })
+    }
+}
+
+fn started() -> Instance<Decay> {
+    let mut i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    i.experiment().setup(0.0, Some(10.0)).unwrap();
+    i.experiment().state = State::InitializationMode;
+    i.exit_initialization().unwrap();
+    i
+}
+
+fn y(i: &Instance<Decay>) -> f64 {
+    let mut out = [0.0];
+    i.get_reals(&[2], &mut out).unwrap();
+    out[0]
+}
+
+fn refused<T: std::fmt::Debug>(outcome: Outcome<T>, words: &str) {
+    match outcome {
+        Err(Failure::Error(m)) => assert!(m.contains(words), "{m:?} lacks {words:?}"),
+        other => panic!("{other:?}: expected an Error containing {words:?}"),
+    }
+}
+
+#[test]
+fn the_start_values_are_the_tables() {
+    let i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    assert_eq!(i.data().values.reals, [2.0, 1.5, 0.0]);
+    assert_eq!(i.data().values.integers, [1]);
+    assert_eq!(i.data().values.booleans, [false]);
+    assert_eq!(i.data().experiment.state, State::Instantiated);
+}
+
+#[test]
+fn steps_advance_the_time_and_the_model() {
+    let mut i = started();
+    assert_eq!(i.data().experiment.state, State::StepComplete);
+    i.do_step(0.0, 0.25).unwrap();
+    i.do_step(0.25, 0.25).unwrap();
+    assert_eq!(i.data().experiment.time, 0.5);
+    assert!((y(&i) - 1.5 * (-2.0f64 * 0.5).exp()).abs() < 1e-15);
+}
+
+#[test]
+fn every_set_is_checked_and_all_or_nothing() {
+    let mut i = started();
+    let before = i.data().clone();
+    refused(
+        i.set_reals(&[0, 9], &[1.0, 1.0]),
+        "unknown value reference 9",
+    );
+    refused(
+        i.set_reals(&[0, 0], &[1.0, f64::NAN]),
+        "k = NaN is not finite",
+    );
+    refused(
+        i.set_reals(&[0, 1], &[1.0, 2.0]),
+        "y0 (parameter fixed) cannot be set",
+    );
+    refused(
+        i.set_reals(&[2], &[1.0]),
+        "y (output continuous) cannot be set",
+    );
+    refused(i.set_reals(&[0], &[-1.0]), "k = -1 is invalid");
+    refused(
+        i.set_integers(&[0], &[2]),
+        "mode (parameter fixed) cannot be set",
+    );
+    refused(
+        i.set_booleans(&[0], &[true]),
+        "flag (parameter fixed) cannot be set",
+    );
+    assert_eq!(*i.data(), before);
+    i.set_reals(&[0], &[0.5]).unwrap();
+    assert_eq!(i.data().values.reals[0], 0.5);
+}
+
+#[test]
+fn before_initialization_fixed_parameters_and_every_type_may_be_set() {
+    let mut i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    refused(
+        i.set_integers(&[0], &[3]),
+        "mode = 3 is invalid: must be from 1 to 2",
+    );
+    i.set_reals(&[1], &[3.0]).unwrap();
+    i.set_integers(&[0], &[2]).unwrap();
+    i.set_booleans(&[0], &[true]).unwrap();
+    let (mut ints, mut bools) = ([0], [0]);
+    i.get_integers(&[0], &mut ints).unwrap();
+    i.get_booleans(&[0], &mut bools).unwrap();
+    assert_eq!((ints, bools), ([2], [1]));
+    refused(i.get_integers(&[1], &mut ints), "unknown value reference 1");
+    refused(
+        i.get_booleans(&[5], &mut bools),
+        "unknown value reference 5",
+    );
+    i.experiment().state = State::InitializationMode;
+    i.exit_initialization().unwrap();
+    assert_eq!(y(&i), 3.0);
+}
+
+#[test]
+fn a_refused_step_is_a_discard_that_changes_nothing() {
+    let mut i = started();
+    match i.do_step(0.0, 5000.0) {
+        Err(Failure::Error(m)) => assert!(m.contains("past the stop time"), "{m}"),
+        other => panic!("{other:?}"),
+    }
+    i.experiment().setup(0.0, None).unwrap();
+    let before_long = i.data().clone();
+    match i.do_step(0.0, 5000.0) {
+        Err(Failure::Discard(m)) => assert!(m.contains("y would underflow"), "{m}"),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(*i.data(), before_long);
+    refused(i.do_step(0.1, 0.1), "currentCommunicationPoint = 0.1");
+    refused(i.do_step(0.0, -0.1), "communicationStepSize = -0.1");
+}
+
+#[test]
+fn states_are_restored_and_survive_serialization() {
+    let mut i = started();
+    i.do_step(0.0, 0.5).unwrap();
+    let saved = i.save();
+    let bytes = i.serialize(&saved).unwrap();
+    i.do_step(0.5, 0.5).unwrap();
+    let later = y(&i);
+    i.restore(&saved).unwrap();
+    assert_eq!(i.data().experiment.time, 0.5);
+    i.do_step(0.5, 0.5).unwrap();
+    assert_eq!(y(&i), later);
+    let mut other = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    let read = other.deserialize(&bytes).unwrap();
+    other.restore(&read).unwrap();
+    assert_eq!(other.data().experiment.time, 0.5);
+    assert_eq!(y(&other), 1.5 * (-1.0f64).exp());
+    let foreign = Saved::of(&0u8);
+    refused(i.restore(&foreign), "saved by an instance of another model");
+}
+
+#[test]
+fn output_derivatives_and_input_derivatives_are_refused_when_the_model_has_none() {
+    let mut i = started();
+    refused(
+        i.get_output_derivatives(&[2], &[1], &mut [0.0]),
+        "maxOutputDerivativeOrder is 0",
+    );
+    refused(i.set_input_derivatives(&[(2, 1, 0.0)]), "not a Real input");
+}
