@@ -9,7 +9,7 @@ use swingknee_fmu::swingknee::guid;
 use swingknee_fmu::swingknee::variables::vr;
 use swingknee_model::{simulate, GaitTable, SwingConfig};
 
-mod common;
+use crate::common;
 
 use common::*;
 

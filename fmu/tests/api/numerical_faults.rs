@@ -14,10 +14,10 @@
 //!   overflow, fmi2Error from fmi2GetReal naming the output and fmi2Discard
 //!   from fmi2DoStep, never inf or NaN with fmi2OK.
 //!
-//! `cargo test -p swingknee-fmu --test numerical_faults -- --nocapture`
+//! `cargo test -p swingknee-fmu --test api numerical_faults -- --nocapture`
 //! prints the figures of docs/reliability.md.
 
-mod common;
+use crate::common;
 
 use common::*;
 use swingknee_fmu::exports::*;

@@ -1,6 +1,5 @@
 //! Shared by the hardening tests: an in-process master with a logger that
 //! records, per thread, the status and message of every log call.
-#![allow(dead_code)]
 
 use std::cell::RefCell;
 use std::ffi::{c_char, CStr, CString};
@@ -15,7 +14,7 @@ thread_local! {
     pub static LOG: RefCell<Vec<(i32, String)>> = const { RefCell::new(Vec::new()) };
 }
 
-/// The logger as a six-argument function (see fmu/tests/c_api.rs: the FMU
+/// The logger as a six-argument function (see c_api.rs beside this module: the FMU
 /// always logs with "%s" and one string, which the x86-64 System V and
 /// AArch64 ABIs pass where a sixth pointer parameter is read).
 unsafe extern "C" fn fixed_logger(

@@ -5,10 +5,10 @@
 //! instance now must give the same bytes. A silent change of the format (a
 //! field added, dropped or reordered) fails here; a deliberate one bumps
 //! `snapshot::VERSION` and regenerates the file with
-//! `SWINGKNEE_BLESS=1 cargo test -p swingknee-fmu --test golden_state`
+//! `SWINGKNEE_BLESS=1 cargo test -p swingknee-fmu --test api golden_state`
 //! (so does a change of the interface, which changes the GUID in the frame).
 
-mod common;
+use crate::common;
 
 use std::ffi::c_char;
 use std::path::Path;

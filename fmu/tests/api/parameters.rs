@@ -6,7 +6,7 @@
 //! ignored would fail. A tunable changed mid-swing is compared with a model
 //! run reconfigured at that time.
 
-mod common;
+use crate::common;
 
 use common::*;
 use swingknee_fmu::exports::*;

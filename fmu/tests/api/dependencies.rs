@@ -9,7 +9,7 @@
 //! shank_angle whenever it is read, also between a step and the next inputs
 //! (with thigh_source = inputs; a built-in source ignores thigh_angle).
 
-mod common;
+use crate::common;
 
 use common::*;
 use swingknee_fmu::exports::*;

@@ -3,7 +3,7 @@
 //! crate's own motions, and its bad calls against the same rules as
 //! SwingKnee's.
 
-mod common;
+use crate::common;
 
 use common::{log_since, Fmu};
 use swingknee_fmu::exports::*;

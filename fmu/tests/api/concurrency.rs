@@ -4,7 +4,7 @@
 //! race-free; everything else lives in the instance), which this checks from
 //! the outside; `scripts/valgrind helgrind` runs it under helgrind.
 
-mod common;
+use crate::common;
 
 use common::*;
 use swingknee_fmu::ffi::*;

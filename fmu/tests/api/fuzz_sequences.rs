@@ -8,10 +8,10 @@
 //! Error comes with a logged message; outputs read with fmi2OK are finite;
 //! nothing panics (fmi2Fatal is never returned, the test process never aborts).
 //!
-//! `PROPTEST_CASES=20000 cargo test --release -p swingknee-fmu --test fuzz_sequences`
+//! `PROPTEST_CASES=20000 cargo test --release -p swingknee-fmu --test api fuzz_sequences`
 //! for a long run; the default is a few seconds.
 
-mod common;
+use crate::common;
 
 use std::ffi::{c_char, CString};
 

@@ -1,0 +1,14 @@
+//! The FMU's C API tested from the outside, as a master calls it: one test
+//! binary (one link instead of eight), a module per concern. Run one module
+//! with a filter, e.g. `cargo test -p swingknee-fmu --test api fuzz_sequences`.
+
+mod common;
+
+mod c_api;
+mod concurrency;
+mod dependencies;
+mod fuzz_sequences;
+mod gait_source;
+mod golden_state;
+mod numerical_faults;
+mod parameters;
