@@ -8,11 +8,11 @@
 use crate::agreement::{self, Agreement};
 use crate::budget::{self, Budget};
 use crate::case::{DamperKind, DamperParams};
-use crate::cli::{self, FitArgs, StudyArgs};
 use crate::context::Context;
 use crate::fit::{self, Fit};
 use crate::identifiability::{self, Identifiability};
 use crate::record::{BoundsSet, FitRecord, Role};
+use crate::request::{Bounds, StudyRequest};
 use crate::robustness::Grid;
 use crate::thresholds::{self, Variation};
 use crate::widen;
@@ -88,22 +88,13 @@ impl Analysis {
     }
 }
 
-/// `args` with another seed and population.
-fn with_run(args: &FitArgs, seed: u64, population: usize) -> FitArgs {
-    FitArgs {
-        seed,
-        population: Some(population),
-        ..args.clone()
-    }
-}
-
 /// The multi-seed fit of `kind` within `bounds`; `made`, a fit already made
 /// within them, stands in for the run of the same seed and population.
 fn agree(
     context: &Context,
     kind: DamperKind,
-    bounds: [(f64, f64); 3],
-    args: &StudyArgs,
+    bounds: Bounds,
+    args: &StudyRequest,
     made: Option<Fit>,
 ) -> Result<Agreement, DriverError> {
     let population = args
@@ -112,12 +103,12 @@ fn agree(
         .unwrap_or(crate::de::DeConfig::for_dim(3).population);
     let made = made.filter(|f| f.options.bounds == bounds);
     agreement::check(
-        &agreement::plan(args.fit.seed, args.seeds as usize, population),
+        &agreement::plan(args.fit.seed, args.seeds, population),
         |seed, population| match &made {
             Some(f) if f.options.de.seed == seed && f.options.de.population == population => {
                 Ok(f.clone())
             }
-            _ => context.fit_one(kind, bounds, &with_run(&args.fit, seed, population)),
+            _ => context.fit_one(kind, bounds, &args.fit.with_run(seed, population)),
         },
         |best| fit::polish(context.study, context.evaluator, best),
     )
@@ -152,7 +143,7 @@ fn scorer<'a>(
 /// Identifiability, budget and grid of an agreed optimum.
 fn complete(
     context: &Context,
-    args: &StudyArgs,
+    args: &StudyRequest,
     set: BoundsSet,
     rounds: Vec<Fit>,
     agreement: Agreement,
@@ -165,7 +156,7 @@ fn complete(
         &fit.options.bounds,
         fit.best.case.damper.values(),
         fit.best.metrics.rms_error.to_degrees(),
-        args.profile_points as usize,
+        args.profile_points,
     );
     let budget = budget::budget(
         context.study,
@@ -174,11 +165,7 @@ fn complete(
         context.convention,
     )?;
     let grid = context
-        .robustness(
-            &[fit.best.case.damper],
-            &args.grid.amplitudes,
-            &args.grid.frequencies,
-        )?
+        .robustness(&[fit.best.case.damper], &args.grid)?
         .pop()
         .ok_or_else(|| DriverError::Usage("the robustness grid is empty".into()))?;
     Ok(Optimum {
@@ -195,10 +182,13 @@ fn complete(
 /// Both bounds sets of one damper.
 fn damper(
     context: &Context,
-    args: &StudyArgs,
+    args: &StudyRequest,
     kind: DamperKind,
 ) -> Result<(Optimum, Optimum), DriverError> {
-    let bounds = cli::parse_bounds(kind, args.fit.bounds.as_deref())?;
+    let bounds = args
+        .fit
+        .bounds(kind)
+        .ok_or_else(|| DriverError::Usage(format!("no bounds for the {} damper", kind.label())))?;
     let first = agree(context, kind, bounds, args, None)?;
     let table_1 = complete(context, args, BoundsSet::Table1, Vec::new(), first)?;
     if widen::next_bounds(table_1.fit()).is_none() {
@@ -231,7 +221,7 @@ fn damper(
 }
 
 /// Runs the whole analysis.
-pub fn analyse(context: &Context, args: &StudyArgs) -> Result<Analysis, DriverError> {
+pub fn analyse(context: &Context, args: &StudyRequest) -> Result<Analysis, DriverError> {
     // The two dampers are independent: side by side, one's analysis fills
     // the cores while the other's fits wait between generations.
     let (mr, hydraulic) = rayon::join(

@@ -2,60 +2,63 @@
 
 use std::path::PathBuf;
 
-use serde_json::json;
-use swingknee_model::ForceConvention;
-
-use crate::case::DamperKind;
-use crate::cli::{self, Cli, Command, FitArgs, SwingChoice};
 pub use crate::context::{previous_fits, Context};
 use crate::evaluator::Evaluator;
 use crate::fmu::FmuFile;
 use crate::output::Output;
 use crate::report;
+use crate::request::{CommandRequest, FitRequest, Request, Setting, SwingChoice};
 use crate::robustness::Grid;
 use crate::study::Study;
 use crate::{figures, DriverError};
+use serde_json::json;
 
 /// The paper's window of Eq. (6), s.
 pub const PAPER_WINDOW_END: f64 = 0.344;
 
-/// Runs the command line; the error is the one line to print.
-pub fn run(cli: Cli) -> Result<(), DriverError> {
-    if let Command::Gait(args) = &cli.command {
-        return crate::gait::command(&args.file, &cli.gait, &cli.out, cli.json);
+/// Runs a request; the error is the one line to print.
+pub fn run(request: Request) -> Result<(), DriverError> {
+    let Request { setting, command } = request;
+    if let CommandRequest::Gait(args) = &command {
+        return crate::gait::command(
+            &args.file,
+            &setting.trial.options,
+            &setting.out,
+            setting.json,
+        );
     }
-    let mut selected = crate::gait::select(cli.data.as_deref(), &cli.gait)?;
-    let all = cli.gait.swing.is_some() && cli.gait.swing()? == SwingChoice::All;
-    if all && !matches!(cli.command, Command::Fit(_)) {
+    let mut selected = crate::gait::select(setting.data.as_deref(), &setting.trial)?;
+    let all = setting.trial.swing == Some(SwingChoice::All);
+    if all && !matches!(command, CommandRequest::Fit(_)) {
         return Err(DriverError::Usage(
             "--swing all works with fit (one fit per swing); for the other commands pick one swing with --swing N".into(),
         ));
     }
-    let fmu = FmuFile::open(&cli.fmu)?;
-    let evaluator = Evaluator::new(&fmu, cli.threads)?;
-    let convention: ForceConvention = cli.convention.into();
+    let fmu = FmuFile::open(&setting.fmu)?;
+    let evaluator = Evaluator::new(&fmu, setting.threads)?;
+    let convention = setting.convention;
     if all {
-        let Command::Fit(args) = &cli.command else {
+        let CommandRequest::Fit(args) = &command else {
             unreachable!("checked above")
         };
-        return fit_swings(&cli, selected, &evaluator, args);
+        return fit_swings(&setting, selected, &evaluator, args);
     }
     let chosen = selected.remove(0);
-    let window = window(cli.window.as_deref(), chosen.table.end_time())?;
+    let window = window(setting.window, chosen.table.end_time());
     let study = Study::from_table(chosen.table, chosen.embedded, window)?;
     let context = Context {
         study: &study,
         evaluator: &evaluator,
         convention,
-        json: cli.json,
+        json: setting.json,
     };
-    match &cli.command {
-        Command::Fit(args) => {
-            let mut out = Output::create(&cli.out)?;
+    match &command {
+        CommandRequest::Fit(args) => {
+            let mut out = Output::create(&setting.out)?;
             let fits = context.fit_all(args)?;
             context.write_fits(&mut out, &fits)?;
             let written = out.commit()?;
-            if cli.json {
+            if setting.json {
                 println!(
                     "{}",
                     json!({ "fits": fits.iter().map(report::fit_json).collect::<Vec<_>>() })
@@ -74,9 +77,13 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 print_written(&written);
             }
         }
-        Command::Evaluate(args) => {
-            let mut out = Output::create(&cli.out)?;
-            let dampers = args.dampers.params(DamperKind::table_2)?;
+        CommandRequest::Evaluate(args) => {
+            let mut out = Output::create(&setting.out)?;
+            let dampers: Vec<_> = args
+                .dampers
+                .iter()
+                .map(|d| d.over(d.kind.table_2()))
+                .collect();
             let scored = context.evaluate(&dampers)?;
             for s in &scored {
                 out.write(
@@ -95,7 +102,7 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 &scored,
             )?;
             let written = out.commit()?;
-            if cli.json {
+            if setting.json {
                 let items: Vec<_> = scored
                     .iter()
                     .map(|s| json!({"damper": s.case.damper.kind(), "parameters": report::parameters_json(&s.case.damper), "metrics": report::metrics_json(&s.metrics)}))
@@ -114,20 +121,25 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 print_written(&written);
             }
         }
-        Command::Robustness(args) => {
-            let mut out = Output::create(&cli.out)?;
-            let previous = previous_fits(&cli.out.join("fit.json"));
-            let dampers = args.dampers.params(|k| {
-                previous
-                    .iter()
-                    .find(|(kind, _)| *kind == k)
-                    .map_or(k.table_2(), |(_, p)| *p)
-            })?;
-            let grids =
-                context.robustness(&dampers, &args.grid.amplitudes, &args.grid.frequencies)?;
+        CommandRequest::Robustness(args) => {
+            let mut out = Output::create(&setting.out)?;
+            let previous = previous_fits(&setting.out.join("fit.json"));
+            let dampers: Vec<_> = args
+                .dampers
+                .iter()
+                .map(|d| {
+                    d.over(
+                        previous
+                            .iter()
+                            .find(|(kind, _)| *kind == d.kind)
+                            .map_or(d.kind.table_2(), |(_, p)| *p),
+                    )
+                })
+                .collect();
+            let grids = context.robustness(&dampers, &args.grid)?;
             context.write_grids(&mut out, &grids)?;
             let written = out.commit()?;
-            if cli.json {
+            if setting.json {
                 println!(
                     "{}",
                     json!({ "grids": grids.iter().map(report::grid_json).collect::<Vec<_>>() })
@@ -139,14 +151,14 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 print_written(&written);
             }
         }
-        Command::Study(args) => {
+        CommandRequest::Study(args) => {
             crate::markdown::report_path(args)?;
-            let mut out = Output::create(&cli.out)?;
+            let mut out = Output::create(&setting.out)?;
             let study = crate::markdown::study(&context, &mut out, args)?;
             let written = out.commit()?;
             let figures = study.figures.commit()?;
             study.report.commit()?;
-            if cli.json {
+            if setting.json {
                 println!("{}", study.summary);
             } else {
                 print_written(&written);
@@ -154,9 +166,9 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
                 println!("report: {}", args.report.display());
             }
         }
-        Command::Gait(_) => unreachable!("handled before the FMU is loaded"),
-        Command::Explore(args) => {
-            let explorer = crate::explore::Explorer::new(&context, &cli.out);
+        CommandRequest::Gait(_) => unreachable!("handled before the FMU is loaded"),
+        CommandRequest::Explore(args) => {
+            let explorer = crate::explore::Explorer::new(&context, &setting.out);
             crate::explore::serve(&explorer, args.port, |url| {
                 println!("swingknee explore: serving {url} (Ctrl-C to stop)");
                 let _ = std::io::Write::flush(&mut std::io::stdout());
@@ -167,40 +179,37 @@ pub fn run(cli: Cli) -> Result<(), DriverError> {
 }
 
 /// `--window`, or the paper's 0 to 0.344 s cut at heel contact.
-fn window(text: Option<&str>, heel_contact: f64) -> Result<swingknee_model::Window, DriverError> {
-    match text {
-        Some(t) => cli::parse_window(t),
-        None => Ok(swingknee_model::Window {
-            start: 0.0,
-            end: PAPER_WINDOW_END.min(heel_contact),
-        }),
-    }
+fn window(given: Option<swingknee_model::Window>, heel_contact: f64) -> swingknee_model::Window {
+    given.unwrap_or(swingknee_model::Window {
+        start: 0.0,
+        end: PAPER_WINDOW_END.min(heel_contact),
+    })
 }
 
 /// One fit per swing, the spread of the parameters (`fit_swings.json`).
 fn fit_swings(
-    cli: &Cli,
+    setting: &Setting,
     selected: Vec<crate::gait::Selected>,
     evaluator: &Evaluator,
-    args: &FitArgs,
+    args: &FitRequest,
 ) -> Result<(), DriverError> {
-    let mut out = Output::create(&cli.out)?;
+    let mut out = Output::create(&setting.out)?;
     let mut all = Vec::new();
     for s in selected {
-        let window = window(cli.window.as_deref(), s.table.end_time())?;
+        let window = window(setting.window, s.table.end_time());
         let study = Study::from_table(s.table, s.embedded, window)?;
         let context = Context {
             study: &study,
             evaluator,
-            convention: cli.convention.into(),
-            json: cli.json,
+            convention: setting.convention,
+            json: setting.json,
         };
         all.push((s.label, context.fit_all(args)?));
     }
     let (table, json) = crate::strides::table(&all);
     out.write("fit_swings.json", format!("{json:#}\n").as_bytes())?;
     let written = out.commit()?;
-    if cli.json {
+    if setting.json {
         println!("{json}");
     } else {
         for (i, (label, _)) in all.iter().enumerate() {

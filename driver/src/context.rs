@@ -11,13 +11,13 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use swingknee_model::ForceConvention;
 
 use crate::case::{DamperKind, DamperParams};
-use crate::cli::{self, FitArgs};
 use crate::de::DeConfig;
 use crate::evaluator::Evaluator;
 use crate::fit::{fit, Fit, FitOptions};
 use crate::output::Output;
 use crate::record::{BoundsSet, FitFile, FitRecord, Role};
 use crate::report::{self, Row};
+use crate::request::{Bounds, FitRequest, GridRequest};
 use crate::robustness::{self, Acceptance, Grid};
 use crate::study::{Scored, Study};
 use crate::{figures, DriverError};
@@ -43,14 +43,10 @@ pub struct Context<'a> {
 
 impl Context<'_> {
     /// Fits the dampers of `args`.
-    pub fn fit_all(&self, args: &FitArgs) -> Result<Vec<Fit>, DriverError> {
-        args.damper
-            .kinds()
-            .into_iter()
-            .map(|kind| {
-                let bounds = cli::parse_bounds(kind, args.bounds.as_deref())?;
-                self.fit_one(kind, bounds, args)
-            })
+    pub fn fit_all(&self, args: &FitRequest) -> Result<Vec<Fit>, DriverError> {
+        args.dampers
+            .iter()
+            .map(|&(kind, bounds)| self.fit_one(kind, bounds, args))
             .collect()
     }
 
@@ -58,8 +54,8 @@ impl Context<'_> {
     pub fn fit_one(
         &self,
         kind: DamperKind,
-        bounds: [(f64, f64); 3],
-        args: &FitArgs,
+        bounds: Bounds,
+        args: &FitRequest,
     ) -> Result<Fit, DriverError> {
         let mut de = DeConfig::for_dim(3);
         de.seed = args.seed;
@@ -140,13 +136,9 @@ impl Context<'_> {
     pub fn robustness(
         &self,
         dampers: &[DamperParams],
-        amplitudes: &str,
-        frequencies: &str,
+        grid: &GridRequest,
     ) -> Result<Vec<Grid>, DriverError> {
-        let (lo, hi, step) = cli::parse_range("--amplitudes", amplitudes)?;
-        let amplitudes = robustness::scales(lo, hi, step)?;
-        let (lo, hi, step) = cli::parse_range("--frequencies", frequencies)?;
-        let frequencies = robustness::scales(lo, hi, step)?;
+        let (amplitudes, frequencies) = (&grid.amplitudes, &grid.frequencies);
         let bar = self.progress(
             (dampers.len() * amplitudes.len() * frequencies.len()) as u64,
             "robustness",
@@ -159,8 +151,8 @@ impl Context<'_> {
                     self.evaluator,
                     *d,
                     self.convention,
-                    &amplitudes,
-                    &frequencies,
+                    amplitudes,
+                    frequencies,
                     &Acceptance::default(),
                 );
                 bar.inc((amplitudes.len() * frequencies.len()) as u64);

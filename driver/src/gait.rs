@@ -10,8 +10,8 @@ use swingknee_gait::{CutoffSource, Processed, ROLES};
 use swingknee_model::gait_data::REQUIRED_COLUMNS;
 use swingknee_model::GaitTable;
 
-use crate::cli::{GaitFlags, SwingChoice};
 use crate::output::Output;
+use crate::request::{SwingChoice, TrialRequest};
 use crate::study::Study;
 use crate::DriverError;
 use swingknee_plots::{self as plots, LinePlot, LineStyle, Series};
@@ -51,20 +51,19 @@ pub fn is_trial(path: &Path) -> Result<bool, DriverError> {
 }
 
 /// Reads and processes a trial.
-pub fn process(path: &Path, flags: &GaitFlags) -> Result<Processed, DriverError> {
-    let options = flags.options()?;
+pub fn process(path: &Path, options: &swingknee_gait::Options) -> Result<Processed, DriverError> {
     let trial_error = |e: swingknee_gait::GaitError| DriverError::Trial {
         path: path.into(),
         reason: e.to_string(),
     };
-    let trial = swingknee_gait::read_trial(path, &options).map_err(trial_error)?;
-    swingknee_gait::process(&trial, &options).map_err(trial_error)
+    let trial = swingknee_gait::read_trial(path, options).map_err(trial_error)?;
+    swingknee_gait::process(&trial, options).map_err(trial_error)
 }
 
 /// The swing(s) that `--data` and `--swing` name.
-pub fn select(data: Option<&Path>, flags: &GaitFlags) -> Result<Vec<Selected>, DriverError> {
+pub fn select(data: Option<&Path>, trial: &TrialRequest) -> Result<Vec<Selected>, DriverError> {
     let Some(path) = data.filter(|p| is_trial(p).unwrap_or(false)) else {
-        if flags.swing.is_some() {
+        if trial.swing.is_some() {
             return Err(DriverError::Usage(
                 "--swing needs --data with a motion-capture trial (C3D or marker CSV)".into(),
             ));
@@ -77,8 +76,8 @@ pub fn select(data: Option<&Path>, flags: &GaitFlags) -> Result<Vec<Selected>, D
             embedded,
         }]);
     };
-    let processed = process(path, flags)?;
-    let swings = match flags.swing()? {
+    let processed = process(path, &trial.options)?;
+    let swings = match trial.swing.unwrap_or(SwingChoice::One(1)) {
         SwingChoice::All => processed.swings.iter().collect(),
         SwingChoice::One(n) => vec![processed.swing(n).map_err(|e| DriverError::Trial {
             path: path.into(),
@@ -98,11 +97,11 @@ pub fn select(data: Option<&Path>, flags: &GaitFlags) -> Result<Vec<Selected>, D
 /// `swingknee gait FILE`: the report on stdout (or JSON), the files in `out`.
 pub fn command(
     file: &Path,
-    flags: &GaitFlags,
+    options: &swingknee_gait::Options,
     out_dir: &Path,
     json_out: bool,
 ) -> Result<(), DriverError> {
-    let p = process(file, flags)?;
+    let p = process(file, options)?;
     let mut out = Output::create(out_dir)?;
     for s in &p.swings {
         out.write(

@@ -37,6 +37,7 @@ pub mod output;
 pub mod record;
 pub mod reference;
 pub mod report;
+pub mod request;
 pub mod robustness;
 pub mod runner;
 pub mod sections;

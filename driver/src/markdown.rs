@@ -14,10 +14,10 @@ use swingknee_model::ForceConvention;
 
 use crate::analysis::{self, Analysis, Optimum};
 use crate::case::{DamperKind, DamperParams};
-use crate::cli::StudyArgs;
 use crate::context::{write_fit_file, Context};
 use crate::output::Output;
 use crate::record::FitRecord;
+use crate::request::StudyRequest;
 use crate::robustness::Acceptance;
 use crate::study::Scored;
 use crate::verdict::{self, Verdict};
@@ -39,7 +39,7 @@ pub struct StudyOutputs {
 /// (one line, before anything is written) unless it names a Markdown file,
 /// since the results folder holds CSV, JSON, PNG and SVG files only, a `.md`
 /// report can share that folder with them and never overwrite one.
-pub fn report_path(args: &StudyArgs) -> Result<(PathBuf, String), DriverError> {
+pub fn report_path(args: &StudyRequest) -> Result<(PathBuf, String), DriverError> {
     let bad = |why: &str| {
         DriverError::Usage(format!(
             "--report {}: {why}; give a Markdown file such as docs/study.md",
@@ -69,7 +69,7 @@ pub fn report_path(args: &StudyArgs) -> Result<(PathBuf, String), DriverError> {
 pub fn study(
     context: &Context,
     out: &mut Output,
-    args: &StudyArgs,
+    args: &StudyRequest,
 ) -> Result<StudyOutputs, DriverError> {
     let (report_dir, report_file) = report_path(args)?;
     let started = Instant::now();

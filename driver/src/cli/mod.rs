@@ -1,12 +1,22 @@
-//! Command-line arguments (clap) and their parsing into the library's types.
+//! The command line (clap): its flags, and their conversion (`convert`)
+//! into the plain request types of `request`, with every value syntax
+//! parsed (`parse`). A leaf: only `main` imports it, so nothing but this
+//! module knows clap.
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use swingknee_model::{ForceConvention, Window};
+use swingknee_model::ForceConvention;
 
-use crate::case::{DamperKind, DamperParams};
+use crate::case::DamperKind;
+use crate::request::SwingChoice;
 use crate::DriverError;
+
+mod convert;
+mod parse;
+
+#[cfg(test)]
+use parse::{parse_bounds, parse_events, parse_overrides, parse_range, parse_window};
 
 /// Identify and evaluate swing-phase dampers of a single-axis prosthetic knee
 /// by stepping the SwingKnee FMU. Defaults reproduce the paper's study on
@@ -104,7 +114,7 @@ pub enum Command {
     Study(StudyArgs),
     /// A local web page (127.0.0.1) to move a damper's parameters and see
     /// the swing, its metrics and the verdict, simulated through the FMU.
-    Explore(crate::explore::ExploreArgs),
+    Explore(ExploreArgs),
     /// A motion-capture trial (C3D or marker CSV): rate, markers, cutoff,
     /// events and swings; writes each swing as a gait file, the filtered
     /// markers and a plot of raw against filtered signals to --out.
@@ -154,15 +164,6 @@ pub struct GaitFlags {
     pub events: Option<String>,
 }
 
-/// Which swings of a trial.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SwingChoice {
-    /// One, numbered from 1.
-    One(usize),
-    /// Every complete swing.
-    All,
-}
-
 impl GaitFlags {
     /// The pipeline's options.
     pub fn options(&self) -> Result<swingknee_gait::Options, DriverError> {
@@ -190,7 +191,11 @@ impl GaitFlags {
             },
             up: axis(&self.up)?,
             forward: axis(&self.forward)?,
-            events: self.events.as_deref().map(parse_events).transpose()?,
+            events: self
+                .events
+                .as_deref()
+                .map(parse::parse_events)
+                .transpose()?,
         })
     }
 
@@ -211,25 +216,6 @@ impl GaitFlags {
                 }),
         }
     }
-}
-
-/// "TO:HC,TO:HC" frame pairs.
-pub fn parse_events(text: &str) -> Result<Vec<(usize, usize)>, DriverError> {
-    text.split(',')
-        .filter(|s| !s.trim().is_empty())
-        .map(|item| {
-            let bad = || {
-                DriverError::Usage(format!(
-                    "--events item {item:?} must be TOE_OFF:HEEL_CONTACT frame numbers, e.g. 70:97"
-                ))
-            };
-            let (a, b) = item.split_once(':').ok_or_else(bad)?;
-            Ok((
-                a.trim().parse().map_err(|_| bad())?,
-                b.trim().parse().map_err(|_| bad())?,
-            ))
-        })
-        .collect()
 }
 
 /// Default `--tolerance`. Stopped there, the study's seeds agree in R to a
@@ -286,27 +272,6 @@ pub struct DamperArgs {
     pub hydraulic: Option<String>,
 }
 
-impl DamperArgs {
-    /// The chosen dampers' parameters: from --mr / --hydraulic, the rest
-    /// from `default` of each damper kind.
-    pub fn params(
-        &self,
-        default: impl Fn(DamperKind) -> [f64; 3],
-    ) -> Result<Vec<DamperParams>, DriverError> {
-        self.damper
-            .kinds()
-            .into_iter()
-            .map(|kind| {
-                let text = match kind {
-                    DamperKind::Mr => self.mr.as_deref(),
-                    DamperKind::Hydraulic => self.hydraulic.as_deref(),
-                };
-                parse_params(kind, text.unwrap_or(""), default(kind))
-            })
-            .collect()
-    }
-}
-
 /// The amplitude x frequency grid of the robustness study.
 #[derive(Debug, Clone, Args)]
 pub struct GridArgs {
@@ -358,121 +323,12 @@ pub struct StudyArgs {
     pub profile_points: u64,
 }
 
-/// "A:B" as a window.
-pub fn parse_window(text: &str) -> Result<Window, DriverError> {
-    let bad = || {
-        DriverError::Usage(format!(
-            "--window {text:?} must be START:END in seconds, e.g. 0:0.344"
-        ))
-    };
-    let (a, b) = text.split_once(':').ok_or_else(bad)?;
-    let (start, end): (f64, f64) = (
-        a.trim().parse().map_err(|_| bad())?,
-        b.trim().parse().map_err(|_| bad())?,
-    );
-    if !(start.is_finite() && end.is_finite() && start < end) {
-        return Err(bad());
-    }
-    Ok(Window { start, end })
-}
-
-/// "LOW:HIGH:STEP".
-pub fn parse_range(flag: &str, text: &str) -> Result<(f64, f64, f64), DriverError> {
-    let bad = || {
-        DriverError::Usage(format!(
-            "{flag} {text:?} must be LOW:HIGH:STEP, e.g. 0.5:1.2:0.05"
-        ))
-    };
-    let parts: Vec<f64> = text
-        .split(':')
-        .map(|p| p.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| bad())?;
-    match parts[..] {
-        [lo, hi, step] => Ok((lo, hi, step)),
-        _ => Err(bad()),
-    }
-}
-
-/// "name=value,..." for `kind`, missing names from `defaults`.
-pub fn parse_params(
-    kind: DamperKind,
-    text: &str,
-    defaults: [f64; 3],
-) -> Result<DamperParams, DriverError> {
-    let names = kind.parameter_names();
-    let mut values = defaults;
-    for item in text.split(',').filter(|s| !s.trim().is_empty()) {
-        let (name, value) = item.split_once('=').ok_or_else(|| {
-            DriverError::Usage(format!(
-                "{item:?} must be NAME=VALUE with NAME one of {}",
-                names.join(", ")
-            ))
-        })?;
-        let i = names
-            .iter()
-            .position(|n| *n == name.trim())
-            .ok_or_else(|| {
-                DriverError::Usage(format!(
-                    "unknown {} parameter {:?}: use {}",
-                    kind.label(),
-                    name.trim(),
-                    names.join(", ")
-                ))
-            })?;
-        values[i] = value
-            .trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| {
-                DriverError::Usage(format!("{name} = {value:?} is not a finite number"))
-            })?;
-    }
-    Ok(DamperParams::new(kind, values))
-}
-
-/// "name=lo:hi,..." over Table 1's bounds.
-pub fn parse_bounds(kind: DamperKind, text: Option<&str>) -> Result<[(f64, f64); 3], DriverError> {
-    let names = kind.parameter_names();
-    let mut bounds = kind.table_1_bounds();
-    for item in text
-        .unwrap_or("")
-        .split(',')
-        .filter(|s| !s.trim().is_empty())
-    {
-        let bad = || {
-            DriverError::Usage(format!(
-                "--bounds item {item:?} must be NAME=LOW:HIGH, e.g. c_o=0:1000"
-            ))
-        };
-        let (name, range) = item.split_once('=').ok_or_else(bad)?;
-        let Some(i) = names.iter().position(|n| *n == name.trim()) else {
-            // A name of the other damper: not for this one.
-            let other = [DamperKind::Mr, DamperKind::Hydraulic]
-                .iter()
-                .any(|k| k.parameter_names().contains(&name.trim()));
-            if other {
-                continue;
-            }
-            return Err(DriverError::Usage(format!(
-                "--bounds: unknown parameter {:?} (MR: c_o, f_c, f_o; hydraulic: K, l_o, C)",
-                name.trim()
-            )));
-        };
-        let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
-        let (lo, hi): (f64, f64) = (
-            lo.trim().parse().map_err(|_| bad())?,
-            hi.trim().parse().map_err(|_| bad())?,
-        );
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(DriverError::Usage(format!(
-                "--bounds {name}={lo}:{hi}: the low bound must be below the high one"
-            )));
-        }
-        bounds[i] = (lo, hi);
-    }
-    Ok(bounds)
+/// Options of explore.
+#[derive(Debug, Clone, Args)]
+pub struct ExploreArgs {
+    /// TCP port on 127.0.0.1 (0: any free port; the URL is printed).
+    #[arg(long, default_value_t = 0)]
+    pub port: u16,
 }
 
 #[cfg(test)]

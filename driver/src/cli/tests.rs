@@ -14,14 +14,11 @@ fn parses_and_refuses() {
         .to_string()
         .contains("low bound"));
     assert!(parse_bounds(DamperKind::Mr, Some("x=1:2")).is_err());
-    let p = parse_params(
-        DamperKind::Hydraulic,
-        "K=900",
-        DamperKind::Hydraulic.table_2(),
-    )
-    .unwrap();
+    let p = parse_overrides(DamperKind::Hydraulic, "K=900")
+        .unwrap()
+        .over(DamperKind::Hydraulic.table_2());
     assert_eq!(p.values()[0], 900.0);
-    assert!(parse_params(DamperKind::Mr, "c_o=NaN", [0.0; 3]).is_err());
+    assert!(parse_overrides(DamperKind::Mr, "c_o=NaN").is_err());
     assert_eq!(
         parse_range("--amplitudes", "0.5:1.2:0.05").unwrap(),
         (0.5, 1.2, 0.05)

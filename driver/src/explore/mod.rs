@@ -27,11 +27,3 @@ pub use api::{Explorer, Reply};
 pub use limits::{limits, widen, SCALE_LIMITS, WIDEN_LIMIT};
 pub use request::{parse_query, ApiError, SimulateRequest, Source};
 pub use server::serve;
-
-/// Options of explore.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ExploreArgs {
-    /// TCP port on 127.0.0.1 (0: any free port; the URL is printed).
-    #[arg(long, default_value_t = 0)]
-    pub port: u16,
-}
