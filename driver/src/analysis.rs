@@ -3,7 +3,7 @@
 //! widened until none binds), the multi-seed fit and its polished optimum,
 //! the identifiability of that optimum, its error budget and its robustness
 //! grid; then the threshold sensitivity of the robustness verdict.
-//! `markdown` renders the result, `app` writes the files.
+//! `markdown` renders the result, `commands::study` writes the files.
 
 use crate::agreement::{self, Agreement};
 use crate::budget::{self, Budget};
@@ -68,6 +68,15 @@ pub struct Analysis {
 }
 
 impl Analysis {
+    /// The optima with their own results (a widened optimum that is the
+    /// Table 1 one is left out).
+    pub fn distinct(&self) -> Vec<&Optimum> {
+        self.table_1
+            .iter()
+            .chain(self.widened.iter().filter(|o| !o.same_as_table_1))
+            .collect()
+    }
+
     /// Every fit the study made, as `fit.json` records, Table 1 first.
     pub fn records(&self) -> Vec<FitRecord> {
         let mut all = Vec::new();

@@ -1,7 +1,7 @@
 //! What the subcommands share (`Context`): the study setting, the FMU
 //! instances, and the fit, evaluation, robustness and writing steps built
-//! on them. `app` dispatches the subcommands onto it; `analysis`,
-//! `markdown` and `explore` use it without importing `app`.
+//! on them. The commands (`commands`) run on it; `analysis`, `markdown`
+//! and `explore` use it without importing `commands`.
 
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! Motion-capture trials in the driver: `swingknee gait FILE` and the
 //! `--data` of every other command when it names a trial (C3D or marker CSV)
 //! rather than a swing file. The processing is `swingknee-gait`'s; this
-//! module reads the flags, picks the swing(s) and writes the files.
+//! module picks the swing(s) and makes the files of `swingknee gait`.
 
 use std::path::{Path, PathBuf};
 
@@ -94,35 +94,6 @@ pub fn select(data: Option<&Path>, trial: &TrialRequest) -> Result<Vec<Selected>
         .collect())
 }
 
-/// `swingknee gait FILE`: the report on stdout (or JSON), the files in `out`.
-pub fn command(
-    file: &Path,
-    options: &swingknee_gait::Options,
-    out_dir: &Path,
-    json_out: bool,
-) -> Result<(), DriverError> {
-    let p = process(file, options)?;
-    let mut out = Output::create(out_dir)?;
-    for s in &p.swings {
-        out.write(
-            &format!("gait_swing_{}.csv", s.number),
-            s.to_csv(p.first_frame).as_bytes(),
-        )?;
-    }
-    out.write("gait_markers.csv", markers_csv(&p).as_bytes())?;
-    let summary = summary(file, &p);
-    out.write("gait.json", format!("{summary:#}\n").as_bytes())?;
-    figure(&mut out, &p)?;
-    let written = out.commit()?;
-    if json_out {
-        println!("{summary}");
-    } else {
-        print!("{}", report(file, &p));
-        println!("wrote {} files in {}", written.len(), out_dir.display());
-    }
-    Ok(())
-}
-
 fn cutoff_text(p: &Processed) -> String {
     match &p.cutoff_source {
         CutoffSource::Given => format!("{} Hz (given)", p.cutoff),
@@ -209,7 +180,7 @@ pub fn summary(file: &Path, p: &Processed) -> Value {
 }
 
 /// Raw and filtered sagittal coordinates of the role markers, m.
-fn markers_csv(p: &Processed) -> String {
+pub fn markers_csv(p: &Processed) -> String {
     let mut s = String::from("frame,time_s");
     for name in ROLES {
         for kind in ["raw", "filtered"] {
@@ -231,7 +202,7 @@ fn markers_csv(p: &Processed) -> String {
 
 /// `gait_signals.png/.svg`: thigh angle, knee flexion and the hip's height,
 /// raw against filtered, with the events.
-fn figure(out: &mut Output, p: &Processed) -> Result<(), DriverError> {
+pub fn figure(out: &mut Output, p: &Processed) -> Result<(), DriverError> {
     use swingknee_gait::kinematics::segment_angle;
     let t = |i: usize| i as f64 / p.rate;
     let n = p.kinematics.thigh.len();

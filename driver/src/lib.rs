@@ -17,10 +17,10 @@
 
 pub mod agreement;
 pub mod analysis;
-pub mod app;
 pub mod budget;
 pub mod case;
 pub mod cli;
+pub mod commands;
 pub mod context;
 pub mod de;
 pub mod error;

@@ -29,7 +29,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    if let Err(e) = cli.into_request().and_then(swingknee_driver::app::run) {
+    if let Err(e) = cli.into_request().and_then(swingknee_driver::commands::run) {
         eprintln!("swingknee: {e}");
         std::process::exit(1);
     }

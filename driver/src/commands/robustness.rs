@@ -1,0 +1,68 @@
+//! `swingknee robustness`: fitted (or given) parameters held fixed while
+//! the thigh motion of Eq. (7) is scaled in amplitude and frequency.
+
+use serde_json::json;
+
+use crate::context::{previous_fits, Context};
+use crate::output::Output;
+use crate::request::{RobustnessRequest, Setting};
+use crate::robustness::Grid;
+use crate::{report, DriverError};
+
+use super::print_written;
+
+/// Runs the grids (parameters not given: the last fit in `--out`, else
+/// Table 2), writes them, prints Table 4 of each.
+pub fn run(
+    context: &Context,
+    setting: &Setting,
+    args: &RobustnessRequest,
+) -> Result<(), DriverError> {
+    let mut out = Output::create(&setting.out)?;
+    let previous = previous_fits(&setting.out.join("fit.json"));
+    let dampers: Vec<_> = args
+        .dampers
+        .iter()
+        .map(|d| {
+            d.over(
+                previous
+                    .iter()
+                    .find(|(kind, _)| *kind == d.kind)
+                    .map_or(d.kind.table_2(), |(_, p)| *p),
+            )
+        })
+        .collect();
+    let grids = context.robustness(&dampers, &args.grid)?;
+    context.write_grids(&mut out, &grids)?;
+    let written = out.commit()?;
+    if setting.json {
+        println!(
+            "{}",
+            json!({ "grids": grids.iter().map(report::grid_json).collect::<Vec<_>>() })
+        );
+    } else {
+        for g in &grids {
+            print_grid(g);
+        }
+        print_written(&written);
+    }
+    Ok(())
+}
+
+fn print_grid(g: &Grid) {
+    let (a, f) = g.acceptable_from();
+    println!("{} damper {:?}", g.damper.kind().label(), g.damper.values());
+    println!(
+        "{}",
+        report::table_4(
+            g,
+            &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]
+        )
+    );
+    let pct = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{:.0} %", v * 100.0));
+    println!(
+        "acceptable from amplitude scale {} and from frequency scale {} (the other at 100 %)\n",
+        pct(a),
+        pct(f)
+    );
+}
