@@ -168,7 +168,7 @@ def _shown(value, digits):
 
 def _reason(metrics, heel_contact, rule):
     """The first rule of docs/study.md's acceptable swing that `metrics` fails, in
-    the words of driver/src/robustness.rs (None: acceptable); written here from the
+    the words of driver/src/evidence/robustness/mod.rs (None: acceptable); written here from the
     documented rule, not taken from the server's answer, so that the reason the
     page shows is checked and not merely copied."""
     t, v = metrics["swing_duration_s"], metrics["shank_velocity_at_extension_rad_s"]

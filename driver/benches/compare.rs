@@ -10,12 +10,12 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use swingknee_driver::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
-use swingknee_driver::de::DeConfig;
-use swingknee_driver::evaluator::Evaluator;
-use swingknee_driver::fit::{fit, FitOptions};
-use swingknee_driver::fmu::FmuFile;
-use swingknee_driver::study::Study;
+use swingknee_driver::fitting::de::DeConfig;
+use swingknee_driver::fitting::fit::{fit, FitOptions};
+use swingknee_driver::simulation::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use swingknee_driver::simulation::evaluator::Evaluator;
+use swingknee_driver::simulation::fmu::FmuFile;
+use swingknee_driver::simulation::study::Study;
 use swingknee_model::{simulate, ForceConvention, GaitTable, SwingConfig, DEFAULT_WINDOW};
 
 /// One swing of the issue: toe-off to the end of the metric window.

@@ -8,10 +8,10 @@
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use swingknee_driver::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
-use swingknee_driver::evaluator::Evaluator;
-use swingknee_driver::fmu::FmuFile;
-use swingknee_driver::study::Study;
+use swingknee_driver::simulation::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use swingknee_driver::simulation::evaluator::Evaluator;
+use swingknee_driver::simulation::fmu::FmuFile;
+use swingknee_driver::simulation::study::Study;
 use swingknee_model::{ForceConvention, GaitTable, DEFAULT_WINDOW};
 
 fn fmu() -> FmuFile {

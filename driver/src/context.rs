@@ -1,26 +1,21 @@
-//! What the subcommands share (`Context`): the study setting, the FMU
-//! instances, and the fit, evaluation, robustness and writing steps built
-//! on them. The commands (`commands`) run on it; `analysis`, `markdown`
-//! and `explore` use it without importing `commands`.
-
-use std::path::Path;
+//! What the commands share (`Context`): the study setting, the FMU
+//! instances, and the fit and evaluation steps built on them, with their
+//! progress bars. A layer of its own, above `simulation` and `fitting`:
+//! `evidence`, `report`, `explore` and `commands` run on it, and it
+//! imports none of them.
 
 use std::sync::OnceLock;
 
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use swingknee_model::ForceConvention;
 
-use crate::case::{DamperKind, DamperParams};
-use crate::de::DeConfig;
-use crate::evaluator::Evaluator;
-use crate::fit::{fit, Fit, FitOptions};
-use crate::output::Output;
-use crate::record::{BoundsSet, FitFile, FitRecord, Role};
-use crate::report::{self, Row};
-use crate::request::{Bounds, FitRequest, GridRequest};
-use crate::robustness::{self, Acceptance, Grid};
-use crate::study::{Scored, Study};
-use crate::{figures, DriverError};
+use crate::fitting::de::DeConfig;
+use crate::fitting::fit::{fit, Fit, FitOptions};
+use crate::request::{Bounds, FitRequest};
+use crate::simulation::case::{DamperKind, DamperParams};
+use crate::simulation::evaluator::Evaluator;
+use crate::simulation::study::{Scored, Study};
+use crate::DriverError;
 
 /// The terminal's progress bars: one set for the process, so that fits
 /// running side by side (`agreement::check`) each keep a line of their own.
@@ -131,100 +126,4 @@ impl Context<'_> {
             .into_iter()
             .collect()
     }
-
-    /// Robustness grids of the given dampers.
-    pub fn robustness(
-        &self,
-        dampers: &[DamperParams],
-        grid: &GridRequest,
-    ) -> Result<Vec<Grid>, DriverError> {
-        let (amplitudes, frequencies) = (&grid.amplitudes, &grid.frequencies);
-        let bar = self.progress(
-            (dampers.len() * amplitudes.len() * frequencies.len()) as u64,
-            "robustness",
-        );
-        let grids = dampers
-            .iter()
-            .map(|d| {
-                let g = robustness::grid(
-                    self.study,
-                    self.evaluator,
-                    *d,
-                    self.convention,
-                    amplitudes,
-                    frequencies,
-                    &Acceptance::default(),
-                );
-                bar.inc((amplitudes.len() * frequencies.len()) as u64);
-                g
-            })
-            .collect();
-        bar.finish_and_clear();
-        Ok(grids)
-    }
-
-    /// Table 3 rows for scored swings, with the paper's rows beside.
-    pub fn table_3(&self, rows: &[(String, &Scored)]) -> String {
-        let rows: Vec<Row> = rows
-            .iter()
-            .map(|(label, s)| Row {
-                label: label.clone(),
-                metrics: &s.metrics,
-                paper: Some((
-                    format!("{} damper", s.case.damper.kind().label()),
-                    report::paper_table_3(s.case.damper.kind()),
-                )),
-            })
-            .collect();
-        report::table_3(&self.study.normal_metrics, &rows)
-    }
-
-    /// CSVs, JSON and plots of fits.
-    pub fn write_fits(&self, out: &mut Output, fits: &[Fit]) -> Result<(), DriverError> {
-        for f in fits {
-            out.write(
-                &format!("fit_{}.csv", f.options.kind.label().to_lowercase()),
-                report::trajectory_csv(&f.best.trajectory).as_bytes(),
-            )?;
-        }
-        let records = fits
-            .iter()
-            .map(|f| FitRecord::of(f, BoundsSet::Table1, Role::Optimum, 0))
-            .collect();
-        write_fit_file(out, records)?;
-        let scored: Vec<Scored> = fits.iter().map(|f| f.best.clone()).collect();
-        figures::knee_and_force(out, "fit", "Fitted dampers (Fig. 6)", self.study, &scored)
-    }
-
-    /// CSVs, JSON and plots of robustness grids.
-    pub fn write_grids(&self, out: &mut Output, grids: &[Grid]) -> Result<(), DriverError> {
-        for g in grids {
-            let name = g.damper.kind().label().to_lowercase();
-            out.write(
-                &format!("robustness_{name}.json"),
-                format!("{:#}\n", report::grid_json(g)).as_bytes(),
-            )?;
-            figures::robustness(out, &name, self.study, g)?;
-        }
-        Ok(())
-    }
-}
-
-/// Writes `fit.json` with `fits`.
-pub fn write_fit_file(out: &mut Output, fits: Vec<FitRecord>) -> Result<(), DriverError> {
-    let text = serde_json::to_string_pretty(&FitFile { fits })
-        .map_err(|e| DriverError::Usage(format!("cannot encode fit.json: {e}")))?;
-    out.write("fit.json", format!("{text}\n").as_bytes())
-}
-
-/// Fitted parameters from an earlier `fit` or `study` (missing or
-/// unreadable: none): the record that stands for each damper
-/// ([`FitFile::standing`]).
-pub fn previous_fits(path: &Path) -> Vec<(DamperKind, [f64; 3])> {
-    FitFile::read(path)
-        .map(|file| file.standing())
-        .unwrap_or_default()
-        .into_iter()
-        .map(|d| (d.kind(), d.values()))
-        .collect()
 }

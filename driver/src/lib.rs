@@ -2,49 +2,39 @@
 //!
 //! Identifies and evaluates prosthetic-knee damper designs by stepping the
 //! SwingKnee FMU, so that what is optimised is exactly what users import
-//! elsewhere. It owns the FMU import (`fmu`, on the `fmi` crate), parallel
-//! evaluation (`evaluator`, rayon with one instance per thread), differential
-//! evolution (`de`), the fit, evaluate and robustness studies, the figures
-//! (`figures`, drawn by the swingknee-plots crate) and the reports. The study's evidence has one module
-//! per job: `widen` (bounds that do not bind), `agreement` (multi-seed
-//! fits), `identifiability` (profiles, correlation, RMS map), `budget` with
-//! `reference` and `natural_spline` (the error budget), `thresholds` (how
-//! the robustness verdict moves with its thresholds), `verdict`, `analysis`
-//! (runs them all), `sections` and `markdown` (render), `record` (the typed
-//! `fit.json`), `context` (what the subcommands share). The physics stays in
-//! `swingknee-model`, of which the driver only uses the pure metric code and
-//! the gait data.
+//! elsewhere. The physics stays in `swingknee-model`, of which the driver
+//! only uses the pure metric code and the gait data.
+//!
+//! The modules are layers; each imports only those below it:
+//!
+//! 1. `simulation`: the swing to study (gait data, trials), its cases, the
+//!    FMU import and parallel evaluation, scoring;
+//! 2. `fitting`: differential evolution, the fit, bounds that do not bind,
+//!    multi-seed agreement, the typed `fit.json`;
+//! 3. `context`: what the commands share (the study, the FMU instances,
+//!    the fit and evaluation steps with their progress bars);
+//! 4. `evidence`: the study's evidence, computed, nothing written
+//!    (robustness, identifiability, error budget, thresholds, verdict, and
+//!    `analysis`, which runs them all);
+//! 5. `report`: tables, JSON, figures and the Markdown report;
+//! 6. `explore`: the explorer's API and server;
+//! 7. `commands`: one module per command, and the dispatch.
+//!
+//! Beside the layers: `request` (what the user asked for, as plain values;
+//! it imports only `simulation`), `cli` (the command line, converted into a
+//! request; only `main` imports it), `output` (files staged and put in place
+//! together) and `error`, which any layer may import.
 
-pub mod agreement;
-pub mod analysis;
-pub mod budget;
-pub mod case;
 pub mod cli;
 pub mod commands;
 pub mod context;
-pub mod de;
 pub mod error;
-pub mod evaluator;
+pub mod evidence;
 pub mod explore;
-pub mod figures;
-pub mod fit;
-pub mod fmu;
-pub mod gait;
-pub mod identifiability;
-pub mod markdown;
-pub mod natural_spline;
+pub mod fitting;
 pub mod output;
-pub mod record;
-pub mod reference;
 pub mod report;
 pub mod request;
-pub mod robustness;
-pub mod runner;
-pub mod sections;
-pub mod strides;
-pub mod study;
-pub mod thresholds;
-pub mod verdict;
-pub mod widen;
+pub mod simulation;
 
 pub use error::DriverError;

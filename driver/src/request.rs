@@ -7,7 +7,8 @@ use std::path::PathBuf;
 
 use swingknee_model::{ForceConvention, Window};
 
-use crate::case::{DamperKind, DamperParams};
+use crate::simulation::case::{DamperKind, DamperParams};
+pub use crate::simulation::gait::SwingChoice;
 
 /// One run of `swingknee`: the setting every command shares and the command.
 #[derive(Debug, Clone)]
@@ -46,15 +47,6 @@ pub struct TrialRequest {
     pub options: swingknee_gait::Options,
     /// The swing(s) named by `--swing` (None: not given, the first).
     pub swing: Option<SwingChoice>,
-}
-
-/// Which swings of a trial.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SwingChoice {
-    /// One, numbered from 1.
-    One(usize),
-    /// Every complete swing.
-    All,
 }
 
 /// The commands.

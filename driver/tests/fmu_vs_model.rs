@@ -5,13 +5,13 @@ mod common;
 
 use std::sync::Arc;
 
-use swingknee_driver::case::DamperKind;
-use swingknee_driver::de::DeConfig;
-use swingknee_driver::evaluator::Evaluator;
-use swingknee_driver::fit::{fit, FitOptions};
-use swingknee_driver::fmu::FmuFile;
-use swingknee_driver::runner::ModelRunner;
-use swingknee_driver::study::Study;
+use swingknee_driver::fitting::de::DeConfig;
+use swingknee_driver::fitting::fit::{fit, FitOptions};
+use swingknee_driver::simulation::case::DamperKind;
+use swingknee_driver::simulation::evaluator::Evaluator;
+use swingknee_driver::simulation::fmu::FmuFile;
+use swingknee_driver::simulation::runner::ModelRunner;
+use swingknee_driver::simulation::study::Study;
 use swingknee_model::{ForceConvention, DEFAULT_WINDOW};
 
 #[test]

@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use swingknee_driver::reference;
+use swingknee_driver::simulation::reference;
 use swingknee_model::{
     simulate, Damper, ExtensionStop, ForceConvention, GaitTable, HydraulicDamper, MrDamper,
     SwingConfig,

@@ -9,12 +9,12 @@
 
 use std::sync::Arc;
 
-use swingknee_driver::agreement::{self, TOLERANCE};
-use swingknee_driver::case::DamperKind;
-use swingknee_driver::de::DeConfig;
-use swingknee_driver::fit::{self, fit, FitOptions};
-use swingknee_driver::runner::ModelRunner;
-use swingknee_driver::study::Study;
+use swingknee_driver::fitting::agreement::{self, TOLERANCE};
+use swingknee_driver::fitting::de::DeConfig;
+use swingknee_driver::fitting::fit::{self, fit, FitOptions};
+use swingknee_driver::simulation::case::DamperKind;
+use swingknee_driver::simulation::runner::ModelRunner;
+use swingknee_driver::simulation::study::Study;
 use swingknee_model::{ForceConvention, DEFAULT_WINDOW};
 
 fn check(kind: DamperKind, bounds: [(f64, f64); 3], generations: usize) -> agreement::Agreement {

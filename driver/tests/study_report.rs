@@ -6,9 +6,9 @@
 mod common;
 
 use serde_json::Value;
-use swingknee_driver::case::DamperKind;
-use swingknee_driver::record::{BoundsSet, FitFile, Role};
-use swingknee_driver::widen::physical_limits;
+use swingknee_driver::fitting::record::{BoundsSet, FitFile, Role};
+use swingknee_driver::fitting::widen::physical_limits;
+use swingknee_driver::simulation::case::DamperKind;
 
 #[test]
 fn the_report_says_what_the_json_holds() {

@@ -1,12 +1,12 @@
 //! The parsed command line into the plain request types, every value
 //! syntax parsed on the way.
 
-use crate::case::DamperKind;
+use crate::evidence::robustness::scales;
 use crate::request::{
     CommandRequest, DamperOverrides, EvaluateRequest, ExploreRequest, FitRequest, GaitRequest,
     GridRequest, Request, RobustnessRequest, Setting, StudyRequest, TrialRequest,
 };
-use crate::robustness::scales;
+use crate::simulation::case::DamperKind;
 use crate::DriverError;
 
 use super::parse::{parse_bounds, parse_overrides, parse_range, parse_window};

@@ -8,8 +8,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use swingknee_model::ForceConvention;
 
-use crate::case::DamperKind;
 use crate::request::SwingChoice;
+use crate::simulation::case::DamperKind;
 use crate::DriverError;
 
 mod convert;

@@ -4,8 +4,8 @@
 
 use swingknee_model::Window;
 
-use crate::case::DamperKind;
 use crate::request::{Bounds, DamperOverrides};
+use crate::simulation::case::DamperKind;
 use crate::DriverError;
 
 /// "TO:HC,TO:HC" frame pairs.

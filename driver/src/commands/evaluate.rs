@@ -5,8 +5,9 @@ use serde_json::json;
 
 use crate::context::Context;
 use crate::output::Output;
+use crate::report::files::table_3_beside_paper;
 use crate::request::{EvaluateRequest, Setting};
-use crate::{figures, report, DriverError};
+use crate::{report::figures, report::tables, DriverError};
 
 use super::print_written;
 
@@ -30,7 +31,7 @@ pub fn run(
                 "evaluate_{}.csv",
                 s.case.damper.kind().label().to_lowercase()
             ),
-            report::trajectory_csv(&s.trajectory).as_bytes(),
+            tables::trajectory_csv(&s.trajectory).as_bytes(),
         )?;
     }
     figures::knee_and_force(
@@ -44,13 +45,14 @@ pub fn run(
     if setting.json {
         let items: Vec<_> = scored
             .iter()
-            .map(|s| json!({"damper": s.case.damper.kind(), "parameters": report::parameters_json(&s.case.damper), "metrics": report::metrics_json(&s.metrics)}))
+            .map(|s| json!({"damper": s.case.damper.kind(), "parameters": tables::parameters_json(&s.case.damper), "metrics": tables::metrics_json(&s.metrics)}))
             .collect();
         println!("{}", json!({ "evaluations": items }));
     } else {
         println!(
             "{}",
-            context.table_3(
+            table_3_beside_paper(
+                context.study,
                 &scored
                     .iter()
                     .map(|s| (s.case.damper.kind().label().to_string(), s))

@@ -4,11 +4,12 @@
 use serde_json::json;
 
 use crate::context::Context;
-use crate::evaluator::Evaluator;
-use crate::gait::Selected;
 use crate::output::Output;
-use crate::report;
+use crate::report::files::{table_3_beside_paper, write_fits};
+use crate::report::tables;
 use crate::request::{FitRequest, Setting};
+use crate::simulation::evaluator::Evaluator;
+use crate::simulation::gait::Selected;
 use crate::DriverError;
 
 use super::{context, print_written, study_of};
@@ -17,18 +18,19 @@ use super::{context, print_written, study_of};
 pub fn run(context: &Context, setting: &Setting, args: &FitRequest) -> Result<(), DriverError> {
     let mut out = Output::create(&setting.out)?;
     let fits = context.fit_all(args)?;
-    context.write_fits(&mut out, &fits)?;
+    write_fits(&mut out, context.study, &fits)?;
     let written = out.commit()?;
     if setting.json {
         println!(
             "{}",
-            json!({ "fits": fits.iter().map(report::fit_json).collect::<Vec<_>>() })
+            json!({ "fits": fits.iter().map(tables::fit_json).collect::<Vec<_>>() })
         );
     } else {
-        println!("{}", report::table_2(&fits));
+        println!("{}", tables::table_2(&fits));
         println!(
             "{}",
-            context.table_3(
+            table_3_beside_paper(
+                context.study,
                 &fits
                     .iter()
                     .map(|f| (format!("{} (fit)", f.options.kind.label()), &f.best))
@@ -54,7 +56,7 @@ pub fn run_swings(
         let study = study_of(s, setting)?;
         all.push((label, context(&study, evaluator, setting).fit_all(args)?));
     }
-    let (table, json) = crate::strides::table(&all);
+    let (table, json) = crate::report::strides::table(&all);
     out.write("fit_swings.json", format!("{json:#}\n").as_bytes())?;
     let written = out.commit()?;
     if setting.json {

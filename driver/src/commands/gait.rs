@@ -2,9 +2,9 @@
 //! JSON), each swing as a gait file, the filtered markers and a plot in
 //! `--out`. No FMU is loaded.
 
-use crate::gait::{figure, markers_csv, process, report, summary};
 use crate::output::Output;
 use crate::request::{GaitRequest, Setting};
+use crate::simulation::gait::{figure, markers_csv, process, report, summary};
 use crate::DriverError;
 
 /// Processes the trial and writes its files.

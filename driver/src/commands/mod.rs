@@ -16,11 +16,11 @@ mod study;
 use std::path::PathBuf;
 
 use crate::context::Context;
-use crate::evaluator::Evaluator;
-use crate::fmu::FmuFile;
-use crate::gait::Selected;
 use crate::request::{CommandRequest, Request, Setting, SwingChoice};
-use crate::study::Study;
+use crate::simulation::evaluator::Evaluator;
+use crate::simulation::fmu::FmuFile;
+use crate::simulation::gait::Selected;
+use crate::simulation::study::Study;
 use crate::DriverError;
 
 /// The paper's window of Eq. (6), s.
@@ -32,7 +32,9 @@ pub fn run(request: Request) -> Result<(), DriverError> {
     if let CommandRequest::Gait(args) = &command {
         return gait::run(&setting, args);
     }
-    let mut selected = crate::gait::select(setting.data.as_deref(), &setting.trial)?;
+    let trial = &setting.trial;
+    let mut selected =
+        crate::simulation::gait::select(setting.data.as_deref(), &trial.options, trial.swing)?;
     let all = setting.trial.swing == Some(SwingChoice::All);
     if all && !matches!(command, CommandRequest::Fit(_)) {
         return Err(DriverError::Usage(

@@ -3,11 +3,13 @@
 
 use serde_json::json;
 
-use crate::context::{previous_fits, Context};
+use crate::context::Context;
+use crate::evidence::robustness::{grids, Grid};
+use crate::fitting::record::previous_fits;
 use crate::output::Output;
+use crate::report::files::write_grids;
 use crate::request::{RobustnessRequest, Setting};
-use crate::robustness::Grid;
-use crate::{report, DriverError};
+use crate::{report::tables, DriverError};
 
 use super::print_written;
 
@@ -32,13 +34,13 @@ pub fn run(
             )
         })
         .collect();
-    let grids = context.robustness(&dampers, &args.grid)?;
-    context.write_grids(&mut out, &grids)?;
+    let grids = grids(context, &dampers, &args.grid);
+    write_grids(&mut out, context.study, &grids)?;
     let written = out.commit()?;
     if setting.json {
         println!(
             "{}",
-            json!({ "grids": grids.iter().map(report::grid_json).collect::<Vec<_>>() })
+            json!({ "grids": grids.iter().map(tables::grid_json).collect::<Vec<_>>() })
         );
     } else {
         for g in &grids {
@@ -54,7 +56,7 @@ fn print_grid(g: &Grid) {
     println!("{} damper {:?}", g.damper.kind().label(), g.damper.values());
     println!(
         "{}",
-        report::table_4(
+        tables::table_4(
             g,
             &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]
         )

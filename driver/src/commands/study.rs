@@ -11,15 +11,16 @@ use std::time::Instant;
 use serde_json::json;
 use swingknee_model::ForceConvention;
 
-use crate::analysis::{self, Optimum};
-use crate::case::{DamperKind, DamperParams};
-use crate::context::{write_fit_file, Context};
+use crate::context::Context;
+use crate::evidence::analysis::{self, Optimum};
+use crate::evidence::robustness::Acceptance;
+use crate::evidence::verdict::{self, Verdict};
 use crate::output::Output;
+use crate::report::files::write_fit_file;
 use crate::request::{Setting, StudyRequest};
-use crate::robustness::Acceptance;
-use crate::study::Scored;
-use crate::verdict::{self, Verdict};
-use crate::{figures, markdown, report, DriverError};
+use crate::simulation::case::{DamperKind, DamperParams};
+use crate::simulation::study::Scored;
+use crate::{report::figures, report::markdown, report::tables, DriverError};
 
 use super::print_written;
 
@@ -102,7 +103,7 @@ fn study(
         for s in &scored {
             out.write(
                 &format!("{name}_{}.csv", s.case.damper.kind().label().to_lowercase()),
-                report::trajectory_csv(&s.trajectory).as_bytes(),
+                tables::trajectory_csv(&s.trajectory).as_bytes(),
             )?;
         }
         let title = if name == "fit" {
@@ -138,7 +139,7 @@ fn study(
         let key = o.key();
         out.write(
             &format!("robustness_{key}.json"),
-            format!("{:#}\n", report::grid_json(&o.grid)).as_bytes(),
+            format!("{:#}\n", tables::grid_json(&o.grid)).as_bytes(),
         )?;
         figures::robustness(out, &key, study, &o.grid)?;
         figures::identifiability(out, &key, o.fit().options.kind, &o.identifiability)?;
@@ -172,14 +173,14 @@ fn study(
         json!({
             "damper": o.fit().options.kind,
             "bounds_set": o.set,
-            "parameters": report::parameters_json(&o.fit().best.case.damper),
-            "metrics": report::metrics_json(&o.fit().best.metrics),
+            "parameters": tables::parameters_json(&o.fit().best.case.damper),
+            "metrics": tables::metrics_json(&o.fit().best.metrics),
             "bounds": o.fit().options.bounds,
             "on_bounds": o.fit().on_bounds,
             "seeds_agree": o.agreement.agrees,
             "r_spread": o.agreement.spread,
             "polish_gain": o.agreement.polish_gain,
-            "acceptable": crate::thresholds::count(&o.grid, &Acceptance::default()),
+            "acceptable": crate::evidence::thresholds::count(&o.grid, &Acceptance::default()),
             "profile_ranges": o.identifiability.profiles.iter().map(|p| [p.range.0, p.range.1]).collect::<Vec<_>>(),
             "budget_max_rms_change_deg": o.budget.effects.iter().map(|e| e.rms_change_deg.abs()).fold(0.0, f64::max),
         })
@@ -189,7 +190,7 @@ fn study(
             "table_1": analysis.table_1.iter().map(summary_of).collect::<Vec<_>>(),
             "widened": analysis.widened.iter().map(summary_of).collect::<Vec<_>>(),
             "fits": records,
-            "grids": analysis.distinct().iter().map(|o| report::grid_json(&o.grid)).collect::<Vec<_>>(),
+            "grids": analysis.distinct().iter().map(|o| tables::grid_json(&o.grid)).collect::<Vec<_>>(),
             "verdicts": [verdict_json(&verdicts.0), verdict_json(&verdicts.1)],
             "seconds": seconds,
         }),

@@ -1,7 +1,7 @@
 //! The explorer's answers: the page's assets, `/api/config`, `/api/fits` and
 //! `/api/simulate`, each a [`Reply`] (status, content type, body). Every
 //! simulation goes through the driver's own
-//! [`Evaluator`](crate::evaluator::Evaluator) (`Study::score`), never a copy
+//! [`Evaluator`](crate::simulation::evaluator::Evaluator) (`Study::score`), never a copy
 //! of the physics; nothing here knows about sockets (see `server`).
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -12,11 +12,12 @@ use serde_json::{json, Value};
 
 use super::limits::{limits, SCALE_LIMITS, WIDEN_LIMIT};
 use super::request::{bad, convention_name, parse_query, ApiError, SimulateRequest, Source};
-use crate::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
-use crate::context::{previous_fits, Context};
-use crate::report;
-use crate::robustness::Acceptance;
-use crate::study::STEP;
+use crate::context::Context;
+use crate::evidence::robustness::Acceptance;
+use crate::fitting::record::previous_fits;
+use crate::report::tables;
+use crate::simulation::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use crate::simulation::study::STEP;
 use crate::DriverError;
 
 const PAGE: &str = include_str!("page.html");
@@ -165,7 +166,7 @@ impl<'a> Explorer<'a> {
             found
                 .iter()
                 .find(|(k, _)| *k == kind)
-                .map(|(_, p)| report::parameters_json(&DamperParams::new(kind, *p)))
+                .map(|(_, p)| tables::parameters_json(&DamperParams::new(kind, *p)))
         };
         json!({
             "path": self.fit_json.display().to_string(),
@@ -225,7 +226,7 @@ impl<'a> Explorer<'a> {
         let verdict = self.acceptance.judge(&scored.metrics, heel_contact);
         Ok(json!({
             "damper": request.damper.kind(),
-            "parameters": report::parameters_json(&request.damper),
+            "parameters": tables::parameters_json(&request.damper),
             "convention": convention_name(request.convention),
             "source": request.source.name(),
             "amplitude": a,
@@ -240,7 +241,7 @@ impl<'a> Explorer<'a> {
                     .then(|| study.normal.knee(s.t)[0].to_degrees()))
                 .collect::<Vec<_>>(),
             "damper_force": samples.iter().map(|s| s.damper_force).collect::<Vec<_>>(),
-            "metrics": report::metrics_json(&scored.metrics),
+            "metrics": tables::metrics_json(&scored.metrics),
             "acceptable": verdict.is_ok(),
             "reason": verdict.err(),
             "simulation_ms": seconds * 1e3,

@@ -1,7 +1,7 @@
 //! How far the explorer lets each input go: the damper parameters (Table 1
 //! widened) and the amplitude and frequency scales of the thigh motion.
 
-use crate::case::DamperKind;
+use crate::simulation::case::DamperKind;
 
 /// How far the server lets a parameter go: Table 1's range widened this many
 /// times about its centre (lower bounds of non-negative parameters stay 0).

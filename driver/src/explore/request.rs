@@ -5,7 +5,7 @@
 use swingknee_model::ForceConvention;
 
 use super::limits::{limits, SCALE_LIMITS, WIDEN_LIMIT};
-use crate::case::{DamperKind, DamperParams};
+use crate::simulation::case::{DamperKind, DamperParams};
 
 /// A request that cannot be answered, with its status and message.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,14 +5,15 @@
 
 use std::fmt::Write as _;
 
-use crate::analysis::{Analysis, Optimum};
-use crate::case::DamperKind;
 use crate::context::Context;
-use crate::record::FitRecord;
-use crate::robustness::Acceptance;
-use crate::study::Scored;
-use crate::verdict::Verdict;
-use crate::{report, sections};
+use crate::evidence::analysis::{Analysis, Optimum};
+use crate::evidence::robustness::Acceptance;
+use crate::evidence::verdict::Verdict;
+use crate::fitting::record::FitRecord;
+use crate::report::files::table_3_beside_paper;
+use crate::report::{sections, tables};
+use crate::simulation::case::DamperKind;
+use crate::simulation::study::Scored;
 
 fn pct(v: Option<f64>) -> String {
     v.map_or("none (not acceptable even unscaled)".into(), |v| {
@@ -88,16 +89,16 @@ pub fn markdown(
     let _ = writeln!(
         md,
         "## 1. Fitted parameters (Table 2)\n\nEach optimum is the best of the multi-seed runs of section 2, polished by a bounded pattern search.\n\n### Under Table 1's bounds\n\n{}",
-        report::table_2(&fits_t1)
+        tables::table_2(&fits_t1)
     );
-    let _ = writeln!(md, "### With bounds that do not bind\n\nA bound binds when the optimum sits within 0.1 % of the range from it. Bounds that are physical limits stay: damping, stiffness, free length and yield force are >= 0, and every parameter has a ceiling from the largest force a knee damper of this size produces (5 kN: a 20 mm bore at 16 MPa; c_o, C <= 5e5 N s/m, K <= 5e5 N/m, f_c, |f_o| <= 5 kN, l_o <= 0.5 m; `driver/src/widen.rs`). Every other bound that binds is moved out (an upper bound to three times the range, a lower bound to its physical floor), and the fit repeated, until none binds; there is no fixed number of rounds.\n\n{}", report::table_2(&fits_w));
+    let _ = writeln!(md, "### With bounds that do not bind\n\nA bound binds when the optimum sits within 0.1 % of the range from it. Bounds that are physical limits stay: damping, stiffness, free length and yield force are >= 0, and every parameter has a ceiling from the largest force a knee damper of this size produces (5 kN: a 20 mm bore at 16 MPa; c_o, C <= 5e5 N s/m, K <= 5e5 N/m, f_c, |f_o| <= 5 kN, l_o <= 0.5 m; `driver/src/fitting/widen.rs`). Every other bound that binds is moved out (an upper bound to three times the range, a lower bound to its physical floor), and the fit repeated, until none binds; there is no fixed number of rounds.\n\n{}", tables::table_2(&fits_w));
     for o in &analysis.widened {
         let _ = writeln!(md, "{}\n", widening_words(o));
     }
 
     let optima: Vec<&Optimum> = analysis.table_1.iter().chain(&analysis.widened).collect();
     let distinct_optima = analysis.distinct();
-    let _ = writeln!(md, "## 2. Is each optimum the global one?\n\nDifferential evolution proves no global minimum. The evidence here: every fit is repeated from {} seeds and once with a population a third larger; their R must agree within {:.0} % (else the fit is flagged below), and a pattern search from the best run must gain little.\n\n{}", analysis.table_1[0].agreement.runs.len() - 1, crate::agreement::TOLERANCE * 100.0, sections::agreement(&distinct_optima));
+    let _ = writeln!(md, "## 2. Is each optimum the global one?\n\nDifferential evolution proves no global minimum. The evidence here: every fit is repeated from {} seeds and once with a population a third larger; their R must agree within {:.0} % (else the fit is flagged below), and a pattern search from the best run must gain little.\n\n{}", analysis.table_1[0].agreement.runs.len() - 1, crate::fitting::agreement::TOLERANCE * 100.0, sections::agreement(&distinct_optima));
 
     let rows: Vec<(String, &Scored)> = optima
         .iter()
@@ -106,15 +107,15 @@ pub fn markdown(
     let _ = writeln!(
         md,
         "## 3. Metrics of the fits (Table 3)\n\n{}\n![Fitted dampers, Table 1 bounds](study/fit_knee.png)\n![Fitted dampers, bounds that do not bind](study/fit_wide_knee.png)\n",
-        context.table_3(&rows)
+        table_3_beside_paper(context.study, &rows)
     );
 
-    let _ = writeln!(md, "## 4. Identifiability\n\nAround each optimum, each parameter in turn is held at {} values across its bounds while the other two are re-fitted (its profile); the range where the re-fitted RMS error stays within {} deg of the optimum's is what the data allow. The map shows RMS over the two most correlated parameters (from the Hessian of R) on a {n} x {n} grid, the third at the optimum, with the contour of the optimum's RMS + {m} deg and the optimum marked; the grid spans {s} times the extent of that region predicted by the Hessian, so a contour that meets the map's edge there is cut by the window (or by a bound), not closed.\n", optima[0].identifiability.profiles[0].points.len().saturating_sub(1), crate::identifiability::RMS_MARGIN_DEG, n = crate::identifiability::MAP_POINTS, m = crate::identifiability::RMS_MARGIN_DEG, s = crate::identifiability::MAP_SPAN);
+    let _ = writeln!(md, "## 4. Identifiability\n\nAround each optimum, each parameter in turn is held at {} values across its bounds while the other two are re-fitted (its profile); the range where the re-fitted RMS error stays within {} deg of the optimum's is what the data allow. The map shows RMS over the two most correlated parameters (from the Hessian of R) on a {n} x {n} grid, the third at the optimum, with the contour of the optimum's RMS + {m} deg and the optimum marked; the grid spans {s} times the extent of that region predicted by the Hessian, so a contour that meets the map's edge there is cut by the window (or by a bound), not closed.\n", optima[0].identifiability.profiles[0].points.len().saturating_sub(1), crate::evidence::identifiability::RMS_MARGIN_DEG, n = crate::evidence::identifiability::MAP_POINTS, m = crate::evidence::identifiability::RMS_MARGIN_DEG, s = crate::evidence::identifiability::MAP_SPAN);
     for o in &distinct_optima {
         md.push_str(&sections::identifiability(o, "study"));
     }
 
-    let _ = writeln!(md, "## 5. Error budget\n\nEach modelling or numerical choice swapped for an alternative, one at a time, at the fitted parameters: the change of the RMS error and the largest change of the knee angle over the swing. The integrator row compares the model's RK4 with an independent solution of the same equations (adaptive Dormand-Prince 5(4) at tolerance 1e-10, written independently of the model's RK4; `driver/src/reference.rs`).\n\n{}", sections::budget(&distinct_optima));
+    let _ = writeln!(md, "## 5. Error budget\n\nEach modelling or numerical choice swapped for an alternative, one at a time, at the fitted parameters: the change of the RMS error and the largest change of the knee angle over the swing. The integrator row compares the model's RK4 with an independent solution of the same equations (adaptive Dormand-Prince 5(4) at tolerance 1e-10, written independently of the model's RK4; `driver/src/simulation/reference.rs`).\n\n{}", sections::budget(&distinct_optima));
     for o in &distinct_optima {
         let worst = o.budget.effects.iter().max_by(|a, b| {
             a.refit_change_deg
@@ -142,7 +143,7 @@ pub fn markdown(
             s,
         )
     }));
-    let _ = writeln!(md, "## 6. The paper's Table 2 in this model\n\n{}\n![Table 2, physical](study/table2_physical_knee.png)\n![Table 2, literal](study/table2_literal_knee.png)\n", context.table_3(&both));
+    let _ = writeln!(md, "## 6. The paper's Table 2 in this model\n\n{}\n![Table 2, physical](study/table2_physical_knee.png)\n![Table 2, literal](study/table2_literal_knee.png)\n", table_3_beside_paper(context.study, &both));
     let _ = writeln!(md, "Neither reading of the paper's force laws makes its Table 2 reproduce its Table 3 here (docs/model.md, note 9): the published parameters give the errors above, not 3.8-3.9 deg. The hydraulic damper is the same in both conventions.\n");
 
     let acc = Acceptance::default();
@@ -151,10 +152,10 @@ pub fn markdown(
         let g = &o.grid;
         let key = o.key();
         let (a, f) = g.acceptable_from();
-        let count = crate::thresholds::count(g, &acc);
+        let count = crate::evidence::thresholds::count(g, &acc);
         let total = g.cells.iter().flatten().count();
         let name = sections::title(o);
-        let _ = writeln!(md, "### {name}\n\n{}\nAcceptable from amplitude scale {} (frequency 100 %) and from frequency scale {} (amplitude 100 %); {count} of {total} grid points acceptable.\n\n![{name} RMS](study/robustness_{key}_rms.png)\n![{name} flexion](study/robustness_{key}_flexion.png)\n![{name} duration](study/robustness_{key}_duration.png)\n![{name} trajectories](study/robustness_{key}_knee.png)\n", report::table_4(g, &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]), pct(a), pct(f));
+        let _ = writeln!(md, "### {name}\n\n{}\nAcceptable from amplitude scale {} (frequency 100 %) and from frequency scale {} (amplitude 100 %); {count} of {total} grid points acceptable.\n\n![{name} RMS](study/robustness_{key}_rms.png)\n![{name} flexion](study/robustness_{key}_flexion.png)\n![{name} duration](study/robustness_{key}_duration.png)\n![{name} trajectories](study/robustness_{key}_knee.png)\n", tables::table_4(g, &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]), pct(a), pct(f));
     }
     let labels: Vec<String> = optima.iter().map(|o| sections::title(o)).collect();
     let total = optima[0].grid.cells.iter().flatten().count();

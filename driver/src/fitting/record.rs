@@ -16,8 +16,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use swingknee_model::SwingMetrics;
 
-use crate::case::{DamperKind, DamperParams};
-use crate::fit::Fit;
+use crate::fitting::fit::Fit;
+use crate::simulation::case::{DamperKind, DamperParams};
 
 /// The metrics of one swing, by the driver's documented JSON names.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -216,6 +216,18 @@ impl FitFile {
             })
             .collect()
     }
+}
+
+/// Fitted parameters from an earlier `fit` or `study` (missing or
+/// unreadable: none): the record that stands for each damper
+/// ([`FitFile::standing`]).
+pub fn previous_fits(path: &Path) -> Vec<(DamperKind, [f64; 3])> {
+    FitFile::read(path)
+        .map(|file| file.standing())
+        .unwrap_or_default()
+        .into_iter()
+        .map(|d| (d.kind(), d.values()))
+        .collect()
 }
 
 #[cfg(test)]

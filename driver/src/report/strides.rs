@@ -3,7 +3,7 @@
 
 use serde_json::{json, Value};
 
-use crate::fit::Fit;
+use crate::fitting::fit::Fit;
 
 /// Mean, sample standard deviation, min and max.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,7 +77,7 @@ pub fn table(swings: &[(String, Vec<Fit>)]) -> (String, Value) {
     let per_swing: Vec<Value> = swings
         .iter()
         .map(|(label, fits)| {
-            json!({ "swing": label, "fits": fits.iter().map(crate::report::fit_json).collect::<Vec<_>>() })
+            json!({ "swing": label, "fits": fits.iter().map(crate::report::tables::fit_json).collect::<Vec<_>>() })
         })
         .collect();
     (text, json!({ "swings": per_swing, "spread": items }))

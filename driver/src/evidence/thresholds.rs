@@ -3,7 +3,7 @@
 //! own, the others at their defaults, so that "more robust" is shown not to
 //! be the choice of one threshold, or shown to be one.
 
-use crate::robustness::{Acceptance, Grid};
+use crate::evidence::robustness::{Acceptance, Grid};
 
 /// One setting of the thresholds and the acceptable count of each grid.
 #[derive(Debug, Clone, PartialEq)]

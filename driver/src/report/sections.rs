@@ -5,13 +5,13 @@
 
 use std::fmt::Write as _;
 
-use crate::agreement::TOLERANCE;
-use crate::analysis::Optimum;
-use crate::case::DamperKind;
-use crate::identifiability::RMS_MARGIN_DEG;
-use crate::record::BoundsSet;
-use crate::thresholds::Variation;
-use crate::verdict::Verdict;
+use crate::evidence::analysis::Optimum;
+use crate::evidence::identifiability::RMS_MARGIN_DEG;
+use crate::evidence::thresholds::Variation;
+use crate::evidence::verdict::Verdict;
+use crate::fitting::agreement::TOLERANCE;
+use crate::fitting::record::BoundsSet;
+use crate::simulation::case::DamperKind;
 
 /// "MR, Table 1 bounds" and the like.
 pub fn title(o: &Optimum) -> String {

@@ -6,8 +6,8 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use swingknee_model::Trajectory;
 
-use crate::case::SwingCase;
-use crate::fmu::{FmuFile, FmuInstance};
+use crate::simulation::case::SwingCase;
+use crate::simulation::fmu::{FmuFile, FmuInstance};
 use crate::DriverError;
 
 /// A thread pool with one FMU instance per thread.

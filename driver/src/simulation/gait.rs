@@ -11,8 +11,7 @@ use swingknee_model::gait_data::REQUIRED_COLUMNS;
 use swingknee_model::GaitTable;
 
 use crate::output::Output;
-use crate::request::{SwingChoice, TrialRequest};
-use crate::study::Study;
+use crate::simulation::study::Study;
 use crate::DriverError;
 use swingknee_plots::{self as plots, LinePlot, LineStyle, Series};
 
@@ -30,6 +29,15 @@ pub struct Selected {
     pub table: GaitTable,
     /// Whether it is the FMU's built-in Winter data.
     pub embedded: bool,
+}
+
+/// Which swings of a trial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SwingChoice {
+    /// One, numbered from 1.
+    One(usize),
+    /// Every complete swing.
+    All,
 }
 
 /// Whether `path` is a motion-capture trial: a C3D file, or a CSV whose
@@ -61,9 +69,13 @@ pub fn process(path: &Path, options: &swingknee_gait::Options) -> Result<Process
 }
 
 /// The swing(s) that `--data` and `--swing` name.
-pub fn select(data: Option<&Path>, trial: &TrialRequest) -> Result<Vec<Selected>, DriverError> {
+pub fn select(
+    data: Option<&Path>,
+    options: &swingknee_gait::Options,
+    swing: Option<SwingChoice>,
+) -> Result<Vec<Selected>, DriverError> {
     let Some(path) = data.filter(|p| is_trial(p).unwrap_or(false)) else {
-        if trial.swing.is_some() {
+        if swing.is_some() {
             return Err(DriverError::Usage(
                 "--swing needs --data with a motion-capture trial (C3D or marker CSV)".into(),
             ));
@@ -76,8 +88,8 @@ pub fn select(data: Option<&Path>, trial: &TrialRequest) -> Result<Vec<Selected>
             embedded,
         }]);
     };
-    let processed = process(path, &trial.options)?;
-    let swings = match trial.swing.unwrap_or(SwingChoice::One(1)) {
+    let processed = process(path, options)?;
+    let swings = match swing.unwrap_or(SwingChoice::One(1)) {
         SwingChoice::All => processed.swings.iter().collect(),
         SwingChoice::One(n) => vec![processed.swing(n).map_err(|e| DriverError::Trial {
             path: path.into(),

@@ -5,8 +5,8 @@ use std::sync::Arc;
 use swingknee_model::{Trajectory, DEFAULT_WINDOW};
 
 use super::*;
-use crate::case::DamperKind;
-use crate::runner::ModelRunner;
+use crate::simulation::case::DamperKind;
+use crate::simulation::runner::ModelRunner;
 
 /// Winter's heel contact, s (model/data/winter_swing.csv ends there).
 const WINTER_HEEL_CONTACT: f64 = 0.3861;
@@ -309,7 +309,7 @@ fn a_failed_or_missing_simulation_is_never_acceptable() {
     let unanswered = cell(1.0, 1.0);
     assert!(unanswered.scored.is_none());
     assert_eq!(unanswered.verdict, err("not simulated"));
-    assert_eq!(crate::thresholds::count(&g, &lax), 1);
+    assert_eq!(crate::evidence::thresholds::count(&g, &lax), 1);
 }
 
 #[test]

@@ -8,8 +8,8 @@ use swingknee_model::{
     simulate, winter_harmonic, GaitTable, Scaled, SwingConfig, ThighMotion, Trajectory,
 };
 
-use crate::case::{SwingCase, ThighChoice};
-use crate::evaluator::Evaluator;
+use crate::simulation::case::{SwingCase, ThighChoice};
+use crate::simulation::evaluator::Evaluator;
 use crate::DriverError;
 
 /// Simulates batches of swings.

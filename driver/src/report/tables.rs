@@ -6,10 +6,10 @@ use std::fmt::Write as _;
 use serde_json::{json, Value};
 use swingknee_model::{NormalMetrics, SwingMetrics, Trajectory};
 
-use crate::case::{DamperKind, DamperParams};
-use crate::fit::Fit;
-use crate::record::{BoundsSet, FitRecord, MetricsRecord, Role};
-use crate::robustness::Grid;
+use crate::evidence::robustness::Grid;
+use crate::fitting::fit::Fit;
+use crate::fitting::record::{BoundsSet, FitRecord, MetricsRecord, Role};
+use crate::simulation::case::{DamperKind, DamperParams};
 
 /// The paper's Table 3 (max flexion deg, duration s, shank velocity at 0.3 s
 /// rad/s, "mean square error" deg) per damper.

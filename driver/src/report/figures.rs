@@ -2,11 +2,11 @@
 //! damper force over time (the paper's Fig. 6 and 8), robustness heatmaps,
 //! identifiability profiles and maps.
 
-use crate::case::DamperKind;
-use crate::identifiability::{Identifiability, RMS_MARGIN_DEG};
+use crate::evidence::identifiability::{Identifiability, RMS_MARGIN_DEG};
+use crate::evidence::robustness::Grid;
 use crate::output::Output;
-use crate::robustness::Grid;
-use crate::study::{Scored, Study, STEP};
+use crate::simulation::case::DamperKind;
+use crate::simulation::study::{Scored, Study, STEP};
 use crate::DriverError;
 use swingknee_plots::{self as plots, Heatmap, LinePlot, LineStyle, Series};
 

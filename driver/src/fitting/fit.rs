@@ -5,10 +5,10 @@ use std::time::Instant;
 
 use swingknee_model::ForceConvention;
 
-use crate::case::{DamperKind, DamperParams};
-use crate::de::{self, Bounds, DeConfig};
-use crate::runner::Runner;
-use crate::study::{Scored, Study};
+use crate::fitting::de::{self, Bounds, DeConfig};
+use crate::simulation::case::{DamperKind, DamperParams};
+use crate::simulation::runner::Runner;
+use crate::simulation::study::{Scored, Study};
 use crate::DriverError;
 
 /// How to fit one damper.

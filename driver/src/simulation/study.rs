@@ -11,8 +11,8 @@ use swingknee_model::{
     SwingMetrics, Trajectory, Window,
 };
 
-use crate::case::{DamperParams, SwingCase, ThighChoice};
-use crate::runner::Runner;
+use crate::simulation::case::{DamperParams, SwingCase, ThighChoice};
+use crate::simulation::runner::Runner;
 use crate::DriverError;
 
 /// Communication step of every simulation, s: the FMU's default experiment.

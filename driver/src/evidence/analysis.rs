@@ -5,17 +5,17 @@
 //! grid; then the threshold sensitivity of the robustness verdict.
 //! `markdown` renders the result, `commands::study` writes the files.
 
-use crate::agreement::{self, Agreement};
-use crate::budget::{self, Budget};
-use crate::case::{DamperKind, DamperParams};
 use crate::context::Context;
-use crate::fit::{self, Fit};
-use crate::identifiability::{self, Identifiability};
-use crate::record::{BoundsSet, FitRecord, Role};
+use crate::evidence::budget::{self, Budget};
+use crate::evidence::identifiability::{self, Identifiability};
+use crate::evidence::robustness::{self, Grid};
+use crate::evidence::thresholds::{self, Variation};
+use crate::fitting::agreement::{self, Agreement};
+use crate::fitting::fit::{self, Fit};
+use crate::fitting::record::{BoundsSet, FitRecord, Role};
+use crate::fitting::widen;
 use crate::request::{Bounds, StudyRequest};
-use crate::robustness::Grid;
-use crate::thresholds::{self, Variation};
-use crate::widen;
+use crate::simulation::case::{DamperKind, DamperParams};
 use crate::DriverError;
 
 /// One damper under one bounds set.
@@ -109,7 +109,7 @@ fn agree(
     let population = args
         .fit
         .population
-        .unwrap_or(crate::de::DeConfig::for_dim(3).population);
+        .unwrap_or(crate::fitting::de::DeConfig::for_dim(3).population);
     let made = made.filter(|f| f.options.bounds == bounds);
     agreement::check(
         &agreement::plan(args.fit.seed, args.seeds, population),
@@ -173,8 +173,7 @@ fn complete(
         &fit.options.bounds,
         context.convention,
     )?;
-    let grid = context
-        .robustness(&[fit.best.case.damper], &args.grid)?
+    let grid = robustness::grids(context, &[fit.best.case.damper], &args.grid)
         .pop()
         .ok_or_else(|| DriverError::Usage("the robustness grid is empty".into()))?;
     Ok(Optimum {

@@ -23,8 +23,8 @@
 //! None of these is near a fitted value; they only guarantee that widening
 //! ends. A fit that reaches one is reported as sitting on a physical limit.
 
-use crate::case::DamperKind;
-use crate::fit::Fit;
+use crate::fitting::fit::Fit;
+use crate::simulation::case::DamperKind;
 use crate::DriverError;
 
 /// Largest force of a knee damper of this size, N (module docs).

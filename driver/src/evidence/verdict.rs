@@ -3,9 +3,9 @@
 //! whether either verdict is larger than what the error budget and the
 //! threshold choice can move.
 
-use crate::analysis::Optimum;
-use crate::case::DamperKind;
-use crate::thresholds::{self, Variation};
+use crate::evidence::analysis::Optimum;
+use crate::evidence::thresholds::{self, Variation};
+use crate::simulation::case::DamperKind;
 
 /// The comparison of the two dampers under one bounds set.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,9 +4,11 @@
 
 use swingknee_model::{ForceConvention, SwingMetrics};
 
-use crate::case::{DamperParams, SwingCase, ThighChoice};
-use crate::runner::Runner;
-use crate::study::{Scored, Study, STEP};
+use crate::context::Context;
+use crate::request::GridRequest;
+use crate::simulation::case::{DamperParams, SwingCase, ThighChoice};
+use crate::simulation::runner::Runner;
+use crate::simulation::study::{Scored, Study, STEP};
 use crate::DriverError;
 
 /// When a swing is acceptable. The paper leaves this undefined; ours:
@@ -160,6 +162,33 @@ pub fn scales(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>, DriverError> {
     Ok((0..=n)
         .map(|i| ((lo + i as f64 * step) * 1e9).round() / 1e9)
         .collect())
+}
+
+/// Robustness grids of the given dampers, with a progress bar.
+pub fn grids(context: &Context, dampers: &[DamperParams], scales: &GridRequest) -> Vec<Grid> {
+    let (amplitudes, frequencies) = (&scales.amplitudes, &scales.frequencies);
+    let bar = context.progress(
+        (dampers.len() * amplitudes.len() * frequencies.len()) as u64,
+        "robustness",
+    );
+    let grids = dampers
+        .iter()
+        .map(|d| {
+            let g = grid(
+                context.study,
+                context.evaluator,
+                *d,
+                context.convention,
+                amplitudes,
+                frequencies,
+                &Acceptance::default(),
+            );
+            bar.inc((amplitudes.len() * frequencies.len()) as u64);
+            g
+        })
+        .collect();
+    bar.finish_and_clear();
+    grids
 }
 
 /// Simulates the damper over the amplitude x frequency grid of Eq. (7).

@@ -7,7 +7,7 @@
 //! Each choice is swapped for an alternative, one at a time, and the swing
 //! simulated in-process by the model (which gives the FMU's numbers bit for
 //! bit, `tests/fmu_vs_model.rs`); the integrator's row uses the independent
-//! Dormand-Prince reference of [`crate::reference`] instead.
+//! Dormand-Prince reference of [`crate::simulation::reference`] instead.
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -17,11 +17,11 @@ use swingknee_model::{
     ThighMotion, Trajectory, Window,
 };
 
-use crate::case::DamperParams;
-use crate::de::{self, Bounds};
-use crate::natural_spline::NaturalThigh;
-use crate::study::{Study, STEP};
-use crate::{reference, DriverError};
+use crate::fitting::de::{self, Bounds};
+use crate::simulation::case::DamperParams;
+use crate::simulation::natural_spline::NaturalThigh;
+use crate::simulation::study::{Study, STEP};
+use crate::{simulation::reference, DriverError};
 
 /// Random draws of the rounding of Winter's data.
 pub const ROUNDING_DRAWS: usize = 10;

@@ -10,7 +10,7 @@
 
 use rayon::prelude::*;
 
-use crate::fit::Fit;
+use crate::fitting::fit::Fit;
 use crate::DriverError;
 
 /// Largest relative spread of R, (max - min) / min, over the runs for them

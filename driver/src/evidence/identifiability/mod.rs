@@ -13,7 +13,7 @@
 //!
 //! The scoring is a callback (`Score`), so this module needs no FMU.
 
-use crate::de::{self, Bounds};
+use crate::fitting::de::{self, Bounds};
 
 /// How much worse than the optimum an RMS error may be and still count as
 /// fitting the data as well, deg.

@@ -13,7 +13,7 @@ use fmi::traits::FmiImport;
 use swingknee_model::{ForceConvention, Sample, ThighMotion, Trajectory};
 use swingknee_xml::schema::FmiModelDescription;
 
-use crate::case::{InstanceKey, SwingCase, ThighChoice};
+use crate::simulation::case::{InstanceKey, SwingCase, ThighChoice};
 use crate::DriverError;
 
 /// (name, causality, unit) of every variable the driver reads or writes.
