@@ -54,13 +54,7 @@ pub fn run(
 fn print_grid(g: &Grid) {
     let (a, f) = g.acceptable_from();
     println!("{} damper {:?}", g.damper.kind().label(), g.damper.values());
-    println!(
-        "{}",
-        tables::table_4(
-            g,
-            &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]
-        )
-    );
+    println!("{}", tables::table_4(g));
     let pct = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{:.0} %", v * 100.0));
     println!(
         "acceptable from amplitude scale {} and from frequency scale {} (the other at 100 %)\n",

@@ -17,6 +17,7 @@ use crate::evidence::robustness::Acceptance;
 use crate::fitting::record::previous_fits;
 use crate::report::tables;
 use crate::simulation::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use crate::simulation::selectors;
 use crate::simulation::study::STEP;
 use crate::DriverError;
 
@@ -135,7 +136,7 @@ impl<'a> Explorer<'a> {
                         "table_2": k.table_2(),
                         "limits": limits(k),
                         "non_negative": k.non_negative(),
-                        "fmu_value": k.fmu_value(),
+                        "fmu_value": selectors::damper(k),
                     }),
                 )
             })

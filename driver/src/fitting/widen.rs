@@ -30,13 +30,20 @@ use crate::DriverError;
 /// Largest force of a knee damper of this size, N (module docs).
 pub const F_MAX: f64 = 5.0e3;
 
-/// The physical range of each of `kind`'s parameters, in name order (SI).
+/// The physical range of each of `kind`'s parameters, in name order (SI):
+/// the floor 0 where [`DamperKind::non_negative`] says so, else the
+/// negative ceiling.
 pub fn physical_limits(kind: DamperKind) -> [(f64, f64); 3] {
     let damping = F_MAX / 0.01;
-    match kind {
-        DamperKind::Mr => [(0.0, damping), (0.0, F_MAX), (-F_MAX, F_MAX)],
-        DamperKind::Hydraulic => [(0.0, F_MAX / 0.01), (0.0, 0.5), (0.0, damping)],
-    }
+    let ceilings = match kind {
+        DamperKind::Mr => [damping, F_MAX, F_MAX],
+        DamperKind::Hydraulic => [F_MAX / 0.01, 0.5, damping],
+    };
+    let non_negative = kind.non_negative();
+    [0, 1, 2].map(|i| {
+        let floor = if non_negative[i] { 0.0 } else { -ceilings[i] };
+        (floor, ceilings[i])
+    })
 }
 
 /// Whether `value` sits within 0.1 % of the range from `bound` (the rule of

@@ -155,7 +155,7 @@ pub fn markdown(
         let count = crate::evidence::thresholds::count(g, &acc);
         let total = g.cells.iter().flatten().count();
         let name = sections::title(o);
-        let _ = writeln!(md, "### {name}\n\n{}\nAcceptable from amplitude scale {} (frequency 100 %) and from frequency scale {} (amplitude 100 %); {count} of {total} grid points acceptable.\n\n![{name} RMS](study/robustness_{key}_rms.png)\n![{name} flexion](study/robustness_{key}_flexion.png)\n![{name} duration](study/robustness_{key}_duration.png)\n![{name} trajectories](study/robustness_{key}_knee.png)\n", tables::table_4(g, &[(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)]), pct(a), pct(f));
+        let _ = writeln!(md, "### {name}\n\n{}\nAcceptable from amplitude scale {} (frequency 100 %) and from frequency scale {} (amplitude 100 %); {count} of {total} grid points acceptable.\n\n![{name} RMS](study/robustness_{key}_rms.png)\n![{name} flexion](study/robustness_{key}_flexion.png)\n![{name} duration](study/robustness_{key}_duration.png)\n![{name} trajectories](study/robustness_{key}_knee.png)\n", tables::table_4(g), pct(a), pct(f));
     }
     let labels: Vec<String> = optima.iter().map(|o| sections::title(o)).collect();
     let total = optima[0].grid.cells.iter().flatten().count();

@@ -129,10 +129,16 @@ pub fn table_3(normal: &NormalMetrics, rows: &[Row]) -> String {
     s
 }
 
-/// Table 4 style: selected scalings of a grid, with the verdict.
-pub fn table_4(grid: &Grid, picks: &[(f64, f64)]) -> String {
+/// The (amplitude, frequency) scalings of the paper's Table 4: unscaled,
+/// amplitude 70 % and 80 %, frequency 85 %, and both reduced.
+pub const TABLE_4_SCALINGS: [(f64, f64); 5] =
+    [(1.0, 1.0), (0.7, 1.0), (0.8, 1.0), (1.0, 0.85), (0.8, 0.85)];
+
+/// Table 4 style: the scalings of [`TABLE_4_SCALINGS`] in a grid, with the
+/// verdict (scalings the grid does not hold are left out).
+pub fn table_4(grid: &Grid) -> String {
     let mut s = String::from("| Scaling (amplitude, frequency) | Max flexion (deg) | Swing duration (s) | Shank velocity at 0.3 s (rad/s) | RMS error (deg) | Acceptable |\n|---|---|---|---|---|---|\n");
-    for &(a, f) in picks {
+    for &(a, f) in &TABLE_4_SCALINGS {
         let Some(cell) = grid.at(a, f) else { continue };
         let verdict = match &cell.verdict {
             Ok(()) => "yes".to_string(),

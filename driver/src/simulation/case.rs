@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use swingknee_model::{ForceConvention, GaitTable, ShankState};
+use swingknee_model::{ForceConvention, GaitTable, HydraulicDamper, MrDamper, ShankState};
 
 /// Which damper, with its three parameters (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,9 +29,7 @@ pub enum DamperParams {
 }
 
 /// The two damper kinds.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize, serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DamperKind {
     /// MR damper (c_o, f_c, f_o).
@@ -76,19 +74,13 @@ impl DamperKind {
         }
     }
 
-    /// The paper's Table 2 optimum.
+    /// The paper's Table 2 optimum (the model's `TABLE_2` dampers).
     pub fn table_2(self) -> [f64; 3] {
+        let MrDamper { c_o, f_c, f_o } = MrDamper::TABLE_2;
+        let HydraulicDamper { k, l_o, c } = HydraulicDamper::TABLE_2;
         match self {
-            DamperKind::Mr => [169.845, 2.124, -153.120],
-            DamperKind::Hydraulic => [816.508, 3.452e-5, 2.613e-3],
-        }
-    }
-
-    /// The FMU's `damper` enumeration value.
-    pub fn fmu_value(self) -> i32 {
-        match self {
-            DamperKind::Mr => 1,
-            DamperKind::Hydraulic => 2,
+            DamperKind::Mr => [c_o, f_c, f_o],
+            DamperKind::Hydraulic => [k, l_o, c],
         }
     }
 
@@ -138,10 +130,10 @@ impl DamperParams {
     pub fn to_model(&self) -> swingknee_model::Damper {
         match *self {
             DamperParams::Mr { c_o, f_c, f_o } => {
-                swingknee_model::Damper::Mr(swingknee_model::MrDamper { c_o, f_c, f_o })
+                swingknee_model::Damper::Mr(MrDamper { c_o, f_c, f_o })
             }
             DamperParams::Hydraulic { k, l_o, c } => {
-                swingknee_model::Damper::Hydraulic(swingknee_model::HydraulicDamper { k, l_o, c })
+                swingknee_model::Damper::Hydraulic(HydraulicDamper { k, l_o, c })
             }
         }
     }

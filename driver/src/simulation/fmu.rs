@@ -10,10 +10,11 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiImport;
-use swingknee_model::{ForceConvention, Sample, ThighMotion, Trajectory};
+use swingknee_model::{Sample, ThighMotion, Trajectory};
 use swingknee_xml::schema::FmiModelDescription;
 
 use crate::simulation::case::{InstanceKey, SwingCase, ThighChoice};
+use crate::simulation::selectors;
 use crate::DriverError;
 
 /// (name, causality, unit) of every variable the driver reads or writes.
@@ -216,20 +217,16 @@ impl FmuInstance {
     fn initialise(&mut self, case: &SwingCase) -> Result<(), DriverError> {
         self.configured = None;
         check("fmi2Reset", Common::reset(&mut self.inner))?;
-        let (source, amplitude, frequency) = match case.thigh {
-            ThighChoice::Table(_) => (1, 1.0, 1.0),
+        let (amplitude, frequency) = match case.thigh {
+            ThighChoice::Table(_) => (1.0, 1.0),
             ThighChoice::Winter {
                 amplitude,
                 frequency,
-            } => (2, amplitude, frequency),
-            ThighChoice::Harmonic {
+            }
+            | ThighChoice::Harmonic {
                 amplitude,
                 frequency,
-            } => (3, amplitude, frequency),
-        };
-        let convention = match case.convention {
-            ForceConvention::Physical => 1,
-            ForceConvention::PaperLiteral => 2,
+            } => (amplitude, frequency),
         };
         let v = self.vrs;
         let ints = [
@@ -242,7 +239,12 @@ impl FmuInstance {
             "fmi2SetInteger",
             self.inner.set_integer(
                 &ints,
-                &[case.damper.kind().fmu_value(), convention, source, 1],
+                &[
+                    selectors::damper(case.damper.kind()),
+                    selectors::convention(case.convention),
+                    selectors::thigh_source(&case.thigh),
+                    1,
+                ],
             ),
         )?;
         let reals = [

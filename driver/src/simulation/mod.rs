@@ -15,4 +15,5 @@ pub mod gait;
 pub mod natural_spline;
 pub mod reference;
 pub mod runner;
+pub mod selectors;
 pub mod study;
