@@ -59,7 +59,7 @@ pub use metrics::{
     normal_metrics, swing_metrics, NormalMetrics, SwingMetrics, Window, DEFAULT_WINDOW,
 };
 pub use params::LegParams;
-pub use simulate::{simulate, Sample, Trajectory};
+pub use simulate::{simulate, Observed, Sample, Trajectory};
 pub use stop::ExtensionStop;
 pub use swing::{FullExtension, ShankState, Swing, SwingEvents};
 pub use thigh::{

@@ -10,7 +10,7 @@
 //! window's ends interpolated linearly.
 
 use crate::gait_data::NormalGait;
-use crate::simulate::{Sample, Trajectory};
+use crate::simulate::{Observed, Trajectory};
 use crate::ModelError;
 
 /// The time at which the paper reports the shank velocity, s.
@@ -56,13 +56,13 @@ pub struct SwingMetrics {
 }
 
 /// Metrics of a simulated swing against the normal gait over `window`.
-pub fn swing_metrics(
-    trajectory: &Trajectory,
+pub fn swing_metrics<S: Observed>(
+    trajectory: &Trajectory<S>,
     normal: &NormalGait,
     window: Window,
 ) -> Result<SwingMetrics, ModelError> {
     let s = &trajectory.samples;
-    let (first, last) = (s[0].t, s[s.len() - 1].t);
+    let (first, last) = (s[0].t(), s[s.len() - 1].t());
     if !(window.start >= first && window.end <= last * (1.0 + 1e-12) && window.end > window.start) {
         return Err(ModelError::InvalidParameter {
             name: "window end",
@@ -73,11 +73,11 @@ pub fn swing_metrics(
     // The normal trajectory once per sample (not once per integral and end).
     let knee_err: Vec<f64> = s
         .iter()
-        .map(|x| x.knee_angle - normal.knee(x.t)[0])
+        .map(|x| x.knee_angle() - normal.knee(x.t())[0])
         .collect();
     let shank_err: Vec<f64> = s
         .iter()
-        .map(|x| x.shank_angle - normal.shank(x.t)[0])
+        .map(|x| x.shank_angle() - normal.shank(x.t())[0])
         .collect();
     let length = window.end - window.start;
     let square = integrate(s, window, |i| knee_err[i].powi(2));
@@ -87,7 +87,9 @@ pub fn swing_metrics(
         max_flexion: e.max_flexion.0,
         time_of_max_flexion: e.max_flexion.1,
         swing_duration: e.full_extension.map(|f| f.t),
-        shank_velocity_at_0_3_s: interpolate(s, SHANK_VELOCITY_TIME, |x| x.shank_angular_velocity),
+        shank_velocity_at_0_3_s: interpolate(s, SHANK_VELOCITY_TIME, |x| {
+            x.shank_angular_velocity()
+        }),
         shank_velocity_at_extension: e.full_extension.map(|f| f.shank_angular_velocity),
         peak_stop_force: e.peak_stop_force,
         rms_error: (square / length).sqrt(),
@@ -98,32 +100,33 @@ pub fn swing_metrics(
 
 /// Trapezoidal integral over the samples within `window` of `f(i)`, the
 /// integrand at sample `i`.
-fn integrate(s: &[Sample], window: Window, f: impl Fn(usize) -> f64) -> f64 {
+fn integrate<S: Observed>(s: &[S], window: Window, f: impl Fn(usize) -> f64) -> f64 {
     let mut total = 0.0;
     for (i, pair) in s.windows(2).enumerate() {
         let (a, b) = (&pair[0], &pair[1]);
-        let (lo, hi) = (a.t.max(window.start), b.t.min(window.end));
+        let (ta, tb) = (a.t(), b.t());
+        let (lo, hi) = (ta.max(window.start), tb.min(window.end));
         if hi <= lo {
             continue;
         }
         let (fa, fb) = (f(i), f(i + 1));
-        let at = |t: f64| fa + (fb - fa) * (t - a.t) / (b.t - a.t);
+        let at = |t: f64| fa + (fb - fa) * (t - ta) / (tb - ta);
         total += 0.5 * (at(lo) + at(hi)) * (hi - lo);
     }
     total
 }
 
 /// Linear interpolation of `f` at time `t` (`None` outside the samples).
-fn interpolate(s: &[Sample], t: f64, f: impl Fn(&Sample) -> f64) -> Option<f64> {
-    let i = s.partition_point(|x| x.t < t);
+fn interpolate<S: Observed>(s: &[S], t: f64, f: impl Fn(&S) -> f64) -> Option<f64> {
+    let i = s.partition_point(|x| x.t() < t);
     if i == s.len() {
         return None;
     }
-    if s[i].t == t || i == 0 {
-        return (s[i].t == t).then(|| f(&s[i]));
+    if s[i].t() == t || i == 0 {
+        return (s[i].t() == t).then(|| f(&s[i]));
     }
     let (a, b) = (&s[i - 1], &s[i]);
-    Some(f(a) + (f(b) - f(a)) * (t - a.t) / (b.t - a.t))
+    Some(f(a) + (f(b) - f(a)) * (t - a.t()) / (b.t() - a.t()))
 }
 
 /// The normal gait's own Table 3 figures, from its splines.

@@ -33,31 +33,72 @@ pub struct Sample {
     pub dissipated_power: f64,
 }
 
+/// What the events and the metrics need of an output point, so that they
+/// work alike on the model's [`Sample`]s and on the fewer outputs an FMU
+/// gives (the driver's own sample type).
+pub trait Observed {
+    /// Time from toe-off, s.
+    fn t(&self) -> f64;
+    /// Knee flexion, rad.
+    fn knee_angle(&self) -> f64;
+    /// Shank angle, rad.
+    fn shank_angle(&self) -> f64;
+    /// Shank angular velocity, rad/s.
+    fn shank_angular_velocity(&self) -> f64;
+    /// Extension-stop force, N.
+    fn stop_force(&self) -> f64;
+    /// Knee flexion rate, rad/s, where the point has it (an FMU's outputs
+    /// do not).
+    fn knee_rate(&self) -> Option<f64>;
+}
+
+impl Observed for Sample {
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn knee_angle(&self) -> f64 {
+        self.knee_angle
+    }
+    fn shank_angle(&self) -> f64 {
+        self.shank_angle
+    }
+    fn shank_angular_velocity(&self) -> f64 {
+        self.shank_angular_velocity
+    }
+    fn stop_force(&self) -> f64 {
+        self.stop_force
+    }
+    fn knee_rate(&self) -> Option<f64> {
+        Some(self.knee_rate)
+    }
+}
+
 /// A simulated swing: samples at the output times and the events.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Trajectory {
+pub struct Trajectory<S = Sample> {
     /// Output points, at `t0 + i * output_step` and at the end time.
-    pub samples: Vec<Sample>,
+    pub samples: Vec<S>,
     /// Peak flexion, first full extension, peak stop force.
     pub events: SwingEvents,
 }
 
-impl Trajectory {
+impl<S: Observed> Trajectory<S> {
     /// A trajectory from output samples alone (say, read from an FMU), its
     /// events found on the samples: the largest sampled flexion, the first
     /// fall of the knee angle through 0 (times and shank velocity linearly
-    /// interpolated), the largest sampled stop force.
-    pub fn from_samples(samples: Vec<Sample>) -> Self {
+    /// interpolated), the largest sampled stop force. The knee rate at full
+    /// extension is NaN where the samples have none.
+    pub fn from_samples(samples: Vec<S>) -> Self {
         let mut events = SwingEvents {
-            max_flexion: (f64::NEG_INFINITY, samples.first().map_or(0.0, |s| s.t)),
+            max_flexion: (f64::NEG_INFINITY, samples.first().map_or(0.0, |s| s.t())),
             ..SwingEvents::default()
         };
-        let point = |s: &Sample| EventPoint {
-            t: s.t,
-            knee_angle: s.knee_angle,
-            knee_rate: s.knee_rate,
-            shank_angular_velocity: s.shank_angular_velocity,
-            stop_force: s.stop_force,
+        let point = |s: &S| EventPoint {
+            t: s.t(),
+            knee_angle: s.knee_angle(),
+            knee_rate: s.knee_rate().unwrap_or(f64::NAN),
+            shank_angular_velocity: s.shank_angular_velocity(),
+            stop_force: s.stop_force(),
         };
         for (i, s) in samples.iter().enumerate() {
             let previous = i.checked_sub(1).map(|j| point(&samples[j]));

@@ -4,12 +4,13 @@
 use std::fmt::Write as _;
 
 use serde_json::{json, Value};
-use swingknee_model::{NormalMetrics, SwingMetrics, Trajectory};
+use swingknee_model::{NormalMetrics, SwingMetrics};
 
 use crate::evidence::robustness::Grid;
 use crate::fitting::fit::Fit;
 use crate::fitting::record::{BoundsSet, FitRecord, MetricsRecord, Role};
 use crate::simulation::case::{DamperKind, DamperParams};
+use crate::simulation::sample::SwingTrajectory;
 
 /// The paper's Table 3 (max flexion deg, duration s, shank velocity at 0.3 s
 /// rad/s, "mean square error" deg) per damper.
@@ -199,7 +200,7 @@ pub fn grid_json(grid: &Grid) -> Value {
 }
 
 /// The samples as CSV (SI units).
-pub fn trajectory_csv(t: &Trajectory) -> String {
+pub fn trajectory_csv(t: &SwingTrajectory) -> String {
     let mut s = String::from("time_s,knee_angle_rad,shank_angle_rad,shank_angular_velocity_rad_s,thigh_angle_rad,damper_length_m,damper_velocity_m_s,damper_force_n,stop_force_n\n");
     for x in &t.samples {
         let _ = writeln!(
@@ -209,7 +210,7 @@ pub fn trajectory_csv(t: &Trajectory) -> String {
             x.knee_angle,
             x.shank_angle,
             x.shank_angular_velocity,
-            x.thigh_angle,
+            x.thigh_angle(),
             x.damper_length,
             x.damper_velocity,
             x.damper_force,

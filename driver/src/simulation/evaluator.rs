@@ -3,12 +3,11 @@
 
 use std::sync::Mutex;
 
-use rayon::prelude::*;
-use swingknee_model::Trajectory;
-
 use crate::simulation::case::SwingCase;
 use crate::simulation::fmu::{FmuFile, FmuInstance};
+use crate::simulation::sample::SwingTrajectory;
 use crate::DriverError;
+use rayon::prelude::*;
 
 /// A thread pool with one FMU instance per thread.
 pub struct Evaluator {
@@ -37,7 +36,7 @@ impl Evaluator {
     /// Simulates every case; results in the order of `cases`. The order in
     /// which threads take cases does not change any result: each case
     /// starts from the same restored FMU state.
-    pub fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>> {
+    pub fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<SwingTrajectory, DriverError>> {
         self.pool.install(|| {
             cases
                 .par_iter()

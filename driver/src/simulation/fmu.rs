@@ -10,10 +10,11 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiImport;
-use swingknee_model::{Sample, ThighMotion, Trajectory};
+use swingknee_model::{ThighMotion, Trajectory};
 use swingknee_xml::schema::FmiModelDescription;
 
 use crate::simulation::case::{InstanceKey, SwingCase, ThighChoice};
+use crate::simulation::sample::{SwingSample, SwingTrajectory};
 use crate::simulation::selectors;
 use crate::DriverError;
 
@@ -172,7 +173,7 @@ impl FmuInstance {
     /// point). The first case of a configuration initialises the instance and
     /// saves its state at t = 0; later cases with the same configuration
     /// restore that state and set only the damper's tunable parameters.
-    pub fn run(&mut self, case: &SwingCase) -> Result<Trajectory, DriverError> {
+    pub fn run(&mut self, case: &SwingCase) -> Result<SwingTrajectory, DriverError> {
         let key = case.key();
         match &self.configured {
             Some((k, state)) if *k == key => {
@@ -302,21 +303,16 @@ impl FmuInstance {
         check("fmi2SetReal", self.inner.set_real(refs, &values))
     }
 
-    fn sample(&mut self, refs: &[u32; 7], t: f64) -> Result<Sample, DriverError> {
+    fn sample(&mut self, refs: &[u32; 7], t: f64) -> Result<SwingSample, DriverError> {
         let mut out = [0.0; 7];
         check("fmi2GetReal", self.inner.get_real(refs, &mut out))?;
         let [knee_angle, shank_angle, shank_angular_velocity, damper_length, damper_velocity, damper_force, stop_force] =
             out;
-        Ok(Sample {
+        Ok(SwingSample {
             t,
-            thigh_angle: knee_angle + shank_angle,
+            knee_angle,
             shank_angle,
             shank_angular_velocity,
-            knee_angle,
-            // Not FMU outputs, and not used by the metrics.
-            knee_rate: f64::NAN,
-            knee_torque: f64::NAN,
-            dissipated_power: f64::NAN,
             damper_length,
             damper_velocity,
             damper_force,

@@ -15,5 +15,6 @@ pub mod gait;
 pub mod natural_spline;
 pub mod reference;
 pub mod runner;
+pub mod sample;
 pub mod selectors;
 pub mod study;

@@ -4,22 +4,21 @@
 use std::sync::Arc;
 
 use rayon::prelude::*;
-use swingknee_model::{
-    simulate, winter_harmonic, GaitTable, Scaled, SwingConfig, ThighMotion, Trajectory,
-};
+use swingknee_model::{simulate, winter_harmonic, GaitTable, Scaled, SwingConfig, ThighMotion};
 
 use crate::simulation::case::{SwingCase, ThighChoice};
 use crate::simulation::evaluator::Evaluator;
+use crate::simulation::sample::{SwingSample, SwingTrajectory};
 use crate::DriverError;
 
 /// Simulates batches of swings.
 pub trait Runner: Sync {
     /// One result per case, in order.
-    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>>;
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<SwingTrajectory, DriverError>>;
 }
 
 impl Runner for Evaluator {
-    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>> {
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<SwingTrajectory, DriverError>> {
         Evaluator::run_all(self, cases)
     }
 }
@@ -31,7 +30,7 @@ pub struct ModelRunner {
 }
 
 impl ModelRunner {
-    fn run(&self, case: &SwingCase) -> Result<Trajectory, DriverError> {
+    fn run(&self, case: &SwingCase) -> Result<SwingTrajectory, DriverError> {
         let config = SwingConfig {
             damper: case.damper.to_model(),
             convention: case.convention,
@@ -39,6 +38,7 @@ impl ModelRunner {
         };
         let go = |thigh: &dyn ThighMotion| {
             simulate(&config, &thigh, case.initial, case.t_end, case.step)
+                .map(|t| SwingSample::trajectory(&t))
         };
         Ok(match &case.thigh {
             ThighChoice::Winter {
@@ -59,7 +59,7 @@ impl ModelRunner {
 }
 
 impl Runner for ModelRunner {
-    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>> {
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<SwingTrajectory, DriverError>> {
         cases.par_iter().map(|c| self.run(c)).collect()
     }
 }

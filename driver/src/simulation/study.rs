@@ -8,11 +8,12 @@ use std::sync::Arc;
 
 use swingknee_model::{
     normal_metrics, swing_metrics, ForceConvention, GaitTable, NormalGait, NormalMetrics,
-    SwingMetrics, Trajectory, Window,
+    SwingMetrics, Window,
 };
 
 use crate::simulation::case::{DamperParams, SwingCase, ThighChoice};
 use crate::simulation::runner::Runner;
+use crate::simulation::sample::SwingTrajectory;
 use crate::DriverError;
 
 /// Communication step of every simulation, s: the FMU's default experiment.
@@ -39,7 +40,7 @@ pub struct Scored {
     /// The case.
     pub case: SwingCase,
     /// Its samples.
-    pub trajectory: Trajectory,
+    pub trajectory: SwingTrajectory,
     /// Its metrics against the normal gait.
     pub metrics: SwingMetrics,
 }

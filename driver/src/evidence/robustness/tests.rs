@@ -2,7 +2,9 @@
 
 use std::sync::Arc;
 
-use swingknee_model::{Trajectory, DEFAULT_WINDOW};
+use swingknee_model::DEFAULT_WINDOW;
+
+use crate::simulation::sample::SwingTrajectory;
 
 use super::*;
 use crate::simulation::case::DamperKind;
@@ -255,7 +257,7 @@ struct Flaky {
 }
 
 impl Runner for Flaky {
-    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<Trajectory, DriverError>> {
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<SwingTrajectory, DriverError>> {
         let mut all = self.model.run_all(cases);
         for (result, case) in all.iter_mut().zip(cases) {
             if matches!(case.thigh, ThighChoice::Harmonic { amplitude, .. } if amplitude == self.refuse_amplitude)
