@@ -15,7 +15,7 @@
 //!   the limits the server accepts), the normal metrics, the acceptance rule;
 //! - `/api/fits`: the driver's last fit (`--out`/fit.json), re-read each time;
 //! - `/api/simulate?damper=mr&c_o=..&f_c=..&f_o=..&convention=physical&source=winter&amplitude=1&frequency=1`:
-//!   the swing's samples, metrics (`report::metrics_json`) and verdict;
+//!   the swing's samples, metrics (`report::tables::metrics_json`) and verdict;
 //!   4xx with `{"error": "..."}` for a bad request.
 
 mod api;
