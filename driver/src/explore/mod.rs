@@ -15,7 +15,7 @@
 //!   the limits the server accepts), the normal metrics, the acceptance rule;
 //! - `/api/fits`: the driver's last fit (`--out`/fit.json), re-read each time;
 //! - `/api/simulate?damper=mr&c_o=..&f_c=..&f_o=..&convention=physical&source=winter&amplitude=1&frequency=1`:
-//!   the swing's samples, metrics (`report::metrics_json`) and verdict;
+//!   the swing's samples, metrics (`report::tables::metrics_json`) and verdict;
 //!   4xx with `{"error": "..."}` for a bad request.
 
 mod api;
@@ -27,11 +27,3 @@ pub use api::{Explorer, Reply};
 pub use limits::{limits, widen, SCALE_LIMITS, WIDEN_LIMIT};
 pub use request::{parse_query, ApiError, SimulateRequest, Source};
 pub use server::serve;
-
-/// Options of explore.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ExploreArgs {
-    /// TCP port on 127.0.0.1 (0: any free port; the URL is printed).
-    #[arg(long, default_value_t = 0)]
-    pub port: u16,
-}
