@@ -47,8 +47,8 @@ fn worst(a: &swingknee_model::Trajectory, b: &swingknee_model::Trajectory) -> f6
         .iter()
         .zip(&b.samples)
         .map(|(x, y)| {
-            assert!((x.t - y.t).abs() < 1e-12);
-            (x.knee_angle - y.knee_angle).abs()
+            assert!((x.state.t - y.state.t).abs() < 1e-12);
+            (x.loads.knee_angle - y.loads.knee_angle).abs()
         })
         .fold(0.0, f64::max)
 }
@@ -100,8 +100,8 @@ fn reference_agrees_with_rk4_and_with_scipy() {
     let exact = reference::solve(&config, &thigh, initial, 0.386, 1e-3).unwrap();
     let mut largest: f64 = 0.0;
     for (i, s) in exact.samples.iter().enumerate() {
-        assert!((scipy["t"][i] - s.t).abs() < 1e-12);
-        largest = largest.max((s.knee_angle - scipy["knee_angle_rad"][i]).abs());
+        assert!((scipy["t"][i] - s.state.t).abs() < 1e-12);
+        largest = largest.max((s.loads.knee_angle - scipy["knee_angle_rad"][i]).abs());
     }
     println!("max |knee Dormand-Prince - SciPy| = {largest:.2e} rad");
     assert!(largest < SCIPY_TOLERANCE, "{largest}");

@@ -167,18 +167,18 @@ fn csv(
         write!(
             out,
             "{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            s.t,
-            s.knee_angle,
-            s.shank_angle,
-            s.shank_angular_velocity,
-            s.damper_length,
-            s.damper_velocity,
-            s.damper_force,
-            s.knee_torque,
-            s.stop_force
+            s.state.t,
+            s.loads.knee_angle,
+            s.state.shank_angle,
+            s.state.shank_angular_velocity,
+            s.loads.damper_length,
+            s.loads.damper_velocity,
+            s.loads.damper_force,
+            s.loads.knee_torque,
+            s.loads.stop_force
         )?;
         if args.with_inputs {
-            let u = thigh.at(s.t);
+            let u = thigh.at(s.state.t);
             write!(
                 out,
                 ",{:?},{:?},{:?},{:?},{:?}",

@@ -2,35 +2,18 @@
 
 use crate::swing::{EventPoint, ShankState, Swing, SwingEvents};
 use crate::thigh::ThighMotion;
-use crate::{ModelError, SwingConfig};
+use crate::{KneeLoads, ModelError, SwingConfig};
 
-/// One output point. SI units; see [`crate::KneeLoads`] for the signs.
+/// One output point: the shank's state, the thigh angle and the loads at
+/// that instant. SI units; see [`KneeLoads`] for the signs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// Time from toe-off, s.
-    pub t: f64,
+    /// The shank's state; its time (from toe-off, s) is the sample's.
+    pub state: ShankState,
     /// Thigh angle, rad.
     pub thigh_angle: f64,
-    /// Shank angle, rad.
-    pub shank_angle: f64,
-    /// Shank angular velocity, rad/s.
-    pub shank_angular_velocity: f64,
-    /// Knee flexion, rad.
-    pub knee_angle: f64,
-    /// Knee flexion rate, rad/s.
-    pub knee_rate: f64,
-    /// Damper length, m.
-    pub damper_length: f64,
-    /// Damper lengthening rate, m/s.
-    pub damper_velocity: f64,
-    /// Damper axial force, N, tension positive.
-    pub damper_force: f64,
-    /// Damper torque on the knee, N m, flexion positive.
-    pub knee_torque: f64,
-    /// Extension-stop force, N.
-    pub stop_force: f64,
-    /// Power absorbed by the damper's dissipative part, W.
-    pub dissipated_power: f64,
+    /// The loads (knee angle and rate, damper, stop, torque, power).
+    pub loads: KneeLoads,
 }
 
 /// What the events and the metrics need of an output point, so that they
@@ -54,22 +37,22 @@ pub trait Observed {
 
 impl Observed for Sample {
     fn t(&self) -> f64 {
-        self.t
+        self.state.t
     }
     fn knee_angle(&self) -> f64 {
-        self.knee_angle
+        self.loads.knee_angle
     }
     fn shank_angle(&self) -> f64 {
-        self.shank_angle
+        self.state.shank_angle
     }
     fn shank_angular_velocity(&self) -> f64 {
-        self.shank_angular_velocity
+        self.state.shank_angular_velocity
     }
     fn stop_force(&self) -> f64 {
-        self.stop_force
+        self.loads.stop_force
     }
     fn knee_rate(&self) -> Option<f64> {
-        Some(self.knee_rate)
+        Some(self.loads.knee_rate)
     }
 }
 
@@ -131,11 +114,13 @@ pub fn simulate(
     let mut swing = Swing::new(*config, initial)?;
     let intervals = ((t_end - initial.t) / output_step * (1.0 - 1e-12)).ceil() as usize;
     let mut samples = Vec::with_capacity(intervals + 1);
-    samples.push(sample(&swing, thigh));
+    samples.push(sample(swing.state(), swing.loads(thigh)));
     for i in 1..=intervals {
         let target = (initial.t + i as f64 * output_step).min(t_end);
-        swing.step(target - swing.state().t, thigh)?;
-        samples.push(sample(&swing, thigh));
+        // The step's end loads are those of the new state (the same
+        // evaluation `Swing::loads` would repeat).
+        let end = swing.step(target - swing.state().t, thigh)?;
+        samples.push(sample(end.state, end.loads));
     }
     Ok(Trajectory {
         samples,
@@ -143,21 +128,10 @@ pub fn simulate(
     })
 }
 
-fn sample(swing: &Swing, thigh: &impl ThighMotion) -> Sample {
-    let s = swing.state();
-    let l = swing.loads(thigh);
+fn sample(state: ShankState, loads: KneeLoads) -> Sample {
     Sample {
-        t: s.t,
-        thigh_angle: l.knee_angle + s.shank_angle,
-        shank_angle: s.shank_angle,
-        shank_angular_velocity: s.shank_angular_velocity,
-        knee_angle: l.knee_angle,
-        knee_rate: l.knee_rate,
-        damper_length: l.damper_length,
-        damper_velocity: l.damper_velocity,
-        damper_force: l.damper_force,
-        knee_torque: l.knee_torque,
-        stop_force: l.stop_force,
-        dissipated_power: l.dissipated_power,
+        state,
+        thigh_angle: loads.knee_angle + state.shank_angle,
+        loads,
     }
 }

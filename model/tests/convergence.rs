@@ -31,7 +31,7 @@ fn max_knee_difference(a: &Trajectory, b: &Trajectory) -> f64 {
     a.samples
         .iter()
         .zip(&b.samples)
-        .map(|(x, y)| (x.knee_angle - y.knee_angle).abs())
+        .map(|(x, y)| (x.loads.knee_angle - y.loads.knee_angle).abs())
         .fold(0.0, f64::max)
 }
 
@@ -173,17 +173,17 @@ fn stiff_dampers_stay_stable() {
             .samples
             .iter()
             .zip(&b.samples)
-            .map(|(x, y)| (x.damper_force - y.damper_force).abs())
+            .map(|(x, y)| (x.loads.damper_force - y.loads.damper_force).abs())
             .fold(0.0, f64::max);
         let peak = b
             .samples
             .iter()
-            .map(|x| x.damper_force.abs())
+            .map(|x| x.loads.damper_force.abs())
             .fold(0.0, f64::max);
         let shank = a
             .samples
             .iter()
-            .map(|x| x.shank_angular_velocity.abs())
+            .map(|x| x.state.shank_angular_velocity.abs())
             .fold(0.0, f64::max);
         println!(
             "{damper:?}: substep {:.2e} s, knee diff {knee:.2e} deg, force diff {force:.2e} N of peak {peak:.0} N, max shank {shank:.2} rad/s",

@@ -128,11 +128,11 @@ fn hip_torque_and_shank_dynamics_satisfy_euler_lagrange() {
         for i in [500usize, 1200, 2000] {
             let state = |j: usize| {
                 let s = &traj.samples[j];
-                let u = Analytic.at(s.t);
+                let u = Analytic.at(s.state.t);
                 (
-                    [u.angle, s.shank_angle],
-                    [u.angular_velocity, s.shank_angular_velocity],
-                    s.t,
+                    [u.angle, s.state.shank_angle],
+                    [u.angular_velocity, s.state.shank_angular_velocity],
+                    s.state.t,
                 )
             };
             let (q, qd, t) = state(i);

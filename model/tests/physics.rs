@@ -122,7 +122,7 @@ fn the_damper_never_feeds_energy_in_the_physical_convention() {
         let least = t
             .samples
             .iter()
-            .map(|s| s.dissipated_power)
+            .map(|s| s.loads.dissipated_power)
             .fold(f64::INFINITY, f64::min);
         assert!(
             least >= 0.0,
@@ -142,7 +142,7 @@ fn the_damper_never_feeds_energy_in_the_physical_convention() {
         2.5e-4,
     )
     .unwrap();
-    assert!(t.samples.iter().any(|s| s.dissipated_power < 0.0));
+    assert!(t.samples.iter().any(|s| s.loads.dissipated_power < 0.0));
 }
 
 #[test]
@@ -159,7 +159,7 @@ fn the_stop_keeps_the_knee_from_hyperextending() {
     let least = |t: &swingknee_model::Trajectory| {
         t.samples
             .iter()
-            .map(|s| s.knee_angle)
+            .map(|s| s.loads.knee_angle)
             .fold(f64::INFINITY, f64::min)
     };
     let impact = with_stop

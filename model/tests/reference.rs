@@ -73,13 +73,13 @@ fn trajectories_match_the_independent_solver() {
         // The largest |ours - reference| of each column.
         let mut worst = [0.0f64; 5];
         for (i, s) in ours.samples.iter().enumerate() {
-            assert!((reference["t"][i] - s.t).abs() < 1e-12);
+            assert!((reference["t"][i] - s.state.t).abs() < 1e-12);
             let pairs = [
-                (s.knee_angle, "knee_angle_rad"),
-                (s.damper_length, "damper_length_m"),
-                (s.damper_velocity, "damper_velocity_m_s"),
-                (s.damper_force, "damper_tension_N"),
-                (s.stop_force, "stop_force_N"),
+                (s.loads.knee_angle, "knee_angle_rad"),
+                (s.loads.damper_length, "damper_length_m"),
+                (s.loads.damper_velocity, "damper_velocity_m_s"),
+                (s.loads.damper_force, "damper_tension_N"),
+                (s.loads.stop_force, "stop_force_N"),
             ];
             for (w, (ours, column)) in worst.iter_mut().zip(pairs) {
                 *w = w.max((ours - reference[column][i]).abs());

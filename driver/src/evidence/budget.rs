@@ -94,8 +94,8 @@ fn knee_change(a: &Trajectory, b: &Trajectory) -> f64 {
         .filter_map(|s| {
             b.samples
                 .iter()
-                .find(|o| (o.t - s.t).abs() < 1e-12)
-                .map(|o| (o.knee_angle - s.knee_angle).abs())
+                .find(|o| (o.state.t - s.state.t).abs() < 1e-12)
+                .map(|o| (o.loads.knee_angle - s.loads.knee_angle).abs())
         })
         .fold(0.0, f64::max)
         .to_degrees()

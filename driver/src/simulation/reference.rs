@@ -163,20 +163,14 @@ fn advance(
 
 fn sample(config: &SwingConfig, thigh: &impl ThighMotion, t: f64, y: &[f64; 2]) -> Sample {
     let u = thigh.at(t);
-    let l = knee_loads(config, &u, y[0], y[1]);
     Sample {
-        t,
+        state: ShankState {
+            t,
+            shank_angle: y[0],
+            shank_angular_velocity: y[1],
+        },
         thigh_angle: u.angle,
-        shank_angle: y[0],
-        shank_angular_velocity: y[1],
-        knee_angle: l.knee_angle,
-        knee_rate: l.knee_rate,
-        damper_length: l.damper_length,
-        damper_velocity: l.damper_velocity,
-        damper_force: l.damper_force,
-        knee_torque: l.knee_torque,
-        stop_force: l.stop_force,
-        dissipated_power: l.dissipated_power,
+        loads: knee_loads(config, &u, y[0], y[1]),
     }
 }
 

@@ -51,14 +51,14 @@ impl SwingSample {
 impl From<&Sample> for SwingSample {
     fn from(s: &Sample) -> Self {
         Self {
-            t: s.t,
-            knee_angle: s.knee_angle,
-            shank_angle: s.shank_angle,
-            shank_angular_velocity: s.shank_angular_velocity,
-            damper_length: s.damper_length,
-            damper_velocity: s.damper_velocity,
-            damper_force: s.damper_force,
-            stop_force: s.stop_force,
+            t: s.state.t,
+            knee_angle: s.loads.knee_angle,
+            shank_angle: s.state.shank_angle,
+            shank_angular_velocity: s.state.shank_angular_velocity,
+            damper_length: s.loads.damper_length,
+            damper_velocity: s.loads.damper_velocity,
+            damper_force: s.loads.damper_force,
+            stop_force: s.loads.stop_force,
         }
     }
 }

@@ -54,7 +54,7 @@ fn winter_source_matches_the_model_bit_for_bit() {
     // t + h against the model's t0 + i h), hence not bit-identical.
     for (i, k) in knee.iter().enumerate() {
         assert!(
-            (k - model.samples[i + 1].knee_angle).abs() < 1e-12,
+            (k - model.samples[i + 1].loads.knee_angle).abs() < 1e-12,
             "step {i}"
         );
     }
@@ -315,7 +315,7 @@ fn inputs_fed_difference(h: f64, with_derivatives: bool) -> f64 {
             "thigh_angle",
             swingknee_model::ThighMotion::at(&thigh, t + h).angle,
         );
-        worst = worst.max((real(&fmu, "knee_angle") - model.samples[i + 1].knee_angle).abs());
+        worst = worst.max((real(&fmu, "knee_angle") - model.samples[i + 1].loads.knee_angle).abs());
     }
     worst
 }
@@ -424,7 +424,8 @@ fn communication_step_size_does_not_change_the_answer() {
             assert_eq!(fmu.step(i as f64 * h, h), OK);
             if (i + 1) % per_5_ms == 0 {
                 let k = (i + 1) / per_5_ms * 5;
-                worst = worst.max((real(&fmu, "knee_angle") - model.samples[k].knee_angle).abs());
+                worst =
+                    worst.max((real(&fmu, "knee_angle") - model.samples[k].loads.knee_angle).abs());
             }
         }
         println!(
