@@ -34,6 +34,7 @@ const VARIABLES: &[VariableSpec] = &[
         "start value",
     ),
     real("y", 2, Output, Continuous, None, None, None, "the value"),
+    real("decay", 3, Output, Continuous, None, None, None, "the decay rate k y"),
     selector("mode", 0, 1, 2, "1 or 2"),
     VariableSpec {
         name: "flag",
@@ -51,7 +52,7 @@ static DECAY: ModelSpec = model(
     "Exponential decay",
     &[],
     VARIABLES,
-    &[("y", &[])],
+    &[("y", &[]), ("decay", &[])],
     Abilities {
         can_interpolate_inputs: false,
         max_output_derivative_order: 0,
@@ -89,8 +90,17 @@ impl Model for Decay {
         self.y = values.reals[1];
         Ok(())
     }
-    fn output(&self, _: &(), _: &Values, _: &Experiment, _: &VariableSpec) -> Result<f64, String> {
-        Ok(self.y)
+    fn output(
+        &self,
+        _: &(),
+        values: &Values,
+        _: &Experiment,
+        spec: &VariableSpec,
+    ) -> Result<f64, String> {
+        Ok(match spec.value_reference {
+            2 => self.y,
+            _ => values.reals[0] * self.y,
+        })
     }
     fn step(
         &mut self,
@@ -138,7 +148,7 @@ fn refused<T: std::fmt::Debug>(outcome: Outcome<T>, words: &str) {
 #[test]
 fn the_start_values_are_the_tables() {
     let i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
-    assert_eq!(i.data().values.reals, [2.0, 1.5, 0.0]);
+    assert_eq!(i.data().values.reals, [2.0, 1.5, 0.0, 0.0]);
     assert_eq!(i.data().values.integers, [1]);
     assert_eq!(i.data().values.booleans, [false]);
     assert_eq!(i.data().experiment.state, State::Instantiated);
@@ -259,4 +269,20 @@ fn output_derivatives_and_input_derivatives_are_refused_when_the_model_has_none(
         "maxOutputDerivativeOrder is 0",
     );
     refused(i.set_input_derivatives(&[(2, 1, 0.0)]), "not a Real input");
+}
+
+#[test]
+fn an_output_that_overflows_is_refused_naming_the_parameters() {
+    let mut i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    i.set_reals(&[0, 1], &[1e300, 1e300]).unwrap();
+    i.experiment().state = State::InitializationMode;
+    i.exit_initialization().unwrap();
+    assert_eq!(y(&i), 1e300);
+    let mut out = [0.0; 2];
+    // (Decay has no inputs, so its parameters are the likely cause.)
+    refused(
+        i.get_reals(&[2, 3], &mut out),
+        "output decay = inf is not finite at t = 0 (parameters out of range?)",
+    );
+    assert_eq!(out, [0.0; 2], "nothing written on a refusal");
 }
