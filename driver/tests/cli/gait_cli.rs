@@ -1,7 +1,7 @@
 //! `swingknee gait FILE` and `--data TRIAL` on Winter's raw markers, and the
 //! one-line refusals of unusable trials.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

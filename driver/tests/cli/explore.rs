@@ -2,7 +2,7 @@
 //! bad requests, and the server surviving them. The server runs as a
 //! subprocess on a free port (`--port 0`, URL parsed from its first line).
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;

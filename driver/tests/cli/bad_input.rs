@@ -1,7 +1,7 @@
 //! Bad files and bad flags: one line naming the problem and the fix, a
 //! non-zero exit, and nothing left in the output folder.
 
-mod common;
+use crate::common;
 
 use std::io::Write;
 use std::path::Path;

@@ -1,5 +1,4 @@
 //! Shared by the driver's integration tests.
-#![allow(dead_code)]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};

@@ -5,7 +5,7 @@
 //! the peak flexion against the largest sampled knee angle (the reported one
 //! is tracked on every RK4 substep, so it may only be a little larger).
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use swingknee_model::GaitTable;

@@ -1,7 +1,7 @@
 //! The command line on the packaged FMU: fits reach documented objectives,
 //! reproducibly; robustness on a coarse grid.
 
-mod common;
+use crate::common;
 
 use common::{scratch, swingknee};
 use serde_json::Value;

@@ -1,7 +1,7 @@
 //! The FMU path adds no error: a fit through the FMU and the same fit (same
 //! seed) evaluating the model in-process agree to the integrator's tolerance.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 

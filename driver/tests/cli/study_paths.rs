@@ -2,7 +2,7 @@
 //! every file it writes (the results in --out, the report and its figures in
 //! `study/` beside it), or is refused in one line before anything is written.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};

@@ -10,7 +10,7 @@
 //! 0.82 rad/s off Winter's (he had data beyond the table's first frame), and
 //! the fit, which depends most on that initial state, moves much more.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 

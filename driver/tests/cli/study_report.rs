@@ -3,7 +3,7 @@
 //! `fit.json`, and the widened fits end with no parameter on a bound that is
 //! not a physical limit.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use swingknee_driver::fitting::record::{BoundsSet, FitFile, Role};

@@ -9,7 +9,7 @@
 //! against it and, bit for bit, nothing of the swing itself, which depends
 //! only on the thigh, the hip and the toe-off state.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 
