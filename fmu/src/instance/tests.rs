@@ -34,7 +34,16 @@ const VARIABLES: &[VariableSpec] = &[
         "start value",
     ),
     real("y", 2, Output, Continuous, None, None, None, "the value"),
-    real("decay", 3, Output, Continuous, None, None, None, "the decay rate k y"),
+    real(
+        "decay",
+        3,
+        Output,
+        Continuous,
+        None,
+        None,
+        None,
+        "the decay rate k y",
+    ),
     selector("mode", 0, 1, 2, "1 or 2"),
     VariableSpec {
         name: "flag",

@@ -1,7 +1,5 @@
 //! Conservation laws and analytic solutions the dynamics must satisfy.
 
-mod common;
-
 use std::f64::consts::PI;
 
 use swingknee_model::{

@@ -1,5 +1,4 @@
 //! Helpers shared by the integration tests: reading the reference CSVs.
-#![allow(dead_code)]
 
 use std::collections::HashMap;
 

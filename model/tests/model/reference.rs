@@ -2,7 +2,7 @@
 //! sympy-derived equation of motion integrated by solve_ivp at rtol 1e-12
 //! (scripts/reference/, data in tests/data/).
 
-mod common;
+use crate::common;
 
 use common::table;
 use swingknee_model::{

@@ -1,0 +1,13 @@
+//! The model against independent expectations (analytic solutions,
+//! conservation laws, a reference solver's data, the paper's figures): one
+//! test binary, a module per concern. Run one module with a filter, e.g.
+//! `cargo test -p swingknee-model --test model reference`.
+
+mod common;
+
+mod convergence;
+mod energy;
+mod loads;
+mod physics;
+mod reference;
+mod validation;
