@@ -10,9 +10,10 @@
 //! * `exports`: the C functions, each behind one guard (null check, state
 //!   mask, `catch_unwind`, status mapping, logging with the function's
 //!   name), over a [`slave::Slave`];
-//! * [`instance`]: the FMI layer every model shares (lifecycle, the typed
-//!   value store and its checks, FMU states), generic over a
-//!   [`model::Model`];
+//! * [`instance`]: the FMI layer every model shares, generic over a
+//!   [`model::Model`], over [`lifecycle`] (the state machine's state and the
+//!   experiment's times) and [`values`] (the typed value store and the
+//!   checks of a set); FMU states;
 //! * [`swingknee`], [`gaitsource`]: each model's variable table (the single
 //!   source of truth for its value references, get/set and
 //!   modelDescription.xml, written by `scripts/package` from the same table)
@@ -31,6 +32,7 @@ pub mod exports;
 pub mod ffi;
 pub mod gaitsource;
 pub mod instance;
+pub mod lifecycle;
 mod logger;
 pub mod model;
 pub mod registry;
@@ -41,3 +43,4 @@ mod sources;
 mod state;
 pub mod swingknee;
 pub mod table;
+pub mod values;

@@ -12,8 +12,9 @@
 use swingknee_model::GaitTable;
 use swingknee_xml::{ModelSpec, VariableSpec};
 
-use crate::instance::{Experiment, Values};
+use crate::lifecycle::Experiment;
 use crate::snapshot::{Reader, Writer};
+use crate::values::Values;
 
 /// Something a successful step has to say.
 #[derive(Debug, Clone, PartialEq)]

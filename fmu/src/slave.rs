@@ -4,7 +4,7 @@
 
 use std::any::Any;
 
-use crate::instance::Experiment;
+use crate::lifecycle::Experiment;
 use crate::model::StepNote;
 
 /// A failed call: the status to return and the message to log. Messages

@@ -3,7 +3,7 @@
 //! Co-Simulation capabilities of this FMU layer. The rows of a table are
 //! written with `swingknee_xml::rows` and its units come from
 //! `swingknee_xml::units`; the start values and the checks of a set are the
-//! FMI layer's ([`crate::instance::Values`]).
+//! FMI layer's ([`crate::values::Values`]).
 //!
 //! A table's value references are contiguous from 0 per base type, so an
 //! instance keeps its values in columns indexed by value reference (tested

@@ -15,10 +15,11 @@ use std::sync::OnceLock;
 use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion, ThighRates};
 use swingknee_xml::{ModelSpec, VariableSpec};
 
-use crate::instance::{Experiment, Values};
+use crate::lifecycle::Experiment;
 use crate::model::{Model, StepNote};
 use crate::snapshot::{Reader, Writer};
 use crate::sources::{Builtin, Sources};
+use crate::values::Values;
 use variables::{vr, MODEL};
 
 /// The GUID of GaitSource's interface (a hash of its variable table).

@@ -7,19 +7,15 @@
 //! nothing. `exports` reaches an instance through the object-safe
 //! [`Slave`] trait, so one binary serves every model of the registry.
 
-mod experiment;
-mod values;
-
-pub use experiment::Experiment;
-pub use values::{check_integer, check_settable, Scalar, Touched, Values};
-
 use swingknee_model::GaitTable;
 use swingknee_xml::{BaseType, Causality, VariableSpec};
 
+use crate::lifecycle::Experiment;
 use crate::model::{Model, StepNote};
 use crate::slave::{error, Failure, Outcome, Saved, Slave};
 use crate::snapshot::{Reader, Writer};
 use crate::state::State;
+use crate::values::{Scalar, Values};
 
 /// Everything fmi2GetFMUstate saves and fmi2Reset rebuilds.
 #[derive(Debug, Clone, PartialEq)]

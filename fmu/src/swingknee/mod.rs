@@ -15,11 +15,12 @@ use swingknee_model::{
 };
 use swingknee_xml::{ModelSpec, VariableSpec};
 
-use crate::instance::{Experiment, Values};
+use crate::lifecycle::Experiment;
 use crate::model::{Model, StepNote};
 use crate::slot;
 use crate::snapshot::{Reader, Writer};
 use crate::sources::{BuiltinMotion, Sources};
+use crate::values::Values;
 use settings::{DerivativeMode, Settings, ThighSource};
 use variables::MODEL;
 

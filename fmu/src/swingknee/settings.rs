@@ -1,9 +1,9 @@
 //! From the variables' values to the model's configuration, with the physical
 //! range checks: the one place that knows what each parameter means.
 
-use crate::instance::Values;
 use crate::slot;
 use crate::sources::Builtin;
+use crate::values::Values;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
     Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
@@ -180,7 +180,7 @@ mod tests {
             "m2 = -1 is invalid: must be finite and > 0"
         );
         let damper = MODEL.by_name("damper").unwrap();
-        assert!(crate::instance::check_integer(damper, 3)
+        assert!(crate::values::check_integer(damper, 3)
             .unwrap_err()
             .contains("damper = 3 is invalid"));
     }

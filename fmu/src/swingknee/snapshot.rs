@@ -7,8 +7,9 @@ use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents};
 
 use super::settings::Settings;
 use super::{LoadsCache, SwingKnee};
-use crate::instance::{Experiment, Values};
+use crate::lifecycle::Experiment;
 use crate::snapshot::{Reader, Writer};
+use crate::values::Values;
 
 /// Appends SwingKnee's part.
 pub fn write(w: &mut Writer, data: &SwingKnee) {

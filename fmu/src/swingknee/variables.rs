@@ -152,7 +152,7 @@ swingknee_xml::lookups!();
 
 /// Real start values, indexed by value reference.
 pub fn real_starts() -> Vec<f64> {
-    crate::instance::Values::start(&MODEL).reals
+    crate::values::Values::start(&MODEL).reals
 }
 
 #[cfg(test)]
