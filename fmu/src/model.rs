@@ -9,8 +9,8 @@
 //! the function that failed. No FFI types here, so that a second interface
 //! (FMI 2.0 Model Exchange, FMI 3.0) serves the same models.
 
+use fmi_description::{ModelSpec, VariableSpec};
 use swingknee_model::GaitTable;
-use swingknee_xml::{ModelSpec, VariableSpec};
 
 use crate::lifecycle::Experiment;
 use crate::snapshot::{Reader, Writer};

@@ -8,8 +8,8 @@
 //! documentation (`documentation.html`, [`Model::DOCUMENTATION`]) if it
 //! needs more than the generated one.
 
+use fmi_description::ModelSpec;
 use swingknee_model::GaitTable;
-use swingknee_xml::ModelSpec;
 
 use crate::gaitsource::GaitSource;
 use crate::instance::Instance;
@@ -60,7 +60,7 @@ pub fn by_identifier(identifier: &str) -> Option<&'static Entry> {
 mod tests {
     use super::*;
     use crate::{gaitsource::variables as gait, swingknee::variables as knee};
-    use swingknee_xml::{BaseType, VariableSpec};
+    use fmi_description::{BaseType, VariableSpec};
 
     type RealLookup = fn(u32) -> Option<&'static VariableSpec>;
 
@@ -73,7 +73,7 @@ mod tests {
         for (spec, real_variable, n_real) in tables {
             spec.validate().unwrap();
             for base in [BaseType::Real, BaseType::Integer, BaseType::Boolean] {
-                let n = swingknee_xml::lookup::count(spec.variables, base) as u32;
+                let n = fmi_description::lookup::count(spec.variables, base) as u32;
                 for vr in 0..n {
                     assert!(spec.variable(base, vr).is_some(), "{base:?} {vr} missing");
                 }

@@ -1,15 +1,15 @@
 //! What every model description of this project shares: the log
 //! categories, the default experiment, the author and version, and the
 //! Co-Simulation capabilities of this FMU layer. The rows of a table are
-//! written with `swingknee_xml::rows` and its units come from
-//! `swingknee_xml::units`; the start values and the checks of a set are the
+//! written with `fmi_description::rows` and its units come from
+//! `fmi_description::units`; the start values and the checks of a set are the
 //! FMI layer's ([`crate::values::Values`]).
 //!
 //! A table's value references are contiguous from 0 per base type, so an
 //! instance keeps its values in columns indexed by value reference (tested
 //! for every model in `registry`).
 
-use swingknee_xml::{
+use fmi_description::{
     CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec, VariableSpec,
 };
 

@@ -7,7 +7,7 @@
 //! ranges. What a value means, and its physical range, is the model's
 //! business ([`crate::model::Model::parameters_changed`]).
 
-use swingknee_xml::{BaseType, Causality, ModelSpec, Variability, VariableKind, VariableSpec};
+use fmi_description::{BaseType, Causality, ModelSpec, Variability, VariableKind, VariableSpec};
 
 use crate::snapshot::{Reader, Writer};
 use crate::state::State;

@@ -1,6 +1,7 @@
-//! `modelDescription.xml` of the SwingKnee FMI 2.0 Co-Simulation FMU.
+//! An FMI 2.0 `modelDescription.xml` from one `const` variable table, for any
+//! model (this project's FMUs use it for SwingKnee and GaitSource).
 //!
-//! This crate owns everything about the FMU's XML interface:
+//! This crate owns everything about an FMU's XML interface:
 //! - [`rows`] and [`units`]: builders of a table's rows and its SI units (rad with
 //!   deg display units).
 //! - [`lookup`]: compile-time lookups over a table (value references by name, counts,

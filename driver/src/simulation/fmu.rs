@@ -1,6 +1,6 @@
 //! The SwingKnee FMU as the driver uses it: loaded once with the `fmi` crate,
 //! its interface checked against what the driver needs (read with
-//! `swingknee-xml`, which also sees units), and instances that run whole
+//! `fmi-description`, which also sees units), and instances that run whole
 //! swings, reused between candidates by restoring a saved FMU state.
 
 use std::cell::RefCell;
@@ -10,8 +10,8 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiImport;
+use fmi_description::schema::FmiModelDescription;
 use swingknee_model::{ThighMotion, Trajectory};
-use swingknee_xml::schema::FmiModelDescription;
 
 use crate::simulation::case::{InstanceKey, SwingCase, ThighChoice};
 use crate::simulation::sample::{SwingSample, SwingTrajectory};
@@ -81,7 +81,7 @@ impl FmuFile {
             fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
         let xml_path = import.archive_path().join("modelDescription.xml");
         let text = std::fs::read_to_string(&xml_path).map_err(|e| invalid(e.to_string()))?;
-        let description = swingknee_xml::from_xml(&text).map_err(|e| invalid(e.to_string()))?;
+        let description = fmi_description::from_xml(&text).map_err(|e| invalid(e.to_string()))?;
         let vrs = check_interface(&description).map_err(|reason| DriverError::Interface {
             path: path.into(),
             reason,

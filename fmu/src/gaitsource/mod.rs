@@ -12,8 +12,8 @@ pub mod variables;
 
 use std::sync::OnceLock;
 
+use fmi_description::{ModelSpec, VariableSpec};
 use swingknee_model::{GaitTable, Scaled, ThighInputs, ThighMotion, ThighRates};
-use swingknee_xml::{ModelSpec, VariableSpec};
 
 use crate::lifecycle::Experiment;
 use crate::model::{Model, StepNote};
@@ -25,7 +25,7 @@ use variables::{vr, MODEL};
 /// The GUID of GaitSource's interface (a hash of its variable table).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| swingknee_xml::guid(&MODEL))
+    GUID.get_or_init(|| fmi_description::guid(&MODEL))
 }
 
 const AMPLITUDE: usize = vr("amplitude_scale") as usize;
@@ -170,7 +170,7 @@ mod tests {
     use crate::instance::Instance;
     use crate::slave::{Failure, Slave};
     use crate::state::State;
-    use swingknee_xml::Causality;
+    use fmi_description::Causality;
     use variables::VARIABLES;
 
     fn instance() -> Instance<GaitSource> {

@@ -5,11 +5,11 @@
 //! The outputs carry SwingKnee's input names, units and sign conventions, so
 //! that a system connects them one to one.
 
-use swingknee_xml::{Causality, ModelSpec, UnitSpec, Variability, VariableSpec};
+use fmi_description::{Causality, ModelSpec, UnitSpec, Variability, VariableSpec};
 
 use crate::table;
-use swingknee_xml::rows::{real, selector};
-use swingknee_xml::units;
+use fmi_description::rows::{real, selector};
+use fmi_description::units;
 
 use Causality::{Output, Parameter};
 use Variability::{Continuous, Fixed};
@@ -125,7 +125,7 @@ pub static MODEL: ModelSpec = table::model(
     },
 );
 
-swingknee_xml::lookups!();
+fmi_description::lookups!();
 
 #[cfg(test)]
 mod tests {
@@ -133,7 +133,7 @@ mod tests {
 
     fn unit(v: &VariableSpec) -> Option<&'static str> {
         match v.kind {
-            swingknee_xml::VariableKind::Real { unit, .. } => unit,
+            fmi_description::VariableKind::Real { unit, .. } => unit,
             _ => None,
         }
     }

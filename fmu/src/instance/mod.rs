@@ -7,8 +7,8 @@
 //! nothing. `exports` reaches an instance through the object-safe
 //! [`Slave`] trait, so one binary serves every model of the registry.
 
+use fmi_description::{BaseType, Causality, VariableSpec};
 use swingknee_model::GaitTable;
-use swingknee_xml::{BaseType, Causality, VariableSpec};
 
 use crate::lifecycle::Experiment;
 use crate::model::{Model, StepNote};

@@ -6,8 +6,8 @@
 use super::*;
 use crate::state::State;
 use crate::table::{model, Abilities};
-use swingknee_xml::rows::{real, selector};
-use swingknee_xml::{ModelSpec, Variability, VariableKind};
+use fmi_description::rows::{real, selector};
+use fmi_description::{ModelSpec, Variability, VariableKind};
 
 use Causality::{Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};

@@ -7,13 +7,13 @@ pub mod settings;
 mod snapshot;
 pub mod variables;
 
+use fmi_description::{ModelSpec, VariableSpec};
 use std::cell::Cell;
 use std::sync::OnceLock;
 use swingknee_model::loads::{limb_loads, LimbLoads};
 use swingknee_model::{
     AngleHistory, ExtrapolatedInputs, GaitTable, ShankState, Swing, ThighInputs, ThighMotion,
 };
-use swingknee_xml::{ModelSpec, VariableSpec};
 
 use crate::lifecycle::Experiment;
 use crate::model::{Model, StepNote};
@@ -29,7 +29,7 @@ pub use swingknee_model::MAX_SUBSTEPS_PER_STEP;
 /// The GUID of SwingKnee's interface (a hash of its variable table).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| swingknee_xml::guid(&MODEL))
+    GUID.get_or_init(|| fmi_description::guid(&MODEL))
 }
 
 const KNEE_ANGLE: usize = slot!("knee_angle");

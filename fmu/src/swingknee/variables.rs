@@ -8,14 +8,14 @@
 //! values in one array indexed by value reference (likewise Integers and
 //! Booleans); `tests` check this.
 
-use swingknee_xml::{Causality, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec};
+use fmi_description::{Causality, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec};
 
 use crate::table;
+use fmi_description::rows::{real, selector};
+use fmi_description::units;
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP};
-use swingknee_xml::rows::{real, selector};
-use swingknee_xml::units;
 
 use Causality::{Input, Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};
@@ -148,7 +148,7 @@ macro_rules! slot {
     };
 }
 
-swingknee_xml::lookups!();
+fmi_description::lookups!();
 
 /// Real start values, indexed by value reference.
 pub fn real_starts() -> Vec<f64> {

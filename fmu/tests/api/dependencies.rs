@@ -12,11 +12,11 @@
 use crate::common;
 
 use common::*;
+use fmi_description::Causality;
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
 use swingknee_fmu::swingknee::variables::MODEL;
 use swingknee_model::{GaitTable, ThighMotion};
-use swingknee_xml::Causality;
 
 const H: f64 = 1e-3;
 /// Steps of a swing: Winter's toe-off to past heel contact (0.3861 s), so

@@ -10,7 +10,7 @@
 
 use std::fmt::Write as _;
 
-use swingknee_xml::{ModelSpec, VariableKind, VariableSpec};
+use fmi_description::{ModelSpec, VariableKind, VariableSpec};
 
 use crate::PackageError;
 
@@ -90,8 +90,8 @@ fn fill(name: &str, spec: &ModelSpec, template_is_header: bool) -> Result<String
         "model_identifier" => escape(spec.model_identifier),
         "description" => escape(spec.description),
         "version" => escape(spec.version),
-        "guid" => escape(&swingknee_xml::guid(spec)),
-        "fmi_version" => escape(swingknee_xml::FMI_VERSION),
+        "guid" => escape(&fmi_description::guid(spec)),
+        "fmi_version" => escape(fmi_description::FMI_VERSION),
         "default_experiment" => default_experiment(spec),
         "variables" => variables_table(spec),
         "capabilities" => capabilities(spec),
@@ -130,7 +130,7 @@ pub fn escape(text: &str) -> String {
 
 /// A Real as it is written in modelDescription.xml (shortest round trip).
 fn real(value: f64) -> String {
-    swingknee_xml::xsd::format_double(value)
+    fmi_description::xsd::format_double(value)
 }
 
 /// The DefaultExperiment as a sentence.
@@ -356,7 +356,7 @@ mod tests {
             );
             assert!(html.contains(&title), "{}", spec.model_name);
             assert!(
-                html.contains(&swingknee_xml::guid(spec)),
+                html.contains(&fmi_description::guid(spec)),
                 "{}",
                 spec.model_name
             );

@@ -5,7 +5,7 @@
 //!
 //! | Entry | From |
 //! |---|---|
-//! | `modelDescription.xml` | generated from the model's variable table (`swingknee_fmu::swingknee::variables::MODEL` or `swingknee_fmu::gaitsource::variables::MODEL`) by `swingknee-xml` |
+//! | `modelDescription.xml` | generated from the model's variable table (`swingknee_fmu::swingknee::variables::MODEL` or `swingknee_fmu::gaitsource::variables::MODEL`) by `fmi-description` |
 //! | `binaries/linux64/<modelIdentifier>.so` | the FMU crate's cdylib, copied unchanged |
 //! | `resources/winter_swing.csv` | the Winter data the model crate embeds (`model/data/`) |
 //! | `resources/PROVENANCE.md` | `model/data/PROVENANCE.md` |
@@ -27,7 +27,7 @@ use std::fs;
 use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
-use swingknee_xml::{ModelSpec, SpecError, XmlError};
+use fmi_description::{ModelSpec, SpecError, XmlError};
 use thiserror::Error;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
@@ -122,8 +122,8 @@ pub fn library_entry(spec: &ModelSpec) -> String {
 
 /// The text of `modelDescription.xml` for `spec` (validated first).
 pub fn model_description_xml(spec: &ModelSpec) -> Result<String, PackageError> {
-    let desc = swingknee_xml::model_description(spec)?;
-    Ok(swingknee_xml::to_xml(&desc)?)
+    let desc = fmi_description::model_description(spec)?;
+    Ok(fmi_description::to_xml(&desc)?)
 }
 
 /// All entries of the FMU, in archive order, with `library` as the shared library's
@@ -275,8 +275,8 @@ mod tests {
     fn the_model_description_parses_back_with_the_tables_guid() {
         let mut zip = archive();
         let text = String::from_utf8(read(&mut zip, MODEL_DESCRIPTION_ENTRY)).unwrap();
-        let desc = swingknee_xml::from_xml(&text).unwrap();
-        assert_eq!(desc.guid, swingknee_xml::guid(&MODEL));
+        let desc = fmi_description::from_xml(&text).unwrap();
+        assert_eq!(desc.guid, fmi_description::guid(&MODEL));
         assert_eq!(desc.model_name, MODEL.model_name);
         let cs = desc.co_simulation.expect("a Co-Simulation FMU");
         assert_eq!(cs.model_identifier, "SwingKnee");
@@ -294,7 +294,7 @@ mod tests {
                 v.name
             );
         }
-        assert!(html.contains(&swingknee_xml::guid(&MODEL)));
+        assert!(html.contains(&fmi_description::guid(&MODEL)));
         assert!(!html.contains("{{"), "an unfilled placeholder");
     }
 

@@ -15,8 +15,8 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::Parser;
+use fmi_description::ModelSpec;
 use swingknee_fmu::registry::{self, MODELS};
-use swingknee_xml::ModelSpec;
 
 /// Packs an FMI 2.0 Co-Simulation FMU of the SwingKnee project: modelDescription.xml
 /// and documentation/index.html generated from the model's variable table, the shared

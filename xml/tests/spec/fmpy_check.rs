@@ -5,7 +5,7 @@
 
 use std::process::Command;
 
-use swingknee_xml::{model_description, to_xml};
+use fmi_description::{model_description, to_xml};
 
 use crate::support::SPEC;
 
@@ -26,7 +26,7 @@ fn python() -> std::path::PathBuf {
 #[test]
 fn fmpy_accepts_the_generated_xml() {
     let xml = to_xml(&model_description(&SPEC).expect("valid")).expect("serialises");
-    let path = std::env::temp_dir().join("swingknee-xml-fmpy-check-modelDescription.xml");
+    let path = std::env::temp_dir().join("fmi-description-fmpy-check-modelDescription.xml");
     std::fs::write(&path, xml).expect("writes the XML");
     let script = "import sys\n\
         from fmpy.model_description import read_model_description\n\

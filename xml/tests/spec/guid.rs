@@ -1,6 +1,6 @@
 //! The GUID: pinned for the test table, sensitive to the interface, blind to prose.
 
-use swingknee_xml::{guid, Causality, ModelSpec, VariableKind};
+use fmi_description::{guid, Causality, ModelSpec, VariableKind};
 
 use crate::support::{with_dependencies, with_types, with_units, with_variable, DAMPER_MODE, SPEC};
 
@@ -56,7 +56,7 @@ fn interface_changes_change_the_guid() {
     changes(
         "a variability",
         &with_variable("damping", |v| {
-            v.variability = swingknee_xml::Variability::Fixed
+            v.variability = fmi_description::Variability::Fixed
         }),
     );
     changes(
@@ -93,8 +93,8 @@ fn interface_changes_change_the_guid() {
     );
     changes(
         "an enumeration item value",
-        &with_types(vec![swingknee_xml::EnumerationTypeSpec {
-            items: &[swingknee_xml::EnumItemSpec {
+        &with_types(vec![fmi_description::EnumerationTypeSpec {
+            items: &[fmi_description::EnumItemSpec {
                 name: "passive",
                 value: 7,
                 description: "Valve open",
@@ -150,19 +150,19 @@ fn prose_changes_keep_the_guid() {
     );
     keeps(
         "an item description",
-        &with_types(vec![swingknee_xml::EnumerationTypeSpec {
+        &with_types(vec![fmi_description::EnumerationTypeSpec {
             items: &[
-                swingknee_xml::EnumItemSpec {
+                fmi_description::EnumItemSpec {
                     name: "passive",
                     value: 1,
                     description: "Open valve",
                 },
-                swingknee_xml::EnumItemSpec {
+                fmi_description::EnumItemSpec {
                     name: "active",
                     value: 2,
                     description: "",
                 },
-                swingknee_xml::EnumItemSpec {
+                fmi_description::EnumItemSpec {
                     name: "locked",
                     value: 3,
                     description: "",
@@ -181,7 +181,7 @@ fn prose_changes_keep_the_guid() {
     keeps(
         "the default experiment",
         &ModelSpec {
-            default_experiment: swingknee_xml::DefaultExperimentSpec {
+            default_experiment: fmi_description::DefaultExperimentSpec {
                 stop_time: Some(5.0),
                 ..SPEC.default_experiment
             },
@@ -195,7 +195,7 @@ fn semantically_equal_tables_have_the_same_guid() {
     keeps(
         "an implicit initial written out",
         &with_variable("damping", |v| {
-            v.initial = Some(swingknee_xml::Initial::Exact)
+            v.initial = Some(fmi_description::Initial::Exact)
         }),
     );
     keeps(

@@ -1,4 +1,4 @@
-//! Integration tests of swingknee-xml, in one test binary so that the test table in
+//! Integration tests of fmi-description, in one test binary so that the test table in
 //! `support` is shared without duplication.
 
 mod fmpy_check;

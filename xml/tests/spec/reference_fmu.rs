@@ -2,8 +2,8 @@
 //! BouncingBall (tests/data/BouncingBall-FMI2.xml, BSD-2-Clause, provenance and licence
 //! in the file).
 
-use swingknee_xml::schema::DependenciesKind;
-use swingknee_xml::{
+use fmi_description::schema::DependenciesKind;
+use fmi_description::{
     from_xml, to_xml, Causality, FmiModelDescription, Initial, Variability, XmlError,
 };
 
@@ -83,7 +83,7 @@ fn variables() {
 #[test]
 fn model_structure() {
     let ms = parsed().model_structure;
-    let indices = |list: Option<swingknee_xml::schema::UnknownList>| -> Vec<u32> {
+    let indices = |list: Option<fmi_description::schema::UnknownList>| -> Vec<u32> {
         list.expect("list")
             .unknowns
             .iter()

@@ -1,7 +1,7 @@
 //! Table → model description → XML → model description, and the facts of the result.
 
-use swingknee_xml::schema::{Unknown, VariableNamingConvention};
-use swingknee_xml::{
+use fmi_description::schema::{Unknown, VariableNamingConvention};
+use fmi_description::{
     from_xml, guid, model_description, to_xml, Causality, FmiModelDescription, Initial, SpecError,
     Variability,
 };

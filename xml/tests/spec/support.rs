@@ -4,7 +4,7 @@
 //! `static`, which proves that the table types are const-constructible the way the FMU
 //! crate needs.
 
-use swingknee_xml::{
+use fmi_description::{
     BaseUnitExponents, Causality, CoSimulationCapabilities, DefaultExperimentSpec, DisplayUnitSpec,
     EnumItemSpec, EnumerationTypeSpec, Initial, ModelSpec, UnitSpec, Variability, VariableKind,
     VariableSpec,
@@ -274,10 +274,10 @@ pub static DAMPER_MODE: EnumerationTypeSpec = EnumerationTypeSpec {
 pub static SPEC: ModelSpec = ModelSpec {
     model_name: "SwingKneeTest",
     model_identifier: "SwingKneeTest",
-    description: "Test table of swingknee-xml",
+    description: "Test table of fmi-description",
     author: "SwingKnee developers",
     version: "0.1.0",
-    generation_tool: "swingknee-xml tests",
+    generation_tool: "fmi-description tests",
     units: &UNITS,
     enumeration_types: std::slice::from_ref(&DAMPER_MODE),
     log_categories: &[

@@ -1,6 +1,6 @@
 //! The lookups and helpers the FMU uses on its table.
 
-use swingknee_xml::{BaseType, Causality, Initial, Variability, VariableKind};
+use fmi_description::{BaseType, Causality, Initial, Variability, VariableKind};
 
 use crate::support::{index, SPEC};
 

@@ -1,7 +1,7 @@
 //! `ModelSpec::validate` accepts the test table and rejects each kind of bad table with
 //! the matching error.
 
-use swingknee_xml::{
+use fmi_description::{
     BaseType, BaseUnitExponents, Causality, DefaultExperimentSpec, DisplayUnitSpec, EnumItemSpec,
     EnumerationTypeSpec, Initial, ModelSpec, SpecError, UnitSpec, Variability, VariableKind,
     VariableSpec,
