@@ -41,7 +41,9 @@ use sha2::{Digest, Sha256};
 use crate::table::{ModelSpec, VariableKind, VariableSpec};
 
 /// The first bytes of the hash input; bump the version when the encoding changes.
-pub const ENCODING_TAG: &str = "fmi-description/guid/v1";
+/// (It keeps the crate's first name, `swingknee-xml`: the tag is part of every
+/// GUID, and renaming the crate does not change an interface.)
+pub const ENCODING_TAG: &str = "swingknee-xml/guid/v1";
 
 /// The GUID of the interface `spec` defines, e.g.
 /// `{0123abcd-4567-89ef-0123-456789abcdef}`. Stable across runs and platforms; does not

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-Test fixture of swingknee-xml: a third-party FMI 2.0 model description, unchanged
+Test fixture of fmi-description (xml/): a third-party FMI 2.0 model description, unchanged
 except for this comment.
 
 Source: repository modelica/Reference-FMUs (https://github.com/modelica/Reference-FMUs),
