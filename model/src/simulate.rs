@@ -117,10 +117,10 @@ pub fn simulate(
     samples.push(sample(swing.state(), swing.loads(thigh)));
     for i in 1..=intervals {
         let target = (initial.t + i as f64 * output_step).min(t_end);
-        // The step's end loads are those of the new state (the same
-        // evaluation `Swing::loads` would repeat).
+        // The step's end loads are those of the new state, from the thigh
+        // the step already has (`Swing::loads` would evaluate it again).
         let end = swing.step(target - swing.state().t, thigh)?;
-        samples.push(sample(end.state, end.loads));
+        samples.push(sample(end.state, end.loads(config)));
     }
     Ok(Trajectory {
         samples,

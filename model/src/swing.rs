@@ -57,17 +57,30 @@ pub struct FullExtension {
 /// looping for up to `u64::MAX` substeps.
 pub const MAX_SUBSTEPS_PER_STEP: u64 = 10_000_000;
 
-/// What one [`Swing::step`] produced.
+/// What one [`Swing::step`] produced: the end state, the thigh there and
+/// the substeps used; the end loads on request ([`StepReport::loads`]), so
+/// that a caller who needs other loads (the FMU's limb loads) does not pay
+/// for them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
     /// The shank's state at the end of the step.
     pub state: ShankState,
     /// The thigh motion at the end of the step.
     pub thigh: ThighInputs,
-    /// The loads at the end of the step (from the new state and `thigh`).
-    pub loads: KneeLoads,
     /// How many RK4 substeps the step took.
     pub substeps: u64,
+}
+
+impl StepReport {
+    /// The loads at the end of the step, under `config` (the swing's).
+    pub fn loads(&self, config: &SwingConfig) -> KneeLoads {
+        knee_loads(
+            config,
+            &self.thigh,
+            self.state.shank_angle,
+            self.state.shank_angular_velocity,
+        )
+    }
 }
 
 /// A swing in progress: configuration, state and events.
@@ -189,18 +202,11 @@ impl Swing {
             events.record(&after, Some(&before));
             before = after;
         }
-        let loads = knee_loads(
-            &self.config,
-            &u,
-            state.shank_angle,
-            state.shank_angular_velocity,
-        );
         self.state = state;
         self.events = events;
         Ok(StepReport {
             state,
             thigh: u,
-            loads,
             substeps,
         })
     }
@@ -437,7 +443,7 @@ mod tests {
         assert_eq!(report.substeps, substeps);
         assert!(substeps >= 1);
         assert_eq!(report.thigh, Still.at(1e-3));
-        assert_eq!(report.loads, s.loads(&Still));
+        assert_eq!(report.loads(s.config()), s.loads(&Still));
         assert_eq!(report.state, s.state());
     }
 

@@ -135,8 +135,9 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// A model's value, refused when it is not finite.
-    fn finite(&self, spec: &VariableSpec, what: String, value: f64) -> Outcome<f64> {
+    /// A model's value, refused when it is not finite; `what` names it in
+    /// the message (made only then: this is on every get's path).
+    fn finite(&self, spec: &VariableSpec, what: impl Fn() -> String, value: f64) -> Outcome<f64> {
         if value.is_finite() {
             Ok(value)
         } else {
@@ -148,8 +149,10 @@ impl<M: Model> Instance<M> {
                 .any(|v| v.causality == Causality::Input);
             let suspect = if has_inputs { "inputs" } else { "parameters" };
             error(format!(
-                "{what} {} = {value} is not finite at t = {} ({suspect} out of range?)",
-                spec.name, self.data.experiment.time
+                "{} {} = {value} is not finite at t = {} ({suspect} out of range?)",
+                what(),
+                spec.name,
+                self.data.experiment.time
             ))
         }
     }
@@ -173,22 +176,30 @@ impl<M: Model> Slave for Instance<M> {
     }
     fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
         let d = &self.data;
-        let mut values = Vec::with_capacity(refs.len());
-        for &r in refs {
+        // All or nothing: the values go to a buffer first, on the stack for
+        // the usual few (this is on every communication step's path).
+        let (mut stack, mut heap) = ([0.0; 16], Vec::new());
+        let buffer = if refs.len() <= stack.len() {
+            &mut stack[..refs.len()]
+        } else {
+            heap.resize(refs.len(), 0.0);
+            &mut heap[..]
+        };
+        for (slot, &r) in buffer.iter_mut().zip(refs) {
             let Some(spec) = M::real_variable(r) else {
                 return error(format!("unknown value reference {r}"));
             };
-            values.push(if spec.causality == Causality::Output {
+            *slot = if spec.causality == Causality::Output {
                 let v = d
                     .model
                     .output(&self.fixed, &d.values, &d.experiment, spec)
                     .map_err(Failure::Error)?;
-                self.finite(spec, "output".into(), v)?
+                self.finite(spec, || "output".into(), v)?
             } else {
                 d.values.reals[r as usize]
-            });
+            };
         }
-        out.copy_from_slice(&values);
+        out.copy_from_slice(buffer);
         Ok(())
     }
     fn get_integers(&self, refs: &[u32], out: &mut [i32]) -> Outcome {
@@ -248,7 +259,7 @@ impl<M: Model> Slave for Instance<M> {
                 .model
                 .output_derivative(&self.fixed, &d.values, &d.experiment, spec, order)
                 .map_err(Failure::Error)?;
-            values.push(self.finite(spec, format!("derivative {order} of"), v)?);
+            values.push(self.finite(spec, || format!("derivative {order} of"), v)?);
         }
         out.copy_from_slice(&values);
         Ok(())

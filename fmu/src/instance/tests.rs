@@ -171,6 +171,14 @@ fn steps_advance_the_time_and_the_model() {
     i.do_step(0.25, 0.25).unwrap();
     assert_eq!(i.data().experiment.time, 0.5);
     assert!((y(&i) - 1.5 * (-2.0f64 * 0.5).exp()).abs() < 1e-15);
+    // Many references at once (past the on-stack buffer), in any order.
+    let refs: Vec<u32> = (0..40).map(|k| [2, 0, 1][k % 3]).collect();
+    let mut out = vec![0.0; refs.len()];
+    i.get_reals(&refs, &mut out).unwrap();
+    for (r, v) in refs.iter().zip(&out) {
+        let expected = [2.0, 1.5, y(&i)][*r as usize];
+        assert_eq!(*v, expected, "value reference {r}");
+    }
 }
 
 #[test]

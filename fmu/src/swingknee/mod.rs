@@ -8,7 +8,7 @@ mod snapshot;
 pub mod variables;
 
 use fmi_description::{ModelSpec, VariableSpec};
-use std::cell::Cell;
+use std::cell::OnceCell;
 use std::sync::OnceLock;
 use swingknee_model::loads::{limb_loads, LimbLoads};
 use swingknee_model::{
@@ -59,7 +59,7 @@ const INPUTS: [usize; 5] = [
 /// between the values and the outputs. A cache, not a state: it compares
 /// equal whatever it holds, and is not serialized.
 #[derive(Debug, Clone, Default)]
-pub struct LoadsCache(Cell<Option<LimbLoads>>);
+pub struct LoadsCache(OnceCell<LimbLoads>);
 
 impl PartialEq for LoadsCache {
     fn eq(&self, _: &Self) -> bool {
@@ -202,13 +202,10 @@ impl SwingKnee {
 
     /// The loads at the current communication point, from the cache when it
     /// holds them.
-    fn loads(&self, sources: &Sources, values: &Values, t: f64) -> LimbLoads {
-        if let Some(l) = self.loads.0.get() {
-            return l;
-        }
-        let l = self.loads_at(sources, &inputs(values), t);
-        self.loads.0.set(Some(l));
-        l
+    fn loads(&self, sources: &Sources, values: &Values, t: f64) -> &LimbLoads {
+        self.loads
+            .0
+            .get_or_init(|| self.loads_at(sources, &inputs(values), t))
     }
 
     /// The shank's state: the swing's, or the initial one before it starts.
@@ -332,12 +329,12 @@ impl Model for SwingKnee {
             motion.at(t + h)
         };
         let next = Self {
+            settings: self.settings,
             swing: Some(swing),
             history,
             input_derivatives: [[0.0; 2]; 5],
             angle_derivatives_given: false,
             loads: LoadsCache::default(),
-            ..self.clone()
         };
         // With thigh_source = inputs the inputs now hold the motion the step
         // integrated to, extrapolated to its end (canInterpolateInputs), until
@@ -370,7 +367,7 @@ impl Model for SwingKnee {
             notes.extend(sources.leaves_the_data(f, t, t + h).map(StepNote::Warning));
         }
         *self = next;
-        self.loads.0.set(Some(l));
+        self.loads = LoadsCache(OnceCell::from(l));
         for (slot, v) in INPUTS.iter().zip(end_inputs) {
             values.reals[*slot] = v;
         }
