@@ -130,8 +130,8 @@ fn the_physical_damper_only_takes_energy_out() {
         assert!(rise <= 1e-12, "{damper:?}: E + U rose by {rise:e} J");
         assert!(fall > 0.05, "{damper:?}: E + U fell by only {fall} E0");
     }
-    // The paper-literal MR formula pushes energy in (NOTES item 4 of the
-    // docs: both formulas as printed): E + U rises.
+    // The paper-literal MR formula pushes energy in (docs/model.md, the
+    // errata's item 4: both formulas as printed): E + U rises.
     let (_, rise, _) = balance(config(
         Damper::Mr(MrDamper::TABLE_2),
         ForceConvention::PaperLiteral,
