@@ -276,7 +276,15 @@ impl Swing {
             if hi.0 - lo.0 <= 1e-13 * h.max(1e-3) {
                 break;
             }
-            let tau = (hi.0 - hi.1 * (hi.0 - lo.0) / (hi.1 - lo.1)).clamp(lo.0, hi.0);
+            // The secant point, or the midpoint when the knee angles are not
+            // finite numbers (a blow-up the step then reports): `clamp`
+            // would panic on a NaN bound.
+            let secant = hi.0 - hi.1 * (hi.0 - lo.0) / (hi.1 - lo.1);
+            let tau = if secant.is_finite() {
+                secant.clamp(lo.0, hi.0)
+            } else {
+                0.5 * (lo.0 + hi.0)
+            };
             let g = knee(&free_step(tau));
             if g > 0.0 {
                 lo = (tau, g);
@@ -458,6 +466,29 @@ mod tests {
             "{e}"
         );
         assert_eq!(s, before);
+    }
+
+    #[test]
+    fn a_blow_up_into_the_stop_is_an_error_not_a_panic() {
+        // A finite but absurd force offset (the long call-sequence fuzz
+        // found it): the knee rushes into the stop with non-finite angles
+        // while the contact is being located.
+        let config = SwingConfig {
+            damper: crate::Damper::Mr(crate::MrDamper {
+                f_o: 1.7976931348623157e308,
+                ..crate::MrDamper::TABLE_2
+            }),
+            ..SwingConfig::default()
+        };
+        let initial = ShankState {
+            t: 0.0,
+            shank_angle: 0.25,
+            shank_angular_velocity: 0.0,
+        };
+        let mut s = Swing::new(config, initial).unwrap();
+        let result = std::panic::catch_unwind(move || s.step(1e-3, &Still).map(|_| s));
+        let e = result.expect("no panic").unwrap_err();
+        assert!(matches!(e, ModelError::NotFinite { .. }), "{e}");
     }
 
     #[test]
