@@ -689,7 +689,11 @@ impl Harness {
                         Point::Off(d) => m.time + d,
                     };
                     let bad_h = !(h.is_finite() && *h > 0.0);
-                    let bad_t = matches!(point, Point::Off(_));
+                    // Not finite, or off by more than the standard's
+                    // tolerance the FMU allows (1e-9 relative): far from 0 an
+                    // offset can vanish in rounding (1e300 + 1e-3 == 1e300),
+                    // and then the point is the right one.
+                    let bad_t = !t.is_finite() || (t - m.time).abs() > 1e-9 * m.time.abs().max(1.0);
                     let past = m.stop.is_some_and(|s| t + h > s + 1e-9 * s.abs().max(1.0));
                     let plausible = (1e-6..=0.02).contains(h) && m.owes_ok();
                     let e = if bad_h || bad_t || past {
