@@ -1,0 +1,92 @@
+//! The stepping API's own checks: substep counts, the step's report,
+//! the substep limit, the caller's clock and blow-ups into the stop.
+
+use super::*;
+
+#[test]
+fn substep_count_forgives_rounding() {
+    assert_eq!(substep_count(0.001, 0.00025), 4);
+    assert_eq!(substep_count(0.1 * 0.01, 0.00025), 4);
+    assert_eq!(substep_count(0.0010001, 0.00025), 5);
+    assert_eq!(substep_count(1e-9, 0.00025), 1);
+}
+
+/// The thigh held at 0.3 rad.
+struct Still;
+impl ThighMotion for Still {
+    fn at(&self, _t: f64) -> ThighInputs {
+        ThighInputs {
+            angle: 0.3,
+            ..ThighInputs::default()
+        }
+    }
+}
+
+fn swing() -> Swing {
+    let initial = ShankState {
+        t: 0.0,
+        shank_angle: -0.2,
+        shank_angular_velocity: 1.0,
+    };
+    Swing::new(SwingConfig::default(), initial).unwrap()
+}
+
+#[test]
+fn a_step_reports_its_substeps_and_the_loads_it_ends_with() {
+    let mut s = swing();
+    let report = s.step(1e-3, &Still).unwrap();
+    let substeps = substep_count(1e-3, SwingConfig::default().effective_substep());
+    assert_eq!(report.substeps, substeps);
+    assert!(substeps >= 1);
+    assert_eq!(report.thigh, Still.at(1e-3));
+    assert_eq!(report.loads(s.config()), s.loads(&Still));
+    assert_eq!(report.state, s.state());
+}
+
+#[test]
+fn a_step_over_the_substep_limit_is_refused_and_changes_nothing() {
+    let mut s = swing();
+    let before = s.clone();
+    let dt = 1.01 * MAX_SUBSTEPS_PER_STEP as f64 * s.config().effective_substep();
+    let e = s.step(dt, &Still).unwrap_err();
+    assert!(
+        matches!(e, ModelError::TooManySubsteps { substeps, limit, .. } if substeps > limit),
+        "{e}"
+    );
+    assert_eq!(s, before);
+}
+
+#[test]
+fn a_blow_up_into_the_stop_is_an_error_not_a_panic() {
+    // A finite but absurd force offset (the long call-sequence fuzz
+    // found it): the knee rushes into the stop with non-finite angles
+    // while the contact is being located.
+    let config = SwingConfig {
+        damper: crate::Damper::Mr(crate::MrDamper {
+            f_o: 1.7976931348623157e308,
+            ..crate::MrDamper::TABLE_2
+        }),
+        ..SwingConfig::default()
+    };
+    let initial = ShankState {
+        t: 0.0,
+        shank_angle: 0.25,
+        shank_angular_velocity: 0.0,
+    };
+    let mut s = Swing::new(config, initial).unwrap();
+    let result = std::panic::catch_unwind(move || s.step(1e-3, &Still).map(|_| s));
+    let e = result.expect("no panic").unwrap_err();
+    assert!(matches!(e, ModelError::NotFinite { .. }), "{e}");
+}
+
+#[test]
+fn step_from_takes_the_callers_clock_and_keeps_its_own_on_error() {
+    let mut s = swing();
+    s.step(1e-3, &Still).unwrap();
+    let clock = 1e-3 * (1.0 + 1e-12);
+    s.step_from(clock, 1e-3, &Still).unwrap();
+    assert_eq!(s.state().t, clock + 1e-3);
+    let before = s.clone();
+    assert!(s.step_from(0.5, f64::NAN, &Still).is_err());
+    assert_eq!(s, before);
+}
