@@ -117,22 +117,17 @@ impl<M: Model> Instance<M> {
     }
 
     /// The values of `refs` (base type `T`, read from the store), all or none.
-    fn get_stored<T: Scalar, U>(
+    fn get_stored<T: Scalar, U: Copy + Default>(
         &self,
         refs: &[u32],
         out: &mut [U],
         convert: fn(T) -> U,
     ) -> Outcome {
         let column = T::column(&self.data.values);
-        let mut got = Vec::with_capacity(refs.len());
-        for &r in refs {
-            match column.get(r as usize) {
-                Some(&v) => got.push(convert(v)),
-                None => return error(format!("unknown value reference {r}")),
-            }
-        }
-        out.iter_mut().zip(got).for_each(|(o, v)| *o = v);
-        Ok(())
+        all_or_nothing(refs, out, |_, r| match column.get(r as usize) {
+            Some(&v) => Ok(convert(v)),
+            None => error(format!("unknown value reference {r}")),
+        })
     }
 
     /// A model's value, refused when it is not finite; `what` names it in
@@ -176,31 +171,19 @@ impl<M: Model> Slave for Instance<M> {
     }
     fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
         let d = &self.data;
-        // All or nothing: the values go to a buffer first, on the stack for
-        // the usual few (this is on every communication step's path).
-        let (mut stack, mut heap) = ([0.0; 16], Vec::new());
-        let buffer = if refs.len() <= stack.len() {
-            &mut stack[..refs.len()]
-        } else {
-            heap.resize(refs.len(), 0.0);
-            &mut heap[..]
-        };
-        for (slot, &r) in buffer.iter_mut().zip(refs) {
+        all_or_nothing(refs, out, |_, r| {
             let Some(spec) = M::real_variable(r) else {
                 return error(format!("unknown value reference {r}"));
             };
-            *slot = if spec.causality == Causality::Output {
-                let v = d
-                    .model
-                    .output(&self.fixed, &d.values, &d.experiment, spec)
-                    .map_err(Failure::Error)?;
-                self.finite(spec, || "output".into(), v)?
-            } else {
-                d.values.reals[r as usize]
-            };
-        }
-        out.copy_from_slice(buffer);
-        Ok(())
+            if spec.causality != Causality::Output {
+                return Ok(d.values.reals[r as usize]);
+            }
+            let v = d
+                .model
+                .output(&self.fixed, &d.values, &d.experiment, spec)
+                .map_err(Failure::Error)?;
+            self.finite(spec, || "output".into(), v)
+        })
     }
     fn get_integers(&self, refs: &[u32], out: &mut [i32]) -> Outcome {
         self.get_stored::<i32, i32>(refs, out, |v| v)
@@ -243,8 +226,8 @@ impl<M: Model> Slave for Instance<M> {
         if max == 0 {
             return error("not supported: maxOutputDerivativeOrder is 0");
         }
-        let mut values = Vec::with_capacity(refs.len());
-        for (&r, &order) in refs.iter().zip(orders) {
+        all_or_nothing(refs, out, |k, r| {
+            let order = orders[k];
             let Some(spec) = M::real_variable(r).filter(|v| v.causality == Causality::Output)
             else {
                 return error(format!("value reference {r} is not a Real output"));
@@ -259,10 +242,8 @@ impl<M: Model> Slave for Instance<M> {
                 .model
                 .output_derivative(&self.fixed, &d.values, &d.experiment, spec, order)
                 .map_err(Failure::Error)?;
-            values.push(self.finite(spec, || format!("derivative {order} of"), v)?);
-        }
-        out.copy_from_slice(&values);
-        Ok(())
+            self.finite(spec, || format!("derivative {order} of"), v)
+        })
     }
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
         let d = &mut self.data;
@@ -296,6 +277,28 @@ impl<M: Model> Slave for Instance<M> {
             crate::snapshot::unframe(bytes, M::guid(), Data::<M>::read).map_err(Failure::Error)?;
         Ok(Saved::of(&data))
     }
+}
+
+/// `out[k] = value(k, refs[k])` for every k, or nothing written when one
+/// fails: the values go to a buffer first, on the stack for the usual few
+/// (a get is on every communication step's path).
+fn all_or_nothing<T: Copy + Default>(
+    refs: &[u32],
+    out: &mut [T],
+    mut value: impl FnMut(usize, u32) -> Outcome<T>,
+) -> Outcome {
+    let (mut stack, mut heap) = ([T::default(); 16], Vec::new());
+    let buffer = if refs.len() <= stack.len() {
+        &mut stack[..refs.len()]
+    } else {
+        heap.resize(refs.len(), T::default());
+        &mut heap[..]
+    };
+    for (k, (slot, &r)) in buffer.iter_mut().zip(refs).enumerate() {
+        *slot = value(k, r)?;
+    }
+    out.copy_from_slice(buffer);
+    Ok(())
 }
 
 #[cfg(test)]
