@@ -180,7 +180,7 @@ impl Values {
 }
 
 /// Whether `spec` may be set in `state` (FMI 2.0 section 4.2.4).
-pub fn check_settable(spec: &VariableSpec, state: State) -> Result<(), String> {
+fn check_settable(spec: &VariableSpec, state: State) -> Result<(), String> {
     let ok = match (spec.causality, spec.variability) {
         (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => matches!(
             state,
@@ -204,7 +204,7 @@ pub fn check_settable(spec: &VariableSpec, state: State) -> Result<(), String> {
 }
 
 /// Checks that an Integer's value is within its declared min and max.
-pub fn check_integer(spec: &VariableSpec, value: i32) -> Result<(), String> {
+pub(crate) fn check_integer(spec: &VariableSpec, value: i32) -> Result<(), String> {
     if let VariableKind::Integer { min, max, .. } = spec.kind {
         let (lo, hi) = (min.unwrap_or(i32::MIN), max.unwrap_or(i32::MAX));
         if !(lo..=hi).contains(&value) {

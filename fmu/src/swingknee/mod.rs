@@ -24,8 +24,6 @@ use crate::values::Values;
 use settings::{DerivativeMode, Settings, ThighSource};
 use variables::MODEL;
 
-pub use swingknee_model::MAX_SUBSTEPS_PER_STEP;
-
 /// The GUID of SwingKnee's interface (a hash of its variable table).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
