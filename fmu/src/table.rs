@@ -10,7 +10,8 @@
 //! for every model in `registry`).
 
 use fmi_description::{
-    CoSimulationCapabilities, DefaultExperimentSpec, ModelSpec, UnitSpec, VariableSpec,
+    CoSimulationCapabilities, DefaultExperimentSpec, ModelExchangeCapabilities, ModelSpec,
+    StateSpec, UnitSpec, VariableSpec,
 };
 
 /// Log categories of both models (FMI 2.0's recommended names plus
@@ -37,18 +38,25 @@ const SWING_EXPERIMENT: DefaultExperimentSpec = DefaultExperimentSpec {
     step_size: Some(1e-3),
 };
 
-/// A model's Co-Simulation abilities that differ between the models.
+/// A model's abilities that differ between the models.
 #[derive(Debug, Clone, Copy)]
 pub struct Abilities {
     /// Whether the model uses input derivatives (canInterpolateInputs).
     pub can_interpolate_inputs: bool,
     /// The highest order of fmi2GetRealOutputDerivatives (0: none).
     pub max_output_derivative_order: u32,
+    /// Whether fmi2GetDirectionalDerivative works (providesDirectionalDerivative,
+    /// for both interfaces).
+    pub directional_derivatives: bool,
+    /// The continuous states of Model Exchange, in state-vector order.
+    pub states: &'static [StateSpec],
+    /// numberOfEventIndicators.
+    pub event_indicators: u32,
 }
 
 /// A model description table of this project: named `name` (its modelName and
 /// modelIdentifier), with the shared log categories, default experiment and
-/// capabilities.
+/// capabilities, for Co-Simulation and Model Exchange from one binary.
 pub const fn model(
     name: &'static str,
     description: &'static str,
@@ -69,14 +77,17 @@ pub const fn model(
         log_categories: LOG_CATEGORIES,
         default_experiment: SWING_EXPERIMENT,
         capabilities: co_simulation(abilities),
+        model_exchange: Some(model_exchange(abilities)),
+        states: abilities.states,
+        event_indicators: abilities.event_indicators,
         variables,
         output_dependencies,
     }
 }
 
-/// What this FMU layer can do for any model: variable steps, any number of
-/// instances, the FMU state saved and serialized; no directional derivatives;
-/// input and output derivatives as the model's `abilities` say.
+/// What this FMU layer can do for any model in Co-Simulation: variable steps,
+/// any number of instances, the FMU state saved and serialized; directional
+/// derivatives, input and output derivatives as the model's `abilities` say.
 const fn co_simulation(abilities: Abilities) -> CoSimulationCapabilities {
     CoSimulationCapabilities {
         needs_execution_tool: false,
@@ -88,6 +99,21 @@ const fn co_simulation(abilities: Abilities) -> CoSimulationCapabilities {
         can_not_use_memory_management_functions: true,
         can_get_and_set_fmu_state: true,
         can_serialize_fmu_state: true,
-        provides_directional_derivative: false,
+        provides_directional_derivative: abilities.directional_derivatives,
+    }
+}
+
+/// What this FMU layer can do for any model in Model Exchange: as in
+/// Co-Simulation; fmi2CompletedIntegratorStep is needed (it keeps the
+/// model's record of the swing's events).
+const fn model_exchange(abilities: Abilities) -> ModelExchangeCapabilities {
+    ModelExchangeCapabilities {
+        needs_execution_tool: false,
+        completed_integrator_step_not_needed: false,
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: abilities.directional_derivatives,
     }
 }

@@ -22,6 +22,7 @@
 
 use crate::damper::DamperForce;
 use crate::geometry::length_and_arm;
+use crate::stop::StopPhase;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
 
@@ -58,6 +59,20 @@ pub fn knee_loads(
     shank_angle: f64,
     shank_velocity: f64,
 ) -> KneeLoads {
+    let phase = config.stop.phase(thigh.angle - shank_angle);
+    knee_loads_in(config, phase, thigh, shank_angle, shank_velocity)
+}
+
+/// [`knee_loads`] with the extension stop in the phase `phase` whatever the
+/// knee angle (Model Exchange between events, [`StopPhase`]).
+#[inline]
+pub fn knee_loads_in(
+    config: &SwingConfig,
+    phase: StopPhase,
+    thigh: &ThighInputs,
+    shank_angle: f64,
+    shank_velocity: f64,
+) -> KneeLoads {
     let leg = &config.leg;
     let knee_angle = thigh.angle - shank_angle;
     let knee_rate = thigh.angular_velocity - shank_velocity;
@@ -77,7 +92,7 @@ pub fn knee_loads(
         .damper
         .force(config.convention, config.friction_velocity, x, x_dot);
     let knee_torque = tension * arm;
-    let stop_force = config.stop.force(knee_angle, knee_rate);
+    let stop_force = config.stop.force_in(phase, knee_angle, knee_rate);
     let flexion_torque = knee_torque + stop_force * config.stop.lever_arm;
 
     let w2 = thigh.angular_velocity * thigh.angular_velocity;

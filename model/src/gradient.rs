@@ -21,6 +21,7 @@
 
 use crate::damper::DamperForce;
 use crate::geometry::{arm_slope, length_and_arm};
+use crate::stop::StopPhase;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
 
@@ -44,6 +45,20 @@ pub fn acceleration_gradient(
     shank_angle: f64,
     shank_velocity: f64,
 ) -> AccelerationGradient {
+    let phase = config.stop.phase(thigh.angle - shank_angle);
+    acceleration_gradient_in(config, phase, thigh, shank_angle, shank_velocity)
+}
+
+/// The gradient of [`crate::knee_loads_in`]'s acceleration: the stop held in
+/// `phase` (the Jacobian of the right-hand side a Model Exchange importer
+/// integrates between events).
+pub fn acceleration_gradient_in(
+    config: &SwingConfig,
+    phase: StopPhase,
+    thigh: &ThighInputs,
+    shank_angle: f64,
+    shank_velocity: f64,
+) -> AccelerationGradient {
     let leg = &config.leg;
     let knee_angle = thigh.angle - shank_angle;
     let knee_rate = thigh.angular_velocity - shank_velocity;
@@ -62,7 +77,7 @@ pub fn acceleration_gradient(
         config
             .damper
             .tension_gradient(config.convention, config.friction_velocity, x_dot);
-    let (df_dk, df_drate) = config.stop.force_gradient(knee_angle, knee_rate);
+    let (df_dk, df_drate) = config.stop.force_gradient_in(phase, knee_angle, knee_rate);
     let lever = config.stop.lever_arm;
     // The flexion torque Q's partials in theta_k and k'.
     let dq_dk =
@@ -210,6 +225,73 @@ mod tests {
                 );
             }
         }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
+
+        /// With the phase held (Model Exchange between events) the gradient is
+        /// that of the held right-hand side, on both sides of theta_k = 0: in
+        /// contact past it, free before it.
+        #[test]
+        fn held_phases_match_central_differences(
+            which in 0u8..5,
+            contact in any::<bool>(),
+            shank in -1.6f64..0.6,
+            shank_velocity in -12.0f64..12.0,
+            knee in -0.02f64..0.02,
+            thigh_velocity in -6.0f64..6.0,
+        ) {
+            let c = config(which);
+            let phase = if contact { StopPhase::Contact } else { StopPhase::Free };
+            let p = [shank, shank_velocity, shank + knee, thigh_velocity, 3.0, 0.5, -1.0];
+            let h = 1e-6;
+            let stop = &c.stop;
+            let push = stop.stiffness * -knee + stop.damping * -(p[3] - p[1]);
+            prop_assume!(push.abs() > 1e-3 * (stop.stiffness + stop.damping));
+            prop_assume!(((p[3] - p[1]).abs() * 0.1) >= 20.0 * c.friction_velocity);
+            let thigh = |p: &[f64; 7]| ThighInputs {
+                angle: p[2],
+                angular_velocity: p[3],
+                angular_acceleration: p[4],
+                hip_acceleration_x: p[5],
+                hip_acceleration_y: p[6],
+            };
+            let f = |p: &[f64; 7]| {
+                crate::knee_loads_in(&c, phase, &thigh(p), p[0], p[1]).shank_angular_acceleration
+            };
+            let g = acceleration_gradient_in(&c, phase, &thigh(&p), p[0], p[1]);
+            let analytic = [g.shank_angle, g.shank_angular_velocity, g.thigh.angle, g.thigh.angular_velocity];
+            for i in 0..4 {
+                let step = h * p[i].abs().max(1.0);
+                let (mut up, mut down) = (p, p);
+                up[i] += step;
+                down[i] -= step;
+                let fd = (f(&up) - f(&down)) / (2.0 * step);
+                let scale = fd.abs().max(analytic[i].abs()).max(1.0);
+                prop_assert!(
+                    (analytic[i] - fd).abs() <= 1e-5 * scale,
+                    "argument {i}: analytic {} vs difference {fd} at {p:?}, {phase:?}",
+                    analytic[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_held_phase_continues_the_force_across_contact() {
+        let stop = crate::ExtensionStop::default();
+        // Just before contact, extending: held in contact, the pad already
+        // pushes (its damping); free, nothing. Past contact, free: nothing.
+        assert!(stop.force_in(StopPhase::Contact, 1e-4, -3.0) > 0.0);
+        assert_eq!(stop.force(1e-4, -3.0), 0.0);
+        assert_eq!(stop.force_in(StopPhase::Free, -1e-3, -3.0), 0.0);
+        assert_eq!(
+            stop.force(-1e-3, -3.0),
+            stop.force_in(StopPhase::Contact, -1e-3, -3.0)
+        );
+        assert_eq!(stop.phase(0.0), StopPhase::Contact);
+        assert_eq!(stop.phase(1e-300), StopPhase::Free);
     }
 
     #[test]

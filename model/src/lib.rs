@@ -51,18 +51,18 @@ pub mod swing;
 pub mod thigh;
 
 pub use damper::{Damper, DamperForce, ForceConvention, HydraulicDamper, MrDamper};
-pub use dynamics::{knee_loads, KneeLoads};
+pub use dynamics::{knee_loads, knee_loads_in, KneeLoads};
 pub use error::ModelError;
 pub use estimator::AngleHistory;
 pub use gait_data::{GaitTable, NormalGait, WINTER_STRIDE_PERIOD};
-pub use gradient::{acceleration_gradient, AccelerationGradient};
+pub use gradient::{acceleration_gradient, acceleration_gradient_in, AccelerationGradient};
 pub use harmonic::HarmonicFit;
 pub use metrics::{
     normal_metrics, swing_metrics, NormalMetrics, SwingMetrics, Window, DEFAULT_WINDOW,
 };
 pub use params::LegParams;
 pub use simulate::{simulate, Observed, Sample, Trajectory};
-pub use stop::ExtensionStop;
+pub use stop::{ExtensionStop, StopPhase};
 pub use swing::{FullExtension, ShankState, StepReport, Swing, SwingEvents, MAX_SUBSTEPS_PER_STEP};
 pub use thigh::{
     ExtrapolatedInputs, HarmonicThigh, SampledThigh, Scaled, ThighInputs, ThighMotion, ThighRates,

@@ -19,7 +19,8 @@
 //! a couple between the segments (F_stop r_b on the thigh, its opposite on the
 //! shank), so it puts no net force on the joint.
 
-use crate::dynamics::{knee_loads, KneeLoads};
+use crate::dynamics::{knee_loads_in, KneeLoads};
+use crate::stop::StopPhase;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
 
@@ -73,8 +74,29 @@ pub fn limb_loads(
     shank_angle: f64,
     shank_velocity: f64,
 ) -> LimbLoads {
+    let phase = config.stop.phase(thigh.angle - shank_angle);
+    limb_loads_in(
+        config,
+        phase,
+        thigh_params,
+        thigh,
+        shank_angle,
+        shank_velocity,
+    )
+}
+
+/// [`limb_loads`] with the extension stop in the phase `phase`
+/// ([`crate::knee_loads_in`]).
+pub fn limb_loads_in(
+    config: &SwingConfig,
+    phase: StopPhase,
+    thigh_params: &ThighParams,
+    thigh: &ThighInputs,
+    shank_angle: f64,
+    shank_velocity: f64,
+) -> LimbLoads {
     let leg = &config.leg;
-    let knee = knee_loads(config, thigh, shank_angle, shank_velocity);
+    let knee = knee_loads_in(config, phase, thigh, shank_angle, shank_velocity);
     let (st, ct) = thigh.angle.sin_cos();
     let (ss, cs) = shank_angle.sin_cos();
     let (wt, at) = (thigh.angular_velocity, thigh.angular_acceleration);

@@ -12,6 +12,19 @@
 use crate::params::{non_negative, positive};
 use crate::ModelError;
 
+/// Which side of contact the bumper's force is taken on. [`ExtensionStop::force`]
+/// reads it from the knee angle; a Model Exchange importer holds it fixed between
+/// events instead (the knee angle is the event indicator), so that the right-hand side
+/// its integrator sees is smooth within each phase and the force's jump at contact
+/// (the pad's damping acts at once) falls on an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopPhase {
+    /// The pad is not touched: no force.
+    Free,
+    /// The pad is touched: the Kelvin-Voigt force, never pulling.
+    Contact,
+}
+
 /// Bumper parameters. SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExtensionStop {
@@ -40,12 +53,28 @@ impl ExtensionStop {
         lever_arm: 0.05,
     };
 
+    /// The phase at knee flexion `knee_angle` (rad): contact from theta_k = 0 on
+    /// (included, so that a step starting exactly at the moment of contact sees the
+    /// damping force at once), if the stop is enabled.
+    pub fn phase(&self, knee_angle: f64) -> StopPhase {
+        if self.enabled && knee_angle <= 0.0 {
+            StopPhase::Contact
+        } else {
+            StopPhase::Free
+        }
+    }
+
     /// Bumper force, N (>= 0), at knee flexion `knee_angle` (rad) and flexion rate
-    /// `knee_rate` (rad/s).
+    /// `knee_rate` (rad/s), in the phase the knee angle gives.
     pub fn force(&self, knee_angle: f64, knee_rate: f64) -> f64 {
-        // Contact includes theta_k = 0 itself, so that a step starting exactly at
-        // the moment of contact sees the damping force at once.
-        if !self.enabled || knee_angle > 0.0 {
+        self.force_in(self.phase(knee_angle), knee_angle, knee_rate)
+    }
+
+    /// Bumper force, N (>= 0), in the phase `phase` whatever the knee angle: in
+    /// contact the force continues smoothly past theta_k = 0 (it is then a pull
+    /// clipped to 0 once the knee has left the pad), out of contact it is 0.
+    pub fn force_in(&self, phase: StopPhase, knee_angle: f64, knee_rate: f64) -> f64 {
+        if !self.enabled || phase == StopPhase::Free {
             return 0.0;
         }
         let delta = -self.lever_arm * knee_angle;
@@ -58,7 +87,18 @@ impl ExtensionStop {
     /// contact the arguments are on (0 off contact or while the pad would pull;
     /// the force has a kink where those begin).
     pub fn force_gradient(&self, knee_angle: f64, knee_rate: f64) -> (f64, f64) {
-        if self.force(knee_angle, knee_rate) > 0.0 {
+        self.force_gradient_in(self.phase(knee_angle), knee_angle, knee_rate)
+    }
+
+    /// [`ExtensionStop::force_gradient`] in the phase `phase`
+    /// ([`ExtensionStop::force_in`]).
+    pub fn force_gradient_in(
+        &self,
+        phase: StopPhase,
+        knee_angle: f64,
+        knee_rate: f64,
+    ) -> (f64, f64) {
+        if self.force_in(phase, knee_angle, knee_rate) > 0.0 {
             (
                 -self.stiffness * self.lever_arm,
                 -self.damping * self.lever_arm,

@@ -9,13 +9,14 @@ use crate::guid::guid;
 use crate::schema::{
     BaseUnit, BooleanVariable, Category, CoSimulation, DefaultExperiment, DisplayUnit,
     EnumerationType, EnumerationVariable, FmiModelDescription, IntegerVariable, Item,
-    LogCategories, ModelStructure, ModelVariables, RealVariable, ScalarVariable, SimpleType,
-    TypeDefinitions, Unit, UnitDefinitions, Unknown, UnknownList, VariableNamingConvention,
+    LogCategories, ModelExchange, ModelStructure, ModelVariables, RealVariable, ScalarVariable,
+    SimpleType, TypeDefinitions, Unit, UnitDefinitions, Unknown, UnknownList,
+    VariableNamingConvention,
 };
 use crate::spec_error::SpecError;
 use crate::table::{
     BaseUnitExponents, CoSimulationCapabilities, DefaultExperimentSpec, EnumerationTypeSpec,
-    ModelSpec, UnitSpec, VariableKind, VariableSpec,
+    ModelExchangeCapabilities, ModelSpec, UnitSpec, VariableKind, VariableSpec,
 };
 
 /// The `fmiVersion` this crate writes.
@@ -36,8 +37,11 @@ pub fn model_description(spec: &ModelSpec) -> Result<FmiModelDescription, SpecEr
         generation_tool: text(spec.generation_tool),
         generation_date_and_time: None,
         variable_naming_convention: Some(VariableNamingConvention::Flat),
-        number_of_event_indicators: Some(0),
-        model_exchange: None,
+        number_of_event_indicators: Some(spec.event_indicators),
+        model_exchange: spec
+            .model_exchange
+            .as_ref()
+            .map(|caps| model_exchange(spec.model_identifier, caps)),
         co_simulation: Some(co_simulation(spec.model_identifier, &spec.capabilities)),
         unit_definitions: non_empty(spec.units.iter().map(unit).collect())
             .map(|units| UnitDefinitions { units }),
@@ -55,7 +59,11 @@ pub fn model_description(spec: &ModelSpec) -> Result<FmiModelDescription, SpecEr
         .map(|categories| LogCategories { categories }),
         default_experiment: default_experiment(&spec.default_experiment),
         model_variables: ModelVariables {
-            variables: spec.variables.iter().map(scalar_variable).collect(),
+            variables: spec
+                .variables
+                .iter()
+                .map(|v| scalar_variable(spec, v))
+                .collect(),
         },
         model_structure: model_structure(spec),
     })
@@ -81,6 +89,22 @@ fn co_simulation(model_identifier: &str, caps: &CoSimulationCapabilities) -> CoS
         can_interpolate_inputs: Some(caps.can_interpolate_inputs),
         max_output_derivative_order: Some(caps.max_output_derivative_order),
         can_run_asynchronuously: Some(caps.can_run_asynchronuously),
+        can_be_instantiated_only_once_per_process: Some(
+            caps.can_be_instantiated_only_once_per_process,
+        ),
+        can_not_use_memory_management_functions: Some(caps.can_not_use_memory_management_functions),
+        can_get_and_set_fmu_state: Some(caps.can_get_and_set_fmu_state),
+        can_serialize_fmu_state: Some(caps.can_serialize_fmu_state),
+        provides_directional_derivative: Some(caps.provides_directional_derivative),
+        source_files: None,
+    }
+}
+
+fn model_exchange(model_identifier: &str, caps: &ModelExchangeCapabilities) -> ModelExchange {
+    ModelExchange {
+        model_identifier: model_identifier.to_owned(),
+        needs_execution_tool: Some(caps.needs_execution_tool),
+        completed_integrator_step_not_needed: Some(caps.completed_integrator_step_not_needed),
         can_be_instantiated_only_once_per_process: Some(
             caps.can_be_instantiated_only_once_per_process,
         ),
@@ -157,7 +181,7 @@ fn default_experiment(de: &DefaultExperimentSpec) -> Option<DefaultExperiment> {
     (out != DefaultExperiment::default()).then_some(out)
 }
 
-fn scalar_variable(v: &VariableSpec) -> ScalarVariable {
+fn scalar_variable(spec: &ModelSpec, v: &VariableSpec) -> ScalarVariable {
     let mut sv = ScalarVariable {
         name: v.name.to_owned(),
         value_reference: v.value_reference,
@@ -186,6 +210,9 @@ fn scalar_variable(v: &VariableSpec) -> ScalarVariable {
                 start,
                 min,
                 max,
+                derivative: spec
+                    .state_of_derivative(v.name)
+                    .and_then(|s| spec.index_of(s.state)),
                 ..RealVariable::default()
             });
         }
@@ -216,8 +243,8 @@ fn scalar_variable(v: &VariableSpec) -> ScalarVariable {
     sv
 }
 
-/// `<ModelStructure>`: `<Outputs>` and `<InitialUnknowns>`, both in ScalarVariable index
-/// order ("The Unknowns in this list must be ordered according to their ScalarVariable
+/// `<ModelStructure>`: `<Outputs>`, `<Derivatives>` and `<InitialUnknowns>`, in
+/// ScalarVariable index order ("The Unknowns in this list must be ordered according to their ScalarVariable
 /// index"). Outputs carry their tabled `dependencies` as ascending indices ("The indices
 /// are ordered according to size, starting with the smallest index").
 fn model_structure(spec: &ModelSpec) -> ModelStructure {
@@ -231,7 +258,7 @@ fn model_structure(spec: &ModelSpec) -> ModelStructure {
         })
         .collect();
     let initial_unknowns: Vec<Unknown> = indexed()
-        .filter(|(_, v)| v.is_initial_unknown())
+        .filter(|(_, v)| spec.is_initial_unknown(v))
         .map(|(index, _)| Unknown {
             index,
             // No `dependencies`: "If not present, it must be assumed that the Unknown
@@ -242,21 +269,34 @@ fn model_structure(spec: &ModelSpec) -> ModelStructure {
             dependencies_kind: None,
         })
         .collect();
+    // In the order of the state vector, which is ScalarVariable index order
+    // (validated).
+    let derivatives: Vec<Unknown> = spec
+        .states
+        .iter()
+        .filter_map(|s| {
+            Some(Unknown {
+                index: spec.index_of(s.derivative)?,
+                dependencies: Some(indices(spec, s.dependencies)),
+                dependencies_kind: None,
+            })
+        })
+        .collect();
     ModelStructure {
         outputs: non_empty(outputs).map(|unknowns| UnknownList { unknowns }),
-        derivatives: None,
+        derivatives: non_empty(derivatives).map(|unknowns| UnknownList { unknowns }),
         initial_unknowns: non_empty(initial_unknowns).map(|unknowns| UnknownList { unknowns }),
     }
 }
 
 /// The ascending ScalarVariable indices of the tabled dependencies of `output`.
 fn dependency_indices(spec: &ModelSpec, output: &str) -> Vec<u32> {
-    let mut indices: Vec<u32> = spec
-        .dependencies_of(output)
-        .unwrap_or_default()
-        .iter()
-        .filter_map(|name| spec.index_of(name))
-        .collect();
+    indices(spec, spec.dependencies_of(output).unwrap_or_default())
+}
+
+/// The ascending ScalarVariable indices of the variables called `names`.
+fn indices(spec: &ModelSpec, names: &[&str]) -> Vec<u32> {
+    let mut indices: Vec<u32> = names.iter().filter_map(|n| spec.index_of(n)).collect();
     indices.sort_unstable();
     indices
 }

@@ -119,6 +119,33 @@ fn encode_spec(enc: &mut Encoder, spec: &ModelSpec) {
     enc.bool(caps.can_serialize_fmu_state);
     enc.bool(caps.provides_directional_derivative);
 
+    // Model Exchange, its states and event indicators (a version 1 table, with none
+    // of them, encodes as before: the tag and the fields are only written when used).
+    if spec.model_exchange.is_some() || !spec.states.is_empty() || spec.event_indicators > 0 {
+        enc.str("modelExchange");
+        enc.opt(spec.model_exchange, |enc, me| {
+            enc.bool(me.needs_execution_tool);
+            enc.bool(me.completed_integrator_step_not_needed);
+            enc.bool(me.can_be_instantiated_only_once_per_process);
+            enc.bool(me.can_not_use_memory_management_functions);
+            enc.bool(me.can_get_and_set_fmu_state);
+            enc.bool(me.can_serialize_fmu_state);
+            enc.bool(me.provides_directional_derivative);
+        });
+        enc.u32(spec.event_indicators);
+        enc.len(spec.states.len());
+        for s in spec.states {
+            enc.str(s.state);
+            enc.str(s.derivative);
+            let mut deps = s.dependencies.to_vec();
+            deps.sort_unstable();
+            enc.len(deps.len());
+            for dep in deps {
+                enc.str(dep);
+            }
+        }
+    }
+
     enc.str("logCategories");
     enc.len(spec.log_categories.len());
     for (name, _description) in spec.log_categories {

@@ -61,5 +61,6 @@ pub use schema::FmiModelDescription;
 pub use spec_error::SpecError;
 pub use table::{
     str_eq, BaseUnitExponents, CoSimulationCapabilities, DefaultExperimentSpec, DisplayUnitSpec,
-    EnumItemSpec, EnumerationTypeSpec, ModelSpec, UnitSpec, VariableKind, VariableSpec,
+    EnumItemSpec, EnumerationTypeSpec, ModelExchangeCapabilities, ModelSpec, StateSpec, UnitSpec,
+    VariableKind, VariableSpec,
 };

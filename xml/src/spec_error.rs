@@ -192,30 +192,39 @@ pub enum SpecError {
     /// variables with causality=output", with their dependencies.
     #[error("output {0:?} has no entry in output_dependencies")]
     MissingOutputDependencies(&'static str),
-    /// A dependency names no variable.
-    #[error("output {output:?} depends on {dependency:?}, which is not a variable")]
+    /// A dependency (of an output or a state derivative) names no variable.
+    #[error("{output:?} depends on {dependency:?}, which is not a variable")]
     UnknownDependency {
         /// The output.
         output: &'static str,
         /// The unknown name.
         dependency: &'static str,
     },
-    /// A dependency is listed twice for one output.
-    #[error("output {output:?} lists dependency {dependency:?} more than once")]
+    /// A dependency is listed twice for one output or state derivative.
+    #[error("{output:?} lists dependency {dependency:?} more than once")]
     DuplicateDependency {
         /// The output.
         output: &'static str,
         /// The repeated dependency.
         dependency: &'static str,
     },
-    /// A dependency is not a known at Communication Points: "The Knowns are inputs,
-    /// continuous states and independent variable" (fmi2VariableDependency.xsd), and this
-    /// Co-Simulation FMU exposes no continuous states. Parameters are not knowns there.
-    #[error("output {output:?} cannot depend on {dependency:?}: only inputs and the independent variable are knowns at Communication Points")]
+    /// A dependency is not a known: "The Knowns are inputs, continuous states and
+    /// independent variable" (fmi2VariableDependency.xsd). Parameters are not knowns
+    /// there.
+    #[error("{output:?} cannot depend on {dependency:?}: only inputs, continuous states and the independent variable are knowns")]
     IllegalDependency {
         /// The output.
         output: &'static str,
         /// The dependency.
         dependency: &'static str,
+    },
+    /// A continuous state or its derivative breaks a rule of `ModelStructure/Derivatives`
+    /// (section 2.2.8) or of the `derivative` attribute.
+    #[error("continuous state {state:?}: {why}")]
+    BadState {
+        /// The state variable's name.
+        state: &'static str,
+        /// The rule it breaks.
+        why: &'static str,
     },
 }

@@ -118,29 +118,10 @@ impl VariableSpec {
         })
     }
 
-    /// Whether this is a known at Communication Points, i.e. may appear in the
-    /// `dependencies` of `ModelStructure/Outputs`: "The Knowns are inputs, continuous
-    /// states and independent variable (usually time)" (fmi2VariableDependency.xsd). A
-    /// Co-Simulation FMU without `<Derivatives>` exposes no continuous states, so only the
-    /// first and the last kind remain.
-    pub(crate) fn is_known_at_communication_points(&self) -> bool {
+    /// Whether this is an input or the independent variable: the knowns of
+    /// `ModelStructure` besides the continuous states ([`ModelSpec::is_known`]).
+    pub(crate) fn is_input_or_independent(&self) -> bool {
         matches!(self.causality, Causality::Input | Causality::Independent)
-    }
-
-    /// Whether this belongs in `ModelStructure/InitialUnknowns`: "all variables with (1)
-    /// causality = output and (initial = approx or calculated), (2) causality =
-    /// calculatedParameter, and (3) all continuous-time states and all state derivatives
-    /// (defined with element Derivatives from ModelStructure) with initial = (approx or
-    /// calculated)" (fmi2ModelDescription.xsd). (3) cannot occur without `<Derivatives>`.
-    pub(crate) fn is_initial_unknown(&self) -> bool {
-        match self.causality {
-            Causality::Output => matches!(
-                self.effective_initial(),
-                Some(Initial::Approx | Initial::Calculated)
-            ),
-            Causality::CalculatedParameter => true,
-            _ => false,
-        }
     }
 }
 
@@ -293,7 +274,43 @@ pub struct CoSimulationCapabilities {
     pub provides_directional_derivative: bool,
 }
 
-/// The whole FMI 2.0 Co-Simulation interface of the FMU.
+/// Capability flags of `<ModelExchange>` (section 3.3.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelExchangeCapabilities {
+    /// `needsExecutionTool`: as for Co-Simulation.
+    pub needs_execution_tool: bool,
+    /// `completedIntegratorStepNotNeeded`: "If true, function fmi2CompletedIntegratorStep
+    /// need not to be called".
+    pub completed_integrator_step_not_needed: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`.
+    pub can_be_instantiated_only_once_per_process: bool,
+    /// `canNotUseMemoryManagementFunctions`.
+    pub can_not_use_memory_management_functions: bool,
+    /// `canGetAndSetFMUstate`.
+    pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate`.
+    pub can_serialize_fmu_state: bool,
+    /// `providesDirectionalDerivative`.
+    pub provides_directional_derivative: bool,
+}
+
+/// One continuous-time state of Model Exchange: the variable that holds it, the
+/// variable that is its time derivative (`derivative="index of the state"` on that
+/// variable's `<Real>`), and the knowns the derivative depends on (`ModelStructure/
+/// Derivatives`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateSpec {
+    /// The state variable's name (a continuous Real, output or local).
+    pub state: &'static str,
+    /// The name of the variable that is its derivative (a continuous Real, output or
+    /// local).
+    pub derivative: &'static str,
+    /// The knowns (inputs, states, the independent variable) the derivative depends on.
+    pub dependencies: &'static [&'static str],
+}
+
+/// The whole FMI 2.0 interface of the FMU: Co-Simulation, and Model Exchange when
+/// [`ModelSpec::model_exchange`] is given.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelSpec {
     /// `modelName`: "Class name of FMU, e.g. A.B.C". Informational (not in the GUID).
@@ -321,6 +338,14 @@ pub struct ModelSpec {
     pub default_experiment: DefaultExperimentSpec,
     /// `CoSimulation` capability flags.
     pub capabilities: CoSimulationCapabilities,
+    /// `ModelExchange` capability flags, if the FMU implements Model Exchange too (from
+    /// the same binary and `modelIdentifier`).
+    pub model_exchange: Option<ModelExchangeCapabilities>,
+    /// The continuous states, in the order of the state vector of
+    /// `fmi2GetContinuousStates` (empty: none).
+    pub states: &'static [StateSpec],
+    /// `numberOfEventIndicators`: the length of `fmi2GetEventIndicators`' vector.
+    pub event_indicators: u32,
     /// `ModelVariables`, in order: the n-th entry has ScalarVariable index n + 1, the index
     /// `ModelStructure` refers to.
     pub variables: &'static [VariableSpec],
@@ -331,8 +356,8 @@ pub struct ModelSpec {
     ///
     /// This becomes the `dependencies` of `ModelStructure/Outputs`, where "the Knowns are
     /// inputs, continuous states and independent variable" (fmi2VariableDependency.xsd;
-    /// this Co-Simulation FMU exposes no continuous states), so parameters and other
-    /// variables cannot be listed. `ModelStructure/InitialUnknowns` is written without
+    /// the states are those of [`ModelSpec::states`]), so parameters and other variables
+    /// cannot be listed. `ModelStructure/InitialUnknowns` is written without
     /// `dependencies` ("depends on all Knowns"), which is always correct.
     pub output_dependencies: &'static [(&'static str, &'static [&'static str])],
 }
@@ -371,6 +396,43 @@ impl ModelSpec {
     /// The enumeration type called `name`.
     pub fn enumeration_type(&self, name: &str) -> Option<&EnumerationTypeSpec> {
         self.enumeration_types.iter().find(|t| t.name == name)
+    }
+
+    /// The state whose variable is called `name`, if it is one.
+    pub fn state(&self, name: &str) -> Option<&StateSpec> {
+        self.states.iter().find(|s| s.state == name)
+    }
+
+    /// The state whose derivative is the variable called `name`, if it is one.
+    pub fn state_of_derivative(&self, name: &str) -> Option<&StateSpec> {
+        self.states.iter().find(|s| s.derivative == name)
+    }
+
+    /// Whether `v` is a known at Communication Points and of the continuous-time model,
+    /// i.e. may appear in the `dependencies` of `ModelStructure/Outputs` and
+    /// `Derivatives`: "The Knowns are inputs, continuous states and independent
+    /// variable (usually time)" (fmi2VariableDependency.xsd).
+    pub fn is_known(&self, v: &VariableSpec) -> bool {
+        v.is_input_or_independent() || self.state(v.name).is_some()
+    }
+
+    /// Whether `v` belongs in `ModelStructure/InitialUnknowns`: "all variables with (1)
+    /// causality = output and (initial = approx or calculated), (2) causality =
+    /// calculatedParameter, and (3) all continuous-time states and all state derivatives
+    /// (defined with element Derivatives from ModelStructure) with initial = (approx or
+    /// calculated)" (fmi2ModelDescription.xsd).
+    pub fn is_initial_unknown(&self, v: &VariableSpec) -> bool {
+        let approx_or_calculated = matches!(
+            v.effective_initial(),
+            Some(Initial::Approx | Initial::Calculated)
+        );
+        let continuous_state_or_derivative =
+            self.state(v.name).is_some() || self.state_of_derivative(v.name).is_some();
+        match v.causality {
+            Causality::Output => approx_or_calculated,
+            Causality::CalculatedParameter => true,
+            _ => continuous_state_or_derivative && approx_or_calculated,
+        }
     }
 
     /// The dependency list [`ModelSpec::output_dependencies`] gives for `output`.

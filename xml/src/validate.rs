@@ -29,7 +29,8 @@ impl ModelSpec {
         for v in self.variables {
             check_variable(self, v)?;
         }
-        check_dependencies(self)
+        check_dependencies(self)?;
+        check_states(self)
     }
 }
 
@@ -294,6 +295,70 @@ fn check_unit(
     }
 }
 
+/// The dependencies of `unknown` (an output or a state derivative): variables, each
+/// once, all knowns.
+fn check_known_list(
+    spec: &ModelSpec,
+    unknown: &'static str,
+    deps: &'static [&'static str],
+) -> Result<(), SpecError> {
+    let mut seen = HashSet::new();
+    for dependency in deps {
+        let output = unknown;
+        let known = spec
+            .by_name(dependency)
+            .ok_or(SpecError::UnknownDependency { output, dependency })?;
+        if !seen.insert(*dependency) {
+            return Err(SpecError::DuplicateDependency { output, dependency });
+        }
+        if !spec.is_known(known) {
+            return Err(SpecError::IllegalDependency { output, dependency });
+        }
+    }
+    Ok(())
+}
+
+/// The rules about the continuous states: "derivative: If present, this variable is
+/// the derivative of variable with ScalarVariable index "derivative"" (section 2.2.7),
+/// and `Derivatives` lists "all state derivatives" (section 2.2.8). Each state and each
+/// derivative is a continuous Real that the model computes (output or local), used once;
+/// the derivatives appear in ScalarVariable index order, so that the order of the state
+/// vector is the same whichever of the two the importer reads it from.
+fn check_states(spec: &ModelSpec) -> Result<(), SpecError> {
+    let mut used = HashSet::new();
+    let mut last_derivative = 0;
+    for s in spec.states {
+        let bad = |why| {
+            Err(SpecError::BadState {
+                state: s.state,
+                why,
+            })
+        };
+        for name in [s.state, s.derivative] {
+            let Some(v) = spec.by_name(name) else {
+                return bad("it or its derivative is not a variable");
+            };
+            let computed = matches!(v.causality, Causality::Output | Causality::Local);
+            if v.kind.base_type() != BaseType::Real
+                || v.variability != Variability::Continuous
+                || !computed
+            {
+                return bad("states and derivatives must be continuous Reals with causality output or local");
+            }
+            if !used.insert(name) {
+                return bad("a variable is used twice as a state or a derivative");
+            }
+        }
+        let index = spec.index_of(s.derivative).unwrap_or_default();
+        if index <= last_derivative {
+            return bad("the derivatives must be in ScalarVariable index order");
+        }
+        last_derivative = index;
+        check_known_list(spec, s.derivative, s.dependencies)?;
+    }
+    Ok(())
+}
+
 /// The rules about `output_dependencies`, from which `ModelStructure` is generated.
 fn check_dependencies(spec: &ModelSpec) -> Result<(), SpecError> {
     let mut entries = HashSet::new();
@@ -307,18 +372,7 @@ fn check_dependencies(spec: &ModelSpec) -> Result<(), SpecError> {
         if !entries.insert(*output) {
             return Err(SpecError::DuplicateOutputEntry(output));
         }
-        let mut seen = HashSet::new();
-        for dependency in *deps {
-            let known = spec
-                .by_name(dependency)
-                .ok_or(SpecError::UnknownDependency { output, dependency })?;
-            if !seen.insert(*dependency) {
-                return Err(SpecError::DuplicateDependency { output, dependency });
-            }
-            if !known.is_known_at_communication_points() {
-                return Err(SpecError::IllegalDependency { output, dependency });
-            }
-        }
+        check_known_list(spec, output, deps)?;
     }
     match spec
         .variables

@@ -122,6 +122,9 @@ pub static MODEL: ModelSpec = table::model(
     table::Abilities {
         can_interpolate_inputs: false,
         max_output_derivative_order: 2,
+        directional_derivatives: false,
+        states: &[],
+        event_indicators: 0,
     },
 );
 

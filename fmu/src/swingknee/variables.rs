@@ -8,7 +8,9 @@
 //! values in one array indexed by value reference (likewise Integers and
 //! Booleans); `tests` check this.
 
-use fmi_description::{Causality, ModelSpec, UnitSpec, Variability, VariableKind, VariableSpec};
+use fmi_description::{
+    Causality, ModelSpec, StateSpec, UnitSpec, Variability, VariableKind, VariableSpec,
+};
 
 use crate::table;
 use fmi_description::rows::{real, selector};
@@ -17,7 +19,7 @@ use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP};
 
-use Causality::{Input, Output, Parameter};
+use Causality::{Input, Local, Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};
 
 const LEG: LegParams = LegParams::PAPER;
@@ -70,6 +72,8 @@ pub const VARIABLES: &[VariableSpec] = &[
     real("knee_force_y", 39, Output, Continuous, Some("N"), None, None, "Knee joint's force on the thigh, world frame, up positive"),
     real("knee_moment_on_thigh", 40, Output, Continuous, Some("N.m"), None, None, "Moment of the damper and the extension stop on the thigh about the knee, counter-clockwise seen from the right (thigh-forward) positive"),
     real("hip_torque", 41, Output, Continuous, Some("N.m"), None, None, "Hip torque that moves the thigh as prescribed (first row of the paper's Eq. 1), counter-clockwise (hip flexion) positive"),
+    real("der(shank_angle)", 42, Local, Continuous, Some("rad/s"), None, None, "Time derivative of the continuous state shank_angle (Model Exchange; equals shank_angular_velocity)"),
+    real("der(shank_angular_velocity)", 43, Local, Continuous, Some("rad/s2"), None, None, "Shank angular acceleration: the time derivative of the continuous state shank_angular_velocity (Model Exchange)"),
     selector("damper", 0, 1, 2, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
     selector("force_convention", 1, 1, 2, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
     selector("thigh_source", 2, 1, 3, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
@@ -104,14 +108,40 @@ pub const UNITS: &[UnitSpec] = &[
     units::N_S_PER_M,
 ];
 
-const LOADS_DEPEND_ON: &[&str] = &["thigh_angle", "thigh_angular_velocity"];
-const ALL_INPUTS: &[&str] = &[
+/// What the loads at one instant depend on: the knee's angle and rate.
+const LOADS_DEPEND_ON: &[&str] = &[
+    "thigh_angle",
+    "thigh_angular_velocity",
+    "shank_angle",
+    "shank_angular_velocity",
+];
+/// What the shank's acceleration, and the loads that need it, depend on.
+const EVERY_KNOWN: &[&str] = &[
     "thigh_angle",
     "thigh_angular_velocity",
     "thigh_angular_acceleration",
     "hip_acceleration_x",
     "hip_acceleration_y",
+    "shank_angle",
+    "shank_angular_velocity",
 ];
+
+/// The continuous states of Model Exchange: the shank's angle and velocity.
+const STATES: &[StateSpec] = &[
+    StateSpec {
+        state: "shank_angle",
+        derivative: "der(shank_angle)",
+        dependencies: &["shank_angular_velocity"],
+    },
+    StateSpec {
+        state: "shank_angular_velocity",
+        derivative: "der(shank_angular_velocity)",
+        dependencies: EVERY_KNOWN,
+    },
+];
+
+/// The event indicators, in the order of fmi2GetEventIndicators.
+pub const EVENT_INDICATORS: &[&str] = &["knee_angle"];
 
 /// The SwingKnee FMU's model description table.
 pub static MODEL: ModelSpec = table::model(
@@ -120,22 +150,25 @@ pub static MODEL: ModelSpec = table::model(
     UNITS,
     VARIABLES,
     &[
-        ("knee_angle", &["thigh_angle"]),
-        ("shank_angle", &[]),
-        ("shank_angular_velocity", &[]),
-        ("damper_length", &["thigh_angle"]),
+        ("knee_angle", &["thigh_angle", "shank_angle"]),
+        ("shank_angle", &["shank_angle"]),
+        ("shank_angular_velocity", &["shank_angular_velocity"]),
+        ("damper_length", &["thigh_angle", "shank_angle"]),
         ("damper_velocity", LOADS_DEPEND_ON),
         ("damper_force", LOADS_DEPEND_ON),
         ("knee_torque", LOADS_DEPEND_ON),
         ("stop_force", LOADS_DEPEND_ON),
-        ("knee_force_x", ALL_INPUTS),
-        ("knee_force_y", ALL_INPUTS),
+        ("knee_force_x", EVERY_KNOWN),
+        ("knee_force_y", EVERY_KNOWN),
         ("knee_moment_on_thigh", LOADS_DEPEND_ON),
-        ("hip_torque", ALL_INPUTS),
+        ("hip_torque", EVERY_KNOWN),
     ],
     table::Abilities {
         can_interpolate_inputs: true,
         max_output_derivative_order: 0,
+        directional_derivatives: true,
+        states: STATES,
+        event_indicators: EVENT_INDICATORS.len() as u32,
     },
 );
 

@@ -302,6 +302,9 @@ pub static SPEC: ModelSpec = ModelSpec {
         can_serialize_fmu_state: false,
         provides_directional_derivative: false,
     },
+    model_exchange: None,
+    states: &[],
+    event_indicators: 0,
     variables: &VARIABLES,
     output_dependencies: &[
         ("knee_angle", &["thigh_angle"]),
