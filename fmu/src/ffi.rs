@@ -44,8 +44,28 @@ pub const DISCARD: fmi2Status = 2;
 pub const ERROR: fmi2Status = 3;
 /// fmi2Fatal.
 pub const FATAL: fmi2Status = 4;
+/// fmi2ModelExchange.
+pub const MODEL_EXCHANGE: fmi2Type = 0;
 /// fmi2CoSimulation.
 pub const CO_SIMULATION: fmi2Type = 1;
+
+/// `fmi2EventInfo`, filled by fmi2NewDiscreteStates.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct fmi2EventInfo {
+    /// The event iteration must go on.
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    /// The model asks the importer to stop.
+    pub terminateSimulation: fmi2Boolean,
+    /// fmi2GetNominalsOfContinuousStates would now give other values.
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    /// The continuous states were changed (re-read them).
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    /// `nextEventTime` holds a time event.
+    pub nextEventTimeDefined: fmi2Boolean,
+    /// The next time event, s, if defined.
+    pub nextEventTime: fmi2Real,
+}
 /// fmi2DoStepStatus.
 pub const DO_STEP_STATUS: fmi2StatusKind = 0;
 /// fmi2PendingStatus.

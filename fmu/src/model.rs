@@ -25,6 +25,31 @@ pub enum StepNote {
     Warning(String),
 }
 
+/// What fmi2NewDiscreteStates has to say (Model Exchange); the event
+/// iteration ends after one call unless a model asks for more.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EventUpdate {
+    /// The continuous states were changed (the importer re-reads them).
+    pub continuous_states_changed: bool,
+    /// The next time event, s, if any.
+    pub next_event_time: Option<f64>,
+    /// What to log.
+    pub notes: Vec<StepNote>,
+}
+
+/// fmi2GetDirectionalDerivative's question, checked by the layer: the
+/// unknowns (outputs or state derivatives), the knowns (inputs or continuous
+/// states) and the seed, one value per known.
+#[derive(Debug, Clone, Copy)]
+pub struct Direction<'a> {
+    /// The unknowns, one per element of the answer.
+    pub unknowns: &'a [&'static VariableSpec],
+    /// The knowns.
+    pub knowns: &'a [&'static VariableSpec],
+    /// The seed, as long as `knowns`.
+    pub seed: &'a [f64],
+}
+
 /// A model served by the FMI layer. `Self` is the model's part of an
 /// instance's state: what fmi2GetFMUstate saves besides the values and the
 /// lifecycle, and what fmi2Reset rebuilds from the start values. Every
@@ -58,8 +83,9 @@ pub trait Model: Clone + Send + PartialEq + std::fmt::Debug + 'static {
         values: &Values,
         experiment: &Experiment,
     ) -> Result<(), String>;
-    /// Some input changed (a hook for caches; cannot fail).
-    fn inputs_changed(&mut self) {}
+    /// Something the outputs depend on changed: an input, the time or the
+    /// continuous states (a hook for caches; cannot fail).
+    fn invalidate(&mut self) {}
     /// fmi2ExitInitializationMode: the simulation starts at
     /// `experiment.start_time` from `values`.
     fn start(
@@ -120,4 +146,84 @@ pub trait Model: Clone + Send + PartialEq + std::fmt::Debug + 'static {
     /// Reads what [`Model::write`] wrote, given the values and lifecycle
     /// read before it, checking every field.
     fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<Self, String>;
+
+    // Model Exchange. The defaults are those of a model without continuous
+    // states, event indicators or discrete states; the layer has checked
+    // the interface, the state and the lengths (those of `SPEC.states` and
+    // `SPEC.event_indicators`).
+
+    /// The continuous states, in the order of `SPEC.states`.
+    fn continuous_states(&self, x: &mut [f64]) {
+        let _ = x;
+    }
+    /// fmi2SetContinuousStates (finite, checked); on Err nothing changes.
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        let _ = x;
+        Ok(())
+    }
+    /// fmi2GetNominalsOfContinuousStates: 1 unless a model knows better.
+    fn nominals(x: &mut [f64]) {
+        x.fill(1.0);
+    }
+    /// The states' time derivatives at `experiment.time`. May be
+    /// non-finite: the layer refuses to hand that out.
+    fn derivatives(
+        &self,
+        fixed: &Self::Fixed,
+        values: &Values,
+        experiment: &Experiment,
+        dx: &mut [f64],
+    ) -> Result<(), String> {
+        let _ = (fixed, values, experiment, dx);
+        Ok(())
+    }
+    /// The event indicators at `experiment.time`: an event where one
+    /// changes sign.
+    fn event_indicators(
+        &self,
+        fixed: &Self::Fixed,
+        values: &Values,
+        experiment: &Experiment,
+        z: &mut [f64],
+    ) -> Result<(), String> {
+        let _ = (fixed, values, experiment, z);
+        Ok(())
+    }
+    /// fmi2NewDiscreteStates at `experiment.time`: the discrete states
+    /// updated to the continuous ones; on Err nothing changes.
+    fn update_discrete_states(
+        &mut self,
+        fixed: &Self::Fixed,
+        values: &Values,
+        experiment: &Experiment,
+    ) -> Result<EventUpdate, String> {
+        let _ = (fixed, values, experiment);
+        Ok(EventUpdate::default())
+    }
+    /// fmi2CompletedIntegratorStep: the importer accepted its step to
+    /// `experiment.time`; what to log about it.
+    fn completed_integrator_step(
+        &mut self,
+        fixed: &Self::Fixed,
+        values: &Values,
+        experiment: &Experiment,
+    ) -> Vec<StepNote> {
+        let _ = (fixed, values, experiment);
+        Vec::new()
+    }
+    /// fmi2GetDirectionalDerivative: `out = J seed`, J the partial
+    /// derivatives of the unknowns with respect to the knowns of `direction`
+    /// at the current point. Models with providesDirectionalDerivative =
+    /// false refuse.
+    fn directional_derivative(
+        &self,
+        fixed: &Self::Fixed,
+        values: &Values,
+        experiment: &Experiment,
+        direction: &Direction,
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let _ = (fixed, values, experiment, direction, out);
+        Err("not supported: providesDirectionalDerivative is false".into())
+    }
 }

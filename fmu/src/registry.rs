@@ -13,9 +13,14 @@ use swingknee_model::GaitTable;
 
 use crate::gaitsource::GaitSource;
 use crate::instance::Instance;
+use crate::lifecycle::Interface;
 use crate::model::Model;
 use crate::slave::Slave;
 use crate::swingknee::SwingKnee;
+
+/// Makes an instance for an interface with the built-in motions of a gait
+/// table.
+pub type Instantiate = fn(&GaitTable, Interface) -> Result<Box<dyn Slave>, String>;
 
 /// A model as the C layer and the packager see it.
 pub struct Entry {
@@ -23,8 +28,8 @@ pub struct Entry {
     pub spec: &'static ModelSpec,
     /// The GUID of its modelDescription.xml.
     pub guid: fn() -> &'static str,
-    /// An instance with the built-in motions of a gait table.
-    pub instantiate: fn(&GaitTable) -> Result<Box<dyn Slave>, String>,
+    /// Its instances.
+    pub instantiate: Instantiate,
     /// Its documentation page's template, if it has its own.
     pub documentation: Option<&'static str>,
 }

@@ -5,7 +5,7 @@
 use std::any::Any;
 
 use crate::lifecycle::Experiment;
-use crate::model::StepNote;
+use crate::model::{EventUpdate, StepNote};
 
 /// A failed call: the status to return and the message to log. Messages
 /// name no C function: `exports` prefixes the one that failed.
@@ -83,4 +83,37 @@ pub trait Slave: Send {
     fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>>;
     /// fmi2DeSerializeFMUstate.
     fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved>;
+    /// fmi2GetDirectionalDerivative: `out = J seed` for the Real unknowns
+    /// `unknowns` and knowns `knowns` (`seed` as long as `knowns`, `out` as
+    /// `unknowns`).
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Outcome;
+
+    // Model Exchange (refused on a Co-Simulation instance).
+
+    /// fmi2SetTime.
+    fn set_time(&mut self, t: f64) -> Outcome;
+    /// fmi2SetContinuousStates.
+    fn set_continuous_states(&mut self, x: &[f64]) -> Outcome;
+    /// fmi2GetContinuousStates.
+    fn get_continuous_states(&self, x: &mut [f64]) -> Outcome;
+    /// fmi2GetNominalsOfContinuousStates.
+    fn get_nominals(&self, x: &mut [f64]) -> Outcome;
+    /// fmi2GetDerivatives (fmi2Discard when they are not finite).
+    fn get_derivatives(&self, dx: &mut [f64]) -> Outcome;
+    /// fmi2GetEventIndicators (fmi2Discard when they are not finite).
+    fn get_event_indicators(&self, z: &mut [f64]) -> Outcome;
+    /// fmi2EnterEventMode.
+    fn enter_event_mode(&mut self) -> Outcome;
+    /// fmi2NewDiscreteStates.
+    fn new_discrete_states(&mut self) -> Outcome<EventUpdate>;
+    /// fmi2EnterContinuousTimeMode.
+    fn enter_continuous_time_mode(&mut self) -> Outcome;
+    /// fmi2CompletedIntegratorStep: what to log.
+    fn completed_integrator_step(&mut self) -> Outcome<Vec<StepNote>>;
 }

@@ -10,7 +10,9 @@
 const MAGIC: &[u8; 8] = b"SKNEE\0FS";
 /// The current format version. 2: SwingKnee no longer saves held inputs
 /// (after a step its inputs hold the extrapolated motion themselves).
-pub const VERSION: u32 = 2;
+/// 3: the interface (Model Exchange or Co-Simulation) before the state
+/// code, and SwingKnee's Model Exchange record after the swing.
+pub const VERSION: u32 = 3;
 
 /// A blob for the FMU whose GUID is `guid`, with the payload `write` adds.
 pub fn frame(guid: &str, write: impl FnOnce(&mut Writer)) -> Vec<u8> {

@@ -1,5 +1,10 @@
-//! The FMI 2.0 Co-Simulation state machine, as bit flags, and the set of
-//! states each function may be called in (FMI 2.0, section 4.2.4).
+//! The FMI 2.0 state machines of Co-Simulation (section 4.2.4) and Model
+//! Exchange (section 3.2.3), as bit flags of one set of states, and the set
+//! of states each function may be called in. The two machines share
+//! `instantiated`, `initializationMode` and `terminated`; their other states
+//! are disjoint, so one mask per function serves both, and the functions of
+//! one interface check that an instance of the other does not call them in
+//! the shared states ([`crate::lifecycle::Interface`]).
 //!
 //! Steps are synchronous, so `stepInProgress` and `stepCanceled` never occur.
 //! The standard's `error` state is folded into `Terminated`: after fmi2Error
@@ -13,14 +18,20 @@ pub enum State {
     Instantiated = 1,
     /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
     InitializationMode = 2,
-    /// Ready for fmi2DoStep.
+    /// Co-Simulation: ready for fmi2DoStep.
     StepComplete = 4,
-    /// After fmi2DoStep returned fmi2Discard.
+    /// Co-Simulation: after fmi2DoStep returned fmi2Discard.
     StepFailed = 8,
     /// After fmi2Terminate, or after any fmi2Error.
     Terminated = 16,
     /// After fmi2Fatal: only fmi2FreeInstance is allowed.
     Fatal = 32,
+    /// Model Exchange: at an event (after fmi2ExitInitializationMode or
+    /// fmi2EnterEventMode), where the discrete states are updated.
+    EventMode = 64,
+    /// Model Exchange: the importer's integrator moves time and the
+    /// continuous states.
+    ContinuousTimeMode = 128,
 }
 
 impl State {
@@ -33,6 +44,8 @@ impl State {
             Self::StepFailed,
             Self::Terminated,
             Self::Fatal,
+            Self::EventMode,
+            Self::ContinuousTimeMode,
         ]
         .into_iter()
         .find(|s| *s as u8 == code)
@@ -60,7 +73,10 @@ const fn mask(states: &[State]) -> Mask {
     Mask(bits)
 }
 
-use State::{InitializationMode, Instantiated, StepComplete, StepFailed, Terminated};
+use State::{
+    ContinuousTimeMode, EventMode, InitializationMode, Instantiated, StepComplete, StepFailed,
+    Terminated,
+};
 
 /// Every state but Fatal.
 pub const ANY_BUT_FATAL: Mask = mask(&[
@@ -69,20 +85,57 @@ pub const ANY_BUT_FATAL: Mask = mask(&[
     StepComplete,
     StepFailed,
     Terminated,
+    EventMode,
+    ContinuousTimeMode,
 ]);
 /// fmi2SetupExperiment, fmi2EnterInitializationMode.
 pub const BEFORE_INITIALIZATION: Mask = mask(&[Instantiated]);
 /// fmi2ExitInitializationMode.
 pub const INITIALIZATION: Mask = mask(&[InitializationMode]);
 /// fmi2Terminate.
-pub const TERMINATE: Mask = mask(&[StepComplete, StepFailed]);
+pub const TERMINATE: Mask = mask(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode]);
 /// fmi2Get{Real,Integer,Boolean,String}, fmi2GetDirectionalDerivative.
-pub const GET: Mask = mask(&[InitializationMode, StepComplete, StepFailed, Terminated]);
-/// fmi2Set{Real,Integer,Boolean,String}, fmi2SetRealInputDerivatives.
-pub const SET: Mask = mask(&[Instantiated, InitializationMode, StepComplete]);
+pub const GET: Mask = mask(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    EventMode,
+    ContinuousTimeMode,
+]);
+/// fmi2Set{Real,Integer,Boolean,String} (which variables, the value store
+/// says per state).
+pub const SET: Mask = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+]);
+/// fmi2SetRealInputDerivatives (Co-Simulation).
+pub const SET_INPUT_DERIVATIVES: Mask = mask(&[Instantiated, InitializationMode, StepComplete]);
 /// fmi2DoStep.
 pub const DO_STEP: Mask = mask(&[StepComplete]);
 /// fmi2CancelStep: only while a step is in progress, which never happens.
 pub const CANCEL_STEP: Mask = mask(&[]);
 /// fmi2Get*Status, fmi2GetRealOutputDerivatives.
 pub const AFTER_STEP: Mask = mask(&[StepComplete, StepFailed, Terminated]);
+/// fmi2EnterEventMode.
+pub const ENTER_EVENT_MODE: Mask = mask(&[EventMode, ContinuousTimeMode]);
+/// fmi2NewDiscreteStates, fmi2EnterContinuousTimeMode.
+pub const EVENT: Mask = mask(&[EventMode]);
+/// fmi2CompletedIntegratorStep, fmi2SetContinuousStates.
+pub const CONTINUOUS_TIME: Mask = mask(&[ContinuousTimeMode]);
+/// fmi2SetTime.
+pub const SET_TIME: Mask = mask(&[EventMode, ContinuousTimeMode]);
+/// fmi2GetEventIndicators, fmi2GetContinuousStates.
+pub const GET_STATES: Mask = mask(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+]);
+/// fmi2GetDerivatives.
+pub const GET_DERIVATIVES: Mask = mask(&[EventMode, ContinuousTimeMode, Terminated]);
+/// fmi2GetNominalsOfContinuousStates.
+pub const GET_NOMINALS: Mask = mask(&[Instantiated, EventMode, ContinuousTimeMode, Terminated]);

@@ -179,12 +179,25 @@ impl Values {
     }
 }
 
-/// Whether `spec` may be set in `state` (FMI 2.0 section 4.2.4).
+/// Whether `spec` may be set in `state` (FMI 2.0 sections 4.2.4 and 3.2.3:
+/// inputs and tunable parameters between steps and at events, inputs alone in
+/// Continuous-Time Mode, fixed parameters before the end of initialization).
 fn check_settable(spec: &VariableSpec, state: State) -> Result<(), String> {
     let ok = match (spec.causality, spec.variability) {
-        (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => matches!(
+        (Causality::Input, _) => matches!(
             state,
-            State::Instantiated | State::InitializationMode | State::StepComplete
+            State::Instantiated
+                | State::InitializationMode
+                | State::StepComplete
+                | State::EventMode
+                | State::ContinuousTimeMode
+        ),
+        (Causality::Parameter, Variability::Tunable) => matches!(
+            state,
+            State::Instantiated
+                | State::InitializationMode
+                | State::StepComplete
+                | State::EventMode
         ),
         (Causality::Parameter, Variability::Fixed) => {
             matches!(state, State::Instantiated | State::InitializationMode)

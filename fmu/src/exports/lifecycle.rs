@@ -58,11 +58,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let Some(_) = name.as_deref().filter(|n| !n.is_empty()) else {
             return refuse("instanceName must be a non-empty string".into());
         };
-        if fmu_type != CO_SIMULATION {
+        let Some(interface) = Interface::from_code(fmu_type) else {
             return refuse(format!(
-                "fmuType = {fmu_type}: this FMU supports Co-Simulation (1) only"
+                "fmuType = {fmu_type}: this FMU supports Model Exchange ({MODEL_EXCHANGE}) and Co-Simulation ({CO_SIMULATION})"
             ));
-        }
+        };
         let Some(model) = model else {
             let known: Vec<String> = crate::registry::MODELS
                 .iter()
@@ -87,7 +87,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 Err(e) => return refuse(e),
             },
         };
-        match (model.instantiate)(&gait) {
+        match (model.instantiate)(&gait, interface) {
             Ok(slave) => Some(Box::new(Instance { logger, slave })),
             Err(e) => refuse(e),
         }

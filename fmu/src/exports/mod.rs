@@ -1,5 +1,6 @@
-//! The 34 functions of the FMI 2.0 Co-Simulation API, over whichever model
-//! [`crate::models`] gave the instance.
+//! The 44 functions of the FMI 2.0 API (the common ones, Co-Simulation's and
+//! Model Exchange's), over whichever model [`crate::registry`] gave the
+//! instance.
 //!
 //! Every function goes through `guard`: a null-instance check, the state
 //! mask of FMI 2.0 section 4.2.4 ("illegal call sequence" otherwise),
@@ -20,6 +21,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use swingknee_model::GaitTable;
 
 use crate::ffi::*;
+use crate::lifecycle::Interface;
 use crate::logger::Logger;
 use crate::model::StepNote;
 use crate::slave::{Failure, Outcome, Saved, Slave};
@@ -161,15 +163,31 @@ unsafe fn string(s: fmi2String) -> Option<String> {
     (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
 }
 
-fn unsupported(why: &str) -> Outcome<fmi2Status> {
-    Err(Failure::Error(format!("not supported: {why}")))
+/// Logs what a call has to say: events under logEvents, warnings always
+/// (the call still returns fmi2OK).
+fn log_note(i: &mut Instance, function: &str, note: StepNote) {
+    match note {
+        StepNote::Event(event) => i.logger.debug("logEvents", &event),
+        StepNote::Warning(warning) => i.logger.status(WARNING, &format!("{function}: {warning}")),
+    }
 }
 
+/// Refuses a Co-Simulation function on a Model Exchange instance in the
+/// states the two machines share.
+fn co_simulation_only(i: &mut Instance) -> Outcome {
+    i.slave
+        .experiment()
+        .require(Interface::CoSimulation)
+        .map_err(Failure::Error)
+}
+
+mod exchange;
 mod fmu_state;
 mod lifecycle;
 mod stepping;
 mod values;
 
+pub use exchange::*;
 pub use fmu_state::*;
 pub use lifecycle::*;
 pub use stepping::*;

@@ -3,20 +3,27 @@
 use super::*;
 
 fmi_function! {
-    /// Not provided (providesDirectionalDerivative = false).
+    /// Partial derivatives of outputs and state derivatives with respect to
+    /// inputs and continuous states, times a seed (both interfaces;
+    /// SwingKnee: providesDirectionalDerivative = true).
     ///
     /// # Safety
-    /// `c` live.
+    /// `c` live; the arrays point to `n_unknown` and `n_known` elements.
     fn fmi2GetDirectionalDerivative(
         c,
-        _unknown: *const fmi2ValueReference,
-        _n_unknown: usize,
-        _known: *const fmi2ValueReference,
-        _n_known: usize,
-        _dv_known: *const fmi2Real,
-        _dv_unknown: *mut fmi2Real,
-    ) under state::GET => |_| {
-        unsupported("providesDirectionalDerivative is false")
+        unknown: *const fmi2ValueReference,
+        n_unknown: usize,
+        known: *const fmi2ValueReference,
+        n_known: usize,
+        dv_known: *const fmi2Real,
+        dv_unknown: *mut fmi2Real,
+    ) under state::GET => |i| {
+        let unknowns = slice(unknown, n_unknown, "vUnknown_ref")?;
+        let knowns = slice(known, n_known, "vKnown_ref")?;
+        let seed = slice(dv_known, n_known, "dvKnown")?;
+        let out = slice_mut(dv_unknown, n_unknown, "dvUnknown")?;
+        i.slave.directional_derivative(unknowns, knowns, seed, out)?;
+        Ok(OK)
     }
 }
 
@@ -32,7 +39,7 @@ fmi_function! {
         nvr: usize,
         order: *const fmi2Integer,
         value: *const fmi2Real,
-    ) under state::SET => |i| {
+    ) under state::SET_INPUT_DERIVATIVES => |i| {
         let refs = slice(vr, nvr, "vr")?;
         let orders = slice(order, nvr, "order")?;
         let values = slice(value, nvr, "value")?;
@@ -76,12 +83,7 @@ fmi_function! {
         _no_set_fmu_state_prior: fmi2Boolean,
     ) under state::DO_STEP => |i| {
         for note in i.slave.do_step(t, h)? {
-            match note {
-                StepNote::Event(event) => i.logger.debug("logEvents", &event),
-                StepNote::Warning(warning) => {
-                    i.logger.status(WARNING, &format!("fmi2DoStep: {warning}"))
-                }
-            }
+            log_note(i, "fmi2DoStep", note);
         }
         Ok(OK)
     }
@@ -104,7 +106,8 @@ fmi_function! {
         c,
         kind: fmi2StatusKind,
         value: *mut fmi2Status,
-    ) under state::AFTER_STEP => |_| {
+    ) under state::AFTER_STEP => |i| {
+        co_simulation_only(i)?;
         if kind != DO_STEP_STATUS {
             return Err(Failure::Discard(format!(
                 "status kind {kind} is not available"
@@ -125,6 +128,7 @@ fmi_function! {
         kind: fmi2StatusKind,
         value: *mut fmi2Real,
     ) under state::AFTER_STEP => |i| {
+        co_simulation_only(i)?;
         if kind != LAST_SUCCESSFUL_TIME {
             return Err(Failure::Discard(format!(
                 "status kind {kind} is not available"
@@ -144,7 +148,8 @@ fmi_function! {
         c,
         kind: fmi2StatusKind,
         _value: *mut fmi2Integer,
-    ) under state::AFTER_STEP => |_| {
+    ) under state::AFTER_STEP => |i| {
+        co_simulation_only(i)?;
         Err(Failure::Discard(format!(
             "status kind {kind} is not available"
         )))
@@ -160,7 +165,8 @@ fmi_function! {
         c,
         kind: fmi2StatusKind,
         value: *mut fmi2Boolean,
-    ) under state::AFTER_STEP => |_| {
+    ) under state::AFTER_STEP => |i| {
+        co_simulation_only(i)?;
         if kind != TERMINATED {
             return Err(Failure::Discard(format!(
                 "status kind {kind} is not available"
@@ -180,7 +186,8 @@ fmi_function! {
         c,
         kind: fmi2StatusKind,
         _value: *mut fmi2String,
-    ) under state::AFTER_STEP => |_| {
+    ) under state::AFTER_STEP => |i| {
+        co_simulation_only(i)?;
         let _ = PENDING_STATUS;
         Err(Failure::Discard(format!(
             "status kind {kind} is not available"

@@ -168,13 +168,14 @@ fn output(u: &ThighInputs, vr: u32) -> f64 {
 mod tests {
     use super::*;
     use crate::instance::Instance;
+    use crate::lifecycle::Interface;
     use crate::slave::{Failure, Slave};
     use crate::state::State;
     use fmi_description::Causality;
     use variables::VARIABLES;
 
     fn instance() -> Instance<GaitSource> {
-        Instance::new(&GaitTable::winter()).unwrap()
+        Instance::new(&GaitTable::winter(), Interface::CoSimulation).unwrap()
     }
 
     fn outputs(g: &Instance<GaitSource>) -> [f64; 5] {

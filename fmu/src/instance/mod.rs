@@ -10,8 +10,8 @@
 use fmi_description::{BaseType, Causality, VariableSpec};
 use swingknee_model::GaitTable;
 
-use crate::lifecycle::Experiment;
-use crate::model::{Model, StepNote};
+use crate::lifecycle::{Experiment, Interface};
+use crate::model::{EventUpdate, Model, StepNote};
 use crate::slave::{error, Failure, Outcome, Saved, Slave};
 use crate::snapshot::{Reader, Writer};
 use crate::state::State;
@@ -29,11 +29,11 @@ pub struct Data<M> {
 }
 
 impl<M: Model> Data<M> {
-    /// Right after fmi2Instantiate.
-    pub fn initial() -> Self {
+    /// Right after fmi2Instantiate for `interface`.
+    pub fn initial(interface: Interface) -> Self {
         let values = Values::start(M::SPEC);
         Self {
-            experiment: Experiment::INITIAL,
+            experiment: Experiment::initial(interface),
             model: M::new(&values),
             values,
         }
@@ -68,17 +68,25 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    /// A new instance with the resources' gait table.
-    pub fn new(gait: &GaitTable) -> Result<Self, String> {
+    /// A new instance for `interface` with the resources' gait table.
+    pub fn new(gait: &GaitTable, interface: Interface) -> Result<Self, String> {
         Ok(Self {
             fixed: M::fixed(gait)?,
-            data: Data::initial(),
+            data: Data::initial(interface),
         })
     }
 
     /// A new instance behind the trait `exports` uses.
-    pub fn boxed(gait: &GaitTable) -> Result<Box<dyn Slave>, String> {
-        Ok(Box::new(Self::new(gait)?))
+    pub fn boxed(gait: &GaitTable, interface: Interface) -> Result<Box<dyn Slave>, String> {
+        Ok(Box::new(Self::new(gait, interface)?))
+    }
+
+    /// Refuses a function of `interface` on an instance of the other.
+    fn require(&self, interface: Interface) -> Outcome {
+        self.data
+            .experiment
+            .require(interface)
+            .map_err(Failure::Error)
     }
 
     /// The saved-and-restored part (for tests of the models).
@@ -111,7 +119,7 @@ impl<M: Model> Instance<M> {
             d.values.apply(refs, new);
         }
         if touched.inputs {
-            d.model.inputs_changed();
+            d.model.invalidate();
         }
         Ok(())
     }
@@ -163,11 +171,11 @@ impl<M: Model> Slave for Instance<M> {
         d.model
             .start(&self.fixed, &d.values, &d.experiment)
             .map_err(Failure::Error)?;
-        d.experiment.state = State::StepComplete;
+        d.experiment.state = d.experiment.initialized();
         Ok(())
     }
     fn reset(&mut self) {
-        self.data = Data::initial();
+        self.data = Data::initial(self.data.experiment.interface);
     }
     fn get_reals(&self, refs: &[u32], out: &mut [f64]) -> Outcome {
         let d = &self.data;
@@ -175,7 +183,9 @@ impl<M: Model> Slave for Instance<M> {
             let Some(spec) = M::real_variable(r) else {
                 return error(format!("unknown value reference {r}"));
             };
-            if spec.causality != Causality::Output {
+            // Outputs and locals (the state derivatives) are the model's;
+            // parameters and inputs are the values set.
+            if !matches!(spec.causality, Causality::Output | Causality::Local) {
                 return Ok(d.values.reals[r as usize]);
             }
             let v = d
@@ -201,6 +211,7 @@ impl<M: Model> Slave for Instance<M> {
         self.set(refs, values)
     }
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {
+        self.require(Interface::CoSimulation)?;
         let mut model = self.data.model.clone();
         for &(vr, order, value) in changes {
             let Some(spec) = M::real_variable(vr).filter(|v| v.causality == Causality::Input)
@@ -221,6 +232,7 @@ impl<M: Model> Slave for Instance<M> {
         Ok(())
     }
     fn get_output_derivatives(&self, refs: &[u32], orders: &[i32], out: &mut [f64]) -> Outcome {
+        self.require(Interface::CoSimulation)?;
         let d = &self.data;
         let max = M::SPEC.capabilities.max_output_derivative_order;
         if max == 0 {
@@ -265,12 +277,59 @@ impl<M: Model> Slave for Instance<M> {
         Saved::of(&self.data)
     }
     fn restore(&mut self, saved: &Saved) -> Outcome {
-        self.data = saved.get::<Data<M>>()?.clone();
+        let data = saved.get::<Data<M>>()?;
+        self.require(data.experiment.interface).map_err(|_| {
+            Failure::Error(format!(
+                "the FMUstate was saved by a {} instance; this one is {}",
+                data.experiment.interface.name(),
+                self.data.experiment.interface.name()
+            ))
+        })?;
+        self.data = data.clone();
         Ok(())
     }
     fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>> {
         let data = saved.get::<Data<M>>()?;
         Ok(crate::snapshot::frame(M::guid(), |w| data.write(w)))
+    }
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Outcome {
+        self.directional_derivative_of(unknowns, knowns, seed, out)
+    }
+    fn set_time(&mut self, t: f64) -> Outcome {
+        self.exchange_set_time(t)
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
+        self.exchange_set_states(x)
+    }
+    fn get_continuous_states(&self, x: &mut [f64]) -> Outcome {
+        self.exchange_states(x)
+    }
+    fn get_nominals(&self, x: &mut [f64]) -> Outcome {
+        self.exchange_nominals(x)
+    }
+    fn get_derivatives(&self, dx: &mut [f64]) -> Outcome {
+        self.exchange_derivatives(dx)
+    }
+    fn get_event_indicators(&self, z: &mut [f64]) -> Outcome {
+        self.exchange_indicators(z)
+    }
+    fn enter_event_mode(&mut self) -> Outcome {
+        self.exchange_enter(State::EventMode)
+    }
+    fn new_discrete_states(&mut self) -> Outcome<EventUpdate> {
+        self.exchange_update()
+    }
+    fn enter_continuous_time_mode(&mut self) -> Outcome {
+        self.exchange_enter(State::ContinuousTimeMode)
+    }
+    fn completed_integrator_step(&mut self) -> Outcome<Vec<StepNote>> {
+        self.exchange_completed_step()
     }
     fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {
         let data =
@@ -301,5 +360,7 @@ fn all_or_nothing<T: Copy + Default>(
     Ok(())
 }
 
+mod derivatives;
+mod exchange;
 #[cfg(test)]
 mod tests;

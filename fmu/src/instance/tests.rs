@@ -1,15 +1,17 @@
 //! The FMI layer on a model of its own, so that what it checks is tested
 //! apart from SwingKnee's physics: exponential decay y(t) = y0 exp(-k t),
 //! with a tunable rate k that must not be negative, an output y, an Integer
-//! selector and a Boolean, stepped exactly.
+//! selector and a Boolean, stepped exactly in Co-Simulation; in Model
+//! Exchange y is the continuous state, der(y) = -k y, and y - 1 the event
+//! indicator.
 
 use super::*;
 use crate::state::State;
 use crate::table::{model, Abilities};
 use fmi_description::rows::{real, selector};
-use fmi_description::{ModelSpec, Variability, VariableKind};
+use fmi_description::{ModelSpec, StateSpec, Variability, VariableKind};
 
-use Causality::{Output, Parameter};
+use Causality::{Local, Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};
 
 const VARIABLES: &[VariableSpec] = &[
@@ -44,6 +46,7 @@ const VARIABLES: &[VariableSpec] = &[
         None,
         "the decay rate k y",
     ),
+    real("der(y)", 4, Local, Continuous, None, None, None, "-k y"),
     selector("mode", 0, 1, 2, "1 or 2"),
     VariableSpec {
         name: "flag",
@@ -65,6 +68,13 @@ static DECAY: ModelSpec = model(
     Abilities {
         can_interpolate_inputs: false,
         max_output_derivative_order: 0,
+        directional_derivatives: false,
+        states: &[StateSpec {
+            state: "y",
+            derivative: "der(y)",
+            dependencies: &["y"],
+        }],
+        event_indicators: 1,
     },
 );
 
@@ -108,8 +118,36 @@ impl Model for Decay {
     ) -> Result<f64, String> {
         Ok(match spec.value_reference {
             2 => self.y,
+            4 => -values.reals[0] * self.y,
             _ => values.reals[0] * self.y,
         })
+    }
+    fn continuous_states(&self, x: &mut [f64]) {
+        x[0] = self.y;
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        self.y = x[0];
+        Ok(())
+    }
+    fn derivatives(
+        &self,
+        _: &(),
+        values: &Values,
+        _: &Experiment,
+        dx: &mut [f64],
+    ) -> Result<(), String> {
+        dx[0] = -values.reals[0] * self.y;
+        Ok(())
+    }
+    fn event_indicators(
+        &self,
+        _: &(),
+        _: &Values,
+        _: &Experiment,
+        z: &mut [f64],
+    ) -> Result<(), String> {
+        z[0] = self.y - 1.0;
+        Ok(())
     }
     fn step(
         &mut self,
@@ -134,7 +172,7 @@ impl Model for Decay {
 }
 
 fn started() -> Instance<Decay> {
-    let mut i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    let mut i = Instance::<Decay>::new(&GaitTable::winter(), Interface::CoSimulation).unwrap();
     i.experiment().setup(0.0, Some(10.0)).unwrap();
     i.experiment().state = State::InitializationMode;
     i.exit_initialization().unwrap();
@@ -156,8 +194,8 @@ fn refused<T: std::fmt::Debug>(outcome: Outcome<T>, words: &str) {
 
 #[test]
 fn the_start_values_are_the_tables() {
-    let i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
-    assert_eq!(i.data().values.reals, [2.0, 1.5, 0.0, 0.0]);
+    let i = Instance::<Decay>::new(&GaitTable::winter(), Interface::CoSimulation).unwrap();
+    assert_eq!(i.data().values.reals, [2.0, 1.5, 0.0, 0.0, 0.0]);
     assert_eq!(i.data().values.integers, [1]);
     assert_eq!(i.data().values.booleans, [false]);
     assert_eq!(i.data().experiment.state, State::Instantiated);
@@ -217,7 +255,7 @@ fn every_set_is_checked_and_all_or_nothing() {
 
 #[test]
 fn before_initialization_fixed_parameters_and_every_type_may_be_set() {
-    let mut i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    let mut i = Instance::<Decay>::new(&GaitTable::winter(), Interface::CoSimulation).unwrap();
     refused(
         i.set_integers(&[0], &[3]),
         "mode = 3 is invalid: must be from 1 to 2",
@@ -269,7 +307,7 @@ fn states_are_restored_and_survive_serialization() {
     assert_eq!(i.data().experiment.time, 0.5);
     i.do_step(0.5, 0.5).unwrap();
     assert_eq!(y(&i), later);
-    let mut other = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    let mut other = Instance::<Decay>::new(&GaitTable::winter(), Interface::CoSimulation).unwrap();
     let read = other.deserialize(&bytes).unwrap();
     other.restore(&read).unwrap();
     assert_eq!(other.data().experiment.time, 0.5);
@@ -290,7 +328,7 @@ fn output_derivatives_and_input_derivatives_are_refused_when_the_model_has_none(
 
 #[test]
 fn an_output_that_overflows_is_refused_naming_the_parameters() {
-    let mut i = Instance::<Decay>::new(&GaitTable::winter()).unwrap();
+    let mut i = Instance::<Decay>::new(&GaitTable::winter(), Interface::CoSimulation).unwrap();
     i.set_reals(&[0, 1], &[1e300, 1e300]).unwrap();
     i.experiment().state = State::InitializationMode;
     i.exit_initialization().unwrap();

@@ -3,6 +3,8 @@
 //! shares (lifecycle, value store, checks, FMU state) is the FMI layer's
 //! ([`crate::instance`]); no FFI and no C function names here.
 
+mod exchange;
+mod jacobian;
 pub mod settings;
 mod snapshot;
 pub mod variables;
@@ -10,17 +12,19 @@ pub mod variables;
 use fmi_description::{ModelSpec, VariableSpec};
 use std::cell::OnceCell;
 use std::sync::OnceLock;
-use swingknee_model::loads::{limb_loads, LimbLoads};
+use swingknee_model::loads::{limb_loads_in, LimbLoads};
 use swingknee_model::{
-    AngleHistory, ExtrapolatedInputs, GaitTable, ShankState, Swing, ThighInputs, ThighMotion,
+    AngleHistory, ExtrapolatedInputs, GaitTable, ShankState, StopPhase, Swing, ThighInputs,
+    ThighMotion,
 };
 
-use crate::lifecycle::Experiment;
-use crate::model::{Model, StepNote};
+use crate::lifecycle::{Experiment, Interface};
+use crate::model::{Direction, EventUpdate, Model, StepNote};
 use crate::slot;
 use crate::snapshot::{Reader, Writer};
 use crate::sources::{BuiltinMotion, Sources};
 use crate::values::Values;
+use exchange::Exchange;
 use settings::{DerivativeMode, Settings, ThighSource};
 use variables::MODEL;
 
@@ -42,6 +46,8 @@ const KNEE_FORCE_X: usize = slot!("knee_force_x");
 const KNEE_FORCE_Y: usize = slot!("knee_force_y");
 const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
 const HIP_TORQUE: usize = slot!("hip_torque");
+const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
+const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
 
 /// The five thigh inputs in value-reference order.
 const INPUTS: [usize; 5] = [
@@ -79,6 +85,9 @@ pub struct SwingKnee {
     pub history: AngleHistory,
     /// The swing, from fmi2ExitInitializationMode on.
     pub swing: Option<Swing>,
+    /// Model Exchange's record (the stop's held phase, the last accepted
+    /// point), from fmi2ExitInitializationMode on; None in Co-Simulation.
+    pub exchange: Option<Exchange>,
     /// The outputs' loads.
     pub loads: LoadsCache,
 }
@@ -188,14 +197,35 @@ impl SwingKnee {
     fn loads_at(&self, sources: &Sources, v: &[f64; 5], t: f64) -> LimbLoads {
         // (Only the angle and velocity matter: the loads do not depend on t.)
         let state = self.shank();
-        let thigh = self.motion(sources, v, &self.history_at(t, v[0]), t).at(t);
-        limb_loads(
+        let thigh = self.thigh_at(sources, v, t);
+        limb_loads_in(
             &self.settings.config,
+            self.phase(&thigh, &state),
             &self.settings.thigh,
             &thigh,
             state.shank_angle,
             state.shank_angular_velocity,
         )
+    }
+
+    /// The thigh at the communication point (or ME time) `t` with the thigh
+    /// inputs `v`: an affine function of `v` (the inputs themselves, or the
+    /// estimator's linear fit), or the built-in motion.
+    fn thigh_at(&self, sources: &Sources, v: &[f64; 5], t: f64) -> ThighInputs {
+        self.motion(sources, v, &self.history_at(t, v[0]), t).at(t)
+    }
+
+    /// The stop's phase: held between events in Model Exchange, else the
+    /// knee angle's.
+    fn phase(&self, thigh: &ThighInputs, state: &ShankState) -> StopPhase {
+        match &self.exchange {
+            Some(x) => x.phase,
+            None => self
+                .settings
+                .config
+                .stop
+                .phase(thigh.angle - state.shank_angle),
+        }
     }
 
     /// The loads at the current communication point, from the cache when it
@@ -241,6 +271,7 @@ impl Model for SwingKnee {
             angle_derivatives_given: false,
             history: AngleHistory::default(),
             swing: None,
+            exchange: None,
             loads: LoadsCache::default(),
         }
     }
@@ -255,14 +286,23 @@ impl Model for SwingKnee {
         self.changed();
         Ok(())
     }
-    fn inputs_changed(&mut self) {
+    fn invalidate(&mut self) {
         self.changed();
     }
-    fn start(&mut self, _: &Sources, values: &Values, e: &Experiment) -> Result<(), String> {
+    fn start(&mut self, sources: &Sources, values: &Values, e: &Experiment) -> Result<(), String> {
         let settings = Settings::from_values(values, e.start_time)?;
         let swing = Swing::new(settings.config, settings.initial).map_err(|e| e.to_string())?;
+        let exchange = match e.interface {
+            Interface::CoSimulation => None,
+            Interface::ModelExchange => {
+                exchange::check_settings(&settings)?;
+                let thigh = self.thigh_at(sources, &inputs(values), e.time);
+                Some(Exchange::start(&settings, &thigh, settings.initial))
+            }
+        };
         self.settings = settings;
         self.swing = Some(swing);
+        self.exchange = exchange;
         self.changed();
         Ok(())
     }
@@ -288,6 +328,8 @@ impl Model for SwingKnee {
             KNEE_FORCE_Y => loads().knee_force_y,
             KNEE_MOMENT_ON_THIGH => loads().knee_moment_on_thigh,
             HIP_TORQUE => loads().hip_torque,
+            DER_SHANK_ANGLE => shank.shank_angular_velocity,
+            DER_SHANK_ANGULAR_VELOCITY => loads().knee.shank_angular_acceleration,
             _ => return Err(format!("output {} is not computed", spec.name)),
         })
     }
@@ -332,6 +374,7 @@ impl Model for SwingKnee {
             history,
             input_derivatives: [[0.0; 2]; 5],
             angle_derivatives_given: false,
+            exchange: None,
             loads: LoadsCache::default(),
         };
         // With thigh_source = inputs the inputs now hold the motion the step
@@ -352,14 +395,12 @@ impl Model for SwingKnee {
         if !finite {
             return Err("the outputs are no longer finite".into());
         }
-        let mut notes = Vec::new();
-        let events = next.swing.as_ref().map(|s| s.events());
-        if let (false, Some(f)) = (was_extended, events.and_then(|e| e.full_extension)) {
-            notes.push(StepNote::Event(format!(
-                "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
-                f.t, f.shank_angular_velocity
-            )));
-        }
+        let mut notes: Vec<StepNote> = next
+            .swing
+            .as_ref()
+            .and_then(|s| exchange::extension_note(was_extended, s))
+            .into_iter()
+            .collect();
         if let ThighSource::Builtin(_) = self.settings.source {
             let f = self.settings.frequency;
             notes.extend(sources.leaves_the_data(f, t, t + h).map(StepNote::Warning));
@@ -370,6 +411,71 @@ impl Model for SwingKnee {
             values.reals[*slot] = v;
         }
         Ok(notes)
+    }
+    fn continuous_states(&self, x: &mut [f64]) {
+        let s = self.shank();
+        x.copy_from_slice(&[s.shank_angle, s.shank_angular_velocity]);
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
+        self.set_shank(x[0], x[1])
+    }
+    fn nominals(x: &mut [f64]) {
+        // The swing's scales: about a radian, and several rad/s.
+        x.copy_from_slice(&[1.0, 5.0]);
+    }
+    fn derivatives(
+        &self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+        dx: &mut [f64],
+    ) -> Result<(), String> {
+        let l = self.loads(sources, values, e.time);
+        dx.copy_from_slice(&[
+            self.shank().shank_angular_velocity,
+            l.knee.shank_angular_acceleration,
+        ]);
+        Ok(())
+    }
+    fn event_indicators(
+        &self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+        z: &mut [f64],
+    ) -> Result<(), String> {
+        z[0] = self.loads(sources, values, e.time).knee.knee_angle;
+        Ok(())
+    }
+    fn update_discrete_states(
+        &mut self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+    ) -> Result<EventUpdate, String> {
+        let notes = self.accept(sources, values, e, true);
+        Ok(EventUpdate {
+            notes,
+            ..EventUpdate::default()
+        })
+    }
+    fn completed_integrator_step(
+        &mut self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+    ) -> Vec<StepNote> {
+        self.accept(sources, values, e, false)
+    }
+    fn directional_derivative(
+        &self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+        direction: &Direction,
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        jacobian::directional_derivative(self, sources, values, e.time, direction, out)
     }
     fn write(&self, w: &mut Writer) {
         snapshot::write(w, self);

@@ -3,11 +3,14 @@
 //! [`crate::snapshot`]'s): the input derivatives, the estimator's history
 //! and the swing.
 
-use swingknee_model::{AngleHistory, FullExtension, ShankState, SwingEvents};
+use swingknee_model::{
+    AngleHistory, FullExtension, ShankState, StopPhase, SwingEvents, ThighInputs,
+};
 
+use super::exchange::Exchange;
 use super::settings::Settings;
 use super::{LoadsCache, SwingKnee};
-use crate::lifecycle::Experiment;
+use crate::lifecycle::{Experiment, Interface};
 use crate::snapshot::{Reader, Writer};
 use crate::values::Values;
 
@@ -46,6 +49,55 @@ pub fn write(w: &mut Writer, data: &SwingKnee) {
             }
         }
     }
+    match &data.exchange {
+        None => w.u8(0),
+        Some(x) => {
+            w.u8(1);
+            w.u8(match x.phase {
+                StopPhase::Free => 0,
+                StopPhase::Contact => 1,
+            });
+            let (a, u) = (x.accepted, x.accepted_thigh);
+            for v in [a.t, a.shank_angle, a.shank_angular_velocity] {
+                w.f64(v);
+            }
+            for v in super::end_fields(&u) {
+                w.f64(v);
+            }
+        }
+    }
+}
+
+/// Reads Model Exchange's record, if one was written.
+fn read_exchange(r: &mut Reader) -> Result<Option<Exchange>, String> {
+    Ok(match r.u8()? {
+        0 => None,
+        1 => {
+            let phase = match r.u8()? {
+                0 => StopPhase::Free,
+                1 => StopPhase::Contact,
+                other => return Err(format!("bad stop phase {other}")),
+            };
+            let accepted = ShankState {
+                t: r.f64()?,
+                shank_angle: r.f64()?,
+                shank_angular_velocity: r.f64()?,
+            };
+            let accepted_thigh = ThighInputs {
+                angle: r.f64()?,
+                angular_velocity: r.f64()?,
+                angular_acceleration: r.f64()?,
+                hip_acceleration_x: r.f64()?,
+                hip_acceleration_y: r.f64()?,
+            };
+            Some(Exchange {
+                phase,
+                accepted,
+                accepted_thigh,
+            })
+        }
+        other => return Err(format!("bad Model Exchange flag {other}")),
+    })
 }
 
 /// Reads what [`write`] wrote, checking every field; `values` and
@@ -98,7 +150,12 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
         }
         other => return Err(format!("bad swing flag {other}")),
     };
+    let exchange = read_exchange(r)?;
+    if exchange.is_some() != (swing.is_some() && experiment.interface == Interface::ModelExchange) {
+        return Err("the Model Exchange record does not match the interface and the swing".into());
+    }
     Ok(SwingKnee {
+        exchange,
         settings,
         input_derivatives,
         angle_derivatives_given,
@@ -111,6 +168,7 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
 #[cfg(test)]
 mod tests {
     use crate::instance::Data;
+    use crate::lifecycle::Interface;
     use crate::snapshot::{frame, unframe};
     use crate::state::State;
     use crate::swingknee::SwingKnee;
@@ -124,7 +182,7 @@ mod tests {
     }
 
     fn sample() -> Data<SwingKnee> {
-        let mut d = Data::<SwingKnee>::initial();
+        let mut d = Data::<SwingKnee>::initial(Interface::CoSimulation);
         d.experiment.state = State::StepComplete;
         d.experiment.time = 0.1;
         d.experiment.stop_time = Some(0.344);

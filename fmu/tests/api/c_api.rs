@@ -145,7 +145,7 @@ fn a_bad_guid_or_type_gives_no_instance() {
         .is_null());
         assert!(fmi2Instantiate(
             name.as_ptr(),
-            0,
+            2,
             good.as_ptr(),
             std::ptr::null(),
             &callbacks,
@@ -159,7 +159,8 @@ fn a_bad_guid_or_type_gives_no_instance() {
         .any(|m| m.contains("is none of this binary")));
     assert!(messages()
         .iter()
-        .any(|m| m.contains("Co-Simulation (1) only")));
+        .any(|m| m
+            .contains("fmuType = 2: this FMU supports Model Exchange (0) and Co-Simulation (1)")));
 }
 
 #[test]

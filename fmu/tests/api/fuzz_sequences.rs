@@ -25,6 +25,10 @@ use swingknee_fmu::swingknee::guid;
 
 // ---------------------------------------------------------------- the reference model
 
+/// SwingKnee's number of Real variables (value references 0 to 43; 42 and 43
+/// are the state derivatives, computed like outputs).
+const REALS: u32 = 44;
+
 /// The FMI 2.0 Co-Simulation states an instance of this FMU can be in
 /// (stepInProgress and stepCanceled need asynchronous steps; the standard's
 /// `error` state is entered on fmi2Error and allows the same calls as
@@ -179,7 +183,7 @@ fn value() -> impl Strategy<Value = Value> {
 
 /// Value references: mostly valid, sometimes unknown.
 fn real_vr() -> impl Strategy<Value = u32> {
-    prop_oneof![10 => 0u32..42, 1 => 42u32..47, 1 => Just(u32::MAX)]
+    prop_oneof![10 => 0u32..REALS, 1 => REALS..REALS + 5, 1 => Just(u32::MAX)]
 }
 
 /// How a step's currentCommunicationPoint relates to the FMU's time.
@@ -626,7 +630,7 @@ impl Harness {
                             out.as_mut_ptr()
                         },
                     );
-                    let bad = (n > 0 && *null != 0) || refs.iter().any(|&r| r >= 42);
+                    let bad = (n > 0 && *null != 0) || refs.iter().any(|&r| r >= REALS);
                     let st = fmi2GetReal(i, pr, n, pv);
                     let e = if bad {
                         Expect::Exactly(ERROR)
@@ -919,22 +923,33 @@ impl Harness {
                     }
                 }
                 Call::DirectionalDerivative => {
+                    // knee_angle and the shank's acceleration against the
+                    // thigh angle and the shank angle.
+                    let (unknown, known, seed) = ([27u32, 43], [22u32, 28], [1.0, 0.5]);
+                    let mut out = [f64::NAN; 2];
                     let st = fmi2GetDirectionalDerivative(
                         i,
-                        std::ptr::null(),
-                        0,
-                        std::ptr::null(),
-                        0,
-                        std::ptr::null(),
-                        std::ptr::null_mut(),
+                        unknown.as_ptr(),
+                        2,
+                        known.as_ptr(),
+                        2,
+                        seed.as_ptr(),
+                        out.as_mut_ptr(),
                     );
-                    self.check(
+                    if self.check(
                         F::DirectionalDerivative,
-                        Expect::Exactly(ERROR),
+                        Expect::OkOrNotFinite,
                         &what,
                         st,
                         from,
-                    )?;
+                    )? == OK
+                    {
+                        // d knee_angle = d thigh_angle - d shank_angle, exactly:
+                        // 0.5 with the thigh from the inputs, -0.5 with a
+                        // built-in source (which ignores thigh_angle).
+                        prop_assert!(out[0] == 0.5 || out[0] == -0.5, "{} {:?}", what, out);
+                        prop_assert!(out[1].is_finite(), "{}", what);
+                    }
                 }
                 Call::GetOutputDerivatives => {
                     let st = fmi2GetRealOutputDerivatives(
@@ -1012,7 +1027,7 @@ fn legal_call() -> impl Strategy<Value = Call> {
         1 => Just(Call::DoStep { point: Point::Right, h: 1e6 }),
         8 => prop::collection::vec((settable, plausible), 1..4)
             .prop_map(|changes| Call::SetReal { changes, null: 0 }),
-        6 => prop::collection::vec(0u32..42, 1..12).prop_map(|refs| Call::GetReal { refs, null: 0 }),
+        6 => prop::collection::vec(0u32..REALS, 1..12).prop_map(|refs| Call::GetReal { refs, null: 0 }),
         2 => prop::collection::vec(selector, 1..3).prop_map(|changes| Call::SetInteger { changes }),
         1 => (0u32..1, 0i32..2).prop_map(|c| Call::SetBoolean { changes: vec![c] }),
         1 => prop::collection::vec(0u32..4, 1..4).prop_map(|refs| Call::GetInteger { refs }),
@@ -1306,7 +1321,7 @@ fn random_instantiate_arguments() {
                     )
                 };
                 let valid = name == Some("a")
-                    && kind == CO_SIMULATION
+                    && (kind == CO_SIMULATION || kind == MODEL_EXCHANGE)
                     && g == 0
                     && !null_callbacks
                     && matches!(location, None | Some(""));

@@ -144,6 +144,23 @@ impl Swing {
         self.events = events;
     }
 
+    /// Model Exchange: the importer's integrator puts the shank at `state`.
+    /// The events are not updated until [`Swing::record`] accepts it.
+    pub fn set_state(&mut self, state: ShankState) {
+        self.state = state;
+    }
+
+    /// Model Exchange: the importer accepted its step (or an event) from
+    /// `from`, where the thigh was `thigh_from`, to the current state, where
+    /// it is `thigh_now`: the events are updated as at the end of a substep
+    /// (the full extension interpolated between the two points).
+    pub fn record(&mut self, from: &ShankState, thigh_from: &ThighInputs, thigh_now: &ThighInputs) {
+        let before = EventPoint::at(&self.config, thigh_from, from);
+        let now = EventPoint::at(&self.config, thigh_now, &self.state);
+        self.events.record(&before, None);
+        self.events.record(&now, Some(&before));
+    }
+
     /// The loads at the current state for the thigh motion `thigh`.
     pub fn loads(&self, thigh: &impl ThighMotion) -> KneeLoads {
         let s = self.state;

@@ -1,0 +1,137 @@
+//! SwingKnee under Model Exchange: the importer's integrator moves the
+//! shank's angle and velocity (the continuous states); the FMU holds the
+//! extension stop's phase between events and keeps the swing's record of
+//! events from the points the importer accepts.
+//!
+//! Events. The knee angle is the one event indicator: at theta_k = 0 the
+//! stop's force jumps (its damping acts at once), so the importer must stop
+//! its integrator there rather than step across. Between events the stop's
+//! phase is held ([`StopPhase`]), so the right-hand side is smooth within
+//! each phase; fmi2NewDiscreteStates takes the phase from the knee angle,
+//! which ends the event iteration at once (the phase is a function of the
+//! continuous states, and changing it changes no state). Two other places
+//! are not events, by choice:
+//! - the MR damper's sgn(v) is smoothed (tanh(v / friction_velocity)), so it
+//!   has no kink for an integrator to find, only curvature on the scale of
+//!   friction_velocity;
+//! - past the end of the built-in gait data the splines' end cubics are
+//!   extended, which keeps the motion twice differentiable there: a warning
+//!   says so (once, at the accepted step that crosses), as in Co-Simulation.
+//!   Inside the data the splines' knots are kinks of the thigh's jerk only.
+//!
+//! The pad's release (its push falling to 0 while the knee is still past
+//! theta_k = 0) is a kink of the force, not a jump, and has no indicator.
+
+use swingknee_model::{ShankState, StopPhase, Swing, ThighInputs};
+
+use super::settings::{DerivativeMode, Settings, ThighSource};
+use super::{inputs, SwingKnee};
+use crate::lifecycle::Experiment;
+use crate::model::StepNote;
+use crate::sources::Sources;
+use crate::values::Values;
+
+/// What Model Exchange keeps besides the swing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exchange {
+    /// The stop's phase, held between events.
+    pub phase: StopPhase,
+    /// The last point the importer accepted (a completed integrator step or
+    /// an event).
+    pub accepted: ShankState,
+    /// The thigh there.
+    pub accepted_thigh: ThighInputs,
+}
+
+impl Exchange {
+    /// At the start of the simulation, from `initial` under `thigh`.
+    pub fn start(settings: &Settings, thigh: &ThighInputs, initial: ShankState) -> Self {
+        Self {
+            phase: settings
+                .config
+                .stop
+                .phase(thigh.angle - initial.shank_angle),
+            accepted: initial,
+            accepted_thigh: *thigh,
+        }
+    }
+}
+
+/// Refuses what Model Exchange cannot do: estimating the thigh's velocity
+/// and acceleration from past angles, which in ME are the trial points of
+/// the importer's integrator, not a sampled history.
+pub fn check_settings(settings: &Settings) -> Result<(), String> {
+    if settings.source == ThighSource::Inputs && settings.derivatives == DerivativeMode::Estimated {
+        return Err("thigh_derivatives = 2 (estimate the thigh's velocity and acceleration from past angles) has no meaning in Model Exchange, where thigh_angle is set at the integrator's trial points: set thigh_derivatives = 1 and give thigh_angular_velocity and thigh_angular_acceleration as inputs, or use a built-in source (thigh_source = 2 or 3)".into());
+    }
+    Ok(())
+}
+
+/// The event to log when `swing` has just reached full extension (it had
+/// not before, `was_extended` false).
+pub fn extension_note(was_extended: bool, swing: &Swing) -> Option<StepNote> {
+    let f = swing.events().full_extension.filter(|_| !was_extended)?;
+    Some(StepNote::Event(format!(
+        "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
+        f.t, f.shank_angular_velocity
+    )))
+}
+
+impl SwingKnee {
+    /// fmi2SetContinuousStates: the shank's angle and velocity.
+    pub(super) fn set_shank(&mut self, angle: f64, velocity: f64) -> Result<(), String> {
+        let swing = self
+            .swing
+            .as_mut()
+            .ok_or("the swing has not been initialized")?;
+        swing.set_state(ShankState {
+            shank_angle: angle,
+            shank_angular_velocity: velocity,
+            ..swing.state()
+        });
+        Ok(())
+    }
+
+    /// The importer accepted the current point (time `e.time`): the events
+    /// are updated from the last accepted point, the data-end warning given
+    /// once, and at an event (`event`) the stop's phase is taken from the
+    /// knee angle.
+    pub(super) fn accept(
+        &mut self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+        event: bool,
+    ) -> Vec<StepNote> {
+        let thigh = self.thigh_at(sources, &inputs(values), e.time);
+        let (Some(swing), Some(x)) = (self.swing.as_mut(), self.exchange.as_mut()) else {
+            return Vec::new();
+        };
+        let now = ShankState {
+            t: e.time,
+            ..swing.state()
+        };
+        swing.set_state(now);
+        let was_extended = swing.events().full_extension.is_some();
+        swing.record(&x.accepted, &x.accepted_thigh, &thigh);
+        let mut notes: Vec<StepNote> = extension_note(was_extended, swing).into_iter().collect();
+        if let ThighSource::Builtin(_) = self.settings.source {
+            let f = self.settings.frequency;
+            notes.extend(
+                sources
+                    .leaves_the_data(f, x.accepted.t, now.t)
+                    .map(StepNote::Warning),
+            );
+        }
+        if event {
+            x.phase = self
+                .settings
+                .config
+                .stop
+                .phase(thigh.angle - now.shank_angle);
+        }
+        x.accepted = now;
+        x.accepted_thigh = thigh;
+        notes
+    }
+}

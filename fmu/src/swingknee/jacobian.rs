@@ -1,0 +1,199 @@
+//! fmi2GetDirectionalDerivative for SwingKnee: `J seed` for unknowns among
+//! the outputs and the state derivatives, knowns among the thigh inputs and
+//! the continuous states, at the current point (the stop's phase as the
+//! loads take it: held in Model Exchange).
+//!
+//! The seed is first turned into one direction of the point's arguments
+//! (the shank's angle and velocity and the five fields of the thigh). The
+//! thigh at the point is an affine function of the inputs (the inputs
+//! themselves, the estimator's linear fit of past angles, or, for a built-in
+//! source, independent of them), so its change under a unit change of each
+//! input is exact up to rounding. Then:
+//! - der(shank_angular_velocity) is the analytic gradient of the shank's
+//!   acceleration ([`acceleration_gradient_in`]) along the direction;
+//! - der(shank_angle), shank_angle, shank_angular_velocity and knee_angle
+//!   are linear in the arguments, so exact;
+//! - every other output (the loads) is a central difference of the limb
+//!   loads along the direction (relative accuracy about 1e-8; the phase is
+//!   held, so the difference never straddles the stop's jump).
+//!
+//! A call costs one evaluation of the thigh per known input with a nonzero
+//! seed, one of the gradient, and two of the loads if a load is asked for.
+
+use fmi_description::VariableSpec;
+use swingknee_model::loads::{limb_loads_in, LimbLoads};
+use swingknee_model::{acceleration_gradient_in, ThighInputs};
+
+use super::{inputs, SwingKnee, INPUTS};
+use crate::model::Direction;
+use crate::slot;
+use crate::sources::Sources;
+use crate::values::Values;
+
+/// The arguments of the loads at one point: shank angle, shank velocity and
+/// the thigh's five fields, in input order.
+type Point = [f64; 7];
+
+fn thigh_fields(u: &ThighInputs) -> [f64; 5] {
+    super::end_fields(u)
+}
+
+fn thigh_of(p: &Point) -> ThighInputs {
+    ThighInputs {
+        angle: p[2],
+        angular_velocity: p[3],
+        angular_acceleration: p[4],
+        hip_acceleration_x: p[5],
+        hip_acceleration_y: p[6],
+    }
+}
+
+/// `out = J seed` (see the module doc); `t` is the current time.
+pub fn directional_derivative(
+    model: &SwingKnee,
+    sources: &Sources,
+    values: &Values,
+    t: f64,
+    question: &Direction,
+    out: &mut [f64],
+) -> Result<(), String> {
+    let v = inputs(values);
+    let thigh = model.thigh_at(sources, &v, t);
+    let shank = model.shank();
+    let mut point: Point = [0.0; 7];
+    point[0] = shank.shank_angle;
+    point[1] = shank.shank_angular_velocity;
+    point[2..].copy_from_slice(&thigh_fields(&thigh));
+    let direction = direction(
+        model,
+        sources,
+        &v,
+        t,
+        &thigh,
+        question.knowns,
+        question.seed,
+    )?;
+    let config = &model.settings.config;
+    let phase = model.phase(&thigh, &shank);
+    let loads = |p: &Point| -> LimbLoads {
+        limb_loads_in(
+            config,
+            phase,
+            &model.settings.thigh,
+            &thigh_of(p),
+            p[0],
+            p[1],
+        )
+    };
+    let mut difference: Option<(LimbLoads, LimbLoads, f64)> = None;
+    for (slot, spec) in out.iter_mut().zip(question.unknowns) {
+        let d = &direction;
+        *slot = match spec.value_reference as usize {
+            DER_SHANK_ANGLE | SHANK_ANGULAR_VELOCITY => d[1],
+            SHANK_ANGLE => d[0],
+            KNEE_ANGLE => d[2] - d[0],
+            DER_SHANK_ANGULAR_VELOCITY => {
+                let g = acceleration_gradient_in(config, phase, &thigh, point[0], point[1]);
+                let partials = [
+                    g.shank_angle,
+                    g.shank_angular_velocity,
+                    g.thigh.angle,
+                    g.thigh.angular_velocity,
+                    g.thigh.angular_acceleration,
+                    g.thigh.hip_acceleration_x,
+                    g.thigh.hip_acceleration_y,
+                ];
+                partials.iter().zip(d).map(|(a, b)| a * b).sum()
+            }
+            vr => {
+                let (up, down, width) = *difference.get_or_insert_with(|| {
+                    let size = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let scale = point.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                    let eps = if size > 0.0 { 1e-6 * scale / size } else { 0.0 };
+                    let shifted = |sign: f64| {
+                        let mut p = point;
+                        p.iter_mut()
+                            .zip(d)
+                            .for_each(|(x, dx)| *x += sign * eps * dx);
+                        loads(&p)
+                    };
+                    (shifted(1.0), shifted(-1.0), 2.0 * eps)
+                });
+                if width == 0.0 {
+                    0.0
+                } else {
+                    let (a, b) = (load(&up, vr)?, load(&down, vr)?);
+                    (a - b) / width
+                }
+            }
+        };
+    }
+    Ok(())
+}
+
+/// The direction of the point's arguments that `seed` on `knowns` makes.
+fn direction(
+    model: &SwingKnee,
+    sources: &Sources,
+    v: &[f64; 5],
+    t: f64,
+    thigh: &ThighInputs,
+    knowns: &[&'static VariableSpec],
+    seed: &[f64],
+) -> Result<Point, String> {
+    let mut d: Point = [0.0; 7];
+    let base = thigh_fields(thigh);
+    for (spec, &s) in knowns.iter().zip(seed) {
+        if s == 0.0 {
+            continue;
+        }
+        match spec.value_reference as usize {
+            SHANK_ANGLE => d[0] += s,
+            SHANK_ANGULAR_VELOCITY => d[1] += s,
+            vr => {
+                let k = INPUTS
+                    .iter()
+                    .position(|&i| i == vr)
+                    .ok_or_else(|| format!("{} is not a known", spec.name))?;
+                let mut shifted = *v;
+                shifted[k] += 1.0;
+                let moved = thigh_fields(&model.thigh_at(sources, &shifted, t));
+                for (j, (a, b)) in moved.iter().zip(&base).enumerate() {
+                    d[2 + j] += s * (a - b);
+                }
+            }
+        }
+    }
+    Ok(d)
+}
+
+/// The output with value reference `vr` of `l`.
+fn load(l: &LimbLoads, vr: usize) -> Result<f64, String> {
+    Ok(match vr {
+        DAMPER_LENGTH => l.knee.damper_length,
+        DAMPER_VELOCITY => l.knee.damper_velocity,
+        DAMPER_FORCE => l.knee.damper_force,
+        KNEE_TORQUE => l.knee.knee_torque,
+        STOP_FORCE => l.knee.stop_force,
+        KNEE_FORCE_X => l.knee_force_x,
+        KNEE_FORCE_Y => l.knee_force_y,
+        KNEE_MOMENT_ON_THIGH => l.knee_moment_on_thigh,
+        HIP_TORQUE => l.hip_torque,
+        _ => return Err(format!("value reference {vr} is not an output")),
+    })
+}
+
+const KNEE_ANGLE: usize = slot!("knee_angle");
+const SHANK_ANGLE: usize = slot!("shank_angle");
+const SHANK_ANGULAR_VELOCITY: usize = slot!("shank_angular_velocity");
+const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
+const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
+const DAMPER_LENGTH: usize = slot!("damper_length");
+const DAMPER_VELOCITY: usize = slot!("damper_velocity");
+const DAMPER_FORCE: usize = slot!("damper_force");
+const KNEE_TORQUE: usize = slot!("knee_torque");
+const STOP_FORCE: usize = slot!("stop_force");
+const KNEE_FORCE_X: usize = slot!("knee_force_x");
+const KNEE_FORCE_Y: usize = slot!("knee_force_y");
+const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
+const HIP_TORQUE: usize = slot!("hip_torque");
