@@ -3,6 +3,8 @@
 
 mod fmpy_check;
 mod guid;
+mod me_generate;
+mod me_validate;
 mod reference_fmu;
 mod round_trip;
 mod support;
