@@ -2,7 +2,10 @@
 
 use fmi_description::{guid, Causality, ModelSpec, VariableKind};
 
-use crate::support::{with_dependencies, with_types, with_units, with_variable, DAMPER_MODE, SPEC};
+use crate::support::{
+    me_flags, me_with_states, with_dependencies, with_types, with_units, with_variable,
+    DAMPER_MODE, ME_CAPS, ME_SPEC, SPEC,
+};
 
 /// Computed once from the test table. It pins the canonical encoding: if this changes,
 /// every FMU built from an unchanged table gets a new GUID, so change it only together
@@ -209,4 +212,130 @@ fn semantically_equal_tables_have_the_same_guid() {
             torque.1 = &["time", "thigh_angle", "damper_mode"];
         }),
     );
+}
+
+/// The Model Exchange fields are encoded only when used, so a Co-Simulation-only table
+/// keeps the GUID it had before they existed: [`PINNED`] was computed before Model
+/// Exchange was added to the table, and `SPEC` spells the new fields out as unused.
+#[test]
+fn unused_model_exchange_fields_keep_the_pinned_guid() {
+    assert_eq!(
+        guid(&ModelSpec {
+            model_exchange: None,
+            states: &[],
+            event_indicators: 0,
+            ..SPEC
+        }),
+        PINNED
+    );
+    // Each field alone, once used, is part of the interface.
+    changes(
+        "the event indicator count alone",
+        &ModelSpec {
+            event_indicators: 1,
+            ..SPEC
+        },
+    );
+    changes(
+        "ModelExchange alone",
+        &ModelSpec {
+            model_exchange: Some(ME_CAPS),
+            ..SPEC
+        },
+    );
+    // The states alone, on ME_SPEC's variables (which SPEC does not have).
+    let without_me = ModelSpec {
+        model_exchange: None,
+        states: &[],
+        event_indicators: 0,
+        ..*ME_SPEC
+    };
+    assert_ne!(
+        guid(&ModelSpec {
+            states: ME_SPEC.states,
+            ..without_me
+        }),
+        guid(&without_me),
+        "changing the states alone must change the GUID"
+    );
+    assert_ne!(guid(&ME_SPEC), guid(&without_me));
+}
+
+fn me_changes(what: &str, other: &ModelSpec) {
+    assert_ne!(
+        guid(other),
+        guid(&ME_SPEC),
+        "changing {what} must change the GUID"
+    );
+}
+
+#[test]
+fn model_exchange_changes_change_the_guid() {
+    me_changes(
+        "the dependencies of a derivative",
+        &me_with_states(|s| s[0].dependencies = &["v", "x"]),
+    );
+    me_changes(
+        "a dependency for another",
+        &me_with_states(|s| s[0].dependencies = &["x"]),
+    );
+    me_changes(
+        "the state vector order",
+        // Not a valid table (derivatives out of index order), but the GUID does not
+        // validate, and the order of fmi2GetContinuousStates is interface.
+        &me_with_states(|s| s.reverse()),
+    );
+    me_changes(
+        "which variable is a derivative",
+        &me_with_states(|s| s[1].derivative = "internal_state"),
+    );
+    me_changes(
+        "the event indicator count",
+        &ModelSpec {
+            event_indicators: 2,
+            ..*ME_SPEC
+        },
+    );
+    me_changes(
+        "Model Exchange support",
+        &ModelSpec {
+            model_exchange: None,
+            ..*ME_SPEC
+        },
+    );
+    for flipped in 0..7 {
+        let mut caps = ME_CAPS;
+        let (attribute, flag) = me_flags(&mut caps).into_iter().nth(flipped).expect("flag");
+        *flag = !*flag;
+        me_changes(
+            attribute,
+            &ModelSpec {
+                model_exchange: Some(caps),
+                ..*ME_SPEC
+            },
+        );
+    }
+}
+
+#[test]
+fn the_order_of_a_derivative_s_dependencies_does_not_matter() {
+    assert_eq!(
+        guid(&me_with_states(
+            |s| s[1].dependencies = &["time", "x", "thigh_angle", "v"]
+        )),
+        guid(&ME_SPEC)
+    );
+    assert_eq!(
+        guid(&me_with_states(
+            |s| s[1].dependencies = &["v", "x", "time", "thigh_angle"]
+        )),
+        guid(&ME_SPEC)
+    );
+}
+
+#[test]
+fn the_generated_description_carries_the_model_exchange_guid() {
+    let desc = fmi_description::model_description(&ME_SPEC).expect("valid");
+    assert_eq!(desc.guid, guid(&ME_SPEC));
+    assert_ne!(desc.guid, PINNED);
 }
