@@ -3,6 +3,13 @@
 //! type, units with display units, log categories and output dependencies. Declared as a
 //! `static`, which proves that the table types are const-constructible the way the FMU
 //! crate needs.
+//!
+//! [`ME_SPEC`] (in `me`) is the same table with Model Exchange: two continuous states
+//! appended.
+
+mod me;
+
+pub use me::*;
 
 use fmi_description::{
     BaseUnitExponents, Causality, CoSimulationCapabilities, DefaultExperimentSpec, DisplayUnitSpec,
@@ -10,7 +17,7 @@ use fmi_description::{
     VariableSpec,
 };
 
-const fn real(
+pub(crate) const fn real(
     unit: Option<&'static str>,
     display_unit: Option<&'static str>,
     start: Option<f64>,
@@ -26,7 +33,7 @@ const fn real(
     }
 }
 
-const fn var(
+pub(crate) const fn var(
     name: &'static str,
     value_reference: u32,
     causality: Causality,
