@@ -9,7 +9,11 @@
 //! capability flags, the log category names, every unit and display unit, every
 //! enumeration type with its item names and values, every variable in order (name,
 //! value reference, causality, variability, the `initial` in force, type, unit, display
-//! unit, start, min, max, enumeration type) and the output dependencies.
+//! unit, start, min, max, enumeration type) and the output dependencies; with Model
+//! Exchange, its capability flags, the number of event indicators and the continuous
+//! states (each state, its derivative and the derivative's dependencies). A table
+//! without Model Exchange, states or event indicators encodes none of these, so its GUID
+//! is the one it had before they existed.
 //!
 //! Not hashed, because changing them does not change how the binary must be called:
 //! descriptions (of the model, variables, items and log categories), `modelName`,
