@@ -87,8 +87,19 @@ impl Fmu {
         Self::of(guid(), log)
     }
 
+    /// A SwingKnee Model Exchange instance, as [`Fmu::new`].
+    pub fn exchange(log: bool) -> Self {
+        Self::of_type(guid(), MODEL_EXCHANGE, log)
+    }
+
     /// An instance of the model whose GUID is `guid`, as [`Fmu::new`].
     pub fn of(guid: &str, log: bool) -> Self {
+        Self::of_type(guid, CO_SIMULATION, log)
+    }
+
+    /// An instance of the model whose GUID is `guid` for the interface
+    /// `fmu_type`, as [`Fmu::new`].
+    pub fn of_type(guid: &str, fmu_type: fmi2Type, log: bool) -> Self {
         let callbacks = CallbackFunctions {
             logger: if log { logger() } else { None },
             allocate_memory: None,
@@ -102,7 +113,7 @@ impl Fmu {
         let c = unsafe {
             fmi2Instantiate(
                 name.as_ptr(),
-                CO_SIMULATION,
+                fmu_type,
                 guid.as_ptr(),
                 std::ptr::null(),
                 &callbacks,

@@ -1,0 +1,479 @@
+//! Model Exchange through the C API, as an importer calls it: the
+//! derivatives are the Co-Simulation model's right-hand side (an RK4
+//! importer on the same grid reproduces the CS swing), the Jacobian matches
+//! central differences of the derivatives and outputs the FMU gives, the
+//! stop's phase changes only at events, a knee resting on the stop raises no
+//! more events, and what ME cannot do is refused with one clear message.
+
+use crate::common;
+
+use std::ffi::c_char;
+
+use common::*;
+use proptest::prelude::*;
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::*;
+use swingknee_fmu::swingknee::variables::vr;
+
+/// A Model Exchange instance in Continuous-Time Mode.
+struct Me(Fmu);
+
+impl Me {
+    /// Instantiated, `setup` applied (set values before initialization),
+    /// initialized, through the first event iteration, in CT mode.
+    fn start(setup: impl FnOnce(&Fmu)) -> Self {
+        let fmu = Fmu::exchange(true);
+        setup(&fmu);
+        fmu.init(None);
+        let me = Me(fmu);
+        me.event();
+        me
+    }
+    fn c(&self) -> fmi2Component {
+        self.0 .0
+    }
+    fn set_time(&self, t: f64) {
+        // SAFETY: live instance.
+        assert_eq!(unsafe { fmi2SetTime(self.c(), t) }, OK);
+    }
+    fn set_states(&self, x: [f64; 2]) {
+        // SAFETY: two states.
+        assert_eq!(
+            unsafe { fmi2SetContinuousStates(self.c(), x.as_ptr(), 2) },
+            OK
+        );
+    }
+    fn states(&self) -> [f64; 2] {
+        let mut x = [f64::NAN; 2];
+        // SAFETY: two states.
+        assert_eq!(
+            unsafe { fmi2GetContinuousStates(self.c(), x.as_mut_ptr(), 2) },
+            OK
+        );
+        x
+    }
+    fn derivatives(&self) -> [f64; 2] {
+        let mut dx = [f64::NAN; 2];
+        // SAFETY: two states.
+        assert_eq!(
+            unsafe { fmi2GetDerivatives(self.c(), dx.as_mut_ptr(), 2) },
+            OK
+        );
+        dx
+    }
+    fn indicator(&self) -> f64 {
+        let mut z = f64::NAN;
+        // SAFETY: one indicator.
+        assert_eq!(unsafe { fmi2GetEventIndicators(self.c(), &mut z, 1) }, OK);
+        z
+    }
+    /// An event: Event Mode, one fmi2NewDiscreteStates (which must end the
+    /// iteration and change no state), back to CT mode.
+    fn event(&self) {
+        let mut info = fmi2EventInfo::default();
+        // SAFETY: live instance, valid out-pointer.
+        unsafe {
+            let s = fmi2EnterEventMode(self.c());
+            assert!(s == OK, "fmi2EnterEventMode: {s}");
+            assert_eq!(fmi2NewDiscreteStates(self.c(), &mut info), OK);
+            assert_eq!(fmi2EnterContinuousTimeMode(self.c()), OK);
+        }
+        assert_eq!(info.newDiscreteStatesNeeded, 0);
+        assert_eq!(info.valuesOfContinuousStatesChanged, 0);
+        assert_eq!(info.terminateSimulation, 0);
+    }
+    fn completed(&self) {
+        let (mut event, mut terminate) = (1, 1);
+        // SAFETY: valid out-pointers.
+        let s = unsafe { fmi2CompletedIntegratorStep(self.c(), 1, &mut event, &mut terminate) };
+        assert_eq!((s, event, terminate), (OK, 0, 0));
+    }
+    /// `J seed` for the named unknowns and knowns.
+    fn jacobian_times(&self, unknowns: &[&str], knowns: &[&str], seed: &[f64]) -> Vec<f64> {
+        let u: Vec<u32> = unknowns.iter().map(|n| vr(n)).collect();
+        let k: Vec<u32> = knowns.iter().map(|n| vr(n)).collect();
+        let mut out = vec![f64::NAN; u.len()];
+        // SAFETY: arrays of the lengths given.
+        let s = unsafe {
+            fmi2GetDirectionalDerivative(
+                self.c(),
+                u.as_ptr(),
+                u.len(),
+                k.as_ptr(),
+                k.len(),
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        assert_eq!(s, OK, "{:?}", log_since(0));
+        out
+    }
+    /// One classical RK4 step of the importer from `t` by `h`, written in
+    /// vector form from the derivatives the FMU gives.
+    fn rk4(&self, t: f64, h: f64) {
+        let x = self.states();
+        let f = |t: f64, x: [f64; 2]| {
+            self.set_time(t);
+            self.set_states(x);
+            self.derivatives()
+        };
+        let add = |x: [f64; 2], k: [f64; 2], s: f64| [x[0] + s * k[0], x[1] + s * k[1]];
+        let k1 = f(t, x);
+        let k2 = f(t + 0.5 * h, add(x, k1, 0.5 * h));
+        let k3 = f(t + 0.5 * h, add(x, k2, 0.5 * h));
+        let k4 = f(t + h, add(x, k3, h));
+        let sum = |i: usize| k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i];
+        let next = [x[0] + h / 6.0 * sum(0), x[1] + h / 6.0 * sum(1)];
+        self.set_time(t + h);
+        self.set_states(next);
+        self.completed();
+    }
+}
+
+/// Before the first full extension an RK4 importer on the CS grid (the
+/// default 0.5 ms substep) reproduces the Co-Simulation swing: the
+/// derivatives are the CS model's right-hand side, evaluated at the times
+/// and states the importer sets.
+#[test]
+fn an_rk4_importer_on_the_cs_grid_reproduces_the_cs_swing() {
+    let cs = Fmu::new(true);
+    assert_eq!(cs.set_int("thigh_source", 2), OK);
+    cs.init(None);
+    let me = Me::start(|f| assert_eq!(f.set_int("thigh_source", 2), OK));
+    let (h, mut worst, mut steps) = (5e-4, 0.0f64, 0);
+    for k in 0..400 {
+        let t = k as f64 * 1e-3;
+        me.rk4(t, h);
+        me.rk4(t + h, h);
+        assert_eq!(cs.step(t, 1e-3), OK);
+        if me.indicator() <= 0.0 {
+            break;
+        }
+        let knee = me.0.get_real("knee_angle").1;
+        worst = worst.max((knee - cs.get_real("knee_angle").1).abs());
+        steps += 1;
+    }
+    assert!(steps > 250, "full extension after only {steps} ms");
+    assert!(worst <= 1e-12, "ME and CS differ by {worst} rad");
+}
+
+/// The stop's phase is held between events: stepping the states into the
+/// stop changes nothing until the event, after which the pad pushes.
+#[test]
+fn the_stop_acts_from_the_event_on() {
+    let me = Me::start(|f| {
+        assert_eq!(f.set_real("thigh_angle", 0.1), OK);
+        assert_eq!(f.set_real("shank_angle_start", 0.05), OK);
+        assert_eq!(f.set_real("shank_angular_velocity_start", 3.0), OK);
+    });
+    assert!(me.indicator() > 0.0);
+    let free = me.derivatives();
+    // 1 mrad past full extension, still in the free phase.
+    me.set_states([0.101, 3.0]);
+    assert!(me.indicator() < 0.0);
+    assert_eq!(me.0.get_real("stop_force").1, 0.0);
+    let before = me.derivatives();
+    me.event();
+    let pushed = me.0.get_real("stop_force").1;
+    let after = me.derivatives();
+    assert!(pushed > 0.0, "no pad force after the event");
+    // The jump in the shank's acceleration is the pad's torque over I_K.
+    assert!(after[1] < before[1] - 1.0, "{before:?} -> {after:?}");
+    assert!((free[1] - before[1]).abs() < 0.1 * (before[1] - after[1]).abs());
+}
+
+/// A knee resting on the stop: an event-locating importer (RK4 at 1 ms,
+/// bisection on the indicator's sign change, an event iteration at each
+/// root) sees the contact and the bounces, then no event for the rest of
+/// the run, and the knee at rest inside the pad.
+#[test]
+fn a_knee_resting_on_the_stop_raises_no_more_events() {
+    let me = Me::start(|f| {
+        assert_eq!(f.set_real("thigh_angle", -0.3), OK);
+        assert_eq!(f.set_real("shank_angle_start", -0.6), OK);
+        assert_eq!(f.set_real("shank_angular_velocity_start", 0.0), OK);
+    });
+    let (h, end) = (1e-3, 3.0);
+    let mut t = 0.0;
+    let mut events = Vec::new();
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    while t < end {
+        let z0 = me.indicator();
+        // SAFETY: live instance, state freed below.
+        unsafe { assert_eq!(fmi2GetFMUstate(me.c(), &mut state), OK) };
+        me.rk4(t, h);
+        if (z0 > 0.0) != (me.indicator() > 0.0) {
+            // Bisect the step length to the crossing.
+            let (mut lo, mut hi) = (0.0, h);
+            while hi - lo > 1e-12 {
+                let mid = 0.5 * (lo + hi);
+                // SAFETY: the state saved above.
+                unsafe { assert_eq!(fmi2SetFMUstate(me.c(), state), OK) };
+                me.rk4(t, mid);
+                if (me.indicator() > 0.0) == (z0 > 0.0) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            // SAFETY: as above.
+            unsafe { assert_eq!(fmi2SetFMUstate(me.c(), state), OK) };
+            me.rk4(t, hi);
+            me.event();
+            t += hi;
+            events.push(t);
+        } else {
+            t += h;
+        }
+        // SAFETY: the state saved above, freed once.
+        unsafe { assert_eq!(fmi2FreeFMUstate(me.c(), &mut state), OK) };
+    }
+    assert!(!events.is_empty(), "the knee never reached the stop");
+    assert!(
+        events.len() < 20 && *events.last().unwrap() < 1.0,
+        "events at {events:?}"
+    );
+    let x = me.states();
+    assert!(
+        me.indicator() < 0.0 && x[1].abs() < 1e-6,
+        "not at rest: {x:?}"
+    );
+    assert!(me.0.get_real("stop_force").1 > 0.0);
+}
+
+/// Inputs and states of the Jacobian's knowns, in the order used here.
+const KNOWNS: [&str; 7] = [
+    "shank_angle",
+    "shank_angular_velocity",
+    "thigh_angle",
+    "thigh_angular_velocity",
+    "thigh_angular_acceleration",
+    "hip_acceleration_x",
+    "hip_acceleration_y",
+];
+/// The unknowns checked: both derivatives and outputs of every kind.
+const UNKNOWNS: [&str; 7] = [
+    "der(shank_angle)",
+    "der(shank_angular_velocity)",
+    "knee_angle",
+    "damper_force",
+    "stop_force",
+    "knee_force_x",
+    "hip_torque",
+];
+
+/// The unknowns at the point `p` (the knowns' values), in the held phase.
+fn unknowns_at(me: &Me, p: &[f64; 7]) -> [f64; 7] {
+    me.set_states([p[0], p[1]]);
+    for (name, v) in KNOWNS[2..].iter().zip(&p[2..]) {
+        assert_eq!(me.0.set_real(name, *v), OK);
+    }
+    let dx = me.derivatives();
+    let mut out = [dx[0], dx[1], 0.0, 0.0, 0.0, 0.0, 0.0];
+    for (slot, name) in out[2..].iter_mut().zip(&UNKNOWNS[2..]) {
+        *slot = me.0.get_real(name).1;
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+
+    /// Every column of the Jacobian (unit seeds) against central
+    /// differences of what the FMU gives, in free flight and inside the
+    /// stop (the phase set by an event there), away from the pad's release
+    /// and the friction's curvature.
+    #[test]
+    fn the_jacobian_matches_central_differences(
+        shank in -1.2f64..0.4,
+        shank_velocity in -8.0f64..8.0,
+        knee in -0.02f64..1.0,
+        thigh_velocity in -5.0f64..5.0,
+        alpha in -40.0f64..40.0,
+        ax in -6.0f64..6.0,
+        ay in -6.0f64..6.0,
+    ) {
+        let p = [shank, shank_velocity, shank + knee, thigh_velocity, alpha, ax, ay];
+        let rate = thigh_velocity - shank_velocity;
+        // The pad's push k delta + c delta' (default stop) away from 0, the
+        // damper's velocity away from the friction's tanh.
+        let push = 2.0e6 * -knee + 1.5e4 * -rate;
+        prop_assume!(knee > 0.0 || push.abs() > 50.0);
+        prop_assume!(rate.abs() > 0.05);
+        let me = Me::start(|_| {});
+        unknowns_at(&me, &p);
+        me.event();
+        for j in 0..7 {
+            let mut seed = [0.0; 7];
+            seed[j] = 1.0;
+            let analytic = me.jacobian_times(&UNKNOWNS, &KNOWNS, &seed);
+            let step = 1e-6 * p[j].abs().max(1.0);
+            let (mut up, mut down) = (p, p);
+            up[j] += step;
+            down[j] -= step;
+            let (fu, fd) = (unknowns_at(&me, &up), unknowns_at(&me, &down));
+            unknowns_at(&me, &p);
+            for i in 0..7 {
+                let difference = (fu[i] - fd[i]) / (2.0 * step);
+                let scale = difference.abs().max(analytic[i].abs()).max(1.0);
+                prop_assert!(
+                    (analytic[i] - difference).abs() <= 2e-5 * scale,
+                    "d {} / d {}: {} vs difference {} at {:?}",
+                    UNKNOWNS[i], KNOWNS[j], analytic[i], difference, p
+                );
+            }
+        }
+    }
+}
+
+/// The Co-Simulation interface answers too: between steps the outputs'
+/// partials with respect to the inputs.
+#[test]
+fn co_simulation_gives_the_outputs_partials_in_the_inputs() {
+    let cs = Fmu::new(true);
+    cs.init(None);
+    assert_eq!(cs.step(0.0, 1e-3), OK);
+    let at = |theta: f64| {
+        assert_eq!(cs.set_real("thigh_angle", theta), OK);
+        cs.get_real("knee_torque").1
+    };
+    let theta = cs.get_real("thigh_angle").1;
+    let difference = (at(theta + 1e-6) - at(theta - 1e-6)) / 2e-6;
+    at(theta);
+    let (u, k) = ([vr("knee_torque")], [vr("thigh_angle")]);
+    let mut out = f64::NAN;
+    // SAFETY: one unknown, one known.
+    let s =
+        unsafe { fmi2GetDirectionalDerivative(cs.0, u.as_ptr(), 1, k.as_ptr(), 1, &1.0, &mut out) };
+    assert_eq!(s, OK);
+    assert!(
+        (out - difference).abs() <= 1e-5 * difference.abs().max(1.0),
+        "{out} vs {difference}"
+    );
+}
+
+/// Estimating the thigh's derivatives from past angles is refused in ME at
+/// the end of initialization, with the fix in the message; CS accepts it.
+#[test]
+fn estimated_thigh_derivatives_are_refused_in_model_exchange() {
+    let me = Fmu::exchange(true);
+    assert_eq!(me.set_int("thigh_derivatives", 2), OK);
+    log_clear();
+    // SAFETY: live instance.
+    let s = unsafe {
+        fmi2SetupExperiment(me.0, 0, 0.0, 0.0, 0, 0.0);
+        fmi2EnterInitializationMode(me.0);
+        fmi2ExitInitializationMode(me.0)
+    };
+    assert_eq!(s, ERROR);
+    let log = log_since(0);
+    assert!(
+        log.iter().any(|(_, m)| m.contains("thigh_derivatives = 2")
+            && m.contains("Model Exchange")
+            && m.contains("set thigh_derivatives = 1")),
+        "{log:?}"
+    );
+    let cs = Fmu::new(true);
+    assert_eq!(cs.set_int("thigh_derivatives", 2), OK);
+    cs.init(None);
+}
+
+/// The two interfaces' functions do not mix, even in the states their
+/// machines share, and FMU states do not cross between them.
+#[test]
+fn the_interfaces_do_not_mix() {
+    let cs = Fmu::new(true);
+    let me = Fmu::exchange(true);
+    log_clear();
+    let mut x = [0.0; 2];
+    // SAFETY: live instances, valid pointers.
+    unsafe {
+        assert_eq!(
+            fmi2GetNominalsOfContinuousStates(cs.0, x.as_mut_ptr(), 2),
+            ERROR
+        );
+        let (k, order, v) = (vr("thigh_angle"), 1, 0.0);
+        assert_eq!(fmi2SetRealInputDerivatives(me.0, &k, 1, &order, &v), ERROR);
+    }
+    let log = log_since(0);
+    assert!(
+        log[0].1.contains(
+            "a Model Exchange function, but this instance was instantiated for Co-Simulation"
+        ),
+        "{log:?}"
+    );
+    assert!(log[1].1.contains("a Co-Simulation function"), "{log:?}");
+    // A CS state into an ME instance.
+    let (cs, me) = (Fmu::new(true), Fmu::exchange(true));
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    log_clear();
+    // SAFETY: live instances; the state is freed by its owner.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(cs.0, &mut state), OK);
+        assert_eq!(fmi2SetFMUstate(me.0, state), ERROR);
+        assert_eq!(fmi2FreeFMUstate(cs.0, &mut state), OK);
+    }
+    assert!(log_since(0)[0]
+        .1
+        .contains("saved by a Co-Simulation instance"));
+}
+
+/// Wrong vector lengths and non-finite states are errors that name the
+/// problem; the instance keeps its states.
+#[test]
+fn bad_vectors_are_refused_and_change_nothing() {
+    let (short, nan) = (Me::start(|_| {}), Me::start(|_| {}));
+    let before = nan.states();
+    log_clear();
+    let bad = [f64::NAN, 0.0];
+    let mut three = [0.0; 3];
+    // SAFETY: pointers valid for the lengths given.
+    unsafe {
+        assert_eq!(fmi2GetDerivatives(short.c(), three.as_mut_ptr(), 3), ERROR);
+        assert_eq!(fmi2SetContinuousStates(nan.c(), bad.as_ptr(), 2), ERROR);
+    }
+    let log = log_since(0);
+    assert!(log[0].1.contains("nx = 3, but the model has 2"), "{log:?}");
+    assert!(
+        log[1].1.contains("x[0] (shank_angle) = NaN is not finite"),
+        "{log:?}"
+    );
+    assert_eq!(nan.states(), before);
+}
+
+/// A saved ME state, serialized and read back into another ME instance,
+/// continues with the same derivatives.
+#[test]
+fn a_serialized_exchange_state_continues_alike() {
+    let me = Me::start(|f| assert_eq!(f.set_int("thigh_source", 2), OK));
+    for k in 0..100 {
+        me.rk4(k as f64 * 1e-3, 1e-3);
+    }
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    let mut size = 0;
+    let other = Fmu::exchange(true);
+    // SAFETY: live instances, a buffer of `size` bytes, states freed once.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(me.c(), &mut state), OK);
+        assert_eq!(fmi2SerializedFMUstateSize(me.c(), state, &mut size), OK);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(me.c(), state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        assert_eq!(fmi2FreeFMUstate(me.c(), &mut state), OK);
+        let mut copy: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(other.0, bytes.as_ptr(), size, &mut copy),
+            OK
+        );
+        assert_eq!(fmi2SetFMUstate(other.0, copy), OK);
+        assert_eq!(fmi2FreeFMUstate(other.0, &mut copy), OK);
+    }
+    let other = Me(other);
+    assert_eq!(other.states(), me.states());
+    assert_eq!(other.derivatives(), me.derivatives());
+    me.rk4(0.1, 1e-3);
+    other.rk4(0.1, 1e-3);
+    assert_eq!(other.states(), me.states());
+}
