@@ -19,16 +19,22 @@ def test_the_page_lists_every_variable_of_the_model_description(env):
     assert env.md.guid in text
 
 
-def test_the_worked_fmpy_example_runs(env, fmu_path, tmp_path):
+def test_the_worked_fmpy_examples_run(env, fmu_path, tmp_path):
+    """Every Python example of the page (Model Exchange, then the worked
+    Co-Simulation example) runs next to the FMU and prints what it says."""
     blocks = re.findall(r'<pre><code class="language-python">(.*?)</code></pre>', page(env), re.S)
-    assert len(blocks) == 1
-    script = tmp_path / "example.py"
-    script.write_text(html.unescape(blocks[0]), encoding="utf-8")
+    assert len(blocks) == 2
     (tmp_path / "SwingKnee.fmu").symlink_to(fmu_path)
-    done = subprocess.run(
-        [sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=120
-    )
-    print(done.stdout)
-    assert done.returncode == 0, done.stderr
-    for line in ("MR: peak knee flexion", "hydraulic: peak knee flexion", "inputs:", "estimated:"):
-        assert line in done.stdout
+    expected = [("Model Exchange: peak knee flexion",),
+                ("MR: peak knee flexion", "hydraulic: peak knee flexion", "inputs:", "estimated:")]
+    for block, lines in zip(blocks, expected):
+        script = tmp_path / "example.py"
+        script.write_text(html.unescape(block), encoding="utf-8")
+        done = subprocess.run(
+            [sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
+            timeout=120,
+        )
+        print(done.stdout)
+        assert done.returncode == 0, done.stderr
+        for line in lines:
+            assert line in done.stdout

@@ -30,11 +30,15 @@ pub const PLACEHOLDERS: &[(&str, &str)] = &[
     ("version", "the FMU's version"),
     ("guid", "the GUID of modelDescription.xml"),
     ("fmi_version", "the FMI version, 2.0"),
+    (
+        "interfaces",
+        "the interfaces: \"Model Exchange and Co-Simulation\" or \"Co-Simulation\"",
+    ),
     ("default_experiment", "the DefaultExperiment, as a sentence"),
     ("variables", "the variables table"),
     (
         "capabilities",
-        "the Co-Simulation capability flags, as a list",
+        "the capability flags of each interface, as lists",
     ),
     ("log_categories", "the log categories, as a list"),
     (
@@ -92,6 +96,7 @@ fn fill(name: &str, spec: &ModelSpec, template_is_header: bool) -> Result<String
         "version" => escape(spec.version),
         "guid" => escape(&fmi_description::guid(spec)),
         "fmi_version" => escape(fmi_description::FMI_VERSION),
+        "interfaces" => interfaces(spec).into(),
         "default_experiment" => default_experiment(spec),
         "variables" => variables_table(spec),
         "capabilities" => capabilities(spec),
@@ -303,12 +308,61 @@ fn capabilities(spec: &ModelSpec) -> String {
             c.provides_directional_derivative.to_string(),
         ),
     ];
+    let mut html = String::from("<p>Co-Simulation:</p>\n");
+    html.push_str(&flag_list(&flags));
+    if let Some(m) = &spec.model_exchange {
+        let flags: [(&str, String); 9] = [
+            ("needsExecutionTool", m.needs_execution_tool.to_string()),
+            (
+                "completedIntegratorStepNotNeeded",
+                m.completed_integrator_step_not_needed.to_string(),
+            ),
+            (
+                "canBeInstantiatedOnlyOncePerProcess",
+                m.can_be_instantiated_only_once_per_process.to_string(),
+            ),
+            (
+                "canNotUseMemoryManagementFunctions",
+                m.can_not_use_memory_management_functions.to_string(),
+            ),
+            (
+                "canGetAndSetFMUstate",
+                m.can_get_and_set_fmu_state.to_string(),
+            ),
+            (
+                "canSerializeFMUstate",
+                m.can_serialize_fmu_state.to_string(),
+            ),
+            (
+                "providesDirectionalDerivative",
+                m.provides_directional_derivative.to_string(),
+            ),
+            ("numberOfEventIndicators", spec.event_indicators.to_string()),
+            ("continuous states", spec.states.len().to_string()),
+        ];
+        html.push_str("\n<p>Model Exchange:</p>\n");
+        html.push_str(&flag_list(&flags));
+    }
+    html
+}
+
+/// `name = value` pairs as a list.
+fn flag_list(flags: &[(&str, String)]) -> String {
     let mut html = String::from("<ul class=\"flags\">\n");
     for (name, value) in flags {
         let _ = writeln!(html, "<li><code>{name}</code> = <code>{value}</code></li>");
     }
     html.push_str("</ul>");
     html
+}
+
+/// The interfaces the FMU implements, in words.
+fn interfaces(spec: &ModelSpec) -> &'static str {
+    if spec.model_exchange.is_some() {
+        "Model Exchange and Co-Simulation"
+    } else {
+        "Co-Simulation"
+    }
 }
 
 /// The log categories as a list.
@@ -351,7 +405,7 @@ mod tests {
             assert!(html.starts_with("<!DOCTYPE html>"), "{}", spec.model_name);
             assert!(!html.contains("{{"), "{}", spec.model_name);
             let title = format!(
-                "<title>{}: FMI 2.0 Co-Simulation FMU</title>",
+                "<title>{}: FMI 2.0 Model Exchange and Co-Simulation FMU</title>",
                 spec.model_name
             );
             assert!(html.contains(&title), "{}", spec.model_name);

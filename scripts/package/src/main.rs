@@ -18,7 +18,7 @@ use clap::Parser;
 use fmi_description::ModelSpec;
 use swingknee_fmu::registry::{self, MODELS};
 
-/// Packs an FMI 2.0 Co-Simulation FMU of the SwingKnee project: modelDescription.xml
+/// Packs an FMI 2.0 FMU (Model Exchange and Co-Simulation) of the SwingKnee project: modelDescription.xml
 /// and documentation/index.html generated from the model's variable table, the shared
 /// library, and the Winter data with its provenance.
 #[derive(Debug, Parser)]
