@@ -258,6 +258,7 @@ impl<M: Model> Slave for Instance<M> {
         })
     }
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
+        self.require(Interface::CoSimulation)?;
         let d = &mut self.data;
         d.experiment.check_step(t, h).map_err(Failure::Error)?;
         // The master's communication point agrees with the FMU's time to

@@ -341,3 +341,91 @@ fn an_output_that_overflows_is_refused_naming_the_parameters() {
     );
     assert_eq!(out, [0.0; 2], "nothing written on a refusal");
 }
+
+/// A Decay instance for Model Exchange, initialized: in Event Mode.
+fn exchange() -> Instance<Decay> {
+    let mut i = Instance::<Decay>::new(&GaitTable::winter(), Interface::ModelExchange).unwrap();
+    i.experiment().state = State::InitializationMode;
+    i.exit_initialization().unwrap();
+    i
+}
+
+#[test]
+fn model_exchange_integrates_the_models_derivatives_and_finds_its_event() {
+    let mut i = exchange();
+    assert_eq!(i.data().experiment.state, State::EventMode);
+    assert_eq!(i.new_discrete_states().unwrap(), EventUpdate::default());
+    i.enter_continuous_time_mode().unwrap();
+    assert_eq!(i.data().experiment.state, State::ContinuousTimeMode);
+    // Forward Euler at 1e-4 to t = 0.5: y0 exp(-k t) to first order; the
+    // indicator y - 1 changes sign at ln(1.5) / 2 = 0.2027 s.
+    let (h, mut x, mut dx, mut z) = (1e-4, [0.0], [0.0], [0.0]);
+    let mut crossing = None;
+    i.get_continuous_states(&mut x).unwrap();
+    for k in 0..5000 {
+        i.get_derivatives(&mut dx).unwrap();
+        x[0] += h * dx[0];
+        i.set_time((k + 1) as f64 * h).unwrap();
+        i.set_continuous_states(&x).unwrap();
+        assert!(i.completed_integrator_step().unwrap().is_empty());
+        i.get_event_indicators(&mut z).unwrap();
+        if z[0] <= 0.0 && crossing.is_none() {
+            crossing = Some((k + 1) as f64 * h);
+        }
+    }
+    let exact = 1.5 * (-1.0f64).exp();
+    assert!((x[0] - exact).abs() < 1e-4, "{} vs {exact}", x[0]);
+    let mut out = [0.0; 2];
+    i.get_reals(&[2, 4], &mut out).unwrap();
+    assert_eq!(out, [x[0], -2.0 * x[0]], "y and der(y) read as Reals");
+    let t = crossing.expect("the indicator changed sign");
+    assert!((t - 1.5f64.ln() / 2.0).abs() < 2e-4, "{t}");
+}
+
+#[test]
+fn model_exchange_checks_lengths_finiteness_modes_and_the_interface() {
+    let mut i = exchange();
+    refused(
+        i.get_derivatives(&mut [0.0; 2]),
+        "nx = 2, but the model has 1",
+    );
+    refused(
+        i.get_event_indicators(&mut []),
+        "ni = 0, but the model has 1",
+    );
+    refused(
+        i.set_continuous_states(&[f64::INFINITY]),
+        "x[0] (y) = inf is not finite",
+    );
+    refused(i.set_time(f64::NAN), "time = NaN must be finite");
+    refused(i.set_time(-1.0), ">= startTime = 0");
+    // A state whose derivative overflows: Discard, so that the integrator
+    // can retry with a smaller step; nothing is written.
+    i.set_continuous_states(&[f64::MAX]).unwrap();
+    let mut dx = [7.0];
+    match i.get_derivatives(&mut dx) {
+        Err(Failure::Discard(m)) => assert!(m.contains("der(y) = -inf is not finite"), "{m}"),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(dx, [7.0]);
+    let mut nominal = [0.0];
+    i.get_nominals(&mut nominal).unwrap();
+    assert_eq!(nominal, [1.0]);
+    // The other interface's functions, both ways.
+    refused(i.do_step(0.0, 0.1), "a Co-Simulation function");
+    refused(
+        i.set_input_derivatives(&[(2, 1, 0.0)]),
+        "a Co-Simulation function",
+    );
+    let mut cs = started();
+    refused(
+        cs.get_continuous_states(&mut [0.0]),
+        "a Model Exchange function",
+    );
+    refused(cs.enter_event_mode(), "a Model Exchange function");
+    let saved = cs.save();
+    refused(i.restore(&saved), "saved by a Co-Simulation instance");
+    // Reset keeps the interface.
+    i.reset();
+    assert_eq!(i.data().experiment.interface, Interface::ModelExchange);
+}
