@@ -7,6 +7,7 @@ mod common;
 mod c_api;
 mod concurrency;
 mod dependencies;
+mod fuzz_exchange;
 mod fuzz_sequences;
 mod gait_source;
 mod golden_state;
