@@ -244,13 +244,13 @@ fn legal_call(t: &'static Target) -> impl Strategy<Value = Call> {
         changing = settable(t, &[Kind::Fixed]);
     }
     prop_oneof![
-        8 => h.clone().prop_map(|h| Call::SetTime(Time::Advance(h))),
+        10 => h.clone().prop_map(|h| Call::SetTime(Time::Advance(h))),
         14 => h.prop_map(|h| Call::SetStates(States::Euler(h), Arity::Right)),
         5 => Just(Call::GetDerivatives(Arity::Right)),
         3 => Just(Call::GetIndicators(Arity::Right)),
         2 => Just(Call::GetStates(Arity::Right)),
         1 => Just(Call::GetNominals(Arity::Right)),
-        8 => Just(Call::Completed { null: 0 }),
+        10 => Just(Call::Completed { null: 0 }),
         1 => Just(Call::EnterEventMode),
         2 => Just(Call::NewDiscreteStates { null: false }),
         1 => prop::collection::vec((prop::sample::select(changing), plausible), 1..3)

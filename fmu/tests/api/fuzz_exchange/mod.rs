@@ -11,6 +11,10 @@
 //! exact status, a logged message for every Discard and Error, finite values
 //! read with fmi2OK, never fmi2Fatal (the test process never aborts).
 //!
+//! Where the FMU and the table disagree, this asserts the table: an empty
+//! fmi2SetInteger/Boolean/String in Continuous-Time Mode (see `allowed`)
+//! returns fmi2OK from the FMU, fmi2Error by the table.
+//!
 //! `PROPTEST_CASES=5000 cargo test --release -p swingknee-fmu --test api fuzz_exchange`
 //! for a long run; the default is a few seconds.
 
