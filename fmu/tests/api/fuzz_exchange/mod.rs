@@ -197,6 +197,8 @@ pub struct Model {
     /// Event Mode was entered from Continuous-Time Mode, for a state event.
     pub from_ct: bool,
     pub by_indicator: bool,
+    /// The continuous states last set (nx <= 2), until an event may change them.
+    pub x: Option<[f64; 2]>,
 }
 
 impl Model {
@@ -212,6 +214,7 @@ impl Model {
             pending_event: false,
             from_ct: false,
             by_indicator: false,
+            x: None,
         }
     }
 

@@ -126,6 +126,9 @@ impl Harness {
                             self.coverage.state_events += m.by_indicator as usize;
                         }
                         self.model.iterated = true;
+                        if info.valuesOfContinuousStatesChanged == 1 {
+                            self.model.x = None;
+                        }
                     }
                 }
                 Call::EnterContinuousTimeMode => {

@@ -284,6 +284,7 @@ impl Harness {
                             time: m.start,
                             iterated: false,
                             last_z: None,
+                            x: None,
                             ..m
                         };
                     }

@@ -90,6 +90,9 @@ impl Harness {
             self.model.sane &= plausible;
             self.coverage.states_set += 1;
             self.z_due = true;
+            let mut set = [0.0; 2];
+            set[..nx].copy_from_slice(&values);
+            self.model.x = Some(set);
         }
         Ok(())
     }
@@ -144,6 +147,10 @@ impl Harness {
             out
         );
         match c {
+            // What fmi2SetContinuousStates set, read back exactly.
+            Call::GetStates(_) if m.x.is_some() => {
+                prop_assert_eq!(&out[..], &m.x.unwrap()[..n], "{}", what)
+            }
             Call::GetDerivatives(_) => self.coverage.derivatives += 1,
             Call::GetNominals(_) => prop_assert!(out.iter().all(|&v| v > 0.0), "{:?}", out),
             Call::GetIndicators(_) if m.s == S::Continuous && n > 0 => {
