@@ -103,8 +103,7 @@ pub const GET: Mask = mask(&[
     EventMode,
     ContinuousTimeMode,
 ]);
-/// fmi2Set{Real,Integer,Boolean,String} (which variables, the value store
-/// says per state).
+/// fmi2SetReal (which variables, the value store says per state).
 pub const SET: Mask = mask(&[
     Instantiated,
     InitializationMode,
@@ -112,6 +111,9 @@ pub const SET: Mask = mask(&[
     EventMode,
     ContinuousTimeMode,
 ]);
+/// fmi2Set{Integer,Boolean,String}: as fmi2SetReal but not in
+/// Continuous-Time Mode, where only continuous (Real) inputs may change.
+pub const SET_DISCRETE: Mask = mask(&[Instantiated, InitializationMode, StepComplete, EventMode]);
 /// fmi2SetRealInputDerivatives (Co-Simulation).
 pub const SET_INPUT_DERIVATIVES: Mask = mask(&[Instantiated, InitializationMode, StepComplete]);
 /// fmi2DoStep.

@@ -111,7 +111,7 @@ fmi_function! {
         vr: *const fmi2ValueReference,
         nvr: usize,
         value: *const fmi2Integer,
-    ) under state::SET => |i| {
+    ) under state::SET_DISCRETE => |i| {
         let refs = slice(vr, nvr, "vr")?;
         let values = slice(value, nvr, "value")?;
         i.slave.set_integers(refs, values)?;
@@ -129,7 +129,7 @@ fmi_function! {
         vr: *const fmi2ValueReference,
         nvr: usize,
         value: *const fmi2Boolean,
-    ) under state::SET => |i| {
+    ) under state::SET_DISCRETE => |i| {
         let refs = slice(vr, nvr, "vr")?;
         let values = slice(value, nvr, "value")?;
         let values: Vec<bool> = values.iter().map(|&v| v != 0).collect();
@@ -148,7 +148,7 @@ fmi_function! {
         vr: *const fmi2ValueReference,
         nvr: usize,
         _value: *const fmi2String,
-    ) under state::SET => |_| {
+    ) under state::SET_DISCRETE => |_| {
         no_strings(vr, nvr)
     }
 }

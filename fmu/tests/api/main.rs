@@ -1,5 +1,5 @@
 //! The FMU's C API tested from the outside, as a master calls it: one test
-//! binary (one link instead of eight), a module per concern. Run one module
+//! binary (one link instead of ten), a module per concern. Run one module
 //! with a filter, e.g. `cargo test -p swingknee-fmu --test api fuzz_sequences`.
 
 mod common;
@@ -8,6 +8,7 @@ mod c_api;
 mod concurrency;
 mod dependencies;
 mod exchange;
+mod fuzz_exchange;
 mod fuzz_sequences;
 mod gait_source;
 mod golden_state;
