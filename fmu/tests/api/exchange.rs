@@ -153,6 +153,7 @@ fn an_rk4_importer_on_the_cs_grid_reproduces_the_cs_swing() {
         worst = worst.max((knee - cs.get_real("knee_angle").1).abs());
         steps += 1;
     }
+    println!("RK4 importer at 0.5 ms vs CS, {steps} ms to full extension: max |knee_angle difference| = {worst:e} rad");
     assert!(steps > 250, "full extension after only {steps} ms");
     assert!(worst <= 1e-12, "ME and CS differ by {worst} rad");
 }
@@ -228,6 +229,7 @@ fn a_knee_resting_on_the_stop_raises_no_more_events() {
         // SAFETY: the state saved above, freed once.
         unsafe { assert_eq!(fmi2FreeFMUstate(me.c(), &mut state), OK) };
     }
+    println!("resting on the stop: events at {events:?} s");
     assert!(!events.is_empty(), "the knee never reached the stop");
     assert!(
         events.len() < 20 && *events.last().unwrap() < 1.0,
