@@ -1,7 +1,8 @@
-//! # SwingKnee FMU: the FMI 2.0 Co-Simulation C API
+//! # SwingKnee FMU: the FMI 2.0 Co-Simulation and Model Exchange C API
 //!
-//! A `cdylib` that exports all 34 FMI 2.0 common and Co-Simulation functions
-//! over `swingknee-model`, which holds all the physics. It serves two models
+//! A `cdylib` that exports all 44 FMI 2.0 functions (the common ones,
+//! Co-Simulation's and Model Exchange's) over `swingknee-model`, which holds
+//! all the physics. It serves two models
 //! from one binary, packaged as two FMUs: `SwingKnee` (the knee) and
 //! `GaitSource` (the thigh and hip motion a gait model would give it);
 //! fmi2Instantiate picks the model by GUID ([`registry`]). This crate owns the

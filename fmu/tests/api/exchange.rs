@@ -14,6 +14,7 @@ use proptest::prelude::*;
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
 use swingknee_fmu::swingknee::variables::vr;
+use swingknee_model::{simulate, GaitTable, SwingConfig};
 
 /// A Model Exchange instance in Continuous-Time Mode.
 struct Me(Fmu);
@@ -131,16 +132,26 @@ impl Me {
 }
 
 /// Before the first full extension an RK4 importer on the CS grid (the
-/// default 0.5 ms substep) reproduces the Co-Simulation swing: the
-/// derivatives are the CS model's right-hand side, evaluated at the times
-/// and states the importer sets.
+/// default 0.5 ms substep) reproduces the Co-Simulation swing and the model
+/// run in-process: the derivatives are the model's right-hand side,
+/// evaluated at the times and states the importer sets.
 #[test]
 fn an_rk4_importer_on_the_cs_grid_reproduces_the_cs_swing() {
     let cs = Fmu::new(true);
     assert_eq!(cs.set_int("thigh_source", 2), OK);
     cs.init(None);
+    let gait = GaitTable::winter();
+    let model = simulate(
+        &SwingConfig::default(),
+        &gait.thigh().unwrap(),
+        gait.toe_off_state(),
+        0.4,
+        1e-3,
+    )
+    .unwrap();
     let me = Me::start(|f| assert_eq!(f.set_int("thigh_source", 2), OK));
     let (h, mut worst, mut steps) = (5e-4, 0.0f64, 0);
+    let mut worst_model = 0.0f64;
     for k in 0..400 {
         let t = k as f64 * 1e-3;
         me.rk4(t, h);
@@ -151,11 +162,16 @@ fn an_rk4_importer_on_the_cs_grid_reproduces_the_cs_swing() {
         }
         let knee = me.0.get_real("knee_angle").1;
         worst = worst.max((knee - cs.get_real("knee_angle").1).abs());
+        worst_model = worst_model.max((knee - model.samples[k + 1].loads.knee_angle).abs());
         steps += 1;
     }
-    println!("RK4 importer at 0.5 ms vs CS, {steps} ms to full extension: max |knee_angle difference| = {worst:e} rad");
+    println!("RK4 importer at 0.5 ms, {steps} ms to full extension: max |knee_angle difference| = {worst:e} rad from CS, {worst_model:e} rad from the model in-process");
     assert!(steps > 250, "full extension after only {steps} ms");
     assert!(worst <= 1e-12, "ME and CS differ by {worst} rad");
+    assert!(
+        worst_model <= 1e-12,
+        "ME and the model differ by {worst_model} rad"
+    );
 }
 
 /// The stop's phase is held between events: stepping the states into the

@@ -11,7 +11,7 @@ pub struct ModelStructure {
     /// `<Outputs>`: "Exactly all variables with causality=output must be in this list."
     #[serde(rename = "Outputs", default, skip_serializing_if = "Option::is_none")]
     pub outputs: Option<UnknownList>,
-    /// `<Derivatives>`: exposed state derivatives (none in this Co-Simulation FMU).
+    /// `<Derivatives>`: exposed state derivatives (the continuous states of Model Exchange).
     #[serde(
         rename = "Derivatives",
         default,
