@@ -20,7 +20,8 @@
 //!   modelDescription.xml, written by `scripts/package` from the same table)
 //!   and its equations, as a [`model::Model`];
 //! * shared by both: [`table`] (what every model description shares),
-//!   `sources` (the built-in thigh motions), `state` (the FMI state
+//!   `sources` (the built-in thigh motions), `user_gait` (a user's gait
+//!   file in their place), `state` (the FMI state
 //!   machine), `snapshot` (the serialized FMU state's frame), `logger`,
 //!   `resources`, `ffi`.
 //!
@@ -44,4 +45,5 @@ mod sources;
 mod state;
 pub mod swingknee;
 pub mod table;
+mod user_gait;
 pub mod values;

@@ -68,6 +68,10 @@ pub trait Slave: Send {
     fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Outcome;
     /// fmi2SetBoolean.
     fn set_booleans(&mut self, refs: &[u32], values: &[bool]) -> Outcome;
+    /// fmi2GetString: the values of `refs`, all or none.
+    fn get_strings(&self, refs: &[u32]) -> Outcome<Vec<String>>;
+    /// fmi2SetString.
+    fn set_strings(&mut self, refs: &[u32], values: &[String]) -> Outcome;
     /// fmi2SetRealInputDerivatives: (value reference, order, value).
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome;
     /// fmi2GetRealOutputDerivatives: the `orders[i]`-th time derivative of

@@ -98,6 +98,11 @@ impl Writer {
         self.u32(values.len() as u32);
         values.iter().for_each(|&v| self.u32(v as u32));
     }
+    /// A text: its UTF-8 length and bytes.
+    pub fn text(&mut self, s: &str) {
+        self.u32(s.len() as u32);
+        self.0.extend_from_slice(s.as_bytes());
+    }
 }
 
 /// Reads what [`Writer`] wrote, checking lengths.
@@ -152,6 +157,12 @@ impl Reader<'_> {
             *v = self.f64()?;
         }
         Ok(())
+    }
+    /// What [`Writer::text`] wrote, refusing bytes that are not UTF-8.
+    pub fn text(&mut self) -> Result<String, String> {
+        let n = self.u32()? as usize;
+        let bytes = self.take(n)?;
+        String::from_utf8(bytes.to_vec()).map_err(|_| "a text in the FMU state is not UTF-8".into())
     }
     /// What [`Writer::i32s`] wrote, into `out` (whose length must match).
     pub fn i32s(&mut self, out: &mut [i32]) -> Result<(), String> {

@@ -1,5 +1,5 @@
 //! The typed value store of an instance: every variable's value, Reals,
-//! Integers and Booleans each in their own column indexed by value reference
+//! Integers, Booleans and Strings each in their own column indexed by value reference
 //! (a table's references are contiguous from 0 per base type, tested for
 //! every model in `registry`), and the checks a set makes, done here once
 //! for every model: the reference, the causality and variability against the
@@ -21,10 +21,12 @@ pub struct Values {
     pub integers: Vec<i32>,
     /// Booleans, by value reference.
     pub booleans: Vec<bool>,
+    /// Strings, by value reference.
+    pub strings: Vec<String>,
 }
 
 /// A value type of FMI 2.0 and its column in [`Values`].
-pub trait Scalar: Copy + std::fmt::Display {
+pub trait Scalar: Clone + std::fmt::Display {
     /// Its base type in the table.
     const BASE: BaseType;
     /// Its column.
@@ -32,7 +34,7 @@ pub trait Scalar: Copy + std::fmt::Display {
     /// Its column, to change.
     fn column_mut(values: &mut Values) -> &mut [Self];
     /// Whether `self` may be the value of `spec`, or why not.
-    fn check(self, spec: &VariableSpec) -> Result<(), String>;
+    fn check(&self, spec: &VariableSpec) -> Result<(), String>;
 }
 
 impl Scalar for f64 {
@@ -43,7 +45,7 @@ impl Scalar for f64 {
     fn column_mut(values: &mut Values) -> &mut [Self] {
         &mut values.reals
     }
-    fn check(self, spec: &VariableSpec) -> Result<(), String> {
+    fn check(&self, spec: &VariableSpec) -> Result<(), String> {
         if self.is_finite() {
             Ok(())
         } else {
@@ -60,8 +62,8 @@ impl Scalar for i32 {
     fn column_mut(values: &mut Values) -> &mut [Self] {
         &mut values.integers
     }
-    fn check(self, spec: &VariableSpec) -> Result<(), String> {
-        check_integer(spec, self)
+    fn check(&self, spec: &VariableSpec) -> Result<(), String> {
+        check_integer(spec, *self)
     }
 }
 
@@ -73,7 +75,21 @@ impl Scalar for bool {
     fn column_mut(values: &mut Values) -> &mut [Self] {
         &mut values.booleans
     }
-    fn check(self, _spec: &VariableSpec) -> Result<(), String> {
+    fn check(&self, _spec: &VariableSpec) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+impl Scalar for String {
+    const BASE: BaseType = BaseType::String;
+    fn column(values: &Values) -> &[Self] {
+        &values.strings
+    }
+    fn column_mut(values: &mut Values) -> &mut [Self] {
+        &mut values.strings
+    }
+    /// Any text; a model checks what it means (a file that exists, say).
+    fn check(&self, _spec: &VariableSpec) -> Result<(), String> {
         Ok(())
     }
 }
@@ -101,6 +117,7 @@ impl Values {
             reals: vec![0.0; count(BaseType::Real)],
             integers: vec![0; count(BaseType::Integer)],
             booleans: vec![false; count(BaseType::Boolean)],
+            strings: vec![String::new(); count(BaseType::String)],
         };
         for v in model.variables {
             let i = v.value_reference as usize;
@@ -110,6 +127,9 @@ impl Values {
                     values.integers[i] = start.unwrap_or(0)
                 }
                 VariableKind::Boolean { start } => values.booleans[i] = start.unwrap_or(false),
+                VariableKind::String { start } => {
+                    values.strings[i] = start.unwrap_or_default().to_owned()
+                }
             }
         }
         values
@@ -126,7 +146,7 @@ impl Values {
         new: &[T],
     ) -> Result<Touched, String> {
         let mut touched = Touched::default();
-        for (&vr, &value) in refs.iter().zip(new) {
+        for (&vr, value) in refs.iter().zip(new) {
             let Some(spec) = lookup(T::BASE, vr) else {
                 return Err(format!("unknown value reference {vr}"));
             };
@@ -141,19 +161,24 @@ impl Values {
     /// Applies changes that [`Values::check`] accepted.
     pub fn apply<T: Scalar>(&mut self, refs: &[u32], new: &[T]) {
         let column = T::column_mut(self);
-        for (&vr, &value) in refs.iter().zip(new) {
-            column[vr as usize] = value;
+        for (&vr, value) in refs.iter().zip(new) {
+            column[vr as usize] = value.clone();
         }
     }
 
     /// Appends the serialized form: the Reals, the Integers, then the
-    /// Booleans with their count if the model has any.
+    /// Booleans with their count if the model has any, then the Strings
+    /// likewise (each its UTF-8 bytes with their length).
     pub fn write(&self, w: &mut Writer) {
         w.f64s(&self.reals);
         w.i32s(&self.integers);
         if !self.booleans.is_empty() {
             w.u32(self.booleans.len() as u32);
             self.booleans.iter().for_each(|&v| w.u8(v as u8));
+        }
+        if !self.strings.is_empty() {
+            w.u32(self.strings.len() as u32);
+            self.strings.iter().for_each(|s| w.text(s));
         }
     }
 
@@ -173,6 +198,12 @@ impl Values {
             r.expect_count(values.booleans.len())?;
             for v in values.booleans.iter_mut() {
                 *v = r.u8()? != 0;
+            }
+        }
+        if !values.strings.is_empty() {
+            r.expect_count(values.strings.len())?;
+            for v in values.strings.iter_mut() {
+                *v = r.text()?;
             }
         }
         Ok(values)

@@ -132,6 +132,8 @@ pub enum BaseType {
     Integer,
     /// `fmi2Boolean`: Boolean variables.
     Boolean,
+    /// `fmi2String`: String variables.
+    String,
 }
 
 impl BaseType {
@@ -141,6 +143,7 @@ impl BaseType {
             Self::Real => "Real",
             Self::Integer => "Integer",
             Self::Boolean => "Boolean",
+            Self::String => "String",
         }
     }
 }

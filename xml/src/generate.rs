@@ -10,7 +10,7 @@ use crate::schema::{
     BaseUnit, BooleanVariable, Category, CoSimulation, DefaultExperiment, DisplayUnit,
     EnumerationType, EnumerationVariable, FmiModelDescription, IntegerVariable, Item,
     LogCategories, ModelExchange, ModelStructure, ModelVariables, RealVariable, ScalarVariable,
-    SimpleType, TypeDefinitions, Unit, UnitDefinitions, Unknown, UnknownList,
+    SimpleType, StringVariable, TypeDefinitions, Unit, UnitDefinitions, Unknown, UnknownList,
     VariableNamingConvention,
 };
 use crate::spec_error::SpecError;
@@ -228,6 +228,12 @@ fn scalar_variable(spec: &ModelSpec, v: &VariableSpec) -> ScalarVariable {
             sv.boolean = Some(BooleanVariable {
                 declared_type: None,
                 start,
+            });
+        }
+        VariableKind::String { start } => {
+            sv.string = Some(StringVariable {
+                declared_type: None,
+                start: start.map(str::to_owned),
             });
         }
         VariableKind::Enumeration { type_name, start } => {

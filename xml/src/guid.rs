@@ -242,6 +242,7 @@ fn encode_variable(enc: &mut Encoder, v: &VariableSpec) {
             enc.opt(max, Encoder::i32);
         }
         VariableKind::Boolean { start } => enc.opt(start, Encoder::bool),
+        VariableKind::String { start } => enc.opt(start, Encoder::str),
         VariableKind::Enumeration { type_name, start } => {
             enc.str(type_name);
             enc.opt(start, Encoder::i32);

@@ -25,6 +25,8 @@ macro_rules! lookups {
         pub const N_INTEGER: usize = $crate::lookup::count(VARIABLES, $crate::BaseType::Integer);
         /// Number of Boolean variables.
         pub const N_BOOLEAN: usize = $crate::lookup::count(VARIABLES, $crate::BaseType::Boolean);
+        /// Number of String variables.
+        pub const N_STRING: usize = $crate::lookup::count(VARIABLES, $crate::BaseType::String);
 
         const REAL_ROWS: [usize; N_REAL] = $crate::lookup::real_rows(VARIABLES);
 

@@ -62,3 +62,21 @@ pub const fn selector(
         },
     }
 }
+
+/// A fixed String parameter (a file name, say) whose start value is `start`.
+pub const fn text_parameter(
+    name: &'static str,
+    value_reference: u32,
+    start: &'static str,
+    description: &'static str,
+) -> VariableSpec {
+    VariableSpec {
+        name,
+        value_reference,
+        description,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: None,
+        kind: VariableKind::String { start: Some(start) },
+    }
+}

@@ -42,6 +42,11 @@ pub enum VariableKind {
         /// `start`: "Value before initialization, if initial=exact or approx."
         start: Option<bool>,
     },
+    /// `<String>`: a text (a file name, say).
+    String {
+        /// `start`: "Value before initialization, if initial=exact or approx."
+        start: Option<&'static str>,
+    },
     /// `<Enumeration>`: an integer restricted to the items of an enumeration type.
     Enumeration {
         /// `declaredType`: name of an [`EnumerationTypeSpec`] of
@@ -59,6 +64,7 @@ impl VariableKind {
             Self::Real { .. } => BaseType::Real,
             Self::Integer { .. } | Self::Enumeration { .. } => BaseType::Integer,
             Self::Boolean { .. } => BaseType::Boolean,
+            Self::String { .. } => BaseType::String,
         }
     }
 
@@ -68,6 +74,7 @@ impl VariableKind {
             Self::Real { start, .. } => start.is_some(),
             Self::Integer { start, .. } | Self::Enumeration { start, .. } => start.is_some(),
             Self::Boolean { start } => start.is_some(),
+            Self::String { start } => start.is_some(),
         }
     }
 
@@ -77,6 +84,7 @@ impl VariableKind {
             Self::Real { .. } => "Real",
             Self::Integer { .. } => "Integer",
             Self::Boolean { .. } => "Boolean",
+            Self::String { .. } => "String",
             Self::Enumeration { .. } => "Enumeration",
         }
     }

@@ -223,7 +223,7 @@ fn check_kind(spec: &ModelSpec, v: &VariableSpec) -> Result<(), SpecError> {
             min.map(f64::from),
             max.map(f64::from),
         ),
-        VariableKind::Boolean { .. } => Ok(()),
+        VariableKind::Boolean { .. } | VariableKind::String { .. } => Ok(()),
         VariableKind::Enumeration { type_name, start } => {
             let ty = spec
                 .enumeration_type(type_name)

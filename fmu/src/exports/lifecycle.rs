@@ -88,7 +88,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
             },
         };
         match (model.instantiate)(&gait, interface) {
-            Ok(slave) => Some(Box::new(Instance { logger, slave })),
+            Ok(slave) => Some(Box::new(Instance {
+                logger,
+                slave,
+                strings: Vec::new(),
+            })),
             Err(e) => refuse(e),
         }
     }));

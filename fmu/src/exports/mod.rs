@@ -15,7 +15,7 @@
 //! the function's own name; they live in `lifecycle`, `values`, `fmu_state`
 //! and `stepping`.
 
-use std::ffi::{c_char, CStr};
+use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use swingknee_model::GaitTable;
@@ -33,6 +33,8 @@ struct Instance {
     logger: Logger,
     /// The model.
     slave: Box<dyn Slave>,
+    /// The texts fmi2GetString last handed out (valid until the next call).
+    strings: Vec<std::ffi::CString>,
 }
 
 /// Runs `body` on the instance behind `c` if its state allows `function`.

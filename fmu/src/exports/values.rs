@@ -57,29 +57,30 @@ fmi_function! {
 }
 
 fmi_function! {
-    /// There are no String variables: any reference is unknown.
+    /// Reads String variables: the pointers written to `value` stay valid
+    /// until the next call on this instance (the instance holds the texts).
     ///
     /// # Safety
-    /// `c` live; `vr` points to `nvr` elements.
+    /// `c` live; `vr` and `value` point to `nvr` elements.
     fn fmi2GetString(
         c,
         vr: *const fmi2ValueReference,
         nvr: usize,
-        _value: *mut fmi2String,
-    ) under state::GET => |_| {
-        no_strings(vr, nvr)
-    }
-}
-
-/// # Safety
-/// `vr` points to `nvr` elements.
-unsafe fn no_strings(vr: *const fmi2ValueReference, nvr: usize) -> Outcome<fmi2Status> {
-    // SAFETY: per the contract.
-    match unsafe { slice(vr, nvr, "vr") }?.first() {
-        None => Ok(OK),
-        Some(r) => Err(Failure::Error(format!(
-            "unknown value reference {r} (this FMU has no String variables)"
-        ))),
+        value: *mut fmi2String,
+    ) under state::GET => |i| {
+        let refs = slice(vr, nvr, "vr")?;
+        let out = slice_mut(value, nvr, "value")?;
+        let texts = i.slave.get_strings(refs)?;
+        // A text with a NUL byte cannot be a C string; FMI texts are C
+        // strings, so fmi2SetString never stores one.
+        i.strings = texts
+            .into_iter()
+            .map(|t| CString::new(t).map_err(|_| Failure::Error("a String holds a NUL byte".into())))
+            .collect::<Outcome<_>>()?;
+        for (slot, text) in out.iter_mut().zip(&i.strings) {
+            *slot = text.as_ptr();
+        }
+        Ok(OK)
     }
 }
 
@@ -139,16 +140,32 @@ fmi_function! {
 }
 
 fmi_function! {
-    /// There are no String variables.
+    /// Sets String parameters, all or nothing; the texts must be UTF-8.
     ///
     /// # Safety
-    /// `c` live; `vr` points to `nvr` elements.
+    /// `c` live; `vr` and `value` point to `nvr` elements, each text null or
+    /// NUL-terminated.
     fn fmi2SetString(
         c,
         vr: *const fmi2ValueReference,
         nvr: usize,
-        _value: *const fmi2String,
-    ) under state::SET_DISCRETE => |_| {
-        no_strings(vr, nvr)
+        value: *const fmi2String,
+    ) under state::SET_DISCRETE => |i| {
+        let refs = slice(vr, nvr, "vr")?;
+        let pointers = slice(value, nvr, "value")?;
+        let mut texts = Vec::with_capacity(nvr);
+        for (k, &p) in pointers.iter().enumerate() {
+            if p.is_null() {
+                return Err(Failure::Error(format!("value[{k}] is a null pointer")));
+            }
+            // The body runs in `fmi_function!`'s unsafe block: per the
+            // contract, `p` is a NUL-terminated string.
+            let text = CStr::from_ptr(p).to_str().map_err(|_| {
+                Failure::Error(format!("value[{k}] is not UTF-8"))
+            })?;
+            texts.push(text.to_owned());
+        }
+        i.slave.set_strings(refs, &texts)?;
+        Ok(OK)
     }
 }

@@ -19,6 +19,7 @@ use crate::lifecycle::Experiment;
 use crate::model::{Model, StepNote};
 use crate::snapshot::{Reader, Writer};
 use crate::sources::{Builtin, Sources};
+use crate::user_gait::{self, UserGait};
 use crate::values::Values;
 use variables::{vr, MODEL};
 
@@ -39,16 +40,21 @@ const HIP_Y: usize = vr("hip_acceleration_y") as usize;
 
 /// GaitSource's state: the checked meaning of its parameters (it has no
 /// other; the values hold the rest).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct GaitSource {
     source: Builtin,
     amplitude: f64,
     frequency: f64,
+    /// The user's gait file, if `gait_file` names one.
+    gait: Option<UserGait>,
 }
 
+const GAIT_FILE: usize = vr("gait_file") as usize;
+
 impl GaitSource {
-    /// The meaning of the values, or a message naming the value out of range.
-    fn from_values(values: &Values) -> Result<Self, String> {
+    /// The meaning of the values, or a message naming the value out of range;
+    /// `gait` is the file read so far (kept if `gait_file` still names it).
+    fn from_values(values: &Values, gait: &Option<UserGait>) -> Result<Self, String> {
         let (amplitude, frequency) = (values.reals[AMPLITUDE], values.reals[FREQUENCY]);
         // Scaled::new checks that both factors are positive and finite.
         Scaled::new((), amplitude, frequency).map_err(|e| e.to_string())?;
@@ -60,12 +66,18 @@ impl GaitSource {
             source,
             amplitude,
             frequency,
+            gait: user_gait::for_value(gait, &values.strings[GAIT_FILE])?,
         })
     }
 
+    /// The motions: the user's gait file's, else the resources'.
+    fn sources<'a>(&'a self, fixed: &'a Sources) -> &'a Sources {
+        user_gait::sources(&self.gait, fixed)
+    }
+
     /// The motion at time `t`.
-    fn at(&self, sources: &Sources, t: f64) -> ThighInputs {
-        sources
+    fn at(&self, fixed: &Sources, t: f64) -> ThighInputs {
+        self.sources(fixed)
             .motion(self.source, self.amplitude, self.frequency)
             .at(t)
     }
@@ -86,10 +98,10 @@ impl Model for GaitSource {
         Sources::new(gait)
     }
     fn new(values: &Values) -> Self {
-        Self::from_values(values).expect("the table's start values are valid (tested)")
+        Self::from_values(values, &None).expect("the table's start values are valid (tested)")
     }
     fn parameters_changed(&mut self, values: &Values, _: &Experiment) -> Result<(), String> {
-        *self = Self::from_values(values)?;
+        *self = Self::from_values(values, &self.gait)?;
         Ok(())
     }
     fn start(&mut self, sources: &Sources, _: &Values, e: &Experiment) -> Result<(), String> {
@@ -117,7 +129,8 @@ impl Model for GaitSource {
         spec: &VariableSpec,
         order: i32,
     ) -> Result<f64, String> {
-        let rates = sources
+        let rates = self
+            .sources(sources)
             .motion(self.source, self.amplitude, self.frequency)
             .rates(e.time);
         Ok(output(&rates[order as usize - 1], spec.value_reference))
@@ -138,16 +151,21 @@ impl Model for GaitSource {
                 "{name} would be {value} at t = {end} (parameters out of range?)"
             ));
         }
-        Ok(sources
+        Ok(self
+            .sources(sources)
             .leaves_the_data(self.frequency, t, end)
             .map(StepNote::Warning)
             .into_iter()
             .collect())
     }
-    /// Nothing: the parameters' meaning is read back from the values.
-    fn write(&self, _: &mut Writer) {}
-    fn read(_: &mut Reader, values: &Values, _: &Experiment) -> Result<Self, String> {
-        Self::from_values(values)
+    /// The gait file's CRC; the parameters' meaning is read back from the
+    /// values.
+    fn write(&self, w: &mut Writer) {
+        user_gait::write(w, &self.gait);
+    }
+    fn read(r: &mut Reader, values: &Values, _: &Experiment) -> Result<Self, String> {
+        let gait = user_gait::read(r, &values.strings[GAIT_FILE])?;
+        Self::from_values(values, &gait)
     }
 }
 

@@ -8,7 +8,7 @@
 use fmi_description::{Causality, ModelSpec, UnitSpec, Variability, VariableSpec};
 
 use crate::table;
-use fmi_description::rows::{real, selector};
+use fmi_description::rows::{real, selector, text_parameter};
 use fmi_description::units;
 
 use Causality::{Output, Parameter};
@@ -16,6 +16,7 @@ use Variability::{Continuous, Fixed};
 
 /// Every variable, in modelDescription order.
 pub const VARIABLES: &[VariableSpec] = &[
+    text_parameter("gait_file", 0, "", "A swing CSV with the columns of resources/winter_swing.csv (as swingknee gait writes them), a path or a file: URI, read when set, in place of the built-in Winter data; empty (default): the built-in data"),
     real(
         "amplitude_scale",
         0,

@@ -125,7 +125,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// The values of `refs` (base type `T`, read from the store), all or none.
-    fn get_stored<T: Scalar, U: Copy + Default>(
+    fn get_stored<T: Scalar + Copy, U: Copy + Default>(
         &self,
         refs: &[u32],
         out: &mut [U],
@@ -208,6 +208,18 @@ impl<M: Model> Slave for Instance<M> {
         self.set(refs, values)
     }
     fn set_booleans(&mut self, refs: &[u32], values: &[bool]) -> Outcome {
+        self.set(refs, values)
+    }
+    fn get_strings(&self, refs: &[u32]) -> Outcome<Vec<String>> {
+        let column = &self.data.values.strings;
+        refs.iter()
+            .map(|&r| match column.get(r as usize) {
+                Some(s) => Ok(s.clone()),
+                None => error(format!("unknown value reference {r}")),
+            })
+            .collect()
+    }
+    fn set_strings(&mut self, refs: &[u32], values: &[String]) -> Outcome {
         self.set(refs, values)
     }
     fn set_input_derivatives(&mut self, changes: &[(u32, i32, f64)]) -> Outcome {

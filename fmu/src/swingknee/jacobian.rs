@@ -5,10 +5,10 @@
 //!
 //! The seed is first turned into one direction of the point's arguments
 //! (the shank's angle and velocity and the five fields of the thigh). The
-//! thigh at the point is an affine function of the inputs (the inputs
-//! themselves, the estimator's linear fit of past angles, or, for a built-in
-//! source, independent of them), so its change under a unit change of each
-//! input is exact up to rounding. Then:
+//! thigh at the point is the inputs themselves (their partials exactly 1),
+//! independent of them (a built-in source), or the estimator's linear fit of
+//! past angles, whose change under a unit change of each input is exact up
+//! to rounding. Then:
 //! - der(shank_angular_velocity) is the analytic gradient of the shank's
 //!   acceleration ([`acceleration_gradient_in`]) along the direction;
 //! - der(shank_angle), shank_angle, shank_angular_velocity and knee_angle
@@ -17,13 +17,15 @@
 //!   loads along the direction (relative accuracy about 1e-8; the phase is
 //!   held, so the difference never straddles the stop's jump).
 //!
-//! A call costs one evaluation of the thigh per known input with a nonzero
-//! seed, one of the gradient, and two of the loads if a load is asked for.
+//! A call costs one evaluation of the gradient, two of the loads if a load
+//! is asked for, and with estimated thigh derivatives one of the thigh per
+//! known input with a nonzero seed.
 
 use fmi_description::VariableSpec;
 use swingknee_model::loads::{limb_loads_in, LimbLoads};
 use swingknee_model::{acceleration_gradient_in, ThighInputs};
 
+use super::settings::{DerivativeMode, ThighSource};
 use super::{inputs, SwingKnee, INPUTS};
 use crate::model::Direction;
 use crate::slot;
@@ -155,11 +157,21 @@ fn direction(
                     .iter()
                     .position(|&i| i == vr)
                     .ok_or_else(|| format!("{} is not a known", spec.name))?;
-                let mut shifted = *v;
-                shifted[k] += 1.0;
-                let moved = thigh_fields(&model.thigh_at(sources, &shifted, t));
-                for (j, (a, b)) in moved.iter().zip(&base).enumerate() {
-                    d[2 + j] += s * (a - b);
+                match (model.settings.source, model.settings.derivatives) {
+                    // The built-in motion ignores the inputs.
+                    (ThighSource::Builtin(_), _) => {}
+                    // The thigh is the inputs themselves: exactly 1.
+                    (ThighSource::Inputs, DerivativeMode::Inputs) => d[2 + k] += s,
+                    // The estimator's fit is linear in the angles: its change
+                    // under a unit change, exact to rounding.
+                    (ThighSource::Inputs, DerivativeMode::Estimated) => {
+                        let mut shifted = *v;
+                        shifted[k] += 1.0;
+                        let moved = thigh_fields(&model.thigh_at(sources, &shifted, t));
+                        for (j, (a, b)) in moved.iter().zip(&base).enumerate() {
+                            d[2 + j] += s * (a - b);
+                        }
+                    }
                 }
             }
         }

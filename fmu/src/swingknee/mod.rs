@@ -23,6 +23,7 @@ use crate::model::{Direction, EventUpdate, Model, StepNote};
 use crate::slot;
 use crate::snapshot::{Reader, Writer};
 use crate::sources::{BuiltinMotion, Sources};
+use crate::user_gait::{self, UserGait};
 use crate::values::Values;
 use exchange::Exchange;
 use settings::{DerivativeMode, Settings, ThighSource};
@@ -48,6 +49,7 @@ const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
 const HIP_TORQUE: usize = slot!("hip_torque");
 const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
 const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
+pub(crate) const GAIT_FILE: usize = slot!("gait_file");
 
 /// The five thigh inputs in value-reference order.
 const INPUTS: [usize; 5] = [
@@ -88,6 +90,9 @@ pub struct SwingKnee {
     /// Model Exchange's record (the stop's held phase, the last accepted
     /// point), from fmi2ExitInitializationMode on; None in Co-Simulation.
     pub exchange: Option<Exchange>,
+    /// The user's gait file, if `gait_file` names one: its motions replace
+    /// the resources' for the built-in thigh sources.
+    pub gait: Option<UserGait>,
     /// The outputs' loads.
     pub loads: LoadsCache,
 }
@@ -272,10 +277,12 @@ impl Model for SwingKnee {
             history: AngleHistory::default(),
             swing: None,
             exchange: None,
+            gait: None,
             loads: LoadsCache::default(),
         }
     }
     fn parameters_changed(&mut self, values: &Values, e: &Experiment) -> Result<(), String> {
+        let gait = user_gait::for_value(&self.gait, &values.strings[GAIT_FILE])?;
         let settings = Settings::from_values(values, e.start_time)?;
         if let Some(swing) = self.swing.as_mut() {
             swing
@@ -283,6 +290,7 @@ impl Model for SwingKnee {
                 .map_err(|e| e.to_string())?;
         }
         self.settings = settings;
+        self.gait = gait;
         self.changed();
         Ok(())
     }
@@ -290,6 +298,7 @@ impl Model for SwingKnee {
         self.changed();
     }
     fn start(&mut self, sources: &Sources, values: &Values, e: &Experiment) -> Result<(), String> {
+        let sources = user_gait::sources(&self.gait, sources);
         let settings = Settings::from_values(values, e.start_time)?;
         let swing = Swing::new(settings.config, settings.initial).map_err(|e| e.to_string())?;
         let exchange = match e.interface {
@@ -313,6 +322,7 @@ impl Model for SwingKnee {
         e: &Experiment,
         spec: &VariableSpec,
     ) -> Result<f64, String> {
+        let sources = user_gait::sources(&self.gait, sources);
         let shank = self.shank();
         let loads = || self.loads(sources, values, e.time);
         Ok(match spec.value_reference as usize {
@@ -353,6 +363,7 @@ impl Model for SwingKnee {
         e: &Experiment,
         h: f64,
     ) -> Result<Vec<StepNote>, String> {
+        let sources = user_gait::sources(&self.gait, sources);
         let (t, v) = (e.time, inputs(values));
         let history = self.history_at(t, v[0]);
         let mut swing = self
@@ -375,6 +386,7 @@ impl Model for SwingKnee {
             input_derivatives: [[0.0; 2]; 5],
             angle_derivatives_given: false,
             exchange: None,
+            gait: self.gait.clone(),
             loads: LoadsCache::default(),
         };
         // With thigh_source = inputs the inputs now hold the motion the step
@@ -430,6 +442,7 @@ impl Model for SwingKnee {
         e: &Experiment,
         dx: &mut [f64],
     ) -> Result<(), String> {
+        let sources = user_gait::sources(&self.gait, sources);
         let l = self.loads(sources, values, e.time);
         dx.copy_from_slice(&[
             self.shank().shank_angular_velocity,
@@ -444,6 +457,7 @@ impl Model for SwingKnee {
         e: &Experiment,
         z: &mut [f64],
     ) -> Result<(), String> {
+        let sources = user_gait::sources(&self.gait, sources);
         z[0] = self.loads(sources, values, e.time).knee.knee_angle;
         Ok(())
     }
@@ -453,6 +467,9 @@ impl Model for SwingKnee {
         values: &Values,
         e: &Experiment,
     ) -> Result<EventUpdate, String> {
+        // (A handle of its own: `accept` changes `self`.)
+        let gait = self.gait.clone();
+        let sources = user_gait::sources(&gait, sources);
         let notes = self.accept(sources, values, e, true);
         Ok(EventUpdate {
             notes,
@@ -465,6 +482,9 @@ impl Model for SwingKnee {
         values: &Values,
         e: &Experiment,
     ) -> Vec<StepNote> {
+        // (A handle of its own: `accept` changes `self`.)
+        let gait = self.gait.clone();
+        let sources = user_gait::sources(&gait, sources);
         self.accept(sources, values, e, false)
     }
     fn directional_derivative(
@@ -475,6 +495,7 @@ impl Model for SwingKnee {
         direction: &Direction,
         out: &mut [f64],
     ) -> Result<(), String> {
+        let sources = user_gait::sources(&self.gait, sources);
         jacobian::directional_derivative(self, sources, values, e.time, direction, out)
     }
     fn write(&self, w: &mut Writer) {

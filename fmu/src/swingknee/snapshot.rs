@@ -1,7 +1,7 @@
 //! SwingKnee's part of a serialized FMU state, after the lifecycle and the
 //! values the FMI layer writes (the frame, with its GUID and CRC, is
-//! [`crate::snapshot`]'s): the input derivatives, the estimator's history
-//! and the swing.
+//! [`crate::snapshot`]'s): the input derivatives, the estimator's history,
+//! the swing, the gait file's CRC and Model Exchange's record.
 
 use swingknee_model::{
     AngleHistory, FullExtension, ShankState, StopPhase, SwingEvents, ThighInputs,
@@ -49,6 +49,7 @@ pub fn write(w: &mut Writer, data: &SwingKnee) {
             }
         }
     }
+    crate::user_gait::write(w, &data.gait);
     match &data.exchange {
         None => w.u8(0),
         Some(x) => {
@@ -150,12 +151,14 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
         }
         other => return Err(format!("bad swing flag {other}")),
     };
+    let gait = crate::user_gait::read(r, &values.strings[super::GAIT_FILE])?;
     let exchange = read_exchange(r)?;
     if exchange.is_some() != (swing.is_some() && experiment.interface == Interface::ModelExchange) {
         return Err("the Model Exchange record does not match the interface and the swing".into());
     }
     Ok(SwingKnee {
         exchange,
+        gait,
         settings,
         input_derivatives,
         angle_derivatives_given,

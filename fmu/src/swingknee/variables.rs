@@ -13,7 +13,7 @@ use fmi_description::{
 };
 
 use crate::table;
-use fmi_description::rows::{real, selector};
+use fmi_description::rows::{real, selector, text_parameter};
 use fmi_description::units;
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
@@ -78,6 +78,7 @@ pub const VARIABLES: &[VariableSpec] = &[
     selector("force_convention", 1, 1, 2, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
     selector("thigh_source", 2, 1, 3, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
     selector("thigh_derivatives", 3, 1, 2, "With thigh_source = inputs: 1 = use the velocity and acceleration inputs, 2 = estimate them from thigh_angle alone"),
+    text_parameter("gait_file", 0, "", "A swing CSV with the columns of resources/winter_swing.csv (as swingknee gait writes them), a path or a file: URI, read when set, in place of the built-in Winter data; empty (default): the built-in data (thigh_source 2 and 3)"),
     VariableSpec {
         name: "stop_enabled",
         value_reference: 0,

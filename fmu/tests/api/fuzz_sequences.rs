@@ -604,8 +604,10 @@ impl Harness {
                     )?;
                 }
                 Call::SetString { n } => {
+                    // gait_file naming a file that cannot exist: refused
+                    // wherever it may be set, and a fixed parameter elsewhere.
                     let refs = [0u32];
-                    let vals = [c"x".as_ptr()];
+                    let vals = [c"/nonexistent/gait.csv".as_ptr()];
                     let e = Expect::Exactly(if *n == 0 { OK } else { ERROR });
                     self.check(
                         F::Set,
@@ -676,16 +678,13 @@ impl Harness {
                     )?;
                 }
                 Call::GetString { n } => {
+                    // gait_file, empty: no file was ever accepted.
                     let refs = [0u32];
                     let mut out = [std::ptr::null::<c_char>()];
-                    let e = Expect::Exactly(if *n == 0 { OK } else { ERROR });
-                    self.check(
-                        F::Get,
-                        e,
-                        &what,
-                        fmi2GetString(i, refs.as_ptr(), *n, out.as_mut_ptr()),
-                        from,
-                    )?;
+                    let st = fmi2GetString(i, refs.as_ptr(), *n, out.as_mut_ptr());
+                    if self.check(F::Get, Expect::Exactly(OK), &what, st, from)? == OK && *n == 1 {
+                        prop_assert_eq!(std::ffi::CStr::from_ptr(out[0]).to_bytes(), b"");
+                    }
                 }
                 Call::DoStep { point, h } => {
                     let t = match point {

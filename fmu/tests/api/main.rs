@@ -1,5 +1,5 @@
 //! The FMU's C API tested from the outside, as a master calls it: one test
-//! binary (one link instead of ten), a module per concern. Run one module
+//! binary (one link instead of eleven), a module per concern. Run one module
 //! with a filter, e.g. `cargo test -p swingknee-fmu --test api fuzz_sequences`.
 
 mod common;
@@ -10,6 +10,7 @@ mod dependencies;
 mod exchange;
 mod fuzz_exchange;
 mod fuzz_sequences;
+mod gait_file;
 mod gait_source;
 mod golden_state;
 mod numerical_faults;

@@ -193,6 +193,11 @@ fn start_cell(spec: &ModelSpec, v: &VariableSpec) -> String {
         VariableKind::Real { start, .. } => start.map(real).unwrap_or_default(),
         VariableKind::Integer { start, .. } => start.map(|s| s.to_string()).unwrap_or_default(),
         VariableKind::Boolean { start } => start.map(|s| s.to_string()).unwrap_or_default(),
+        VariableKind::String { start } => match start {
+            Some("") => "(empty)".to_owned(),
+            Some(s) => format!("<code>{}</code>", escape(s)),
+            None => String::new(),
+        },
         VariableKind::Enumeration { type_name, start } => match start {
             Some(s) => {
                 let item = spec

@@ -9,4 +9,5 @@ mod reference_fmu;
 mod round_trip;
 mod support;
 mod table;
+mod text;
 mod validate;

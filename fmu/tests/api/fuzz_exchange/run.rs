@@ -361,7 +361,8 @@ impl Harness {
                     )?;
                 }
                 Call::SetString { n } => {
-                    let (refs, vals) = ([0u32], [c"x".as_ptr()]);
+                    // gait_file naming a file that cannot exist.
+                    let (refs, vals) = ([0u32], [c"/nonexistent/gait.csv".as_ptr()]);
                     let st = fmi2SetString(i, refs.as_ptr(), *n, vals.as_ptr());
                     self.check(
                         F::SetDiscrete,

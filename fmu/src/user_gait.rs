@@ -1,0 +1,112 @@
+//! A user's gait file: the swing CSV (the columns of the resources'
+//! winter_swing.csv, as `swingknee gait` writes them) that the String
+//! parameter `gait_file` names, read when it is set, in place of the
+//! resources' Winter data for the built-in thigh sources. The path is a
+//! plain path (relative to the importer's working directory) or a `file:`
+//! URI. A saved FMU state holds the path and a CRC-32 of the file's bytes,
+//! so that a state restored after the file changed is refused rather than
+//! continued on other data.
+
+use std::sync::Arc;
+
+use swingknee_model::GaitTable;
+
+use crate::snapshot::{Reader, Writer};
+use crate::sources::Sources;
+
+/// A gait file read and its motions built.
+#[derive(Clone)]
+pub struct UserGait {
+    path: String,
+    digest: u32,
+    sources: Arc<Sources>,
+}
+
+impl std::fmt::Debug for UserGait {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "UserGait({:?}, crc {:08x})", self.path, self.digest)
+    }
+}
+
+/// Two gaits are the same file with the same bytes.
+impl PartialEq for UserGait {
+    fn eq(&self, other: &Self) -> bool {
+        self.path == other.path && self.digest == other.digest
+    }
+}
+
+impl UserGait {
+    /// Reads `path` and builds its motions, or says in one line what is
+    /// wrong with it (naming `gait_file` and the file).
+    pub fn load(path: &str) -> Result<Self, String> {
+        let bad = |why: String| format!("gait_file = {path:?}: {why}");
+        let file = match url::Url::parse(path) {
+            Ok(url) if url.scheme() == "file" => url
+                .to_file_path()
+                .map_err(|_| bad("not a local file: URI".into()))?,
+            _ => std::path::PathBuf::from(path),
+        };
+        let bytes = std::fs::read(&file)
+            .map_err(|e| bad(format!("cannot read {}: {e}", file.display())))?;
+        let text = std::str::from_utf8(&bytes).map_err(|_| bad("not a UTF-8 text file".into()))?;
+        let table = GaitTable::from_csv(text).map_err(|e| bad(e.to_string()))?;
+        let sources = Sources::new(&table).map_err(bad)?;
+        Ok(Self {
+            path: path.to_owned(),
+            digest: crc32fast::hash(&bytes),
+            sources: Arc::new(sources),
+        })
+    }
+
+    /// The motions of the file.
+    pub fn sources(&self) -> &Sources {
+        &self.sources
+    }
+}
+
+/// The gait `value` (the `gait_file` parameter) names: none for "", the
+/// `current` one if it is the same path, else the file read now.
+pub fn for_value(current: &Option<UserGait>, value: &str) -> Result<Option<UserGait>, String> {
+    match current {
+        _ if value.is_empty() => Ok(None),
+        Some(g) if g.path == value => Ok(current.clone()),
+        _ => UserGait::load(value).map(Some),
+    }
+}
+
+/// Appends a gait's part of an FMU state: whether there is one, and its
+/// file's CRC (the path is in the values).
+pub fn write(w: &mut Writer, gait: &Option<UserGait>) {
+    match gait {
+        None => w.u8(0),
+        Some(g) => {
+            w.u8(1);
+            w.u32(g.digest);
+        }
+    }
+}
+
+/// Reads what [`write`] wrote, reading the file `value` names again and
+/// refusing it if its bytes changed since the state was saved.
+pub fn read(r: &mut Reader, value: &str) -> Result<Option<UserGait>, String> {
+    let saved = match r.u8()? {
+        0 => None,
+        1 => Some(r.u32()?),
+        other => return Err(format!("bad gait flag {other}")),
+    };
+    let gait = for_value(&None, value)?;
+    match (&gait, saved) {
+        (None, None) => Ok(None),
+        (Some(g), Some(digest)) if g.digest == digest => Ok(gait),
+        (Some(g), Some(_)) => Err(format!(
+            "gait_file {:?} has changed since the FMU state was saved",
+            g.path
+        )),
+        _ => Err("the FMU state's gait does not match its gait_file".into()),
+    }
+}
+
+/// The motions to use: the user's, else the resources'.
+pub fn sources<'a>(gait: &'a Option<UserGait>, fixed: &'a Sources) -> &'a Sources {
+    gait.as_ref().map_or(fixed, UserGait::sources)
+}
