@@ -5,6 +5,7 @@ import html
 import re
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 
@@ -20,12 +21,17 @@ def test_the_page_lists_every_variable_of_the_model_description(env):
 
 
 def test_the_worked_fmpy_examples_run(env, fmu_path, tmp_path):
-    """Every Python example of the page (Model Exchange, then the worked
-    Co-Simulation example) runs next to the FMU and prints what it says."""
+    """Every Python example of the page (a gait_file, Model Exchange, then the
+    worked Co-Simulation example) runs next to the FMU and prints what it says;
+    the gait_file example reads the FMU's own Winter swing under the name
+    `swingknee gait` would give a trial's second swing."""
     blocks = re.findall(r'<pre><code class="language-python">(.*?)</code></pre>', page(env), re.S)
-    assert len(blocks) == 2
+    assert len(blocks) == 3
     (tmp_path / "SwingKnee.fmu").symlink_to(fmu_path)
-    expected = [("Model Exchange: peak knee flexion",),
+    with zipfile.ZipFile(fmu_path) as z:
+        (tmp_path / "gait_swing_2.csv").write_bytes(z.read("resources/winter_swing.csv"))
+    expected = [("gait_file: peak knee flexion",),
+                ("Model Exchange: peak knee flexion",),
                 ("MR: peak knee flexion", "hydraulic: peak knee flexion", "inputs:", "estimated:")]
     for block, lines in zip(blocks, expected):
         script = tmp_path / "example.py"
