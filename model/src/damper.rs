@@ -22,7 +22,7 @@
 //! the fixed-step integrator keeps its order away from reversal, and the swing
 //! converges as `v_f -> 0` (tested in `tests/convergence.rs`).
 
-use crate::params::{finite, non_negative, positive};
+use crate::params::{magnitude_up_to, non_negative, positive};
 use crate::ModelError;
 
 /// Default friction velocity scale `v_f` of the smoothed `sgn`, m/s: 0.3 % of a
@@ -161,20 +161,51 @@ impl Damper {
 
     /// Rejects negative or non-finite coefficients (f_o may have either sign).
     pub fn validate(&self) -> Result<(), ModelError> {
+        use ceilings::*;
         match *self {
             Damper::None => Ok(()),
             Damper::Mr(MrDamper { c_o, f_c, f_o }) => {
                 non_negative("c_o", c_o)?;
                 non_negative("f_c", f_c)?;
-                finite("f_o", f_o)
+                magnitude_up_to("c_o", c_o, DAMPING, DAMPING_RULE)?;
+                magnitude_up_to("f_c", f_c, FORCE, FORCE_RULE)?;
+                magnitude_up_to("f_o", f_o, FORCE, FORCE_RULE)
             }
             Damper::Hydraulic(HydraulicDamper { k, l_o, c }) => {
                 non_negative("K", k)?;
                 non_negative("l_o", l_o)?;
-                non_negative("C", c)
+                non_negative("C", c)?;
+                magnitude_up_to("K", k, STIFFNESS, STIFFNESS_RULE)?;
+                magnitude_up_to("l_o", l_o, FREE_LENGTH, FREE_LENGTH_RULE)?;
+                magnitude_up_to("C", c, DAMPING, DAMPING_RULE)
             }
         }
     }
+}
+
+/// The damper parameters' physical ceilings: far beyond any damper that fits
+/// a prosthetic knee (the study's widened bounds reach c_o = 1000 and C =
+/// 1350 N s/m, K = 12,700 N/m and forces of 5 kN; the stiffest cases the
+/// tests integrate are 1e6 N s/m and 1e6 N/m), so that a value past one is a
+/// unit or typing mistake, refused when it is set instead of met as an
+/// overflow in the middle of a swing.
+pub mod ceilings {
+    /// c_o and C, N s/m.
+    pub const DAMPING: f64 = 1e8;
+    /// f_c and |f_o|, N.
+    pub const FORCE: f64 = 1e6;
+    /// K, N/m.
+    pub const STIFFNESS: f64 = 1e9;
+    /// l_o, m.
+    pub const FREE_LENGTH: f64 = 100.0;
+    pub(crate) const DAMPING_RULE: &str =
+        "must be finite and at most 1e8 N s/m (beyond any prosthetic damper: a unit mistake?)";
+    pub(crate) const FORCE_RULE: &str =
+        "must be finite and at most 1e6 N in magnitude (beyond any prosthetic damper: a unit mistake?)";
+    pub(crate) const STIFFNESS_RULE: &str =
+        "must be finite and at most 1e9 N/m (beyond any prosthetic damper: a unit mistake?)";
+    pub(crate) const FREE_LENGTH_RULE: &str =
+        "must be finite and at most 100 m (beyond any prosthetic damper: a unit mistake?)";
 }
 
 /// Rejects a friction velocity scale that is not positive and finite.
@@ -185,6 +216,36 @@ pub(crate) fn validate_friction_velocity(v: f64) -> Result<(), ModelError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn parameters_past_their_physical_ceilings_are_refused_naming_them() {
+        let up = |v: f64| f64::from_bits(v.to_bits() + 1);
+        let mr = |c_o, f_c, f_o| Damper::Mr(MrDamper { c_o, f_c, f_o }).validate();
+        let hy = |k, l_o, c| Damper::Hydraulic(HydraulicDamper { k, l_o, c }).validate();
+        assert!(mr(ceilings::DAMPING, ceilings::FORCE, -ceilings::FORCE).is_ok());
+        assert!(hy(
+            ceilings::STIFFNESS,
+            ceilings::FREE_LENGTH,
+            ceilings::DAMPING
+        )
+        .is_ok());
+        let refused = [
+            (mr(up(ceilings::DAMPING), 0.0, 0.0), "c_o"),
+            (mr(0.0, up(ceilings::FORCE), 0.0), "f_c"),
+            (mr(0.0, 0.0, -up(ceilings::FORCE)), "f_o"),
+            (mr(0.0, 0.0, f64::MAX), "f_o"),
+            (hy(up(ceilings::STIFFNESS), 0.0, 0.0), "K"),
+            (hy(0.0, up(ceilings::FREE_LENGTH), 0.0), "l_o"),
+            (hy(0.0, 0.0, up(ceilings::DAMPING)), "C"),
+        ];
+        for (result, name) in refused {
+            let message = result.expect_err(name).to_string();
+            assert!(
+                message.starts_with(name) && message.contains("a unit mistake?"),
+                "{message}"
+            );
+        }
+    }
 
     #[test]
     fn physical_mr_dissipates_and_literal_mr_injects() {

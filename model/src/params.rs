@@ -96,6 +96,25 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), ModelEr
     }
 }
 
+/// `Ok` when `value` is finite and `|value| <= ceiling` (with `reason`
+/// saying the ceiling and why).
+pub(crate) fn magnitude_up_to(
+    name: &'static str,
+    value: f64,
+    ceiling: f64,
+    reason: &'static str,
+) -> Result<(), ModelError> {
+    if value.is_finite() && value.abs() <= ceiling {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
+    }
+}
+
 /// `Ok` when `value` is finite.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<(), ModelError> {
     if value.is_finite() {

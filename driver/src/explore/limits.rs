@@ -38,4 +38,19 @@ mod tests {
         assert_eq!(l[0].0, 0.0);
         assert!(l[0].1 > 1500.0);
     }
+
+    /// Every corner of the explorer's box is a damper the FMU accepts (the
+    /// model's physical ceilings lie beyond it).
+    #[test]
+    fn the_explorers_box_is_within_the_models_ceilings() {
+        use crate::simulation::case::DamperParams;
+        for kind in [DamperKind::Mr, DamperKind::Hydraulic] {
+            let l = limits(kind);
+            for corner in 0..8 {
+                let p = [0, 1, 2].map(|i| if corner >> i & 1 == 0 { l[i].0 } else { l[i].1 });
+                let damper = DamperParams::new(kind, p).to_model();
+                assert!(damper.validate().is_ok(), "{kind:?} {p:?}");
+            }
+        }
+    }
 }

@@ -30,12 +30,12 @@ const HYDRAULIC: HydraulicDamper = HydraulicDamper::TABLE_2;
 
 /// Every variable, in modelDescription order.
 pub const VARIABLES: &[VariableSpec] = &[
-    real("c_o", 0, Parameter, Tunable, Some("N.s/m"), Some(MR.c_o), Some(0.0), "MR damper (Bingham, Eq. 4): viscous damping coefficient"),
-    real("f_c", 1, Parameter, Tunable, Some("N"), Some(MR.f_c), Some(0.0), "MR damper: yield (friction) force, multiplies the smoothed sgn of the damper velocity"),
-    real("f_o", 2, Parameter, Tunable, Some("N"), Some(MR.f_o), None, "MR damper: force offset (accumulator); in the physical convention tension positive, so f_o < 0 pushes the pins apart"),
-    real("K", 3, Parameter, Tunable, Some("N/m"), Some(HYDRAULIC.k), Some(0.0), "Hydraulic damper (spring-damper, Eq. 5): spring stiffness"),
-    real("l_o", 4, Parameter, Tunable, Some("m"), Some(HYDRAULIC.l_o), Some(0.0), "Hydraulic damper: spring free length"),
-    real("C", 5, Parameter, Tunable, Some("N.s/m"), Some(HYDRAULIC.c), Some(0.0), "Hydraulic damper: damping coefficient"),
+    real("c_o", 0, Parameter, Tunable, Some("N.s/m"), Some(MR.c_o), Some(0.0), "MR damper (Bingham, Eq. 4): viscous damping coefficient (0 to 1e8)"),
+    real("f_c", 1, Parameter, Tunable, Some("N"), Some(MR.f_c), Some(0.0), "MR damper: yield (friction) force, multiplies the smoothed sgn of the damper velocity (0 to 1e6)"),
+    real("f_o", 2, Parameter, Tunable, Some("N"), Some(MR.f_o), None, "MR damper: force offset (accumulator); in the physical convention tension positive, so f_o < 0 pushes the pins apart (-1e6 to 1e6)"),
+    real("K", 3, Parameter, Tunable, Some("N/m"), Some(HYDRAULIC.k), Some(0.0), "Hydraulic damper (spring-damper, Eq. 5): spring stiffness (0 to 1e9)"),
+    real("l_o", 4, Parameter, Tunable, Some("m"), Some(HYDRAULIC.l_o), Some(0.0), "Hydraulic damper: spring free length (0 to 100)"),
+    real("C", 5, Parameter, Tunable, Some("N.s/m"), Some(HYDRAULIC.c), Some(0.0), "Hydraulic damper: damping coefficient (0 to 1e8)"),
     real("l1", 6, Parameter, Fixed, Some("m"), Some(LEG.l1), None, "Thigh length, hip to knee (> 0)"),
     real("m2", 7, Parameter, Fixed, Some("kg"), Some(LEG.m2), None, "Shank-and-foot mass (> 0)"),
     real("a2", 8, Parameter, Fixed, Some("m"), Some(LEG.a2), None, "Knee to shank centre of mass (> 0)"),

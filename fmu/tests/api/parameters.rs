@@ -410,3 +410,29 @@ fn given_angle_derivatives_replace_the_estimate() {
     };
     assert_eq!(run(2), run(1));
 }
+
+/// A damper parameter past its physical ceiling (a unit mistake: f_o in mN,
+/// l_o in um) is refused when it is set, mid-swing too, and the swing goes
+/// on with the values it had.
+#[test]
+fn damper_parameters_past_their_ceilings_are_refused_when_set() {
+    for (name, value) in [
+        ("f_o", 1.797e308),
+        ("f_o", -97_043.0 * 1e3),
+        ("l_o", 187.99e3),
+        ("c_o", 1e9),
+    ] {
+        let fmu = Fmu::new(true);
+        fmu.init(None);
+        assert_eq!(fmu.step(0.0, 1e-3), OK);
+        let before = fmu.get_real(name).1;
+        log_clear();
+        assert_eq!(fmu.set_real(name, value), ERROR, "{name} = {value}");
+        let log = log_since(0);
+        assert!(
+            log[0].1.contains(&format!("{name} = {value}")) && log[0].1.contains("a unit mistake?"),
+            "{log:?}"
+        );
+        assert_eq!(fmu.get_real(name).1, before);
+    }
+}
