@@ -33,6 +33,7 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod adaptive;
 pub mod damper;
 pub mod dynamics;
 mod error;

@@ -105,6 +105,13 @@ impl CubicSpline {
         self.evaluate_piece(self.interval(x), x)
     }
 
+    /// The first interior knot after `x`, if any.
+    pub fn next_interior_knot(&self, x: f64) -> Option<f64> {
+        let interior = &self.knots[1..self.knots.len() - 1];
+        let i = interior.partition_point(|&k| k <= x);
+        interior.get(i).copied()
+    }
+
     /// The index of the piece that covers `x` (the first or last piece
     /// outside the knots). Splines on the same knots share it, so that a
     /// caller evaluating several of them at one `x` searches once.

@@ -41,11 +41,23 @@ impl ThighInputs {
 pub trait ThighMotion {
     /// The thigh's state and the hip's acceleration at time `t`.
     fn at(&self, t: f64) -> ThighInputs;
+    /// The first time after `t` (s) where the motion is less smooth than
+    /// elsewhere (a spline's knot, where the thigh's jerk and the hip's
+    /// acceleration rate jump), if any: an error-controlled integrator steps
+    /// onto it instead of across ([`crate::adaptive`]). None by default (a
+    /// smooth motion).
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        let _ = t;
+        None
+    }
 }
 
 impl<M: ThighMotion + ?Sized> ThighMotion for &M {
     fn at(&self, t: f64) -> ThighInputs {
         (**self).at(t)
+    }
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        (**self).next_knot(t)
     }
 }
 
@@ -112,6 +124,11 @@ impl ThighMotion for SampledThigh {
             hip_acceleration_y: self.hip_y.value_piece(i, t),
         }
     }
+    /// The splines' next interior knot (they share one time column; the
+    /// end cubics extend past the ends, so those are not knots).
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        self.angle.next_interior_knot(t)
+    }
 }
 
 impl ThighRates for SampledThigh {
@@ -163,6 +180,9 @@ impl<H: ThighMotion> ThighMotion for HarmonicThigh<H> {
             angular_acceleration,
             ..hip
         }
+    }
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        self.hip.next_knot(t)
     }
 }
 
@@ -229,6 +249,10 @@ impl<M: ThighMotion> ThighMotion for Scaled<M> {
             hip_acceleration_x: f * f * u.hip_acceleration_x,
             hip_acceleration_y: f * f * u.hip_acceleration_y,
         }
+    }
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        let f = self.frequency;
+        self.inner.next_knot(f * t).map(|k| k / f)
     }
 }
 
