@@ -58,20 +58,16 @@ fn a_step_over_the_substep_limit_is_refused_and_changes_nothing() {
 
 #[test]
 fn a_blow_up_into_the_stop_is_an_error_not_a_panic() {
-    // A finite but absurd force offset (the long call-sequence fuzz
-    // found it): the knee rushes into the stop with non-finite angles
-    // while the contact is being located.
-    let config = SwingConfig {
-        damper: crate::Damper::Mr(crate::MrDamper {
-            f_o: 1.7976931348623157e308,
-            ..crate::MrDamper::TABLE_2
-        }),
-        ..SwingConfig::default()
-    };
+    // A finite but absurd start: the knee rushes into the stop and its
+    // angles overflow. (The long call-sequence fuzz found a panic in the
+    // contact search this way with f_o = 1.797e308, which the damper's
+    // ceilings now refuse; the search's guard against non-finite knee angles
+    // stays.)
+    let config = SwingConfig::default();
     let initial = ShankState {
         t: 0.0,
-        shank_angle: 0.25,
-        shank_angular_velocity: 0.0,
+        shank_angle: -0.25,
+        shank_angular_velocity: 1e307,
     };
     let mut s = Swing::new(config, initial).unwrap();
     let result = std::panic::catch_unwind(move || s.step(1e-3, &Still).map(|_| s));
