@@ -50,6 +50,15 @@ pub struct Direction<'a> {
     pub seed: &'a [f64],
 }
 
+/// What fmi2CompletedIntegratorStep has to say (Model Exchange).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StepEnd {
+    /// What to log.
+    pub notes: Vec<StepNote>,
+    /// A step event: the importer should enter Event Mode now.
+    pub enter_event_mode: bool,
+}
+
 /// A model served by the FMI layer. `Self` is the model's part of an
 /// instance's state: what fmi2GetFMUstate saves besides the values and the
 /// lifecycle, and what fmi2Reset rebuilds from the start values. Every
@@ -201,15 +210,15 @@ pub trait Model: Clone + Send + PartialEq + std::fmt::Debug + 'static {
         Ok(EventUpdate::default())
     }
     /// fmi2CompletedIntegratorStep: the importer accepted its step to
-    /// `experiment.time`; what to log about it.
+    /// `experiment.time`; what to log, and whether that was a step event.
     fn completed_integrator_step(
         &mut self,
         fixed: &Self::Fixed,
         values: &Values,
         experiment: &Experiment,
-    ) -> Vec<StepNote> {
+    ) -> StepEnd {
         let _ = (fixed, values, experiment);
-        Vec::new()
+        StepEnd::default()
     }
     /// fmi2GetDirectionalDerivative: `out = J seed`, J the partial
     /// derivatives of the unknowns with respect to the knowns of `direction`

@@ -5,7 +5,7 @@
 use std::any::Any;
 
 use crate::lifecycle::Experiment;
-use crate::model::{EventUpdate, StepNote};
+use crate::model::{EventUpdate, StepEnd, StepNote};
 
 /// A failed call: the status to return and the message to log. Messages
 /// name no C function: `exports` prefixes the one that failed.
@@ -118,6 +118,6 @@ pub trait Slave: Send {
     fn new_discrete_states(&mut self) -> Outcome<EventUpdate>;
     /// fmi2EnterContinuousTimeMode.
     fn enter_continuous_time_mode(&mut self) -> Outcome;
-    /// fmi2CompletedIntegratorStep: what to log.
-    fn completed_integrator_step(&mut self) -> Outcome<Vec<StepNote>>;
+    /// fmi2CompletedIntegratorStep: what to log, and a step event.
+    fn completed_integrator_step(&mut self) -> Outcome<StepEnd>;
 }

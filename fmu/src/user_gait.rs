@@ -2,17 +2,24 @@
 //! winter_swing.csv, as `swingknee gait` writes them) that the String
 //! parameter `gait_file` names, read when it is set, in place of the
 //! resources' Winter data for the built-in thigh sources. The path is a
-//! plain path (relative to the importer's working directory) or a `file:`
-//! URI. A saved FMU state holds the path and a CRC-32 of the file's bytes,
+//! plain path (relative to the importer's working directory when it is
+//! read: when set, and again when a serialized FMU state is read back) or a
+//! `file:` URI; only a regular file of at most 16 MiB is read. A saved FMU state holds the path and a CRC-32 of the file's bytes,
 //! so that a state restored after the file changed is refused rather than
 //! continued on other data.
 
+use std::io::Read;
 use std::sync::Arc;
 
 use swingknee_model::GaitTable;
 
 use crate::snapshot::{Reader, Writer};
 use crate::sources::Sources;
+
+/// The largest gait file read, bytes: a swing of a few hundred samples is a
+/// few tens of kB; a bigger file is not a swing, and reading it (or a device
+/// such as /dev/zero) could exhaust the importer's memory.
+const MAX_BYTES: u64 = 16 << 20;
 
 /// A gait file read and its motions built.
 #[derive(Clone)]
@@ -46,9 +53,28 @@ impl UserGait {
                 .map_err(|_| bad("not a local file: URI".into()))?,
             _ => std::path::PathBuf::from(path),
         };
-        let bytes = std::fs::read(&file)
-            .map_err(|e| bad(format!("cannot read {}: {e}", file.display())))?;
+        let cannot = |e: std::io::Error| bad(format!("cannot read {}: {e}", file.display()));
+        // A regular file only: a FIFO would block the importer, a device
+        // never end.
+        let opened = std::fs::File::open(&file).map_err(cannot)?;
+        if !opened.metadata().map_err(cannot)?.is_file() {
+            return Err(bad(format!("{} is not a regular file", file.display())));
+        }
+        let mut bytes = Vec::new();
+        opened
+            .take(MAX_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(cannot)?;
+        if bytes.len() as u64 > MAX_BYTES {
+            return Err(bad(format!(
+                "{} is larger than {} MiB: not a swing file",
+                file.display(),
+                MAX_BYTES >> 20
+            )));
+        }
         let text = std::str::from_utf8(&bytes).map_err(|_| bad("not a UTF-8 text file".into()))?;
+        // A byte-order mark (spreadsheets write one) is not part of the header.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let table = GaitTable::from_csv(text).map_err(|e| bad(e.to_string()))?;
         let sources = Sources::new(&table).map_err(bad)?;
         Ok(Self {

@@ -133,8 +133,9 @@ fmi_function! {
 }
 
 fmi_function! {
-    /// The importer's integrator completed a step; no step event is ever
-    /// asked for and the simulation never asked to end.
+    /// The importer's integrator completed a step: a step event is asked for
+    /// when the model needs one (SwingKnee: the knee crossed the stop without
+    /// the importer locating it); the simulation is never asked to end.
     ///
     /// # Safety
     /// `c` live; `enter_event_mode` and `terminate_simulation` valid.
@@ -146,10 +147,11 @@ fmi_function! {
     ) under state::CONTINUOUS_TIME => |i| {
         let event = slice_mut(enter_event_mode, 1, "enterEventMode")?;
         let terminate = slice_mut(terminate_simulation, 1, "terminateSimulation")?;
-        for note in i.slave.completed_integrator_step()? {
+        let end = i.slave.completed_integrator_step()?;
+        for note in end.notes {
             log_note(i, "fmi2CompletedIntegratorStep", note);
         }
-        put(&mut event[0], false);
+        put(&mut event[0], end.enter_event_mode);
         put(&mut terminate[0], false);
         Ok(OK)
     }

@@ -8,7 +8,7 @@
 //! changes. The state masks are `exports`'.
 
 use crate::lifecycle::Interface;
-use crate::model::{EventUpdate, Model, StepNote};
+use crate::model::{EventUpdate, Model, StepEnd};
 use crate::slave::{error, Failure, Outcome};
 use crate::state::State;
 
@@ -123,7 +123,7 @@ impl<M: Model> Instance<M> {
         Ok(update)
     }
 
-    pub(super) fn exchange_completed_step(&mut self) -> Outcome<Vec<StepNote>> {
+    pub(super) fn exchange_completed_step(&mut self) -> Outcome<StepEnd> {
         self.require(Interface::ModelExchange)?;
         let d = &mut self.data;
         Ok(d.model

@@ -11,7 +11,7 @@ use fmi_description::{BaseType, Causality, VariableSpec};
 use swingknee_model::GaitTable;
 
 use crate::lifecycle::{Experiment, Interface};
-use crate::model::{EventUpdate, Model, StepNote};
+use crate::model::{EventUpdate, Model, StepEnd, StepNote};
 use crate::slave::{error, Failure, Outcome, Saved, Slave};
 use crate::snapshot::{Reader, Writer};
 use crate::state::State;
@@ -341,7 +341,7 @@ impl<M: Model> Slave for Instance<M> {
     fn enter_continuous_time_mode(&mut self) -> Outcome {
         self.exchange_enter(State::ContinuousTimeMode)
     }
-    fn completed_integrator_step(&mut self) -> Outcome<Vec<StepNote>> {
+    fn completed_integrator_step(&mut self) -> Outcome<StepEnd> {
         self.exchange_completed_step()
     }
     fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {

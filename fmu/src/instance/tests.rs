@@ -367,7 +367,7 @@ fn model_exchange_integrates_the_models_derivatives_and_finds_its_event() {
         x[0] += h * dx[0];
         i.set_time((k + 1) as f64 * h).unwrap();
         i.set_continuous_states(&x).unwrap();
-        assert!(i.completed_integrator_step().unwrap().is_empty());
+        assert_eq!(i.completed_integrator_step().unwrap(), StepEnd::default());
         i.get_event_indicators(&mut z).unwrap();
         if z[0] <= 0.0 && crossing.is_none() {
             crossing = Some((k + 1) as f64 * h);

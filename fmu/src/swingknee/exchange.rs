@@ -22,12 +22,12 @@
 //! The pad's release (its push falling to 0 while the knee is still past
 //! theta_k = 0) is a kink of the force, not a jump, and has no indicator.
 
-use swingknee_model::{ShankState, StopPhase, Swing, ThighInputs};
+use swingknee_model::{ShankState, StopPhase, ThighInputs};
 
 use super::settings::{DerivativeMode, Settings, ThighSource};
 use super::{inputs, SwingKnee};
 use crate::lifecycle::Experiment;
-use crate::model::StepNote;
+use crate::model::{StepEnd, StepNote};
 use crate::sources::Sources;
 use crate::values::Values;
 
@@ -67,16 +67,6 @@ pub fn check_settings(settings: &Settings) -> Result<(), String> {
     Ok(())
 }
 
-/// The event to log when `swing` has just reached full extension (it had
-/// not before, `was_extended` false).
-pub fn extension_note(was_extended: bool, swing: &Swing) -> Option<StepNote> {
-    let f = swing.events().full_extension.filter(|_| !was_extended)?;
-    Some(StepNote::Event(format!(
-        "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
-        f.t, f.shank_angular_velocity
-    )))
-}
-
 impl SwingKnee {
     /// fmi2SetContinuousStates: the shank's angle and velocity.
     pub(super) fn set_shank(&mut self, angle: f64, velocity: f64) -> Result<(), String> {
@@ -95,18 +85,34 @@ impl SwingKnee {
     /// The importer accepted the current point (time `e.time`): the events
     /// are updated from the last accepted point, the data-end warning given
     /// once, and at an event (`event`) the stop's phase is taken from the
-    /// knee angle.
+    /// knee angle. After a step (not `event`) whose end is on the other side
+    /// of the stop than the held phase, a step event is asked for: an
+    /// importer that does not act on event indicators would otherwise carry
+    /// the knee through the stop without its force. A point before the last
+    /// accepted one (an importer that went back) records nothing.
     pub(super) fn accept(
         &mut self,
         sources: &Sources,
         values: &Values,
         e: &Experiment,
         event: bool,
-    ) -> Vec<StepNote> {
+    ) -> StepEnd {
         let thigh = self.thigh_at(sources, &inputs(values), e.time);
         let (Some(swing), Some(x)) = (self.swing.as_mut(), self.exchange.as_mut()) else {
-            return Vec::new();
+            return StepEnd::default();
         };
+        let phase_here = self
+            .settings
+            .config
+            .stop
+            .phase(thigh.angle - swing.state().shank_angle);
+        let enter_event_mode = !event && phase_here != x.phase;
+        if e.time < x.accepted.t {
+            return StepEnd {
+                notes: Vec::new(),
+                enter_event_mode,
+            };
+        }
         let now = ShankState {
             t: e.time,
             ..swing.state()
@@ -114,7 +120,9 @@ impl SwingKnee {
         swing.set_state(now);
         let was_extended = swing.events().full_extension.is_some();
         swing.record(&x.accepted, &x.accepted_thigh, &thigh);
-        let mut notes: Vec<StepNote> = extension_note(was_extended, swing).into_iter().collect();
+        let mut notes: Vec<StepNote> = super::extension_note(was_extended, swing)
+            .into_iter()
+            .collect();
         if let ThighSource::Builtin(_) = self.settings.source {
             let f = self.settings.frequency;
             notes.extend(
@@ -124,14 +132,13 @@ impl SwingKnee {
             );
         }
         if event {
-            x.phase = self
-                .settings
-                .config
-                .stop
-                .phase(thigh.angle - now.shank_angle);
+            x.phase = phase_here;
         }
         x.accepted = now;
         x.accepted_thigh = thigh;
-        notes
+        StepEnd {
+            notes,
+            enter_event_mode,
+        }
     }
 }

@@ -36,10 +36,6 @@ use crate::values::Values;
 /// the thigh's five fields, in input order.
 type Point = [f64; 7];
 
-fn thigh_fields(u: &ThighInputs) -> [f64; 5] {
-    super::end_fields(u)
-}
-
 fn thigh_of(p: &Point) -> ThighInputs {
     ThighInputs {
         angle: p[2],
@@ -65,7 +61,7 @@ pub fn directional_derivative(
     let mut point: Point = [0.0; 7];
     point[0] = shank.shank_angle;
     point[1] = shank.shank_angular_velocity;
-    point[2..].copy_from_slice(&thigh_fields(&thigh));
+    point[2..].copy_from_slice(&super::end_fields(&thigh));
     let direction = direction(
         model,
         sources,
@@ -109,9 +105,16 @@ pub fn directional_derivative(
             }
             vr => {
                 let (up, down, width) = *difference.get_or_insert_with(|| {
-                    let size = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                    let scale = point.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-                    let eps = if size > 0.0 { 1e-6 * scale / size } else { 0.0 };
+                    // The largest step that moves no argument by more than
+                    // 1e-6 of its own scale (they mix rad, rad/s, rad/s^2
+                    // and m/s^2).
+                    let eps = point
+                        .iter()
+                        .zip(d)
+                        .filter(|(_, dx)| **dx != 0.0)
+                        .map(|(x, dx)| 1e-6 * x.abs().max(1.0) / dx.abs())
+                        .fold(f64::INFINITY, f64::min);
+                    let eps = if eps.is_finite() { eps } else { 0.0 };
                     let shifted = |sign: f64| {
                         let mut p = point;
                         p.iter_mut()
@@ -144,7 +147,7 @@ fn direction(
     seed: &[f64],
 ) -> Result<Point, String> {
     let mut d: Point = [0.0; 7];
-    let base = thigh_fields(thigh);
+    let base = super::end_fields(thigh);
     for (spec, &s) in knowns.iter().zip(seed) {
         if s == 0.0 {
             continue;
@@ -167,7 +170,7 @@ fn direction(
                     (ThighSource::Inputs, DerivativeMode::Estimated) => {
                         let mut shifted = *v;
                         shifted[k] += 1.0;
-                        let moved = thigh_fields(&model.thigh_at(sources, &shifted, t));
+                        let moved = super::end_fields(&model.thigh_at(sources, &shifted, t));
                         for (j, (a, b)) in moved.iter().zip(&base).enumerate() {
                             d[2 + j] += s * (a - b);
                         }

@@ -19,7 +19,7 @@ use swingknee_model::{
 };
 
 use crate::lifecycle::{Experiment, Interface};
-use crate::model::{Direction, EventUpdate, Model, StepNote};
+use crate::model::{Direction, EventUpdate, Model, StepEnd, StepNote};
 use crate::slot;
 use crate::snapshot::{Reader, Writer};
 use crate::sources::{BuiltinMotion, Sources};
@@ -106,6 +106,16 @@ fn end_fields(u: &ThighInputs) -> [f64; 5] {
         u.hip_acceleration_x,
         u.hip_acceleration_y,
     ]
+}
+
+/// The event to log when `swing` has just reached full extension (it had
+/// not before, `was_extended` false).
+pub fn extension_note(was_extended: bool, swing: &Swing) -> Option<StepNote> {
+    let f = swing.events().full_extension.filter(|_| !was_extended)?;
+    Some(StepNote::Event(format!(
+        "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
+        f.t, f.shank_angular_velocity
+    )))
 }
 
 /// The five thigh inputs' values.
@@ -410,7 +420,7 @@ impl Model for SwingKnee {
         let mut notes: Vec<StepNote> = next
             .swing
             .as_ref()
-            .and_then(|s| exchange::extension_note(was_extended, s))
+            .and_then(|s| extension_note(was_extended, s))
             .into_iter()
             .collect();
         if let ThighSource::Builtin(_) = self.settings.source {
@@ -470,7 +480,7 @@ impl Model for SwingKnee {
         // (A handle of its own: `accept` changes `self`.)
         let gait = self.gait.clone();
         let sources = user_gait::sources(&gait, sources);
-        let notes = self.accept(sources, values, e, true);
+        let notes = self.accept(sources, values, e, true).notes;
         Ok(EventUpdate {
             notes,
             ..EventUpdate::default()
@@ -481,7 +491,7 @@ impl Model for SwingKnee {
         sources: &Sources,
         values: &Values,
         e: &Experiment,
-    ) -> Vec<StepNote> {
+    ) -> StepEnd {
         // (A handle of its own: `accept` changes `self`.)
         let gait = self.gait.clone();
         let sources = user_gait::sources(&gait, sources);

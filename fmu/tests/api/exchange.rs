@@ -83,11 +83,14 @@ impl Me {
         assert_eq!(info.valuesOfContinuousStatesChanged, 0);
         assert_eq!(info.terminateSimulation, 0);
     }
-    fn completed(&self) {
-        let (mut event, mut terminate) = (1, 1);
+    /// fmi2CompletedIntegratorStep: whether it asks for a step event.
+    fn completed(&self) -> bool {
+        let (mut event, mut terminate) = (7, 1);
         // SAFETY: valid out-pointers.
         let s = unsafe { fmi2CompletedIntegratorStep(self.c(), 1, &mut event, &mut terminate) };
-        assert_eq!((s, event, terminate), (OK, 0, 0));
+        assert_eq!((s, terminate), (OK, 0));
+        assert!(event == 0 || event == 1, "{event}");
+        event == 1
     }
     /// `J seed` for the named unknowns and knowns.
     fn jacobian_times(&self, unknowns: &[&str], knowns: &[&str], seed: &[f64]) -> Vec<f64> {
@@ -110,8 +113,9 @@ impl Me {
         out
     }
     /// One classical RK4 step of the importer from `t` by `h`, written in
-    /// vector form from the derivatives the FMU gives.
-    fn rk4(&self, t: f64, h: f64) {
+    /// vector form from the derivatives the FMU gives; whether the FMU asks
+    /// for a step event after it.
+    fn rk4(&self, t: f64, h: f64) -> bool {
         let x = self.states();
         let f = |t: f64, x: [f64; 2]| {
             self.set_time(t);
@@ -127,7 +131,7 @@ impl Me {
         let next = [x[0] + h / 6.0 * sum(0), x[1] + h / 6.0 * sum(1)];
         self.set_time(t + h);
         self.set_states(next);
-        self.completed();
+        self.completed()
     }
 }
 
@@ -154,10 +158,12 @@ fn an_rk4_importer_on_the_cs_grid_reproduces_the_cs_swing() {
     let mut worst_model = 0.0f64;
     for k in 0..400 {
         let t = k as f64 * 1e-3;
-        me.rk4(t, h);
-        me.rk4(t + h, h);
+        let first = me.rk4(t, h);
+        let crossed = me.rk4(t + h, h) || first;
         assert_eq!(cs.step(t, 1e-3), OK);
-        if me.indicator() <= 0.0 {
+        // The step that crossed the stop unlocated asks for an event.
+        assert_eq!(crossed, me.indicator() <= 0.0);
+        if crossed {
             break;
         }
         let knee = me.0.get_real("knee_angle").1;
@@ -197,6 +203,49 @@ fn the_stop_acts_from_the_event_on() {
     // The jump in the shank's acceleration is the pad's torque over I_K.
     assert!(after[1] < before[1] - 1.0, "{before:?} -> {after:?}");
     assert!((free[1] - before[1]).abs() < 0.1 * (before[1] - after[1]).abs());
+}
+
+/// An importer that ignores the event indicator (forward Euler, no root
+/// finding) is asked for a step event by fmi2CompletedIntegratorStep at
+/// the step that carries the knee past full extension, and the pad pushes
+/// from that event on: the knee does not pass through the stop.
+#[test]
+fn an_importer_that_ignores_the_indicator_gets_a_step_event() {
+    let me = Me::start(|f| assert_eq!(f.set_int("thigh_source", 2), OK));
+    let h = 1e-4;
+    let mut events = Vec::new();
+    let mut deepest = 0.0f64;
+    for k in 0..3500 {
+        let t = k as f64 * h;
+        let (x, dx) = (me.states(), me.derivatives());
+        me.set_time(t + h);
+        me.set_states([x[0] + h * dx[0], x[1] + h * dx[1]]);
+        if me.completed() {
+            events.push(t + h);
+            me.event();
+        }
+        deepest = deepest.min(me.indicator());
+    }
+    // Co-Simulation's deepest knee angle over the same swing.
+    let cs = Fmu::new(true);
+    assert_eq!(cs.set_int("thigh_source", 2), OK);
+    cs.init(None);
+    let cs_deepest = (0..350)
+        .map(|k| {
+            assert_eq!(cs.step(k as f64 * 1e-3, 1e-3), OK);
+            cs.get_real("knee_angle").1
+        })
+        .fold(0.0f64, f64::min);
+    println!("forward Euler at 0.1 ms, no indicator handling: step events at {events:?} s, deepest knee angle {deepest:e} rad (CS {cs_deepest:e} rad)");
+    assert!(
+        !events.is_empty() && events[0] > 0.28 && events[0] < 0.29,
+        "{events:?}"
+    );
+    // The pad stops the knee as in Co-Simulation, not unopposed.
+    assert!(
+        (deepest - cs_deepest).abs() < 0.2 * cs_deepest.abs(),
+        "{deepest} vs {cs_deepest}"
+    );
 }
 
 /// A knee resting on the stop: an event-locating importer (RK4 at 1 ms,

@@ -208,3 +208,29 @@ fn the_path_reads_back_and_a_changed_file_refuses_a_saved_state() {
         .1
         .contains("has changed since the FMU state was saved"));
 }
+
+/// What is not a swing file is refused without reading it to the end: a
+/// directory, a device, a file with a byte-order mark is read.
+#[test]
+fn only_regular_files_are_read_and_a_byte_order_mark_is_skipped() {
+    for (value, words) in [
+        (
+            std::env::temp_dir().to_str().unwrap().to_owned(),
+            "not a regular file",
+        ),
+        ("/dev/zero".to_owned(), "not a regular file"),
+    ] {
+        let fmu = Fmu::new(true);
+        log_clear();
+        assert_eq!(set_text(&fmu, &value), ERROR, "{value}");
+        assert!(log_since(0)[0].1.contains(words), "{:?}", log_since(0));
+    }
+    let marked = file("bom.csv", &format!("\u{feff}{WINTER}"));
+    let fmu = Fmu::new(true);
+    assert_eq!(
+        set_text(&fmu, marked.to_str().unwrap()),
+        OK,
+        "{:?}",
+        log_since(0)
+    );
+}
