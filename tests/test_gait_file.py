@@ -62,7 +62,14 @@ def test_a_swing_cut_from_raw_markers_drives_both_fmus(fmu_path, gait_source_pat
     assert np.max(np.abs(cs["knee_angle"] - winter["knee_angle"])) > 1e-3
 
 
+def _text(message):
+    return message.decode() if isinstance(message, bytes) else str(message)
+
+
 def test_a_missing_file_is_refused_naming_it(fmu_path, tmp_path):
     missing = tmp_path / "no_such_swing.csv"
+    messages = []
     with pytest.raises(Exception, match="status 3"):
-        simulate_fmu(fmu_path, start_values={"gait_file": str(missing)})
+        simulate_fmu(fmu_path, start_values={"gait_file": str(missing)},
+                     logger=lambda *args: messages.append(_text(args[-1])))
+    assert any(f'gait_file = "{missing}": cannot read {missing}' in m for m in messages), messages

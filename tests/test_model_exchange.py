@@ -92,7 +92,9 @@ def test_cvode_agrees_with_co_simulation(fmu_path, case):
                       output=["knee_angle", "shank_angular_velocity", "stop_force"])
     worst = before_extension(cs, me["time"], me["knee_angle"])
     print(f"CVode (rtol 1e-9), {case}: max |knee_angle - CS| before full extension = {worst:.2e} deg")
-    assert worst < 0.01
+    # 0.01 deg is what the issue asks; CVode at 1e-9 gets within 3e-6 (the
+    # documentation's table), asserted with a margin.
+    assert worst < 1e-5
     assert_metrics_agree(case, cs, (me["time"], me["knee_angle"], me["shank_angular_velocity"]))
 
 
@@ -110,7 +112,7 @@ def test_forward_euler_converges_to_co_simulation(fmu_path, case):
         errors.append(before_extension(cs, me["time"], me["knee_angle"]))
     print(f"Euler, {case}: max |knee_angle - CS| = {errors[0]:.2e} deg at 2e-5 s, "
           f"{errors[1]:.2e} deg at 1e-5 s")
-    assert errors[1] < 0.01
+    assert errors[1] < 6e-3
     assert 1.7 < errors[0] / errors[1] < 2.3
 
 
@@ -129,7 +131,7 @@ def test_fmi_sim_model_exchange_agrees_with_co_simulation(fmu_path, tmp_path):
     # (fmi-sim's ME steps at the output interval: without it, the default
     # experiment's 1 ms.)
     print(f"fmi-sim model-exchange (Euler, 1e-5 s): max |knee_angle - CS| = {worst:.2e} deg")
-    assert worst < 0.01
+    assert worst < 6e-3
 
 
 def test_gait_source_as_model_exchange_gives_its_co_simulation_motion(gait_source_path):

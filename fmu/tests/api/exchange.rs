@@ -295,11 +295,9 @@ fn a_knee_resting_on_the_stop_raises_no_more_events() {
         unsafe { assert_eq!(fmi2FreeFMUstate(me.c(), &mut state), OK) };
     }
     println!("resting on the stop: events at {events:?} s");
-    assert!(!events.is_empty(), "the knee never reached the stop");
-    assert!(
-        events.len() < 20 && *events.last().unwrap() < 1.0,
-        "events at {events:?}"
-    );
+    // Contact, one bounce off the pad and back, then rest.
+    assert_eq!(events.len(), 3, "events at {events:?}");
+    assert!(*events.last().unwrap() < 1.0, "events at {events:?}");
     let x = me.states();
     assert!(
         me.indicator() < 0.0 && x[1].abs() < 1e-6,

@@ -15,7 +15,7 @@
 //! fmi2SetInteger/Boolean/String in Continuous-Time Mode returned fmi2OK (the
 //! four setters shared one state mask); the table says fmi2Error.
 //!
-//! `PROPTEST_CASES=5000 cargo test --release -p swingknee-fmu --test api fuzz_exchange`
+//! `PROPTEST_CASES=3000 cargo test --release -p swingknee-fmu --test api fuzz_exchange -- --nocapture`
 //! for a long run; the default is a few seconds.
 
 use proptest::test_runner::{Config, RngAlgorithm, TestRunner};
