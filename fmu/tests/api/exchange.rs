@@ -205,6 +205,71 @@ fn the_stop_acts_from_the_event_on() {
     assert!((free[1] - before[1]).abs() < 0.1 * (before[1] - after[1]).abs());
 }
 
+/// The full extension is logged under logEvents in ME as in CS, at the
+/// same time and shank velocity to the resolution of the importer's steps.
+#[test]
+fn full_extension_is_logged_in_both_interfaces() {
+    let on = |fmu: &Fmu| {
+        let category = c"logEvents".as_ptr();
+        // SAFETY: one category name.
+        assert_eq!(unsafe { fmi2SetDebugLogging(fmu.0, 1, 1, &category) }, OK);
+    };
+    let extension = |from: usize| -> (f64, f64) {
+        let log = log_since(from);
+        let m = log
+            .iter()
+            .find_map(|(_, m)| m.strip_prefix("full extension at t = "))
+            .unwrap_or_else(|| panic!("no full extension logged: {log:?}"));
+        let (t, rest) = m.split_once(" s, shank angular velocity ").unwrap();
+        (
+            t.parse().unwrap(),
+            rest.trim_end_matches(" rad/s").parse().unwrap(),
+        )
+    };
+    let cs = Fmu::new(true);
+    on(&cs);
+    assert_eq!(cs.set_int("thigh_source", 2), OK);
+    cs.init(None);
+    let from = log_len();
+    for k in 0..300 {
+        assert_eq!(cs.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    let (t_cs, v_cs) = extension(from);
+    let me = Me::start(|f| {
+        on(f);
+        assert_eq!(f.set_int("thigh_source", 2), OK);
+    });
+    let from = log_len();
+    let h = 5e-4;
+    for k in 0..600 {
+        if me.rk4(k as f64 * h, h) {
+            me.event();
+            break;
+        }
+    }
+    let (t_me, v_me) = extension(from);
+    println!("full extension: CS t = {t_cs} s, {v_cs} rad/s; ME t = {t_me} s, {v_me} rad/s");
+    assert!(
+        (t_me - t_cs).abs() < 1e-4 && (v_me - v_cs).abs() < 0.05,
+        "{t_me} {v_me} vs {t_cs} {v_cs}"
+    );
+}
+
+/// A knee that starts inside the stop starts in contact: the pad pushes
+/// from fmi2ExitInitializationMode on, before the first event iteration.
+#[test]
+fn a_knee_starting_inside_the_stop_starts_in_contact() {
+    let fmu = Fmu::exchange(true);
+    assert_eq!(fmu.set_real("thigh_angle", 0.2), OK);
+    assert_eq!(fmu.set_real("shank_angle_start", 0.25), OK);
+    assert_eq!(fmu.set_real("shank_angular_velocity_start", 0.0), OK);
+    fmu.init(None);
+    // In Event Mode, before fmi2NewDiscreteStates: theta_k = -0.05 rad, so
+    // the pad pushes k r_b theta_k: 2e6 N/m x 0.05 m x 0.05 rad.
+    let force = fmu.get_real("stop_force").1;
+    assert!((force - 2e6 * 0.05 * 0.05).abs() < 1e-6 * force, "{force}");
+}
+
 /// An importer that ignores the event indicator (forward Euler, no root
 /// finding) is asked for a step event by fmi2CompletedIntegratorStep at
 /// the step that carries the knee past full extension, and the pad pushes
