@@ -6,8 +6,10 @@
 //!
 //! Each choice is swapped for an alternative, one at a time, and the swing
 //! simulated in-process by the model (which gives the FMU's numbers bit for
-//! bit, `tests/fmu_vs_model.rs`); the integrator's row uses the independent
-//! Dormand-Prince reference of [`crate::simulation::reference`] instead.
+//! bit, `tests/fmu_vs_model.rs`); the integrator's row uses the model's
+//! error-controlled Dormand-Prince integrator at [`REFERENCE_TOLERANCE`]
+//! instead ([`swingknee_model::adaptive`]: no stepping code in common with
+//! the fixed RK4, checked against SciPy in `tests/cli/reference_solution.rs`).
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -21,7 +23,10 @@ use crate::fitting::de::{self, Bounds};
 use crate::simulation::case::DamperParams;
 use crate::simulation::natural_spline::NaturalThigh;
 use crate::simulation::study::{Study, STEP};
-use crate::{simulation::reference, DriverError};
+use crate::DriverError;
+
+/// The tolerance of the integrator row's reference solution.
+pub const REFERENCE_TOLERANCE: f64 = 1e-10;
 
 /// Random draws of the rounding of Winter's data.
 pub const ROUNDING_DRAWS: usize = 10;
@@ -191,14 +196,21 @@ pub fn budget(
         format!(
             "integrator: RK4 at {:.1} ms substeps -> Dormand-Prince 5(4) at tolerance {:.0e}",
             substep * 1e3,
-            reference::TOLERANCE
+            REFERENCE_TOLERANCE
         ),
         Box::new(move |d: DamperParams| {
             let c = SwingConfig {
                 damper: d.to_model(),
                 ..config
             };
-            let t = reference::solve(&c, thigh, initial, gait.end_time(), STEP)?;
+            let (t, _) = swingknee_model::adaptive::simulate_adaptive(
+                &c,
+                thigh,
+                initial,
+                gait.end_time(),
+                STEP,
+                REFERENCE_TOLERANCE,
+            )?;
             let m = swing_metrics(&t, normal, window)?;
             Ok((t, m.rms_error.to_degrees(), m.objective))
         }),

@@ -13,7 +13,6 @@ pub mod evaluator;
 pub mod fmu;
 pub mod gait;
 pub mod natural_spline;
-pub mod reference;
 pub mod runner;
 pub mod sample;
 pub mod selectors;

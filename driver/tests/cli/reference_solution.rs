@@ -1,11 +1,12 @@
-//! The error budget's reference solution (Dormand-Prince 5(4) at 1e-10 on
-//! the model's equation of motion) agrees with the model's RK4 to the RK4's
+//! The error budget's reference solution (the model's error-controlled
+//! Dormand-Prince 5(4) at 1e-10) agrees with the model's RK4 to the RK4's
 //! discretisation error, and with SciPy's independent solution of the
 //! sympy-derived equations (model/tests/data, made by scripts/reference/).
 
 use std::collections::HashMap;
 
-use swingknee_driver::simulation::reference;
+use swingknee_driver::evidence::budget::REFERENCE_TOLERANCE;
+use swingknee_model::adaptive::simulate_adaptive;
 use swingknee_model::{
     simulate, Damper, ExtensionStop, ForceConvention, GaitTable, HydraulicDamper, MrDamper,
     SwingConfig,
@@ -16,12 +17,11 @@ use swingknee_model::{
 /// deg) at most over these dampers (printed).
 const RK4_TOLERANCE: f64 = 3e-5;
 
-/// The same with RK4 at a 20 us substep, rad: the two converge to 2.2e-8
-/// rad (limited by the stop contact), so the reference is the limit RK4
-/// approaches.
+/// The same with RK4 at a 20 us substep, rad: the two converge to 9.6e-9
+/// rad at most (printed), so the reference is the limit RK4 approaches.
 const FINE_TOLERANCE: f64 = 1e-7;
 
-/// Largest knee-angle difference to SciPy's solution, rad (3.2e-9 reached).
+/// Largest knee-angle difference to SciPy's solution, rad (6.1e-9 reached).
 const SCIPY_TOLERANCE: f64 = 1e-8;
 
 fn table(name: &str) -> HashMap<String, Vec<f64>> {
@@ -76,7 +76,15 @@ fn reference_agrees_with_rk4_and_with_scipy() {
             damper,
             ..SwingConfig::default()
         };
-        let exact = reference::solve(&config, &thigh, initial, gait.end_time(), 1e-3).unwrap();
+        let (exact, _) = simulate_adaptive(
+            &config,
+            &thigh,
+            initial,
+            gait.end_time(),
+            1e-3,
+            REFERENCE_TOLERANCE,
+        )
+        .unwrap();
         let rk4 = simulate(&config, &thigh, initial, gait.end_time(), 1e-3).unwrap();
         let fine = SwingConfig {
             max_substep: 2e-5,
@@ -97,7 +105,8 @@ fn reference_agrees_with_rk4_and_with_scipy() {
         stop: ExtensionStop::default(),
         ..SwingConfig::default()
     };
-    let exact = reference::solve(&config, &thigh, initial, 0.386, 1e-3).unwrap();
+    let (exact, _) =
+        simulate_adaptive(&config, &thigh, initial, 0.386, 1e-3, REFERENCE_TOLERANCE).unwrap();
     let mut largest: f64 = 0.0;
     for (i, s) in exact.samples.iter().enumerate() {
         assert!((scipy["t"][i] - s.state.t).abs() < 1e-12);
