@@ -197,3 +197,28 @@ impl Experiment {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The communication point and the stop time are matched to 1e-9
+    /// relative (1e-9 absolute below 1 s), at any time scale.
+    #[test]
+    fn steps_are_checked_to_a_relative_tolerance() {
+        let mut e = Experiment::initial(Interface::CoSimulation);
+        e.setup(0.0, Some(1000.0)).unwrap();
+        e.time = 999.0;
+        assert!(
+            e.check_step(999.0 + 5e-7, 1.0).is_ok(),
+            "within 1e-9 x 999 s"
+        );
+        assert!(e.check_step(999.0 + 5e-6, 0.5).is_err());
+        // Ending 5e-7 s past a stop time of 1000 s is within its tolerance.
+        assert!(e.check_step(999.0, 1.0 + 5e-7).is_ok());
+        assert!(e.check_step(999.0, 1.0 + 5e-6).is_err());
+        e.time = 0.5;
+        assert!(e.check_step(0.5 + 5e-10, 0.1).is_ok());
+        assert!(e.check_step(0.5 + 5e-9, 0.1).is_err());
+    }
+}

@@ -136,3 +136,27 @@ pub fn read(r: &mut Reader, value: &str) -> Result<Option<UserGait>, String> {
 pub fn sources<'a>(gait: &'a Option<UserGait>, fixed: &'a Sources) -> &'a Sources {
     gait.as_ref().map_or(fixed, UserGait::sources)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two reads of one file are the same gait; another file, or the same
+    /// path after its bytes changed, is not; the debug form names the file.
+    #[test]
+    fn a_gait_is_its_path_and_its_bytes() {
+        let winter = include_str!("../../model/data/winter_swing.csv");
+        let path =
+            std::env::temp_dir().join(format!("swingknee-user-gait-{}.csv", std::process::id()));
+        let other = path.with_extension("copy.csv");
+        std::fs::write(&path, winter).unwrap();
+        std::fs::write(&other, winter).unwrap();
+        let p = path.to_str().unwrap();
+        let first = UserGait::load(p).unwrap();
+        assert_eq!(first, UserGait::load(p).unwrap());
+        assert_ne!(first, UserGait::load(other.to_str().unwrap()).unwrap());
+        std::fs::write(&path, winter.replacen("-0.127409", "-0.127408", 1)).unwrap();
+        assert_ne!(first, UserGait::load(p).unwrap());
+        assert!(format!("{first:?}").contains(p));
+    }
+}

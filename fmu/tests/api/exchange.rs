@@ -381,25 +381,33 @@ const KNOWNS: [&str; 7] = [
     "hip_acceleration_x",
     "hip_acceleration_y",
 ];
-/// The unknowns checked: both derivatives and outputs of every kind.
-const UNKNOWNS: [&str; 7] = [
+/// The unknowns checked: both derivatives and every output.
+const UNKNOWNS: [&str; 14] = [
     "der(shank_angle)",
     "der(shank_angular_velocity)",
     "knee_angle",
+    "shank_angle",
+    "shank_angular_velocity",
+    "damper_length",
+    "damper_velocity",
     "damper_force",
+    "knee_torque",
     "stop_force",
     "knee_force_x",
+    "knee_force_y",
+    "knee_moment_on_thigh",
     "hip_torque",
 ];
 
 /// The unknowns at the point `p` (the knowns' values), in the held phase.
-fn unknowns_at(me: &Me, p: &[f64; 7]) -> [f64; 7] {
+fn unknowns_at(me: &Me, p: &[f64; 7]) -> [f64; 14] {
     me.set_states([p[0], p[1]]);
     for (name, v) in KNOWNS[2..].iter().zip(&p[2..]) {
         assert_eq!(me.0.set_real(name, *v), OK);
     }
     let dx = me.derivatives();
-    let mut out = [dx[0], dx[1], 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut out = [0.0; 14];
+    out[..2].copy_from_slice(&dx);
     for (slot, name) in out[2..].iter_mut().zip(&UNKNOWNS[2..]) {
         *slot = me.0.get_real(name).1;
     }
@@ -443,7 +451,7 @@ proptest! {
             down[j] -= step;
             let (fu, fd) = (unknowns_at(&me, &up), unknowns_at(&me, &down));
             unknowns_at(&me, &p);
-            for i in 0..7 {
+            for i in 0..UNKNOWNS.len() {
                 let difference = (fu[i] - fd[i]) / (2.0 * step);
                 let scale = difference.abs().max(analytic[i].abs()).max(1.0);
                 prop_assert!(
@@ -480,6 +488,40 @@ fn co_simulation_gives_the_outputs_partials_in_the_inputs() {
         (out - difference).abs() <= 1e-5 * difference.abs().max(1.0),
         "{out} vs {difference}"
     );
+}
+
+/// With the thigh's velocity and acceleration estimated from past angles
+/// (CS, thigh_derivatives = 2), thigh_angle moves them too: the partials
+/// follow the estimator, against central differences of the outputs.
+#[test]
+fn estimated_thigh_derivatives_enter_the_partials() {
+    let cs = Fmu::new(true);
+    assert_eq!(cs.set_int("thigh_derivatives", 2), OK);
+    cs.init(None);
+    for k in 0..3 {
+        assert_eq!(cs.set_real("thigh_angle", -0.1 + 0.004 * k as f64), OK);
+        assert_eq!(cs.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    let theta = cs.get_real("thigh_angle").1;
+    for output in ["knee_torque", "hip_torque", "damper_velocity"] {
+        let at = |v: f64| {
+            assert_eq!(cs.set_real("thigh_angle", v), OK);
+            cs.get_real(output).1
+        };
+        let difference = (at(theta + 1e-7) - at(theta - 1e-7)) / 2e-7;
+        at(theta);
+        let (u, k) = ([vr(output)], [vr("thigh_angle")]);
+        let mut out = f64::NAN;
+        // SAFETY: one unknown, one known.
+        let s = unsafe {
+            fmi2GetDirectionalDerivative(cs.0, u.as_ptr(), 1, k.as_ptr(), 1, &1.0, &mut out)
+        };
+        assert_eq!(s, OK);
+        assert!(
+            (out - difference).abs() <= 1e-5 * difference.abs().max(1.0),
+            "{output}: {out} vs {difference}"
+        );
+    }
 }
 
 /// Estimating the thigh's derivatives from past angles is refused in ME at

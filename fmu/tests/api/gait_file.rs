@@ -234,3 +234,39 @@ fn only_regular_files_are_read_and_a_byte_order_mark_is_skipped() {
         log_since(0)
     );
 }
+
+/// Setting gait_file again to another file reads that one; setting the same
+/// path keeps the file read (the same motion).
+#[test]
+fn a_second_gait_file_replaces_the_first() {
+    let (a, b) = (
+        file("first.csv", WINTER),
+        file("second.csv", &scaled_winter(0.9)),
+    );
+    let fmu = Fmu::new(true);
+    assert_eq!(fmu.set_int("thigh_source", 2), OK);
+    assert_eq!(set_text(&fmu, a.to_str().unwrap()), OK);
+    assert_eq!(set_text(&fmu, b.to_str().unwrap()), OK);
+    fmu.init(None);
+    for k in 0..200 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    let knee = fmu.get_real("knee_angle").1;
+    let scaled = knee_run(Some(b.to_str().unwrap()))[199];
+    assert_eq!(knee, scaled, "the second file drives the swing");
+}
+
+/// A file over 16 MiB is refused as not a swing file, without parsing it.
+#[test]
+fn a_huge_file_is_refused_as_not_a_swing() {
+    let big = file("big.csv", &"x".repeat((16 << 20) + 10));
+    let fmu = Fmu::new(true);
+    log_clear();
+    assert_eq!(set_text(&fmu, big.to_str().unwrap()), ERROR);
+    let log = log_since(0);
+    assert!(
+        log[0].1.contains("is larger than 16 MiB: not a swing file"),
+        "{log:?}"
+    );
+    std::fs::remove_file(big).unwrap();
+}
