@@ -26,9 +26,11 @@ use swingknee_model::loads::{limb_loads_in, LimbLoads};
 use swingknee_model::{acceleration_gradient_in, ThighInputs};
 
 use super::settings::{DerivativeMode, ThighSource};
-use super::{inputs, SwingKnee, INPUTS};
+use super::{
+    inputs, load_output, SwingKnee, DER_SHANK_ANGLE, DER_SHANK_ANGULAR_VELOCITY, INPUTS,
+    KNEE_ANGLE, SHANK_ANGLE, SHANK_ANGULAR_VELOCITY,
+};
 use crate::model::Direction;
-use crate::slot;
 use crate::sources::Sources;
 use crate::values::Values;
 
@@ -127,7 +129,9 @@ pub fn directional_derivative(
                 if width == 0.0 {
                     0.0
                 } else {
-                    let (a, b) = (load(&up, vr)?, load(&down, vr)?);
+                    let not_an_output = || format!("value reference {vr} is not an output");
+                    let a = load_output(&up, vr).ok_or_else(not_an_output)?;
+                    let b = load_output(&down, vr).ok_or_else(not_an_output)?;
                     (a - b) / width
                 }
             }
@@ -181,34 +185,3 @@ fn direction(
     }
     Ok(d)
 }
-
-/// The output with value reference `vr` of `l`.
-fn load(l: &LimbLoads, vr: usize) -> Result<f64, String> {
-    Ok(match vr {
-        DAMPER_LENGTH => l.knee.damper_length,
-        DAMPER_VELOCITY => l.knee.damper_velocity,
-        DAMPER_FORCE => l.knee.damper_force,
-        KNEE_TORQUE => l.knee.knee_torque,
-        STOP_FORCE => l.knee.stop_force,
-        KNEE_FORCE_X => l.knee_force_x,
-        KNEE_FORCE_Y => l.knee_force_y,
-        KNEE_MOMENT_ON_THIGH => l.knee_moment_on_thigh,
-        HIP_TORQUE => l.hip_torque,
-        _ => return Err(format!("value reference {vr} is not an output")),
-    })
-}
-
-const KNEE_ANGLE: usize = slot!("knee_angle");
-const SHANK_ANGLE: usize = slot!("shank_angle");
-const SHANK_ANGULAR_VELOCITY: usize = slot!("shank_angular_velocity");
-const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
-const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
-const DAMPER_LENGTH: usize = slot!("damper_length");
-const DAMPER_VELOCITY: usize = slot!("damper_velocity");
-const DAMPER_FORCE: usize = slot!("damper_force");
-const KNEE_TORQUE: usize = slot!("knee_torque");
-const STOP_FORCE: usize = slot!("stop_force");
-const KNEE_FORCE_X: usize = slot!("knee_force_x");
-const KNEE_FORCE_Y: usize = slot!("knee_force_y");
-const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
-const HIP_TORQUE: usize = slot!("hip_torque");

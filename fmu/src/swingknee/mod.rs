@@ -35,9 +35,9 @@ pub fn guid() -> &'static str {
     GUID.get_or_init(|| fmi_description::guid(&MODEL))
 }
 
-const KNEE_ANGLE: usize = slot!("knee_angle");
-const SHANK_ANGLE: usize = slot!("shank_angle");
-const SHANK_ANGULAR_VELOCITY: usize = slot!("shank_angular_velocity");
+pub(super) const KNEE_ANGLE: usize = slot!("knee_angle");
+pub(super) const SHANK_ANGLE: usize = slot!("shank_angle");
+pub(super) const SHANK_ANGULAR_VELOCITY: usize = slot!("shank_angular_velocity");
 const DAMPER_LENGTH: usize = slot!("damper_length");
 const DAMPER_VELOCITY: usize = slot!("damper_velocity");
 const DAMPER_FORCE: usize = slot!("damper_force");
@@ -47,8 +47,8 @@ const KNEE_FORCE_X: usize = slot!("knee_force_x");
 const KNEE_FORCE_Y: usize = slot!("knee_force_y");
 const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
 const HIP_TORQUE: usize = slot!("hip_torque");
-const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
-const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
+pub(super) const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
+pub(super) const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
 pub(crate) const GAIT_FILE: usize = slot!("gait_file");
 
 /// The five thigh inputs in value-reference order.
@@ -116,6 +116,25 @@ pub fn extension_note(was_extended: bool, swing: &Swing) -> Option<StepNote> {
         "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
         f.t, f.shank_angular_velocity
     )))
+}
+
+/// The output with value reference `vr` that the limb loads `l` carry, if
+/// it is one of them (every output but the shank's state).
+fn load_output(l: &LimbLoads, vr: usize) -> Option<f64> {
+    Some(match vr {
+        KNEE_ANGLE => l.knee.knee_angle,
+        DAMPER_LENGTH => l.knee.damper_length,
+        DAMPER_VELOCITY => l.knee.damper_velocity,
+        DAMPER_FORCE => l.knee.damper_force,
+        KNEE_TORQUE => l.knee.knee_torque,
+        STOP_FORCE => l.knee.stop_force,
+        KNEE_FORCE_X => l.knee_force_x,
+        KNEE_FORCE_Y => l.knee_force_y,
+        KNEE_MOMENT_ON_THIGH => l.knee_moment_on_thigh,
+        HIP_TORQUE => l.hip_torque,
+        DER_SHANK_ANGULAR_VELOCITY => l.knee.shank_angular_acceleration,
+        _ => return None,
+    })
 }
 
 /// The five thigh inputs' values.
@@ -248,22 +267,12 @@ impl Model for SwingKnee {
         let sources = user_gait::sources(&self.gait, sources);
         let shank = self.shank();
         let loads = || self.loads(sources, values, e.time);
-        Ok(match spec.value_reference as usize {
-            KNEE_ANGLE => loads().knee.knee_angle,
+        let vr = spec.value_reference as usize;
+        Ok(match vr {
             SHANK_ANGLE => shank.shank_angle,
-            SHANK_ANGULAR_VELOCITY => shank.shank_angular_velocity,
-            DAMPER_LENGTH => loads().knee.damper_length,
-            DAMPER_VELOCITY => loads().knee.damper_velocity,
-            DAMPER_FORCE => loads().knee.damper_force,
-            KNEE_TORQUE => loads().knee.knee_torque,
-            STOP_FORCE => loads().knee.stop_force,
-            KNEE_FORCE_X => loads().knee_force_x,
-            KNEE_FORCE_Y => loads().knee_force_y,
-            KNEE_MOMENT_ON_THIGH => loads().knee_moment_on_thigh,
-            HIP_TORQUE => loads().hip_torque,
-            DER_SHANK_ANGLE => shank.shank_angular_velocity,
-            DER_SHANK_ANGULAR_VELOCITY => loads().knee.shank_angular_acceleration,
-            _ => return Err(format!("output {} is not computed", spec.name)),
+            SHANK_ANGULAR_VELOCITY | DER_SHANK_ANGLE => shank.shank_angular_velocity,
+            _ => load_output(loads(), vr)
+                .ok_or_else(|| format!("output {} is not computed", spec.name))?,
         })
     }
     fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), String> {
