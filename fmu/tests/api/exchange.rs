@@ -7,8 +7,6 @@
 
 use crate::common;
 
-use std::ffi::c_char;
-
 use common::*;
 use proptest::prelude::*;
 use swingknee_fmu::exports::*;
@@ -621,19 +619,11 @@ fn a_serialized_exchange_state_continues_alike() {
     for k in 0..100 {
         me.rk4(k as f64 * 1e-3, 1e-3);
     }
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    let mut size = 0;
     let other = Fmu::exchange(true);
-    // SAFETY: live instances, a buffer of `size` bytes, states freed once.
+    let bytes = me.0.serialize_state();
+    let size = bytes.len();
+    // SAFETY: live instance, a buffer of `size` bytes, the state freed once.
     unsafe {
-        assert_eq!(fmi2GetFMUstate(me.c(), &mut state), OK);
-        assert_eq!(fmi2SerializedFMUstateSize(me.c(), state, &mut size), OK);
-        let mut bytes = vec![0 as c_char; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(me.c(), state, bytes.as_mut_ptr(), size),
-            OK
-        );
-        assert_eq!(fmi2FreeFMUstate(me.c(), &mut state), OK);
         let mut copy: fmi2FMUstate = std::ptr::null_mut();
         assert_eq!(
             fmi2DeSerializeFMUstate(other.0, bytes.as_ptr(), size, &mut copy),

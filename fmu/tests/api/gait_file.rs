@@ -178,18 +178,10 @@ fn the_path_reads_back_and_a_changed_file_refuses_a_saved_state() {
     fmu.init(None);
     assert_eq!(get_text(&fmu), path.to_str().unwrap());
     assert_eq!(fmu.step(0.0, 1e-3), OK);
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    let mut size = 0;
+    let bytes = fmu.serialize_state();
+    let size = bytes.len();
     // SAFETY: live instance, a buffer of `size` bytes, states freed once.
     unsafe {
-        assert_eq!(fmi2GetFMUstate(fmu.0, &mut state), OK);
-        assert_eq!(fmi2SerializedFMUstateSize(fmu.0, state, &mut size), OK);
-        let mut bytes = vec![0 as c_char; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(fmu.0, state, bytes.as_mut_ptr(), size),
-            OK
-        );
-        assert_eq!(fmi2FreeFMUstate(fmu.0, &mut state), OK);
         let mut copy: fmi2FMUstate = std::ptr::null_mut();
         // Same file: the state reads back.
         assert_eq!(

@@ -39,20 +39,7 @@ fn at_full_extension() -> (Fmu, f64) {
 }
 
 fn serialize(fmu: &Fmu) -> Vec<u8> {
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    let mut size = 0;
-    // SAFETY: live instance, valid out-pointers, a buffer of `size` bytes.
-    unsafe {
-        assert_eq!(fmi2GetFMUstate(fmu.0, &mut state), OK);
-        assert_eq!(fmi2SerializedFMUstateSize(fmu.0, state, &mut size), OK);
-        let mut bytes = vec![0 as c_char; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(fmu.0, state, bytes.as_mut_ptr(), size),
-            OK
-        );
-        assert_eq!(fmi2FreeFMUstate(fmu.0, &mut state), OK);
-        bytes.iter().map(|&b| b as u8).collect()
-    }
+    fmu.serialize_state().iter().map(|&b| b as u8).collect()
 }
 
 /// The outputs after each of `n` more steps from `t`.

@@ -164,6 +164,24 @@ impl Fmu {
             assert_eq!(fmi2ExitInitializationMode(self.0), OK);
         }
     }
+    /// The current FMU state, serialized (fmi2GetFMUstate, its size,
+    /// fmi2SerializeFMUstate; the state freed).
+    pub fn serialize_state(&self) -> Vec<c_char> {
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        let mut size = 0;
+        // SAFETY: live instance, valid out-pointers, a buffer of `size` bytes.
+        unsafe {
+            assert_eq!(fmi2GetFMUstate(self.0, &mut state), OK);
+            assert_eq!(fmi2SerializedFMUstateSize(self.0, state, &mut size), OK);
+            let mut bytes = vec![0 as c_char; size];
+            assert_eq!(
+                fmi2SerializeFMUstate(self.0, state, bytes.as_mut_ptr(), size),
+                OK
+            );
+            assert_eq!(fmi2FreeFMUstate(self.0, &mut state), OK);
+            bytes
+        }
+    }
     pub fn step(&self, t: f64, h: f64) -> fmi2Status {
         // SAFETY: live instance.
         unsafe { fmi2DoStep(self.0, t, h, 1) }
