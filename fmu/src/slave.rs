@@ -51,6 +51,10 @@ impl Saved {
 pub trait Slave: Send {
     /// The state machine and the times (the C layer runs the state machine).
     fn experiment(&mut self) -> &mut Experiment;
+    /// fmi2SetupExperiment's tolerance: the value of the model's Real
+    /// parameter `tolerance`, set as fmi2SetReal would (checked the same
+    /// way), if the model has one; ignored otherwise.
+    fn set_tolerance(&mut self, tolerance: f64) -> Outcome;
     /// fmi2ExitInitializationMode: the simulation starts from the values set
     /// and the instance is ready to step.
     fn exit_initialization(&mut self) -> Outcome;

@@ -12,7 +12,7 @@ const MAGIC: &[u8; 8] = b"SKNEE\0FS";
 /// (after a step its inputs hold the extrapolated motion themselves).
 /// 3: the interface (Model Exchange or Co-Simulation) before the state
 /// code, and SwingKnee's Model Exchange record after the swing.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// A blob for the FMU whose GUID is `guid`, with the payload `write` adds.
 pub fn frame(guid: &str, write: impl FnOnce(&mut Writer)) -> Vec<u8> {
@@ -79,6 +79,10 @@ impl Writer {
     pub fn u32(&mut self, v: u32) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
+    /// A u64.
+    pub fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
     /// An f64.
     pub fn f64(&mut self, v: f64) {
         self.0.extend_from_slice(&v.to_le_bytes());
@@ -127,6 +131,12 @@ impl Reader<'_> {
     pub fn u32(&mut self) -> Result<u32, String> {
         Ok(u32::from_le_bytes(
             self.take(4)?.try_into().map_err(|_| "truncated")?,
+        ))
+    }
+    /// A u64.
+    pub fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(
+            self.take(8)?.try_into().map_err(|_| "truncated")?,
         ))
     }
     /// An f64.

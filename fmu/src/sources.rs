@@ -79,6 +79,12 @@ impl ThighMotion for BuiltinMotion<'_> {
             BuiltinMotion::Harmonic(m) => m.at(t),
         }
     }
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        match self {
+            BuiltinMotion::Winter(m) => m.next_knot(t),
+            BuiltinMotion::Harmonic(m) => m.next_knot(t),
+        }
+    }
 }
 
 impl ThighRates for BuiltinMotion<'_> {

@@ -30,13 +30,15 @@ const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 /// Both models' default experiment: Winter's swing, toe-off (t = 0) to heel
-/// contact, at 1 ms communication steps.
-const SWING_EXPERIMENT: DefaultExperimentSpec = DefaultExperimentSpec {
-    start_time: Some(0.0),
-    stop_time: Some(0.344),
-    tolerance: None,
-    step_size: Some(1e-3),
-};
+/// contact, at 1 ms communication steps, with the model's tolerance.
+const fn swing_experiment(tolerance: Option<f64>) -> DefaultExperimentSpec {
+    DefaultExperimentSpec {
+        start_time: Some(0.0),
+        stop_time: Some(0.344),
+        tolerance,
+        step_size: Some(1e-3),
+    }
+}
 
 /// A model's abilities that differ between the models.
 #[derive(Debug, Clone, Copy)]
@@ -52,6 +54,9 @@ pub struct Abilities {
     pub states: &'static [StateSpec],
     /// numberOfEventIndicators.
     pub event_indicators: u32,
+    /// The default experiment's tolerance: the start value of the model's
+    /// `tolerance` parameter, if it has one.
+    pub tolerance: Option<f64>,
 }
 
 /// A model description table of this project: named `name` (its modelName and
@@ -75,7 +80,7 @@ pub const fn model(
         units,
         enumeration_types: &[],
         log_categories: LOG_CATEGORIES,
-        default_experiment: SWING_EXPERIMENT,
+        default_experiment: swing_experiment(abilities.tolerance),
         capabilities: co_simulation(abilities),
         model_exchange: Some(model_exchange(abilities)),
         states: abilities.states,

@@ -24,7 +24,7 @@ pub enum ModelError {
     #[error("step size {0} s is invalid: it must be positive and finite")]
     InvalidStep(f64),
     /// A step that would take more substeps than a step may.
-    #[error("a step of {dt} s would take {substeps} RK4 substeps of {substep} s (the limit is {limit}): take smaller communication steps")]
+    #[error("a step of {dt} s would take {substeps} substeps of {substep} s (the limit is {limit}): take smaller communication steps")]
     TooManySubsteps {
         /// The step, s.
         dt: f64,
@@ -34,6 +34,23 @@ pub enum ModelError {
         substeps: u64,
         /// The most a step may take.
         limit: u64,
+    },
+    /// The adaptive integrator took more steps than one step may.
+    #[error("the adaptive integrator took {steps} steps from t = {t} s without reaching the step's end: take smaller communication steps, or check the parameters")]
+    TooManySteps {
+        /// Where the integrator was, s.
+        t: f64,
+        /// The steps tried.
+        steps: u64,
+    },
+    /// The adaptive integrator's step fell to rounding (a blow-up, or a
+    /// tolerance the problem cannot meet).
+    #[error("the adaptive integrator's step size fell to rounding at t = {t} s (tolerance {tolerance}): the solution is blowing up, or the tolerance is too tight")]
+    StepSizeUnderflow {
+        /// Where the integrator was, s.
+        t: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
     },
     /// The solution left the finite numbers (a blow-up).
     #[error("the solution is no longer finite at t = {t} s ({what})")]

@@ -33,8 +33,8 @@
 //! ```
 #![forbid(unsafe_code)]
 
-pub mod adaptive;
 pub mod damper;
+mod dopri;
 pub mod dynamics;
 mod error;
 mod estimator;
@@ -42,6 +42,7 @@ pub mod gait_data;
 pub mod geometry;
 pub mod gradient;
 pub mod harmonic;
+pub mod integrator;
 pub mod loads;
 pub mod metrics;
 mod params;
@@ -58,19 +59,23 @@ pub use estimator::AngleHistory;
 pub use gait_data::{GaitTable, NormalGait, WINTER_STRIDE_PERIOD};
 pub use gradient::{acceleration_gradient, acceleration_gradient_in, AccelerationGradient};
 pub use harmonic::HarmonicFit;
+pub use integrator::{Integrator, Work, DEFAULT_TOLERANCE};
 pub use metrics::{
     normal_metrics, swing_metrics, NormalMetrics, SwingMetrics, Window, DEFAULT_WINDOW,
 };
 pub use params::LegParams;
-pub use simulate::{simulate, Observed, Sample, Trajectory};
+pub use simulate::{simulate, simulate_with_work, Observed, Sample, Trajectory};
 pub use stop::{ExtensionStop, StopPhase};
-pub use swing::{FullExtension, ShankState, StepReport, Swing, SwingEvents, MAX_SUBSTEPS_PER_STEP};
+pub use swing::{
+    AcceptedStep, Continuation, FullExtension, ShankState, StepReport, Swing, SwingEvents,
+    MAX_SUBSTEPS_PER_STEP,
+};
 pub use thigh::{
     ExtrapolatedInputs, HarmonicThigh, SampledThigh, Scaled, ThighInputs, ThighMotion, ThighRates,
 };
 
-/// Default largest RK4 substep, s. Keeps the knee-angle error on Winter's swing
-/// far below 0.01 deg (tests/convergence.rs).
+/// Default largest RK4 substep, s ([`Integrator::FixedRk4`]). Keeps the
+/// knee-angle error on Winter's swing far below 0.01 deg (tests/convergence.rs).
 pub const DEFAULT_MAX_SUBSTEP: f64 = 5e-4;
 
 /// Default output (communication) interval, s.
@@ -89,13 +94,15 @@ pub struct SwingConfig {
     pub stop: ExtensionStop,
     /// Velocity scale of the smoothed friction sgn, m/s.
     pub friction_velocity: f64,
-    /// Largest integrator substep, s.
+    /// Largest RK4 substep, s (used by [`Integrator::FixedRk4`]).
     pub max_substep: f64,
+    /// The integrator.
+    pub integrator: Integrator,
 }
 
 impl Default for SwingConfig {
     /// The paper's leg, its Table 2 MR damper, the physical convention, the
-    /// default stop, friction scale and substep.
+    /// default stop, friction scale, substep and integrator.
     fn default() -> Self {
         Self {
             leg: LegParams::default(),
@@ -104,6 +111,7 @@ impl Default for SwingConfig {
             stop: ExtensionStop::default(),
             friction_velocity: damper::DEFAULT_FRICTION_VELOCITY,
             max_substep: DEFAULT_MAX_SUBSTEP,
+            integrator: Integrator::default(),
         }
     }
 }
@@ -115,10 +123,11 @@ impl SwingConfig {
         self.damper.validate()?;
         self.stop.validate()?;
         damper::validate_friction_velocity(self.friction_velocity)?;
-        params::positive("max_substep", self.max_substep)
+        params::positive("max_substep", self.max_substep)?;
+        self.integrator.validate()
     }
 
-    /// The substep actually used: `max_substep`, or less where the damper or
+    /// The RK4 substep actually used: `max_substep`, or less where the damper or
     /// the stop is so stiff that fixed-step RK4 would be unstable at it.
     ///
     /// Linearised about any state, the shank is a damped oscillator with rate
@@ -134,6 +143,15 @@ impl SwingConfig {
     /// unchanged; stiff settings (c_o = 1e6 N s/m, f_c = 1e4 N) get more
     /// substeps instead of a blow-up (`tests/convergence.rs`).
     pub fn effective_substep(&self) -> f64 {
+        self.max_substep.min(self.stable_step())
+    }
+
+    /// The longest step RK4 stays stable at, `2.5 / (lambda + omega)` (see
+    /// [`SwingConfig::effective_substep`]), s; infinite without damping or
+    /// stiffness. The adaptive integrator's steps are bounded alike (its
+    /// stability region is a little larger), which bounds the steps a long
+    /// step may need where the stiff parts act.
+    pub fn stable_step(&self) -> f64 {
         let leg = &self.leg;
         let r = leg.s * leg.b / (leg.b - leg.s).abs().max(1e-6 * leg.b);
         let (damping, stiffness) = match self.damper {
@@ -154,10 +172,10 @@ impl SwingConfig {
         let lambda = (damping * r * r + stop_damping) / inertia;
         let omega = ((stiffness * r * r + stop_stiffness) / inertia).sqrt();
         let stable = 2.5 / (lambda + omega);
-        if stable.is_finite() {
-            self.max_substep.min(stable)
+        if stable.is_nan() {
+            f64::INFINITY
         } else {
-            self.max_substep
+            stable
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::swing::{EventPoint, ShankState, Swing, SwingEvents};
 use crate::thigh::ThighMotion;
-use crate::{KneeLoads, ModelError, SwingConfig};
+use crate::{KneeLoads, ModelError, SwingConfig, Work};
 
 /// One output point: the shank's state, the thigh angle and the loads at
 /// that instant. SI units; see [`KneeLoads`] for the signs.
@@ -101,6 +101,17 @@ pub fn simulate(
     t_end: f64,
     output_step: f64,
 ) -> Result<Trajectory, ModelError> {
+    simulate_with_work(config, thigh, initial, t_end, output_step).map(|(t, _)| t)
+}
+
+/// [`simulate`], and what the integration cost.
+pub fn simulate_with_work(
+    config: &SwingConfig,
+    thigh: &impl ThighMotion,
+    initial: ShankState,
+    t_end: f64,
+    output_step: f64,
+) -> Result<(Trajectory, Work), ModelError> {
     if !(output_step.is_finite() && output_step > 0.0) {
         return Err(ModelError::InvalidStep(output_step));
     }
@@ -122,10 +133,14 @@ pub fn simulate(
         let end = swing.step(target - swing.state().t, thigh)?;
         samples.push(sample(end.state, end.loads(config)));
     }
-    Ok(Trajectory {
-        samples,
-        events: swing.events(),
-    })
+    let work = swing.work();
+    Ok((
+        Trajectory {
+            samples,
+            events: swing.events(),
+        },
+        work,
+    ))
 }
 
 fn sample(state: ShankState, loads: KneeLoads) -> Sample {

@@ -50,6 +50,15 @@ pub trait ThighMotion {
         let _ = t;
         None
     }
+    /// Whether an integrator may keep work done beyond the end of a step
+    /// for the next one: true (the default) for a motion fixed in advance
+    /// (data, a formula), which the caller passes unchanged at every step;
+    /// false for one the caller builds anew for each step (an FMI master's
+    /// inputs, [`ExtrapolatedInputs`]), which is then integrated to each
+    /// step's end exactly.
+    fn looks_ahead(&self) -> bool {
+        true
+    }
 }
 
 impl<M: ThighMotion + ?Sized> ThighMotion for &M {
@@ -58,6 +67,9 @@ impl<M: ThighMotion + ?Sized> ThighMotion for &M {
     }
     fn next_knot(&self, t: f64) -> Option<f64> {
         (**self).next_knot(t)
+    }
+    fn looks_ahead(&self) -> bool {
+        (**self).looks_ahead()
     }
 }
 
@@ -184,6 +196,9 @@ impl<H: ThighMotion> ThighMotion for HarmonicThigh<H> {
     fn next_knot(&self, t: f64) -> Option<f64> {
         self.hip.next_knot(t)
     }
+    fn looks_ahead(&self) -> bool {
+        self.hip.looks_ahead()
+    }
 }
 
 impl<H: ThighRates> ThighRates for HarmonicThigh<H> {
@@ -254,6 +269,9 @@ impl<M: ThighMotion> ThighMotion for Scaled<M> {
         let f = self.frequency;
         self.inner.next_knot(f * t).map(|k| k / f)
     }
+    fn looks_ahead(&self) -> bool {
+        self.inner.looks_ahead()
+    }
 }
 
 impl<M: ThighRates> ThighRates for Scaled<M> {
@@ -291,6 +309,10 @@ pub struct ExtrapolatedInputs {
 }
 
 impl ThighMotion for ExtrapolatedInputs {
+    /// An expansion about one communication point, valid for that step only.
+    fn looks_ahead(&self) -> bool {
+        false
+    }
     fn at(&self, t: f64) -> ThighInputs {
         let dt = t - self.t0;
         let e = |v: f64, r: f64, r2: f64| v + dt * (r + 0.5 * dt * r2);

@@ -5,18 +5,18 @@
 //! other parameters shows as the smaller re-fitted change).
 //!
 //! Each choice is swapped for an alternative, one at a time, and the swing
-//! simulated in-process by the model (which gives the FMU's numbers bit for
-//! bit, `tests/fmu_vs_model.rs`); the integrator's row uses the model's
+//! simulated in-process by the model (which gives the FMU's numbers,
+//! `tests/fmu_vs_model.rs`); the integrator's row runs the model's
 //! error-controlled Dormand-Prince integrator at [`REFERENCE_TOLERANCE`]
-//! instead ([`swingknee_model::adaptive`]: no stepping code in common with
-//! the fixed RK4, checked against SciPy in `tests/cli/reference_solution.rs`).
+//! instead of the study's default tolerance (checked against SciPy in
+//! `tests/cli/reference_solution.rs`).
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use swingknee_model::{
-    simulate, swing_metrics, ExtensionStop, ForceConvention, GaitTable, ShankState, SwingConfig,
-    ThighMotion, Trajectory, Window,
+    simulate, swing_metrics, ExtensionStop, ForceConvention, GaitTable, Integrator, ShankState,
+    SwingConfig, ThighMotion, Trajectory, Window, DEFAULT_TOLERANCE,
 };
 
 use crate::fitting::de::{self, Bounds};
@@ -187,33 +187,15 @@ pub fn budget(
     };
     let (base, rms_deg, _) = run(gait, &config, thigh, initial, window, STEP, damper)?;
     let mut rows: Vec<(String, Alternative)> = Vec::new();
-    let substep = SwingConfig {
-        damper: damper.to_model(),
+    let reference = SwingConfig {
+        integrator: Integrator::Adaptive {
+            tolerance: REFERENCE_TOLERANCE,
+        },
         ..config
-    }
-    .effective_substep();
+    };
     rows.push((
-        format!(
-            "integrator: RK4 at {:.1} ms substeps -> Dormand-Prince 5(4) at tolerance {:.0e}",
-            substep * 1e3,
-            REFERENCE_TOLERANCE
-        ),
-        Box::new(move |d: DamperParams| {
-            let c = SwingConfig {
-                damper: d.to_model(),
-                ..config
-            };
-            let (t, _) = swingknee_model::adaptive::simulate_adaptive(
-                &c,
-                thigh,
-                initial,
-                gait.end_time(),
-                STEP,
-                REFERENCE_TOLERANCE,
-            )?;
-            let m = swing_metrics(&t, normal, window)?;
-            Ok((t, m.rms_error.to_degrees(), m.objective))
-        }),
+        format!("integrator: tolerance {DEFAULT_TOLERANCE:.0e} -> {REFERENCE_TOLERANCE:.0e}"),
+        Box::new(move |d| run(gait, &reference, thigh, initial, window, STEP, d)),
     ));
     rows.push((
         "metric sampling: 1 ms -> 0.5 ms samples".into(),

@@ -115,7 +115,7 @@ pub fn markdown(
         md.push_str(&sections::identifiability(o, "study"));
     }
 
-    let _ = writeln!(md, "## 5. Error budget\n\nEach modelling or numerical choice swapped for an alternative, one at a time, at the fitted parameters: the change of the RMS error and the largest change of the knee angle over the swing. The integrator row compares the model's RK4 with a solution of the same equations by the model's error-controlled Dormand-Prince 5(4) at tolerance 1e-10 (`model/src/adaptive.rs`: no stepping code in common with RK4, the stop's contact located as an event; it agrees with SciPy's solution of the sympy-derived equations to 6.1e-9 rad, `driver/tests/cli/reference_solution.rs`).\n\n{}", sections::budget(&distinct_optima));
+    let _ = writeln!(md, "## 5. Error budget\n\nEach modelling or numerical choice swapped for an alternative, one at a time, at the fitted parameters: the change of the RMS error and the largest change of the knee angle over the swing. The integrator row compares the study's integrator (the model's error-controlled Dormand-Prince 5(4) at its default tolerance, the FMU's) with the same at tolerance 1e-10, which agrees with SciPy's solution of the sympy-derived equations to 6.1e-9 rad and with the model's fixed RK4 at 20 us substeps (no stepping code in common) to 1e-7 rad (`driver/tests/cli/reference_solution.rs`).\n\n{}", sections::budget(&distinct_optima));
     for o in &distinct_optima {
         let worst = o.budget.effects.iter().max_by(|a, b| {
             a.refit_change_deg

@@ -1,16 +1,26 @@
 //! The error budget's reference solution (the model's error-controlled
-//! Dormand-Prince 5(4) at 1e-10) agrees with the model's RK4 to the RK4's
-//! discretisation error, and with SciPy's independent solution of the
-//! sympy-derived equations (model/tests/data, made by scripts/reference/).
+//! Dormand-Prince 5(4) at 1e-10) agrees with the study's default tolerance
+//! and with the model's fixed RK4 to their discretisation errors, with RK4
+//! at a fine substep (no stepping code in common) to far less, and with
+//! SciPy's independent solution of the sympy-derived equations
+//! (model/tests/data, made by scripts/reference/).
 
 use std::collections::HashMap;
 
 use swingknee_driver::evidence::budget::REFERENCE_TOLERANCE;
-use swingknee_model::adaptive::simulate_adaptive;
 use swingknee_model::{
-    simulate, Damper, ExtensionStop, ForceConvention, GaitTable, HydraulicDamper, MrDamper,
-    SwingConfig,
+    simulate, Damper, ExtensionStop, ForceConvention, GaitTable, HydraulicDamper, Integrator,
+    MrDamper, SwingConfig,
 };
+
+/// The reference's integrator.
+const REFERENCE: Integrator = Integrator::Adaptive {
+    tolerance: REFERENCE_TOLERANCE,
+};
+
+/// Largest knee-angle difference between the default tolerance (1e-7) and
+/// the reference, rad: 1.9e-6 rad at most over these dampers (printed).
+const DEFAULT_TOLERANCE_ERROR: f64 = 1e-5;
 
 /// Largest knee-angle difference between the model's RK4 at its default
 /// 0.5 ms substep and the reference, rad: RK4's error, 1.0e-5 rad (6e-4
@@ -76,23 +86,27 @@ fn reference_agrees_with_rk4_and_with_scipy() {
             damper,
             ..SwingConfig::default()
         };
-        let (exact, _) = simulate_adaptive(
-            &config,
-            &thigh,
-            initial,
-            gait.end_time(),
-            1e-3,
-            REFERENCE_TOLERANCE,
-        )
-        .unwrap();
-        let rk4 = simulate(&config, &thigh, initial, gait.end_time(), 1e-3).unwrap();
-        let fine = SwingConfig {
-            max_substep: 2e-5,
+        let run = |c: &SwingConfig| simulate(c, &thigh, initial, gait.end_time(), 1e-3).unwrap();
+        let exact = run(&SwingConfig {
+            integrator: REFERENCE,
+            ..config
+        });
+        let default = run(&config);
+        let rk4 = SwingConfig {
+            integrator: Integrator::FixedRk4,
             ..config
         };
-        let rk4_fine = simulate(&fine, &thigh, initial, gait.end_time(), 1e-3).unwrap();
-        let (e, f) = (worst(&exact, &rk4), worst(&exact, &rk4_fine));
-        println!("{damper:?}: max |knee RK4 0.5 ms - Dormand-Prince| = {e:.2e} rad, RK4 20 us: {f:.2e} rad");
+        let rk4_fine = SwingConfig {
+            max_substep: 2e-5,
+            ..rk4
+        };
+        let (d, e, f) = (
+            worst(&exact, &default),
+            worst(&exact, &run(&rk4)),
+            worst(&exact, &run(&rk4_fine)),
+        );
+        println!("{damper:?}: max |knee - Dormand-Prince 1e-10|: default tolerance {d:.2e} rad, RK4 0.5 ms {e:.2e} rad, RK4 20 us: {f:.2e} rad");
+        assert!(d < DEFAULT_TOLERANCE_ERROR, "{damper:?}: {d}");
         assert!(e < RK4_TOLERANCE, "{damper:?}: {e}");
         assert!(f < FINE_TOLERANCE, "{damper:?}: {f}");
     }
@@ -103,10 +117,10 @@ fn reference_agrees_with_rk4_and_with_scipy() {
         damper: Damper::Mr(MrDamper::TABLE_2),
         convention: ForceConvention::Physical,
         stop: ExtensionStop::default(),
+        integrator: REFERENCE,
         ..SwingConfig::default()
     };
-    let (exact, _) =
-        simulate_adaptive(&config, &thigh, initial, 0.386, 1e-3, REFERENCE_TOLERANCE).unwrap();
+    let exact = simulate(&config, &thigh, initial, 0.386, 1e-3).unwrap();
     let mut largest: f64 = 0.0;
     for (i, s) in exact.samples.iter().enumerate() {
         assert!((scipy["t"][i] - s.state.t).abs() < 1e-12);

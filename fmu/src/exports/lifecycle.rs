@@ -147,21 +147,27 @@ fmi_function! {
 }
 
 fmi_function! {
-    /// Start and stop time (tolerance is unused: both models step with fixed
-    /// substeps or not at all).
+    /// Start and stop time, and the tolerance, when defined, as the value of
+    /// the model's `tolerance` parameter (SwingKnee's adaptive integrator;
+    /// GaitSource has none). All or nothing.
     ///
     /// # Safety
     /// `c` live.
     fn fmi2SetupExperiment(
         c,
-        _tolerance_defined: fmi2Boolean,
-        _tolerance: fmi2Real,
+        tolerance_defined: fmi2Boolean,
+        tolerance: fmi2Real,
         start_time: fmi2Real,
         stop_time_defined: fmi2Boolean,
         stop_time: fmi2Real,
     ) under state::BEFORE_INITIALIZATION => |i| {
         let stop = (stop_time_defined != 0).then_some(stop_time);
-        i.slave.experiment().setup(start_time, stop).map_err(Failure::Error)?;
+        let mut experiment = *i.slave.experiment();
+        experiment.setup(start_time, stop).map_err(Failure::Error)?;
+        if tolerance_defined != 0 {
+            i.slave.set_tolerance(tolerance)?;
+        }
+        *i.slave.experiment() = experiment;
         Ok(OK)
     }
 }

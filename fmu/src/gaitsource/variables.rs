@@ -125,6 +125,7 @@ pub static MODEL: ModelSpec = table::model(
         max_output_derivative_order: 2,
         directional_derivatives: false,
         states: &[],
+        tolerance: None,
         event_indicators: 0,
     },
 );

@@ -7,7 +7,7 @@
 //! nothing. `exports` reaches an instance through the object-safe
 //! [`Slave`] trait, so one binary serves every model of the registry.
 
-use fmi_description::{BaseType, Causality, VariableSpec};
+use fmi_description::{BaseType, Causality, VariableKind, VariableSpec};
 use swingknee_model::GaitTable;
 
 use crate::lifecycle::{Experiment, Interface};
@@ -164,6 +164,15 @@ impl<M: Model> Instance<M> {
 impl<M: Model> Slave for Instance<M> {
     fn experiment(&mut self) -> &mut Experiment {
         &mut self.data.experiment
+    }
+    fn set_tolerance(&mut self, tolerance: f64) -> Outcome {
+        let parameter = M::SPEC.by_name("tolerance").filter(|v| {
+            v.causality == Causality::Parameter && matches!(v.kind, VariableKind::Real { .. })
+        });
+        match parameter {
+            Some(v) => self.set(&[v.value_reference], &[tolerance]),
+            None => Ok(()),
+        }
     }
     fn exit_initialization(&mut self) -> Outcome {
         let d = &mut self.data;

@@ -66,6 +66,7 @@ static DECAY: ModelSpec = model(
     VARIABLES,
     &[("y", &[]), ("decay", &[])],
     Abilities {
+        tolerance: None,
         can_interpolate_inputs: false,
         max_output_derivative_order: 0,
         directional_derivatives: false,

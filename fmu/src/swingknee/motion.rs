@@ -22,6 +22,18 @@ impl ThighMotion for Motion<'_> {
             Motion::Builtin(m) => m.at(t),
         }
     }
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        match self {
+            Motion::Inputs(m) => m.next_knot(t),
+            Motion::Builtin(m) => m.next_knot(t),
+        }
+    }
+    fn looks_ahead(&self) -> bool {
+        match self {
+            Motion::Inputs(m) => m.looks_ahead(),
+            Motion::Builtin(m) => m.looks_ahead(),
+        }
+    }
 }
 
 impl SwingKnee {

@@ -6,8 +6,8 @@ use crate::sources::Builtin;
 use crate::values::Values;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
-    Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
-    SwingConfig,
+    Damper, ExtensionStop, ForceConvention, HydraulicDamper, Integrator, LegParams, MrDamper,
+    ShankState, SwingConfig,
 };
 
 /// Where the thigh motion comes from (`thigh_source`).
@@ -99,6 +99,12 @@ impl Settings {
             },
             friction_velocity: r!("friction_velocity"),
             max_substep: r!("max_substep"),
+            integrator: match values.integers[INTEGRATOR] {
+                1 => Integrator::Adaptive {
+                    tolerance: r!("tolerance"),
+                },
+                _ => Integrator::FixedRk4,
+            },
         };
         config.validate().map_err(|e| e.to_string())?;
         let thigh = ThighParams {
@@ -157,6 +163,7 @@ const CONVENTION: usize = slot!("force_convention");
 const SOURCE: usize = slot!("thigh_source");
 const DERIVATIVES: usize = slot!("thigh_derivatives");
 const STOP_ENABLED: usize = slot!("stop_enabled");
+const INTEGRATOR: usize = slot!("integrator");
 
 #[cfg(test)]
 mod tests {

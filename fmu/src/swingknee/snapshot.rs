@@ -1,10 +1,12 @@
 //! SwingKnee's part of a serialized FMU state, after the lifecycle and the
 //! values the FMI layer writes (the frame, with its GUID and CRC, is
 //! [`crate::snapshot`]'s): the input derivatives, the estimator's history,
-//! the swing, the gait file's CRC and Model Exchange's record.
+//! the swing (its integrator's continuation included), the gait file's CRC
+//! and Model Exchange's record.
 
 use swingknee_model::{
-    AngleHistory, FullExtension, ShankState, StopPhase, SwingEvents, ThighInputs,
+    AcceptedStep, AngleHistory, Continuation, FullExtension, ShankState, StopPhase, SwingEvents,
+    ThighInputs, Work,
 };
 
 use super::exchange::Exchange;
@@ -47,6 +49,11 @@ pub fn write(w: &mut Writer, data: &SwingKnee) {
                     }
                 }
             }
+            write_continuation(w, &swing.continuation());
+            let work = swing.work();
+            for v in [work.steps, work.rejected, work.evaluations, work.events] {
+                w.u64(v);
+            }
         }
     }
     crate::user_gait::write(w, &data.gait);
@@ -54,10 +61,7 @@ pub fn write(w: &mut Writer, data: &SwingKnee) {
         None => w.u8(0),
         Some(x) => {
             w.u8(1);
-            w.u8(match x.phase {
-                StopPhase::Free => 0,
-                StopPhase::Contact => 1,
-            });
+            w.u8(phase_code(x.phase));
             let (a, u) = (x.accepted, x.accepted_thigh);
             for v in [a.t, a.shank_angle, a.shank_angular_velocity] {
                 w.f64(v);
@@ -69,16 +73,108 @@ pub fn write(w: &mut Writer, data: &SwingKnee) {
     }
 }
 
+/// The stop phase's code in a state.
+fn phase_code(p: StopPhase) -> u8 {
+    match p {
+        StopPhase::Free => 0,
+        StopPhase::Contact => 1,
+    }
+}
+
+/// Reads what [`phase_code`] wrote.
+fn read_phase(r: &mut Reader) -> Result<StopPhase, String> {
+    match r.u8()? {
+        0 => Ok(StopPhase::Free),
+        1 => Ok(StopPhase::Contact),
+        other => Err(format!("bad stop phase {other}")),
+    }
+}
+
+/// Appends the adaptive integrator's continuation: the step size, the held
+/// phase (0 none, else 1 + the phase's code), and the step it is in.
+fn write_continuation(w: &mut Writer, c: &Continuation) {
+    w.f64(c.next_h);
+    w.u8(c.phase.map_or(0, |p| 1 + phase_code(p)));
+    match &c.step {
+        None => w.u8(0),
+        Some(s) => {
+            w.u8(1);
+            for v in [s.t0, s.t1, s.h] {
+                w.f64(v);
+            }
+            for v in s.y0.iter().chain(&s.y1).chain(s.k.iter().flatten()) {
+                w.f64(*v);
+            }
+            w.u8(phase_code(s.phase));
+            w.u8(s.ends_at_event as u8);
+        }
+    }
+}
+
+/// Reads what [`write_continuation`] wrote.
+fn read_continuation(r: &mut Reader) -> Result<Continuation, String> {
+    let next_h = r.f64()?;
+    if !(next_h.is_finite() && next_h >= 0.0) {
+        return Err(format!("bad integrator step size {next_h}"));
+    }
+    let phase = match r.u8()? {
+        0 => None,
+        1 => Some(StopPhase::Free),
+        2 => Some(StopPhase::Contact),
+        other => return Err(format!("bad held stop phase {other}")),
+    };
+    let step = match r.u8()? {
+        0 => None,
+        1 => {
+            let (t0, t1, h) = (r.f64()?, r.f64()?, r.f64()?);
+            let mut y = [0.0; 4];
+            for v in &mut y {
+                *v = r.f64()?;
+            }
+            let mut k = [[0.0; 2]; 7];
+            for v in k.iter_mut().flatten() {
+                *v = r.f64()?;
+            }
+            let phase = read_phase(r)?;
+            let ends_at_event = match r.u8()? {
+                0 => false,
+                1 => true,
+                other => return Err(format!("bad event flag {other}")),
+            };
+            let finite = [t0, t1, h]
+                .iter()
+                .chain(&y)
+                .chain(k.iter().flatten())
+                .all(|v| v.is_finite());
+            if !(finite && h > 0.0 && t0 <= t1) {
+                return Err("bad integrator step".into());
+            }
+            Some(AcceptedStep {
+                t0,
+                t1,
+                h,
+                y0: [y[0], y[1]],
+                y1: [y[2], y[3]],
+                k,
+                phase,
+                ends_at_event,
+            })
+        }
+        other => return Err(format!("bad integrator step flag {other}")),
+    };
+    Ok(Continuation {
+        step,
+        next_h,
+        phase,
+    })
+}
+
 /// Reads Model Exchange's record, if one was written.
 fn read_exchange(r: &mut Reader) -> Result<Option<Exchange>, String> {
     Ok(match r.u8()? {
         0 => None,
         1 => {
-            let phase = match r.u8()? {
-                0 => StopPhase::Free,
-                1 => StopPhase::Contact,
-                other => return Err(format!("bad stop phase {other}")),
-            };
+            let phase = read_phase(r)?;
             let accepted = ShankState {
                 t: r.f64()?,
                 shank_angle: r.f64()?,
@@ -137,6 +233,13 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
                 }),
                 other => return Err(format!("bad full-extension flag {other}")),
             };
+            let continuation = read_continuation(r)?;
+            let work = Work {
+                steps: r.u64()?,
+                rejected: r.u64()?,
+                evaluations: r.u64()?,
+                events: r.u64()?,
+            };
             let mut swing =
                 swingknee_model::Swing::new(settings.config, state).map_err(|e| e.to_string())?;
             swing.restore(
@@ -146,6 +249,8 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
                     full_extension,
                     peak_stop_force,
                 },
+                continuation,
+                work,
             );
             Some(swing)
         }

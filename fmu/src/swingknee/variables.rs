@@ -17,7 +17,9 @@ use fmi_description::rows::{real, selector, text_parameter};
 use fmi_description::units;
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
-use swingknee_model::{ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP};
+use swingknee_model::{
+    ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP, DEFAULT_TOLERANCE,
+};
 
 use Causality::{Input, Local, Output, Parameter};
 use Variability::{Continuous, Fixed, Tunable};
@@ -47,7 +49,7 @@ pub const VARIABLES: &[VariableSpec] = &[
     real("stop_damping", 14, Parameter, Fixed, Some("N.s/m"), Some(STOP.damping), Some(0.0), "Extension stop: pad damping"),
     real("stop_lever_arm", 15, Parameter, Fixed, Some("m"), Some(STOP.lever_arm), None, "Extension stop: pad distance from the knee axis (> 0)"),
     real("friction_velocity", 16, Parameter, Fixed, Some("m/s"), Some(DEFAULT_FRICTION_VELOCITY), None, "Velocity scale of the smoothed friction sgn(v) = tanh(v / friction_velocity) (> 0)"),
-    real("max_substep", 17, Parameter, Fixed, Some("s"), Some(DEFAULT_MAX_SUBSTEP), None, "Largest internal RK4 substep; each communication step is cut into equal substeps no longer than this (> 0)"),
+    real("max_substep", 17, Parameter, Fixed, Some("s"), Some(DEFAULT_MAX_SUBSTEP), None, "With integrator = 2 (fixed RK4): the largest internal substep; each communication step is cut into equal substeps no longer than this (> 0)"),
     real("shank_angle_start", 18, Parameter, Fixed, Some("rad"), Some(-0.876155), None, "Shank angle at the start time (default: Winter's toe-off)"),
     real("shank_angular_velocity_start", 19, Parameter, Fixed, Some("rad/s"), Some(-2.41), None, "Shank angular velocity at the start time (default: Winter's toe-off)"),
     real("amplitude_scale", 20, Parameter, Fixed, None, Some(1.0), None, "Built-in thigh sources: amplitude scale A_s of the thigh angle (> 0)"),
@@ -74,10 +76,12 @@ pub const VARIABLES: &[VariableSpec] = &[
     real("hip_torque", 41, Output, Continuous, Some("N.m"), None, None, "Hip torque that moves the thigh as prescribed (first row of the paper's Eq. 1), counter-clockwise (hip flexion) positive"),
     real("der(shank_angle)", 42, Local, Continuous, Some("rad/s"), None, None, "Time derivative of the continuous state shank_angle (Model Exchange; equals shank_angular_velocity)"),
     real("der(shank_angular_velocity)", 43, Local, Continuous, Some("rad/s2"), None, None, "Shank angular acceleration: the time derivative of the continuous state shank_angular_velocity (Model Exchange)"),
+    real("tolerance", 44, Parameter, Fixed, None, Some(DEFAULT_TOLERANCE), None, "With integrator = 1 (adaptive, Co-Simulation): the relative tolerance of each internal step (1e-12 to 1e-2); fmi2SetupExperiment's tolerance, when defined, is set here"),
     selector("damper", 0, 1, 2, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
     selector("force_convention", 1, 1, 2, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
     selector("thigh_source", 2, 1, 3, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
     selector("thigh_derivatives", 3, 1, 2, "With thigh_source = inputs: 1 = use the velocity and acceleration inputs, 2 = estimate them from thigh_angle alone"),
+    selector("integrator", 4, 1, 2, "Co-Simulation's internal integrator: 1 = adaptive Dormand-Prince 5(4) at the tolerance, communication points from its dense output; 2 = fixed-step RK4 at max_substep"),
     text_parameter("gait_file", 0, "", "A swing CSV with the columns of resources/winter_swing.csv (as swingknee gait writes them), a path or a file: URI, read when set, in place of the built-in Winter data; empty (default): the built-in data (thigh_source 2 and 3)"),
     VariableSpec {
         name: "stop_enabled",
@@ -170,6 +174,7 @@ pub static MODEL: ModelSpec = table::model(
         directional_derivatives: true,
         states: STATES,
         event_indicators: EVENT_INDICATORS.len() as u32,
+        tolerance: Some(DEFAULT_TOLERANCE),
     },
 );
 

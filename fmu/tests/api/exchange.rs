@@ -134,17 +134,22 @@ impl Me {
 }
 
 /// Before the first full extension an RK4 importer on the CS grid (the
-/// default 0.5 ms substep) reproduces the Co-Simulation swing and the model
+/// default 0.5 ms substep) reproduces the Co-Simulation swing under fixed
+/// RK4 (integrator = 2) and the model
 /// run in-process: the derivatives are the model's right-hand side,
 /// evaluated at the times and states the importer sets.
 #[test]
 fn an_rk4_importer_on_the_cs_grid_reproduces_the_cs_swing() {
     let cs = Fmu::new(true);
     assert_eq!(cs.set_int("thigh_source", 2), OK);
+    assert_eq!(cs.set_int("integrator", 2), OK);
     cs.init(None);
     let gait = GaitTable::winter();
     let model = simulate(
-        &SwingConfig::default(),
+        &SwingConfig {
+            integrator: swingknee_model::Integrator::FixedRk4,
+            ..SwingConfig::default()
+        },
         &gait.thigh().unwrap(),
         gait.toe_off_state(),
         0.4,

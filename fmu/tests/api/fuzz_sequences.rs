@@ -27,7 +27,10 @@ use swingknee_fmu::swingknee::guid;
 
 /// SwingKnee's number of Real variables (value references 0 to 43; 42 and 43
 /// are the state derivatives, computed like outputs).
-const REALS: u32 = 44;
+const REALS: u32 = 45;
+
+/// The largest value of each Integer selector (all start at 1).
+const SELECTOR_MAX: [i32; 5] = [2, 2, 3, 2, 2];
 
 /// The FMI 2.0 Co-Simulation states an instance of this FMU can be in
 /// (stepInProgress and stepCanceled need asynchronous steps; the standard's
@@ -572,11 +575,11 @@ impl Harness {
                 Call::SetInteger { changes } => {
                     let refs: Vec<u32> = changes.iter().map(|c| c.0).collect();
                     let vals: Vec<i32> = changes.iter().map(|c| c.1).collect();
-                    let max = [2, 2, 3, 2];
+                    let max = SELECTOR_MAX;
                     let mut e = Expect::Exactly(OK);
                     for &(r, v) in changes {
-                        // All four selectors are fixed parameters.
-                        let fine = (r as usize) < 4
+                        // All the selectors are fixed parameters.
+                        let fine = (r as usize) < max.len()
                             && (1..=max[r as usize]).contains(&v)
                             && matches!(m.s, Instantiated | Init);
                         e = worst(e, Expect::Exactly(if fine { OK } else { ERROR }));
@@ -655,7 +658,7 @@ impl Harness {
                 }
                 Call::GetInteger { refs } => {
                     let mut out = vec![0; refs.len()];
-                    let bad = refs.iter().any(|&r| r >= 4);
+                    let bad = refs.iter().any(|&r| r as usize >= SELECTOR_MAX.len());
                     let st = fmi2GetInteger(i, refs.as_ptr(), refs.len(), out.as_mut_ptr());
                     self.check(
                         F::Get,
@@ -996,7 +999,7 @@ fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
     use Expect::*;
     let settable = match r {
         0..=5 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
-        6..=21 | 35..=37 => matches!(s, Instantiated | Init),     // fixed parameters
+        6..=21 | 35..=37 | 44 => matches!(s, Instantiated | Init), // fixed parameters
         22..=26 => matches!(s, Instantiated | Init | StepComplete), // inputs
         _ => false,                                               // outputs, unknown
     };
@@ -1019,7 +1022,8 @@ fn legal_call() -> impl Strategy<Value = Call> {
     let plausible = (0.5f64..2.0).prop_map(Value::Plausible);
     let settable = prop_oneof![3 => 22u32..27, 2 => 0u32..6, 1 => 6u32..22, 1 => 35u32..38];
     let h = prop_oneof![6 => Just(1e-3), 2 => Just(5e-4), 2 => 1e-6f64..0.02];
-    let selector = (0u32..4).prop_flat_map(|r| (Just(r), 1..=[2i32, 2, 3, 2][r as usize]));
+    let selector =
+        (0..SELECTOR_MAX.len() as u32).prop_flat_map(|r| (Just(r), 1..=SELECTOR_MAX[r as usize]));
     prop_oneof![
         24 => h.prop_map(|h| Call::DoStep { point: Point::Right, h }),
         // Too many substeps: the documented Discard (stepFailed's calls).
@@ -1075,7 +1079,8 @@ fn prefix() -> impl Strategy<Value = Vec<Call>> {
         .prop_map(|changes| Call::SetReal { changes, null: 0 }),
         0..3,
     );
-    let selector = (0u32..4).prop_flat_map(|r| (Just(r), 1..=[2i32, 2, 3, 2][r as usize]));
+    let selector =
+        (0..SELECTOR_MAX.len() as u32).prop_flat_map(|r| (Just(r), 1..=SELECTOR_MAX[r as usize]));
     let selectors =
         prop::collection::vec(selector, 0..3).prop_map(|changes| Call::SetInteger { changes });
     (start, stop, sets, selectors).prop_map(|(start, stop, sets, selectors)| {

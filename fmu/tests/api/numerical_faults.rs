@@ -229,7 +229,7 @@ fn a_step_over_the_substep_limit_is_discarded_and_the_master_can_go_on() {
     let said = log_since(from);
     assert!(
         said.iter().any(|(s, m)| *s == DISCARD
-            && m.contains("RK4 substeps")
+            && m.contains("substeps")
             && m.contains("take smaller communication steps")),
         "{said:?}"
     );

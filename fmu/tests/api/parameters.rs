@@ -14,8 +14,8 @@ use swingknee_fmu::ffi::*;
 use swingknee_fmu::swingknee::variables::vr;
 use swingknee_model::loads::{limb_loads, ThighParams};
 use swingknee_model::{
-    winter_harmonic, Damper, ForceConvention, GaitTable, HydraulicDamper, Scaled, ShankState,
-    Swing, SwingConfig, ThighMotion,
+    winter_harmonic, Damper, ForceConvention, GaitTable, HydraulicDamper, Integrator, Scaled,
+    ShankState, Swing, SwingConfig, ThighMotion,
 };
 
 const H: f64 = 1e-3;
@@ -83,8 +83,7 @@ fn model_run(setup: &Setup, change: Option<(usize, SwingConfig)>) -> Vec<Outputs
         }
         // The FMU aligns the state's time to the master's communication point.
         let t = k as f64 * H;
-        swing.restore(ShankState { t, ..swing.state() }, swing.events());
-        swing.step(H, &motion.as_ref()).unwrap();
+        swing.step_from(t, H, &motion.as_ref()).unwrap();
         let s = swing.state();
         let l = limb_loads(
             &config,
@@ -202,7 +201,9 @@ const REALS: &[(&str, f64, i32, Apply)] = &[
     ("friction_velocity", 5e-3, 1, |s, v| {
         s.config.friction_velocity = v
     }),
-    ("max_substep", 2.5e-4, 1, |s, v| s.config.max_substep = v),
+    ("tolerance", 1e-5, 1, |s, v| {
+        s.config.integrator = Integrator::Adaptive { tolerance: v }
+    }),
     ("shank_angle_start", -0.8, 1, |s, v| {
         s.initial.shank_angle = v
     }),
@@ -274,7 +275,21 @@ fn every_integer_and_boolean_parameter_is_read_back_and_wired() {
     // force_convention = 2 (paper-literal), thigh_source = 3 (Eq. 7),
     // stop_enabled = false, damper = 2 (above: the hydraulic cases).
     type Case = (&'static str, fn(&Fmu, bool), fn(&mut Setup));
-    let cases: [Case; 3] = [
+    let cases: [Case; 4] = [
+        (
+            "integrator = 2 (max_substep = 0.25 ms)",
+            |f, initialized| match initialized {
+                false => {
+                    assert_eq!(f.set_int("integrator", 2), OK);
+                    assert_eq!(f.set_real("max_substep", 2.5e-4), OK);
+                }
+                true => assert_eq!(get_int(f, "integrator"), 2),
+            },
+            |s| {
+                s.config.integrator = Integrator::FixedRk4;
+                s.config.max_substep = 2.5e-4;
+            },
+        ),
         (
             "force_convention = 2",
             |f, initialized| match initialized {

@@ -1,18 +1,22 @@
-//! The stepping API: a shank state advanced by fixed-step classical Runge-Kutta
-//! (RK4).
+//! The stepping API: a shank state advanced step by step, by the integrator
+//! the configuration names ([`crate::Integrator`]): error-controlled
+//! Dormand-Prince 5(4) that runs ahead of the communication points
+//! ([`adaptive`], the default), or classical Runge-Kutta (RK4) on fixed
+//! substeps (here).
 //!
-//! Why RK4 with fixed substeps: the right-hand side is smooth between the rare
-//! kinks (spline knots of the thigh's acceleration, stop contact), cheap (one
-//! evaluation is a few dozen flops), and a fixed grid makes the answer depend
+//! Why RK4 with fixed substeps is kept: a fixed grid makes the answer depend
 //! only on the substep, not on who calls `step` or with which communication
-//! step: the FMU and `simulate` give bit-identical results on the same grid, and
-//! the state is three numbers (trivially saved and restored). A step `dt` is cut
+//! step, bit for bit, and its error is easy to bound (fourth order on
+//! smooth input, tested in `tests/convergence.rs`). A step `dt` is cut
 //! into `ceil(dt / h)` equal substeps, h = `SwingConfig::effective_substep`
-//! (`max_substep` unless a stiff damper needs less for stability). Convergence (fourth order on
-//! smooth input) and the default substep's accuracy on Winter's swing are
-//! tested in `tests/convergence.rs`.
+//! (`max_substep` unless a stiff damper needs less for stability).
+
+mod adaptive;
+
+pub use adaptive::{AcceptedStep, Continuation};
 
 use crate::dynamics::{knee_loads, KneeLoads};
+use crate::integrator::{Integrator, Work};
 use crate::thigh::{ThighInputs, ThighMotion};
 use crate::{ExtensionStop, ModelError, SwingConfig};
 
@@ -28,7 +32,8 @@ pub struct ShankState {
     pub shank_angular_velocity: f64,
 }
 
-/// What happened so far in the swing, tracked at substep resolution.
+/// What happened so far in the swing: at substep resolution under fixed
+/// RK4; located on the dense output under the adaptive integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SwingEvents {
     /// Largest knee flexion so far, rad, and when, s.
@@ -39,8 +44,9 @@ pub struct SwingEvents {
     pub peak_stop_force: f64,
 }
 
-/// The knee's first return to full extension (linear interpolation within the
-/// substep where theta_k changes sign).
+/// The knee's first return to full extension (fixed RK4: linear interpolation
+/// within the substep where theta_k changes sign; adaptive: the located
+/// crossing).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FullExtension {
     /// Time from toe-off, s.
@@ -51,10 +57,10 @@ pub struct FullExtension {
     pub knee_rate: f64,
 }
 
-/// The most RK4 substeps one [`Swing::step`] may take: about a second of
-/// work (a 1 s step at the default 0.5 ms substep takes 2000), so that a
-/// finite but huge step, or a tiny `max_substep`, is refused instead of
-/// looping for up to `u64::MAX` substeps.
+/// The most RK4 substeps (or adaptive steps tried) one [`Swing::step`] may
+/// take: about a second of work (a 1 s step at the default 0.5 ms substep
+/// takes 2000), so that a finite but huge step, or a tiny `max_substep`, is
+/// refused instead of looping for up to `u64::MAX` substeps.
 pub const MAX_SUBSTEPS_PER_STEP: u64 = 10_000_000;
 
 /// What one [`Swing::step`] produced: the end state, the thigh there and
@@ -67,7 +73,8 @@ pub struct StepReport {
     pub state: ShankState,
     /// The thigh motion at the end of the step.
     pub thigh: ThighInputs,
-    /// How many RK4 substeps the step took.
+    /// How many RK4 substeps, or adaptive steps, the step took (adaptive:
+    /// 0 when it ended inside a step already taken).
     pub substeps: u64,
 }
 
@@ -83,12 +90,15 @@ impl StepReport {
     }
 }
 
-/// A swing in progress: configuration, state and events.
+/// A swing in progress: configuration, state and events, and the adaptive
+/// integrator's continuation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Swing {
     config: SwingConfig,
     state: ShankState,
     events: SwingEvents,
+    continuation: Continuation,
+    work: Work,
 }
 
 impl Swing {
@@ -112,6 +122,8 @@ impl Swing {
                 max_flexion: (f64::NEG_INFINITY, initial.t),
                 ..SwingEvents::default()
             },
+            continuation: Continuation::default(),
+            work: Work::default(),
         })
     }
 
@@ -130,24 +142,58 @@ impl Swing {
         &self.config
     }
 
+    /// The adaptive integrator's state between steps (an FMU state saves it).
+    pub fn continuation(&self) -> Continuation {
+        self.continuation
+    }
+
+    /// What the integration cost so far.
+    pub fn work(&self) -> Work {
+        self.work
+    }
+
     /// Changes the configuration mid-swing (a tunable parameter changed between
-    /// steps); the state carries on. On error nothing changes.
+    /// steps); the state carries on, and the adaptive integrator starts
+    /// afresh from it (keeping its step size) if the configuration differs.
+    /// On error nothing changes.
     pub fn reconfigure(&mut self, config: SwingConfig) -> Result<(), ModelError> {
         config.validate()?;
-        self.config = config;
+        if config != self.config {
+            self.config = config;
+            self.restart();
+        }
         Ok(())
     }
 
-    /// Replaces state and events (restoring a saved swing).
-    pub fn restore(&mut self, state: ShankState, events: SwingEvents) {
+    /// Replaces state, events, the adaptive integrator's continuation and
+    /// the work counted (restoring a saved swing).
+    pub fn restore(
+        &mut self,
+        state: ShankState,
+        events: SwingEvents,
+        continuation: Continuation,
+        work: Work,
+    ) {
         self.state = state;
         self.events = events;
+        self.continuation = continuation;
+        self.work = work;
     }
 
     /// Model Exchange: the importer's integrator puts the shank at `state`.
     /// The events are not updated until [`Swing::record`] accepts it.
     pub fn set_state(&mut self, state: ShankState) {
         self.state = state;
+        self.restart();
+    }
+
+    /// Forgets the adaptive integrator's step (it starts again from the
+    /// state), keeping its step size.
+    fn restart(&mut self) {
+        self.continuation = Continuation {
+            next_h: self.continuation.next_h,
+            ..Continuation::default()
+        };
     }
 
     /// Model Exchange: the importer accepted its step (or an event) from
@@ -173,12 +219,37 @@ impl Swing {
     }
 
     /// Advances by `dt` seconds and reports what the step produced. On error
-    /// the state is left as it was; a step that would take more than
-    /// [`MAX_SUBSTEPS_PER_STEP`] substeps is refused before any work.
+    /// the swing is left as it was. Fixed RK4: a step that would take more
+    /// than [`MAX_SUBSTEPS_PER_STEP`] substeps is refused before any work.
+    /// Adaptive: `thigh` must be the motion of the previous step unless it
+    /// does not [look ahead](ThighMotion::looks_ahead) or the swing was
+    /// reconfigured since.
     pub fn step(&mut self, dt: f64, thigh: &impl ThighMotion) -> Result<StepReport, ModelError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(ModelError::InvalidStep(dt));
         }
+        match self.config.integrator {
+            Integrator::Adaptive { tolerance } => {
+                // Refused up front when the stiff parts, should they act
+                // throughout, would need more steps than a step may take.
+                let stable = self.config.stable_step();
+                let bound = substep_count(dt, stable);
+                if stable.is_finite() && bound > MAX_SUBSTEPS_PER_STEP {
+                    return Err(ModelError::TooManySubsteps {
+                        dt,
+                        substep: stable,
+                        substeps: bound,
+                        limit: MAX_SUBSTEPS_PER_STEP,
+                    });
+                }
+                self.step_adaptive(dt, thigh, tolerance)
+            }
+            Integrator::FixedRk4 => self.step_rk4(dt, thigh),
+        }
+    }
+
+    /// [`Swing::step`] with fixed RK4 substeps.
+    fn step_rk4(&mut self, dt: f64, thigh: &impl ThighMotion) -> Result<StepReport, ModelError> {
         let substep = self.config.effective_substep();
         let substeps = substep_count(dt, substep);
         if substeps > MAX_SUBSTEPS_PER_STEP {
@@ -221,6 +292,8 @@ impl Swing {
         }
         self.state = state;
         self.events = events;
+        self.work.steps += substeps;
+        self.work.evaluations += 4 * substeps;
         Ok(StepReport {
             state,
             thigh: u,
@@ -283,45 +356,23 @@ impl Swing {
             ..self.config
         };
         let free_step = |tau: f64| self.rk4(&free, s, tau, thigh);
-        // Bracket [lo, hi] with knee(lo) > 0 >= knee(hi); Illinois regula falsi.
-        let (mut lo, mut hi) = ((0.0, k0), (h, knee(&free_step(h))));
+        // Bracket [lo, hi] with knee(lo) > 0 >= knee(hi).
+        let hi = (h, knee(&free_step(h)));
         if hi.1 > 0.0 {
             return (next, end);
         }
-        let mut side = 0i8;
-        for _ in 0..50 {
-            if hi.0 - lo.0 <= 1e-13 * h.max(1e-3) {
-                break;
-            }
-            // The secant point, or the midpoint when the knee angles are not
-            // finite numbers (a blow-up the step then reports): `clamp`
-            // would panic on a NaN bound.
-            let secant = hi.0 - hi.1 * (hi.0 - lo.0) / (hi.1 - lo.1);
-            let tau = if secant.is_finite() {
-                secant.clamp(lo.0, hi.0)
-            } else {
-                0.5 * (lo.0 + hi.0)
-            };
-            let g = knee(&free_step(tau));
-            if g > 0.0 {
-                lo = (tau, g);
-                if side == 1 {
-                    hi.1 *= 0.5;
-                }
-                side = 1;
-            } else {
-                hi = (tau, g);
-                if side == -1 {
-                    lo.1 *= 0.5;
-                }
-                side = -1;
-            }
-        }
-        let contact = free_step(hi.0);
-        let last = if hi.0 >= h {
+        let tau = crate::dopri::illinois(
+            |tau| knee(&free_step(tau)),
+            (0.0, k0),
+            hi,
+            1e-13 * h.max(1e-3),
+            50,
+        );
+        let contact = free_step(tau);
+        let last = if tau >= h {
             contact
         } else {
-            self.rk4(&self.config, &contact, h - hi.0, thigh)
+            self.rk4(&self.config, &contact, h - tau, thigh)
         };
         (last, (last.t, thigh.at(last.t)))
     }

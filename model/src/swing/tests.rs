@@ -2,6 +2,7 @@
 //! the substep limit, the caller's clock and blow-ups into the stop.
 
 use super::*;
+use crate::Integrator;
 
 #[test]
 fn substep_count_forgives_rounding() {
@@ -22,13 +23,22 @@ impl ThighMotion for Still {
     }
 }
 
-fn swing() -> Swing {
+fn swing_with(integrator: Integrator) -> Swing {
     let initial = ShankState {
         t: 0.0,
         shank_angle: -0.2,
         shank_angular_velocity: 1.0,
     };
-    Swing::new(SwingConfig::default(), initial).unwrap()
+    let config = SwingConfig {
+        integrator,
+        ..SwingConfig::default()
+    };
+    Swing::new(config, initial).unwrap()
+}
+
+/// The swing under fixed RK4 (whose substeps these tests count).
+fn swing() -> Swing {
+    swing_with(Integrator::FixedRk4)
 }
 
 #[test]
@@ -63,26 +73,54 @@ fn a_blow_up_into_the_stop_is_an_error_not_a_panic() {
     // contact search this way with f_o = 1.797e308, which the damper's
     // ceilings now refuse; the search's guard against non-finite knee angles
     // stays.)
-    let config = SwingConfig::default();
-    let initial = ShankState {
-        t: 0.0,
-        shank_angle: -0.25,
-        shank_angular_velocity: 1e307,
-    };
-    let mut s = Swing::new(config, initial).unwrap();
-    let result = std::panic::catch_unwind(move || s.step(1e-3, &Still).map(|_| s));
-    let e = result.expect("no panic").unwrap_err();
-    assert!(matches!(e, ModelError::NotFinite { .. }), "{e}");
+    // Under the adaptive integrator the steps shrink until they fall to
+    // rounding.
+    for integrator in [Integrator::FixedRk4, Integrator::default()] {
+        let config = SwingConfig {
+            integrator,
+            ..SwingConfig::default()
+        };
+        let initial = ShankState {
+            t: 0.0,
+            shank_angle: -0.25,
+            shank_angular_velocity: 1e307,
+        };
+        let mut s = Swing::new(config, initial).unwrap();
+        let result = std::panic::catch_unwind(move || s.step(1e-3, &Still).map(|_| s));
+        let e = result.expect("no panic").unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ModelError::NotFinite { .. } | ModelError::StepSizeUnderflow { .. }
+            ),
+            "{e}"
+        );
+    }
+}
+
+/// A long step under the adaptive integrator: the knee comes to rest on
+/// the stop and the steps grow; the state is finite and at rest.
+#[test]
+fn a_long_adaptive_step_settles_on_the_stop() {
+    let mut s = swing_with(Integrator::default());
+    let report = s.step(100.0, &Still).unwrap();
+    println!("{report:?} {:?}", s.work());
+    assert_eq!(report.state.t, 100.0);
+    assert!(report.state.shank_angular_velocity.abs() < 1e-4);
+    let knee = Still.at(100.0).angle - report.state.shank_angle;
+    assert!(knee.abs() < 0.01, "{knee}");
 }
 
 #[test]
 fn step_from_takes_the_callers_clock_and_keeps_its_own_on_error() {
-    let mut s = swing();
-    s.step(1e-3, &Still).unwrap();
-    let clock = 1e-3 * (1.0 + 1e-12);
-    s.step_from(clock, 1e-3, &Still).unwrap();
-    assert_eq!(s.state().t, clock + 1e-3);
-    let before = s.clone();
-    assert!(s.step_from(0.5, f64::NAN, &Still).is_err());
-    assert_eq!(s, before);
+    for integrator in [Integrator::FixedRk4, Integrator::default()] {
+        let mut s = swing_with(integrator);
+        s.step(1e-3, &Still).unwrap();
+        let clock = 1e-3 * (1.0 + 1e-12);
+        s.step_from(clock, 1e-3, &Still).unwrap();
+        assert_eq!(s.state().t, clock + 1e-3);
+        let before = s.clone();
+        assert!(s.step_from(0.5, f64::NAN, &Still).is_err());
+        assert_eq!(s, before);
+    }
 }

@@ -1,8 +1,8 @@
 //! Convergence of the integrator and of the smoothed friction.
 
 use swingknee_model::{
-    simulate, winter_harmonic, Damper, ExtensionStop, GaitTable, HarmonicThigh, MrDamper,
-    SwingConfig, ThighInputs, ThighMotion, Trajectory, DEFAULT_MAX_SUBSTEP,
+    simulate, winter_harmonic, Damper, ExtensionStop, GaitTable, HarmonicThigh, Integrator,
+    MrDamper, SwingConfig, ThighInputs, ThighMotion, Trajectory, DEFAULT_MAX_SUBSTEP,
 };
 
 fn run_every(
@@ -54,6 +54,7 @@ fn rk4_is_fourth_order_on_smooth_input() {
             ..ExtensionStop::default()
         },
         max_substep: h,
+        integrator: Integrator::FixedRk4,
         ..SwingConfig::default()
     };
     let every = 3.2e-2;
@@ -69,7 +70,7 @@ fn rk4_is_fourth_order_on_smooth_input() {
     }
 }
 
-/// The default substep on the real data (spline kinks, friction, stop impact)
+/// Fixed RK4's default substep on the real data (spline kinks, friction, stop impact)
 /// against a 16 times finer one.
 #[test]
 fn default_substep_is_accurate_to_a_hundredth_of_a_degree() {
@@ -85,6 +86,7 @@ fn default_substep_is_accurate_to_a_hundredth_of_a_degree() {
     ] {
         let config = SwingConfig {
             damper,
+            integrator: Integrator::FixedRk4,
             ..SwingConfig::default()
         };
         let fine = SwingConfig {
@@ -113,6 +115,7 @@ fn smoothed_friction_converges_as_it_sharpens() {
         }),
         friction_velocity: v,
         max_substep: 2.5e-5,
+        integrator: Integrator::FixedRk4,
         ..SwingConfig::default()
     };
     let scales = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5];
@@ -160,6 +163,7 @@ fn stiff_dampers_stay_stable() {
     ] {
         let config = SwingConfig {
             damper,
+            integrator: Integrator::FixedRk4,
             ..SwingConfig::default()
         };
         assert!(config.effective_substep() < config.max_substep);

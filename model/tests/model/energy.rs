@@ -9,8 +9,8 @@
 //! model's `dissipated_power`, so a sign slip in the dissipative force fails.
 
 use swingknee_model::{
-    Damper, ExtensionStop, ForceConvention, HydraulicDamper, LegParams, MrDamper, ShankState,
-    Swing, SwingConfig, ThighInputs, ThighMotion,
+    Damper, ExtensionStop, ForceConvention, HydraulicDamper, Integrator, LegParams, MrDamper,
+    ShankState, Swing, SwingConfig, ThighInputs, ThighMotion,
 };
 
 /// The thigh held still, vertical, with the hip fixed.
@@ -21,6 +21,9 @@ impl ThighMotion for StillThigh {
     }
 }
 
+/// Under fixed RK4, whose error at the 0.1 ms steps here the balances'
+/// bounds were set from (the adaptive integrator's accuracy is tested in
+/// its own module and in `tolerance.rs`).
 fn config(damper: Damper, convention: ForceConvention) -> SwingConfig {
     SwingConfig {
         damper,
@@ -29,6 +32,7 @@ fn config(damper: Damper, convention: ForceConvention) -> SwingConfig {
             enabled: false,
             ..ExtensionStop::default()
         },
+        integrator: Integrator::FixedRk4,
         ..SwingConfig::default()
     }
 }

@@ -6,8 +6,8 @@
 use swingknee_model::geometry::moment_arm;
 use swingknee_model::loads::{limb_loads, ThighParams};
 use swingknee_model::{
-    knee_loads, simulate, Damper, HydraulicDamper, MrDamper, ShankState, SwingConfig, ThighInputs,
-    ThighMotion,
+    knee_loads, simulate, Damper, HydraulicDamper, Integrator, MrDamper, ShankState, SwingConfig,
+    ThighInputs, ThighMotion,
 };
 
 /// An analytic thigh and hip motion (angle, velocity, acceleration exact).
@@ -116,6 +116,7 @@ fn hip_torque_and_shank_dynamics_satisfy_euler_lagrange() {
     for config in configs() {
         let fine = SwingConfig {
             max_substep: 1e-6,
+            integrator: Integrator::FixedRk4,
             ..config
         };
         let dt = 1e-4;

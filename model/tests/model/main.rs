@@ -10,4 +10,5 @@ mod energy;
 mod loads;
 mod physics;
 mod reference;
+mod tolerance;
 mod validation;

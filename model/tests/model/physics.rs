@@ -3,8 +3,8 @@
 use std::f64::consts::PI;
 
 use swingknee_model::{
-    simulate, Damper, ExtensionStop, ForceConvention, GaitTable, HydraulicDamper, LegParams,
-    MrDamper, ShankState, Swing, SwingConfig, ThighInputs, ThighMotion,
+    simulate, Damper, ExtensionStop, ForceConvention, GaitTable, HydraulicDamper, Integrator,
+    LegParams, MrDamper, ShankState, Swing, SwingConfig, ThighInputs, ThighMotion,
 };
 
 /// The thigh held still at angle `0.0` with the hip fixed.
@@ -18,6 +18,8 @@ impl ThighMotion for FixedThigh {
     }
 }
 
+/// No damper, no stop; under fixed RK4, whose drift the bound was set
+/// from.
 fn free_knee() -> SwingConfig {
     SwingConfig {
         damper: Damper::None,
@@ -25,6 +27,7 @@ fn free_knee() -> SwingConfig {
             enabled: false,
             ..ExtensionStop::default()
         },
+        integrator: Integrator::FixedRk4,
         ..SwingConfig::default()
     }
 }

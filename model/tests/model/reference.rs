@@ -7,7 +7,7 @@ use crate::common;
 use common::table;
 use swingknee_model::{
     normal_metrics, simulate, winter_harmonic, Damper, ForceConvention, GaitTable, HydraulicDamper,
-    MrDamper, SwingConfig, ThighMotion,
+    Integrator, MrDamper, SwingConfig, ThighMotion,
 };
 
 #[test]
@@ -62,11 +62,14 @@ fn trajectories_match_the_independent_solver() {
             ForceConvention::Physical,
         ),
     ];
-    for (name, damper, convention) in cases {
+    for ((name, damper, convention), (integrator, bounds)) in
+        cases.into_iter().flat_map(|c| INTEGRATORS.map(|i| (c, i)))
+    {
         let reference = table(&format!("reference_{name}.csv"));
         let config = SwingConfig {
             damper,
             convention,
+            integrator,
             ..SwingConfig::default()
         };
         let ours = simulate(&config, &thigh, gait.toe_off_state(), 0.386, 1e-3).unwrap();
@@ -86,27 +89,41 @@ fn trajectories_match_the_independent_solver() {
             }
         }
         println!(
-            "{name}: max |ours - reference|: knee angle {:.2e} rad, damper length {:.2e} m, velocity {:.2e} m/s, force {:.2e} N, stop force {:.2e} N",
+            "{name}, {integrator:?}: max |ours - reference|: knee angle {:.2e} rad, damper length {:.2e} m, velocity {:.2e} m/s, force {:.2e} N, stop force {:.2e} N",
             worst[0], worst[1], worst[2], worst[3], worst[4]
         );
         // Within about 10x of what the code achieves (docs/reliability.md).
         let [knee, length, velocity, force, stop] = worst;
-        assert!(knee < TOLERANCE.0, "{name}: knee angle {knee} rad");
-        assert!(length < TOLERANCE.1, "{name}: damper length {length} m");
+        let what = format!("{name}, {integrator:?}");
+        assert!(knee < bounds.0, "{what}: knee angle {knee} rad");
+        assert!(length < bounds.1, "{what}: damper length {length} m");
         assert!(
-            velocity < TOLERANCE.2,
-            "{name}: damper velocity {velocity} m/s"
+            velocity < bounds.2,
+            "{what}: damper velocity {velocity} m/s"
         );
-        assert!(force < TOLERANCE.3, "{name}: damper force {force} N");
-        assert!(stop < TOLERANCE.4, "{name}: stop force {stop} N");
+        assert!(force < bounds.3, "{what}: damper force {force} N");
+        assert!(stop < bounds.4, "{what}: stop force {stop} N");
     }
 }
 
 /// Bounds on |ours - reference| over the four cases: knee angle (rad),
-/// damper length (m), velocity (m/s), force (N), stop force (N); measured
-/// worst (MR, physical): 1.04e-5 rad, 5.2e-7 m, 8.5e-6 m/s, 1.44e-3 N of
-/// about 196 N, 7.2e-2 N.
-const TOLERANCE: (f64, f64, f64, f64, f64) = (1e-4, 5e-6, 1e-4, 1.5e-2, 0.75);
+/// damper length (m), velocity (m/s), force (N), stop force (N).
+type Bounds = (f64, f64, f64, f64, f64);
+
+/// Each integrator at its default with its bounds. Fixed RK4 at 0.5 ms,
+/// measured worst (MR, physical): 1.04e-5 rad, 5.2e-7 m, 8.5e-6 m/s,
+/// 1.44e-3 N of about 196 N, 7.2e-2 N. Adaptive at its default 1e-7,
+/// measured worst (MR, physical): 1.86e-6 rad, 9.1e-8 m, 1.02e-5 m/s,
+/// 1.74e-3 N, 0.168 N.
+const INTEGRATORS: [(Integrator, Bounds); 2] = [
+    (Integrator::FixedRk4, (1e-4, 5e-6, 1e-4, 1.5e-2, 0.75)),
+    (
+        Integrator::Adaptive {
+            tolerance: swingknee_model::DEFAULT_TOLERANCE,
+        },
+        (2e-5, 1e-6, 1e-4, 2e-2, 2.0),
+    ),
+];
 
 #[test]
 fn harmonic_fit_matches_numpy_lstsq() {

@@ -126,14 +126,14 @@ pub struct Target {
     /// The Reals read after every call.
     pub outputs: &'static [u32],
     /// Whether fmi2ExitInitializationMode refuses these selectors.
-    pub refuses: fn(&[i32; 4]) -> bool,
+    pub refuses: fn(&[i32; 5]) -> bool,
     pub directional: bool,
 }
 
 fn swingknee_kind(vr: u32) -> Kind {
     match vr {
         0..=5 => Kind::Tunable,
-        6..=21 | 35..=37 => Kind::Fixed,
+        6..=21 | 35..=37 | 44 => Kind::Fixed,
         22..=26 => Kind::Input,
         _ => Kind::Other,
     }
@@ -148,10 +148,10 @@ fn swingknee_start(vr: u32) -> f64 {
 
 pub static SWINGKNEE: Target = Target {
     guid: swingknee_fmu::swingknee::guid,
-    reals: 44,
+    reals: 45,
     kind: swingknee_kind,
     start: swingknee_start,
-    selectors: &[2, 2, 3, 2],
+    selectors: &[2, 2, 3, 2, 2],
     booleans: 1,
     nx: 2,
     ni: 1,
@@ -182,7 +182,7 @@ pub struct Model {
     pub s: S,
     pub start: f64,
     pub time: f64,
-    pub selectors: [i32; 4],
+    pub selectors: [i32; 5],
     /// Every value and state set since fmi2Instantiate or fmi2Reset was
     /// plausible (parameters scaled by 0.5 .. 2, inputs in a swing's range,
     /// states moved by Euler steps of at most 1 ms): the FMU owes fmi2OK.
@@ -206,7 +206,7 @@ impl Model {
             s: Instantiated,
             start: 0.0,
             time: 0.0,
-            selectors: [1; 4],
+            selectors: [1; 5],
             sane: true,
             iterated: false,
             last_z: None,

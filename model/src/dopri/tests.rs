@@ -1,0 +1,66 @@
+//! The pair's orders on a problem with a known solution, and the root search.
+
+use super::*;
+
+/// The step and its dense output on the harmonic oscillator q'' = -q, whose
+/// solution (cos, -sin) is known: the step is 5th order (error / h^6 about
+/// constant as h halves), the interpolant at least 4th order in the middle
+/// (error / h^5 not growing), and exact at both ends; the error estimate
+/// falls as h^5.
+#[test]
+fn the_step_and_its_dense_output_have_their_orders() {
+    let f = |_: f64, y: State| [y[1], -y[0]];
+    let mut ratios = Vec::new();
+    for h in [0.2, 0.1, 0.05] {
+        let (y1, k) = dp_step(f, 0.0, [1.0, 0.0], [0.0, -1.0], h);
+        let step_error = (y1[0] - h.cos()).abs();
+        let mid = dense([1.0, 0.0], y1, &k, h, 0.5);
+        let dense_error = (mid[0] - (0.5 * h).cos()).abs();
+        assert_eq!(dense([1.0, 0.0], y1, &k, h, 1.0), y1);
+        assert_eq!(dense([1.0, 0.0], y1, &k, h, 0.0), [1.0, 0.0]);
+        let estimate = error_norm([1.0, 0.0], y1, &k, h, 1.0, [1.0, 1.0]);
+        ratios.push((
+            step_error / h.powi(6),
+            dense_error / h.powi(5),
+            estimate / h.powi(5),
+        ));
+    }
+    println!("error / h^6 (step), error / h^5 (dense), estimate / h^5: {ratios:?}");
+    for w in ratios.windows(2) {
+        assert!(
+            (w[1].0 / w[0].0 - 1.0).abs() < 0.1,
+            "step order: {ratios:?}"
+        );
+        // At least 4th order (here 5th at the middle of the step).
+        assert!(w[1].1 / w[0].1 < 1.1, "dense order: {ratios:?}");
+        assert!(
+            (w[1].2 / w[0].2 - 1.0).abs() < 0.2,
+            "estimate order: {ratios:?}"
+        );
+    }
+}
+
+#[test]
+fn the_factor_is_the_usual_one_within_its_bounds() {
+    assert_eq!(step_factor(0.0), 5.0);
+    assert_eq!(step_factor(1e-12), 5.0);
+    assert_eq!(step_factor(1e12), 0.2);
+    assert!((step_factor(1.0) - 0.9).abs() < 1e-15);
+    assert!((step_factor(2.0f64.powi(5)) - 0.45).abs() < 1e-12);
+}
+
+#[test]
+fn illinois_finds_the_sign_change_from_above() {
+    // cos falls through 0 at pi / 2; the point returned is on the <= 0 side.
+    let x = illinois(f64::cos, (0.0, 1.0), (3.0, 3f64.cos()), 1e-14, 60);
+    assert!((x - std::f64::consts::FRAC_PI_2).abs() < 1e-13, "{x}");
+    assert!(x.cos() <= 0.0);
+    // A bracket already narrow enough is returned as is.
+    assert_eq!(
+        illinois(|_| panic!("not called"), (1.0, 1.0), (1.0, -1.0), 1e-3, 60),
+        1.0
+    );
+    // Non-finite values fall back to bisection and stay in the bracket.
+    let x = illinois(|_| f64::NAN, (0.0, f64::NAN), (1.0, f64::NAN), 1e-6, 60);
+    assert!((0.0..=1.0).contains(&x));
+}
