@@ -13,5 +13,6 @@ mod fuzz_sequences;
 mod gait_file;
 mod gait_source;
 mod golden_state;
+mod integrator;
 mod numerical_faults;
 mod parameters;
