@@ -1,5 +1,6 @@
-"""The NumPy/SciPy benchmark model gives the same knee trajectory as model/
-(within 1e-6 rad), so that timing it against SwingKnee compares like with like.
+"""The NumPy/SciPy benchmark model gives the same knee trajectory as model/'s
+fixed-step RK4, the scheme it reimplements (within 1e-6 rad), so that timing it
+against SwingKnee compares like with like.
 
 The model's trajectory comes from model/examples/trajectory.rs (built with
 cargo, or read from $SWINGKNEE_CARGO_TARGET_DIR's example binary when given).
@@ -24,7 +25,7 @@ TOLERANCE = 1e-6  # rad
 
 def model_trajectory(damper: str, convention: str, t_end: float) -> np.ndarray:
     cmd = ["cargo", "run", "--release", "-q", "-p", "swingknee-model", "--example",
-           "trajectory", "--", damper, convention, "winter", repr(t_end), "0.001"]
+           "trajectory", "--", damper, convention, "winter", repr(t_end), "0.001", "--rk4"]
     text = subprocess.run(cmd, cwd=sn.ROOT, check=True, capture_output=True, text=True,
                           env=os.environ).stdout
     return np.genfromtxt(io.StringIO(text), delimiter=",", names=True)

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo run --release -p swingknee-model --example trajectory -- \
-//!     <mr|hydraulic> <physical|literal> <winter|harmonic> <t_end> <output_step> [--with-inputs]
+//!     <mr|hydraulic> <physical|literal> <winter|harmonic> <t_end> <output_step> [--with-inputs] [--rk4]
 //! ```
 //!
 //! The damper has its Table 2 parameters, everything else the defaults of
@@ -13,25 +13,28 @@
 //! knee_torque,stop_force` (SI units, the model's sign conventions), and with
 //! `--with-inputs` also the thigh motion the model used at each output time:
 //! `thigh_angle,thigh_angular_velocity,thigh_angular_acceleration,
-//! hip_acceleration_x,hip_acceleration_y` (named as the FMU's inputs). Floats
+//! hip_acceleration_x,hip_acceleration_y` (named as the FMU's inputs). With
+//! `--rk4` the integrator is the fixed-step RK4 instead of the default
+//! adaptive one (what a fixed-step reimplementation compares with). Floats
 //! are printed with `{:?}`, which parses back to the same bits.
 
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
 use swingknee_model::{
-    simulate, winter_harmonic, Damper, ForceConvention, GaitTable, HydraulicDamper, MrDamper,
-    SwingConfig, ThighMotion,
+    simulate, winter_harmonic, Damper, ForceConvention, GaitTable, HydraulicDamper, Integrator,
+    MrDamper, SwingConfig, ThighMotion,
 };
 
 /// The command line, for the usage message.
-const USAGE: &str = "usage: trajectory <mr|hydraulic> <physical|literal> <winter|harmonic> <t_end> <output_step> [--with-inputs]
+const USAGE: &str = "usage: trajectory <mr|hydraulic> <physical|literal> <winter|harmonic> <t_end> <output_step> [--with-inputs] [--rk4]
   damper      mr = MR damper (Table 2), hydraulic = hydraulic damper (Table 2)
   convention  physical = damping dissipates, literal = the paper's Eq. (3)-(5) as printed
   source      winter = Winter's thigh splines, harmonic = the Eq. (7) fit
   t_end       end time, s from toe-off (> 0)
   output_step output interval, s (> 0)
-  --with-inputs  also print the thigh inputs at each output time";
+  --with-inputs  also print the thigh inputs at each output time
+  --rk4          integrate with fixed-step RK4 (0.5 ms) instead of the adaptive default";
 
 /// The trajectory's columns.
 const HEADER: &str = "time,knee_angle,shank_angle,shank_angular_velocity,damper_length,damper_velocity,damper_force,knee_torque,stop_force";
@@ -89,9 +92,11 @@ fn parse(argv: &[String]) -> Result<Args, String> {
     let (positional, flags): (Vec<&String>, Vec<&String>) =
         argv.iter().partition(|a| !a.starts_with("--"));
     let mut with_inputs = false;
+    let mut integrator = Integrator::default();
     for flag in flags {
         match flag.as_str() {
             "--with-inputs" => with_inputs = true,
+            "--rk4" => integrator = Integrator::FixedRk4,
             other => return Err(format!("unknown option '{other}'")),
         }
     }
@@ -127,6 +132,7 @@ fn parse(argv: &[String]) -> Result<Args, String> {
         config: SwingConfig {
             damper,
             convention,
+            integrator,
             ..SwingConfig::default()
         },
         source,
