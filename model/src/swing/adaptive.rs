@@ -116,7 +116,7 @@ impl<M: ThighMotion> Run<'_, M> {
     /// the latest.
     fn take(&mut self, t: f64, y: State, limit: f64) -> Result<AcceptedStep, ModelError> {
         let c = self.continuation;
-        let (t, y, mut k1, mut phase) = match c.step {
+        let (t, y, k1, phase) = match c.step {
             Some(s) => (
                 s.t1,
                 s.y1,
@@ -138,6 +138,10 @@ impl<M: ThighMotion> Run<'_, M> {
             .map_or(limit, |k| k.min(limit));
         let mut h = if c.next_h > 0.0 { c.next_h } else { FIRST_STEP };
         let smallest = 16.0 * f64::EPSILON * t.abs().max(1.0);
+        let k1v = match k1 {
+            Some(k) => k,
+            None => self.f(phase, t, y),
+        };
         loop {
             self.attempts += 1;
             if self.attempts > MAX_SUBSTEPS_PER_STEP {
@@ -146,14 +150,6 @@ impl<M: ThighMotion> Run<'_, M> {
                     steps: self.attempts,
                 });
             }
-            let k1v = match k1 {
-                Some(k) => k,
-                None => {
-                    let k = self.f(phase, t, y);
-                    k1 = Some(k);
-                    k
-                }
-            };
             // Step onto the knot or the limit rather than just short of it.
             let cut = stop - t <= 1.01 * h;
             let step = if cut { stop - t } else { h };
@@ -180,43 +176,49 @@ impl<M: ThighMotion> Run<'_, M> {
             let next = dopri::step_factor(err) * step;
             // A change of the stop's phase within the step: redo the step to
             // the crossing; the phase changes there.
+            let whole = AcceptedStep {
+                t0: t,
+                t1: end,
+                h: step,
+                y0: y,
+                y1: z,
+                k,
+                phase,
+                ends_at_event: false,
+            };
             let accepted = if self.config.stop.phase(self.knee(end, z[0])) != phase {
                 // g > 0 on the side of the step's start.
                 let sign = if phase == StopPhase::Free { 1.0 } else { -1.0 };
                 let g = |s: f64| sign * self.knee(t + s * step, dopri::dense(y, z, &k, step, s)[0]);
                 let g0 = g(0.0);
-                if g0 <= 0.0 || g0.is_nan() {
-                    // The phase held disagrees with the knee angle at the
-                    // start (it is within rounding of the stop): change it
-                    // here, and step again.
-                    phase = self.config.stop.phase(self.knee(t, y[0]));
-                    k1 = None;
-                    continue;
-                }
-                let s = dopri::illinois(g, (0.0, g0), (1.0, g(1.0)), 1e-13, 60);
-                let (zc, kc) = dopri::dp_step(|s, v| self.f(phase, s, v), t, y, k1v, s * step);
+                let crossing =
+                    (g0 > 0.0).then(|| dopri::illinois(g, (0.0, g0), (1.0, g(1.0)), 1e-13, 60));
                 self.work.events += 1;
-                AcceptedStep {
-                    t0: t,
-                    t1: t + s * step,
-                    h: s * step,
-                    y0: y,
-                    y1: zc,
-                    k: kc,
-                    phase,
-                    ends_at_event: true,
+                if let Some(s) = crossing {
+                    let (zc, kc) = dopri::dp_step(|s, v| self.f(phase, s, v), t, y, k1v, s * step);
+                    AcceptedStep {
+                        t1: t + s * step,
+                        h: s * step,
+                        y1: zc,
+                        k: kc,
+                        ends_at_event: true,
+                        ..whole
+                    }
+                } else {
+                    // The phase held already disagrees with the knee angle at
+                    // the step's start: a grazing contact, the knee within
+                    // the crossing's rounding of the stop and leaving it
+                    // again. Redoing the step to a crossing there would make
+                    // ever shorter steps (each a new crossing); the step is
+                    // kept whole and the phase changes at its end, where the
+                    // stop's force, at a graze, is all but zero.
+                    AcceptedStep {
+                        ends_at_event: true,
+                        ..whole
+                    }
                 }
             } else {
-                AcceptedStep {
-                    t0: t,
-                    t1: end,
-                    h: step,
-                    y0: y,
-                    y1: z,
-                    k,
-                    phase,
-                    ends_at_event: false,
-                }
+                whole
             };
             self.work.steps += 1;
             self.continuation = Continuation {

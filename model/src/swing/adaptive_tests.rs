@@ -297,3 +297,72 @@ fn a_failed_step_changes_nothing() {
     println!("{e}");
     assert_eq!(swing, before);
 }
+
+/// A grazing contact (a hydraulic spring holding the knee near full
+/// extension, found by the study's fit): the knee touches the stop and
+/// leaves it within the crossing's rounding. Redoing each step to a new
+/// crossing once made ever shorter steps (10^7 in one communication step);
+/// now the swing takes a few hundred steps, the same as its neighbours.
+#[test]
+fn a_grazing_contact_costs_no_more_than_a_swing() {
+    let config = SwingConfig {
+        damper: Damper::Hydraulic(crate::HydraulicDamper {
+            k: 3244.4311854038233,
+            l_o: 0.3559173920896792,
+            c: 22.182547121781106,
+        }),
+        ..SwingConfig::default()
+    };
+    let (gait, thigh) = winter();
+    let (run, work) =
+        simulate_with_work(&config, &thigh, gait.toe_off_state(), 0.3861, 1e-3).unwrap();
+    println!("{work:?}");
+    assert!(work.evaluations < 3000, "{work:?}");
+    let reference = fixed(&config, 1e-5);
+    let d = run
+        .samples
+        .iter()
+        .zip(&reference.samples)
+        .map(|(a, b)| (a.loads.knee_angle - b.loads.knee_angle).abs())
+        .fold(0.0, f64::max);
+    println!("vs RK4 at 10 us: {d:e} rad");
+    assert!(d.to_degrees() < 0.01, "{d}");
+}
+
+/// No parameter set near the grazing regime costs more than a stiff swing:
+/// a grid over the hydraulic dampers the study's fits explore (K 1 to 5 kN/m,
+/// l_o 0.15 to 0.40 m, C 0 to 1 kN s/m) and the MR dampers of Table 1's
+/// corners, each within a bound on its evaluations.
+#[test]
+fn no_damper_of_the_fits_ranges_makes_the_steps_collapse() {
+    let (gait, thigh) = winter();
+    let mut dampers = Vec::new();
+    for k in [1000.0, 2000.0, 3000.0, 4000.0, 5000.0] {
+        for l_o in [0.15, 0.2, 0.25, 0.3, 0.35, 0.4] {
+            for c in [0.0, 20.0, 100.0, 500.0, 1000.0] {
+                dampers.push(Damper::Hydraulic(crate::HydraulicDamper { k, l_o, c }));
+            }
+        }
+    }
+    for c_o in [0.0, 1000.0] {
+        for f_c in [0.0, 200.0] {
+            for f_o in [-250.0, 250.0] {
+                dampers.push(Damper::Mr(MrDamper { c_o, f_c, f_o }));
+            }
+        }
+    }
+    let mut most = (0, None);
+    for damper in dampers {
+        let config = SwingConfig {
+            damper,
+            ..SwingConfig::default()
+        };
+        let (_, work) =
+            simulate_with_work(&config, &thigh, gait.toe_off_state(), 0.3861, 1e-3).unwrap();
+        if work.evaluations > most.0 {
+            most = (work.evaluations, Some(damper));
+        }
+    }
+    println!("most evaluations: {most:?}");
+    assert!(most.0 < 5000, "{most:?}");
+}
