@@ -33,6 +33,9 @@ STOP = 0.344  # s, the default experiment's stop time (Winter's heel contact)
 
 
 def cs_run(fmu_path, start, interval=1e-4):
+    """Co-Simulation as the reference: its adaptive integrator at tolerance 1e-10
+    (within about 1e-7 deg of the exact swing), unless `start` says otherwise."""
+    start = {"tolerance": 1e-10, **start}
     return simulate_fmu(fmu_path, fmi_type="CoSimulation", start_values=start, stop_time=STOP,
                         output_interval=interval,
                         output=["knee_angle", "shank_angular_velocity", "stop_force"])
@@ -218,7 +221,8 @@ def test_thigh_inputs_from_gait_source_agree_with_the_built_in_source(fmu_path, 
     worst = np.max(np.abs(coupled[:n] - builtin[:n]))
     print(f"ME coupled with GaitSource vs built-in source: max |knee_angle difference| = {worst:.2e} rad")
     assert worst < 1e-12
-    cs = cs_run(fmu_path, {"thigh_source": 2}, 1e-3)
+    # Co-Simulation's fixed RK4 at 0.5 ms: the same grid as the importer's.
+    cs = cs_run(fmu_path, {"thigh_source": 2, "integrator": 2}, 1e-3)
     t = 5e-4 * np.arange(n)
     assert before_extension(cs, t, coupled[:n]) < 1e-9
 

@@ -11,7 +11,10 @@ import platform
 import subprocess
 from pathlib import Path
 
-GOALS = {"overhead": 1.10, "fit_2": 0.5, "vs_numpy": 500.0, "vs_fmpy": 100.0}
+# The performance issue's goals: FMU / direct at 1 ms, one swing through the
+# FMU (us), the MR fit's rate on 2 threads (swings/s), and the ratios.
+GOALS = {"overhead": 1.05, "swing_fmu_us": 40.0, "fit_2_rate": 25000.0, "vs_numpy": 500.0,
+         "vs_fmpy": 100.0}
 
 
 def load(path):
@@ -66,22 +69,36 @@ def build(rust, python, smoke):
     overhead = fmu["median_s"] / direct["median_s"]
     budget = f"population {fit1['population']}, {fit1['generations']} generations + initial, {swings} swings"
 
+    bare = one("bare_rk4_loop")
+    # The absolute goals were set on a host where the bare loop took 75 us.
+    speed = bare["median_s"] * 1e6 / 75.0
     lines = []
     add = lines.append
     add(f"MR fit budget: {budget}; Table 1 bounds; physical convention; no polish; seed 1.")
+    add("")
+    add(f"The host's yardstick, the performance issue's bare RK4 loop (a knee-like two-state ODE with "
+        f"sin, cos and sqrt, 344 steps of 1 ms): {us(bare['median_s'])} here against about 75 µs on the "
+        f"host the goals were set on, so this host is {speed:.2f}x as slow; the absolute goals are "
+        f"read at that scale (40 µs there is {40 * speed:.0f} µs here; 25,000 swings/s there is "
+        f"{25000 / speed:,.0f} here).")
     add("")
     add("| Measurement | Time (median) | Rate | Ratio | Goal |")
     add("|---|---|---|---|---|")
     add(f"| One swing, 0-0.344 s at 1 ms ({direct['steps']} steps), model/ direct | "
         f"{us(direct['median_s'])} | | 1 | |")
+    fmu_us = fmu["median_s"] * 1e6
     add(f"| Same swing through the FMU (driver FMI layer, one instance, state restored) | "
-        f"{us(fmu['median_s'])} | | FMU / direct = {overhead:.3f} | <= {GOALS['overhead']:.2f}: {ok(overhead <= GOALS['overhead'])} |")
+        f"{us(fmu['median_s'])} | | FMU / direct = {overhead:.3f} | <= {GOALS['overhead']:.2f}: {ok(overhead <= GOALS['overhead'])}; "
+        f"<= {GOALS['swing_fmu_us']:.0f} us there ({GOALS['swing_fmu_us'] * speed:.0f} µs here): "
+        f"{ok(fmu_us <= GOALS['swing_fmu_us'] * speed)} |")
     add(f"| fmi2DoStep + fmi2GetReal per communication step, 1 ms | "
         f"{us(fmu['median_s'] / fmu['steps'])} | | | |")
     add(f"| fmi2DoStep + fmi2GetReal per communication step, 0.1 ms | "
         f"{us(fmu01['median_s'] / fmu01['steps'])} | | | |")
     for f in (fit1, fit2):
-        goal = (f"< {GOALS['fit_2']} s: {ok(f['median_s'] < GOALS['fit_2'])}" if f is fit2 else "")
+        rate = f["swings"] / f["median_s"]
+        goal = (f">= {GOALS['fit_2_rate']:,.0f} swings/s there ({GOALS['fit_2_rate'] / speed:,.0f} here): "
+                f"{ok(rate >= GOALS['fit_2_rate'] / speed)}" if f is fit2 else "")
         add(f"| MR fit through the FMU (SwingKnee driver), {f['threads']} thread{'s' if f['threads'] > 1 else ''} | "
             f"{secs(f['median_s'])} | {f['swings'] / f['median_s']:,.0f} swings/s | | {goal} |")
     for label, r, scaled, key in [
@@ -117,14 +134,38 @@ def build(rust, python, smoke):
     return main, steps, budgets
 
 
+WORK_PRECISION_INTRO = """\
+![Work-precision diagram](work-precision.png)
+
+The largest knee-angle error over Winter's swing (0 to 0.344 s, 1 ms points)
+against the time of one swing, per method and setting
+(`benchmarks/python/work_precision.py`): model/'s fixed RK4 at substeps
+1 ms to 62.5 us and its adaptive Dormand-Prince 5(4) at tolerances 1e-4 to
+1e-10 (timed in Rust, `model/examples/work_precision.rs`, in-process like
+"model/ direct" above); SciPy's `solve_ivp` (RK45, DOP853, LSODA) at rtol
+1e-3 to 1e-10 on the independent, sympy-checked equations of
+`scripts/reference/generate.py` (the stop's contact as an event, restarted
+at the splines' knots); fmpy's CVode on SwingKnee.fmu as Model Exchange at
+relative tolerances 1e-4 to 1e-10 (a whole `simulate_fmu` call, what a user of
+fmpy pays). Errors are against model/'s adaptive integrator at 1e-12 (which
+agrees with SciPy at rtol 1e-12 to 6e-9 rad). The dashed line is 0.01 deg,
+what the default tolerance must keep (docs/model.md). SciPy and CVode run on
+the two Table 2 dampers only; model/ on every parameter set (the table).
+"""
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--rust", required=True)
     ap.add_argument("--python", required=True)
     ap.add_argument("--out")
     ap.add_argument("--smoke", action="store_true")
+    ap.add_argument("--work-precision", help="the markdown table of work_precision.py")
     a = ap.parse_args()
     main_table, steps, budgets = build(load(a.rust), load(a.python), a.smoke)
+    work_precision = WORK_PRECISION_INTRO
+    if a.work_precision:
+        work_precision += "\n" + Path(a.work_precision).read_text(encoding="utf-8")
     print(("SMOKE RUN (tiny budgets, single runs: not measurements)\n\n" if a.smoke else "")
           + main_table + "\n\n" + steps + "\n\n" + budgets)
     if not a.out:
@@ -172,11 +213,18 @@ How the alternatives are set up (`benchmarks/python/`):
   rayon evaluator, one FMU instance per thread, its state saved after
   initialisation and restored per candidate.
 
+## Error against cost: the work-precision diagram
+
+{work_precision}
+
 ## Cost against the number of communication steps
 
-One swing, toe-off to 0.344 s, Table 2 MR damper. Each communication step
-is cut into ceil(step / 0.5 ms) RK4 substeps, so below 0.5 ms every step is
-one shorter substep and the integration work grows with the step count.
+One swing, toe-off to 0.344 s, Table 2 MR damper, the default adaptive
+integrator. Its steps do not depend on the communication step (they run ahead
+of the communication points, which come from the steps' dense output), so the
+integration work is the same at every communication step; what grows with the
+step count is the work per point (the dense output, the events' bookkeeping,
+the outputs and, through the FMU, the calls).
 
 {steps}
 

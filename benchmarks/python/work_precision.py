@@ -147,7 +147,7 @@ def markdown(rows) -> str:
              "|---|---|---|---|---|---|"]
     for r in rows:
         ev = r.get("evaluations", "")
-        lines.append(f"| {r['set']} | {r['method']} | {r['setting']:.0e} | "
+        lines.append(f"| {r['set']} | {r['method']} | {r['setting']:.3g} | "
                      f"{math.degrees(r['error']):.2e} | {r['us']:,.1f} us | {ev} |")
     return "\n".join(lines)
 

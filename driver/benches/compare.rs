@@ -55,6 +55,35 @@ fn emit(name: &str, median_s: f64, runs: &[f64], extra: &str) {
     );
 }
 
+/// The yardstick's ODE: a linearised pendulum driven by a thigh-like sine,
+/// with the damper's length (a square root of a cosine) in its damping:
+/// one sin, one cos and one sqrt an evaluation, RK4 at 1 ms for 344 steps;
+/// returns the final angle.
+fn bare_rk4_swing(drive: f64) -> f64 {
+    let f = |t: f64, q: f64, w: f64| {
+        let thigh = drive * (6.0 * t).sin();
+        let length = (0.05f64.powi(2) + 0.2f64.powi(2) - 0.02 * (thigh - q).cos()).sqrt();
+        -26.0 * q - 3.0 * length * w
+    };
+    let (h, mut t, mut q, mut w) = (1e-3, 0.0, -0.9, -2.4);
+    for _ in 0..344 {
+        let k1 = (w, f(t, q, w));
+        let k2 = (
+            w + 0.5 * h * k1.1,
+            f(t + 0.5 * h, q + 0.5 * h * k1.0, w + 0.5 * h * k1.1),
+        );
+        let k3 = (
+            w + 0.5 * h * k2.1,
+            f(t + 0.5 * h, q + 0.5 * h * k2.0, w + 0.5 * h * k2.1),
+        );
+        let k4 = (w + h * k3.1, f(t + h, q + h * k3.0, w + h * k3.1));
+        q += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        w += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        t += h;
+    }
+    q
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let smoke = args.iter().any(|a| a == "--smoke");
@@ -71,6 +100,17 @@ fn main() {
         std::process::exit(1)
     });
     let (repeats, batch): (usize, usize) = if smoke { (1, 2) } else { (7, 200) };
+
+    // 0. The machine's yardstick: a bare RK4 loop of a knee-like two-state
+    // ODE with sin, cos and sqrt at 1 ms steps over a swing (the performance
+    // issue's reference, about 75 us on the host it was written on), so that
+    // the absolute goals can be read on a faster or slower host.
+    let (bare, runs) = time_per(repeats, batch, || {
+        for _ in 0..batch {
+            std::hint::black_box(bare_rk4_swing(std::hint::black_box(0.3)));
+        }
+    });
+    emit("bare_rk4_loop", bare, &runs, ", \"steps\": 344");
 
     // 1. One swing, direct and through the FMU, at several communication steps.
     let gait = GaitTable::winter();

@@ -81,9 +81,22 @@ fn run(fmu: &Fmu, h: f64, n: usize, mut inputs: impl FnMut(usize, &Fmu)) -> Run 
 }
 
 fn winter(params: &[(&str, f64)], damper: i32) -> Fmu {
+    winter_with(params, damper, 1)
+}
+
+/// The reference of the stiff cases: fixed RK4 (integrator = 2) at a 10 us
+/// substep, a scheme with no stepping code in common with the default.
+fn winter_fine_rk4(params: &[(&str, f64)], damper: i32) -> Fmu {
+    let mut params = params.to_vec();
+    params.push(("max_substep", 1e-5));
+    winter_with(&params, damper, 2)
+}
+
+fn winter_with(params: &[(&str, f64)], damper: i32, integrator: i32) -> Fmu {
     let fmu = Fmu::new(true);
     assert_eq!(fmu.set_int("thigh_source", 2), OK);
     assert_eq!(fmu.set_int("damper", damper), OK);
+    assert_eq!(fmu.set_int("integrator", integrator), OK);
     for &(name, v) in params {
         assert_eq!(fmu.set_real(name, v), OK, "{name} = {v}");
     }
@@ -143,26 +156,27 @@ fn extreme_legal_parameters_are_integrated_with_ok() {
 #[test]
 fn stiff_settings_are_accurate_not_only_stable() {
     // The shank's damping time constant I / (c_o lever^2) at c_o = 1e6 N s/m
-    // is far below the 0.5 ms default substep: the bounded substep keeps the
-    // result within 1.5e-7 rad of a 50x finer substep (measured 1.8e-8).
+    // is far below a millisecond: the default adaptive integrator's steps
+    // shrink to it and keep the result within 1.5e-7 rad of fixed RK4 at
+    // 10 us.
     let fmu = winter(&[("c_o", 1e6)], 1);
     run(&fmu, 1e-3, 344, |_, _| {}).all_ok(344, "c_o = 1e6");
-    let fine = winter(&[("c_o", 1e6), ("max_substep", 1e-5)], 1);
+    let fine = winter_fine_rk4(&[("c_o", 1e6)], 1);
     run(&fine, 1e-3, 344, |_, _| {}).all_ok(344, "c_o = 1e6, 10 us");
     let (a, b) = (fmu.get_real("knee_angle").1, fine.get_real("knee_angle").1);
     println!(
-        "c_o = 1e6: knee angle at 0.344 s {a} (0.5 ms) vs {b} (0.01 ms), difference {:e} rad",
+        "c_o = 1e6: knee angle at 0.344 s {a} (default) vs {b} (RK4 at 0.01 ms), difference {:e} rad",
         (a - b).abs()
     );
     assert!((a - b).abs() < 1.5e-7, "{a} vs {b}");
     // K = 1e6 N/m: a 142 rad/s shank is the physics (a 2e5 N spring), the
-    // same at a 50x finer substep.
+    // same under fixed RK4 at 10 us.
     let stiff = winter(&[("K", 1e6)], 2);
     let coarse = run(&stiff, 1e-3, 344, |_, _| {});
-    let fine = winter(&[("K", 1e6), ("max_substep", 1e-5)], 2);
+    let fine = winter_fine_rk4(&[("K", 1e6)], 2);
     let fine = run(&fine, 1e-3, 344, |_, _| {});
     println!(
-        "K = 1e6: max |shank velocity| {} (default substep) vs {} (10 us)",
+        "K = 1e6: max |shank velocity| {} (default) vs {} (RK4 at 10 us)",
         coarse.max_abs_shank_velocity, fine.max_abs_shank_velocity
     );
     coarse.all_ok(344, "K = 1e6");
