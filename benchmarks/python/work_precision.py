@@ -127,8 +127,10 @@ def plot(rows, png):
     for ax, (key, (title, _, _)) in zip(axes, SETS.items()):
         methods = sorted({r["method"] for r in rows if r["set"] == key})
         for m in methods:
+            # In the order of the setting, loosest first (a noisy time can
+            # then make a line turn back, which shows the noise).
             pts = sorted((r for r in rows if r["set"] == key and r["method"] == m),
-                         key=lambda r: r["us"])
+                         key=lambda r: -r["setting"])
             err = [max(math.degrees(r["error"]), 1e-12) for r in pts]
             ax.loglog([r["us"] for r in pts], err, "o-", label=m)
         ax.axhline(0.01, color="grey", ls="--", lw=1)

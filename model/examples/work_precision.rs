@@ -135,12 +135,7 @@ fn main() -> ExitCode {
         }
         for (method, setting, config) in settings {
             let (t, evaluations) = run(&config, &gait, &thigh);
-            let error = t
-                .samples
-                .iter()
-                .zip(&reference.samples)
-                .map(|(a, b)| (a.loads.knee_angle - b.loads.knee_angle).abs())
-                .fold(0.0, f64::max);
+            let error = t.max_knee_difference(&reference);
             let us = 1e6 * seconds_per_swing(&config, &gait, &thigh, repeats);
             println!("{name},{method},{setting:e},{error:e},{us:.3},{evaluations}");
         }

@@ -91,6 +91,19 @@ impl<S: Observed> Trajectory<S> {
     }
 }
 
+impl Trajectory {
+    /// The largest |knee angle difference| (rad) between this run and
+    /// `other` over their common output points (the first of the shorter's
+    /// length): how far two runs of one swing are apart.
+    pub fn max_knee_difference(&self, other: &Trajectory) -> f64 {
+        self.samples
+            .iter()
+            .zip(&other.samples)
+            .map(|(a, b)| (a.loads.knee_angle - b.loads.knee_angle).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
 /// Simulates from `initial` to `t_end` (s), recording every `output_step` (s).
 /// Each output interval is one [`Swing::step`], so an FMI master stepping at
 /// `output_step` gets the same numbers.

@@ -252,19 +252,23 @@ impl<M: ThighMotion> Run<'_, M> {
             };
             EventPoint::at(self.config, &self.thigh.at(t), &state)
         };
+        // Where a field of the event point falls through 0 between the two.
+        let zero = |field: fn(&EventPoint) -> f64| {
+            let s = dopri::illinois(
+                |s| field(&point(s)),
+                (a, field(before)),
+                (b, field(after)),
+                1e-13,
+                60,
+            );
+            point(s)
+        };
         if events.full_extension.is_none() && before.knee_angle > 0.0 {
             let at_contact = step.ends_at_event && step.phase == StopPhase::Free && b == 1.0;
             let found = if at_contact {
                 Some(*after)
             } else if after.knee_angle <= 0.0 {
-                let s = dopri::illinois(
-                    |s| point(s).knee_angle,
-                    (a, before.knee_angle),
-                    (b, after.knee_angle),
-                    1e-13,
-                    60,
-                );
-                Some(point(s))
+                Some(zero(|p| p.knee_angle))
             } else {
                 None
             };
@@ -275,14 +279,7 @@ impl<M: ThighMotion> Run<'_, M> {
             });
         }
         if before.knee_rate > 0.0 && after.knee_rate <= 0.0 {
-            let s = dopri::illinois(
-                |s| point(s).knee_rate,
-                (a, before.knee_rate),
-                (b, after.knee_rate),
-                1e-13,
-                60,
-            );
-            events.record(&point(s), None);
+            events.record(&zero(|p| p.knee_rate), None);
         }
     }
 }

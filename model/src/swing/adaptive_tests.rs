@@ -18,14 +18,10 @@ fn winter() -> (GaitTable, SampledThigh) {
 /// The largest knee-angle difference between two runs on the same grid.
 fn worst(a: &Trajectory, b: &Trajectory) -> f64 {
     assert_eq!(a.samples.len(), b.samples.len());
-    a.samples
-        .iter()
-        .zip(&b.samples)
-        .map(|(x, y)| {
-            assert_eq!(x.state.t, y.state.t);
-            (x.loads.knee_angle - y.loads.knee_angle).abs()
-        })
-        .fold(0.0, f64::max)
+    for (x, y) in a.samples.iter().zip(&b.samples) {
+        assert_eq!(x.state.t, y.state.t);
+    }
+    a.max_knee_difference(b)
 }
 
 fn with_tolerance(config: &SwingConfig, tolerance: f64) -> SwingConfig {
@@ -318,13 +314,7 @@ fn a_grazing_contact_costs_no_more_than_a_swing() {
         simulate_with_work(&config, &thigh, gait.toe_off_state(), 0.3861, 1e-3).unwrap();
     println!("{work:?}");
     assert!(work.evaluations < 3000, "{work:?}");
-    let reference = fixed(&config, 1e-5);
-    let d = run
-        .samples
-        .iter()
-        .zip(&reference.samples)
-        .map(|(a, b)| (a.loads.knee_angle - b.loads.knee_angle).abs())
-        .fold(0.0, f64::max);
+    let d = run.max_knee_difference(&fixed(&config, 1e-5));
     println!("vs RK4 at 10 us: {d:e} rad");
     assert!(d.to_degrees() < 0.01, "{d}");
 }

@@ -27,14 +27,6 @@ impl ThighMotion for StillHip {
     }
 }
 
-fn max_knee_difference(a: &Trajectory, b: &Trajectory) -> f64 {
-    a.samples
-        .iter()
-        .zip(&b.samples)
-        .map(|(x, y)| (x.loads.knee_angle - y.loads.knee_angle).abs())
-        .fold(0.0, f64::max)
-}
-
 /// On an analytic thigh motion (Eq. (7), hip still) and a smooth damper,
 /// halving the substep divides the error by about 2^4.
 #[test]
@@ -61,7 +53,7 @@ fn rk4_is_fourth_order_on_smooth_input() {
     let reference = run_every(config(1e-4), &thigh, 0.256, every);
     let errors: Vec<f64> = [1.6e-2, 8e-3, 4e-3, 2e-3]
         .iter()
-        .map(|&h| max_knee_difference(&run_every(config(h), &thigh, 0.256, every), &reference))
+        .map(|&h| run_every(config(h), &thigh, 0.256, every).max_knee_difference(&reference))
         .collect();
     let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     println!("errors {errors:?} rad, observed orders {orders:.2?}");
@@ -93,7 +85,8 @@ fn default_substep_is_accurate_to_a_hundredth_of_a_degree() {
             max_substep: DEFAULT_MAX_SUBSTEP / 16.0,
             ..config
         };
-        let error = max_knee_difference(&run(config, &thigh, 0.386), &run(fine, &thigh, 0.386))
+        let error = run(config, &thigh, 0.386)
+            .max_knee_difference(&run(fine, &thigh, 0.386))
             .to_degrees();
         println!("{damper:?}: default substep error {error:.2e} deg");
         assert!(error < 0.01, "{error} deg");
@@ -125,13 +118,13 @@ fn smoothed_friction_converges_as_it_sharpens() {
         .collect();
     let steps: Vec<f64> = runs
         .windows(2)
-        .map(|r| max_knee_difference(&r[0], &r[1]).to_degrees())
+        .map(|r| r[0].max_knee_difference(&r[1]).to_degrees())
         .collect();
     println!("knee-angle change per tenfold sharpening (deg): {steps:?}");
     for pair in steps.windows(2) {
         assert!(pair[1] < 0.5 * pair[0], "not converging: {steps:?}");
     }
-    let default_vs_sharpest = max_knee_difference(&runs[2], &runs[4]).to_degrees();
+    let default_vs_sharpest = runs[2].max_knee_difference(&runs[4]).to_degrees();
     println!("default scale (1e-3 m/s) vs 1e-5 m/s: {default_vs_sharpest:.3e} deg");
     assert!(default_vs_sharpest < 0.05);
 }
@@ -172,7 +165,7 @@ fn stiff_dampers_stay_stable() {
             ..config
         };
         let (a, b) = (run(config, &thigh, 0.344), run(fine, &thigh, 0.344));
-        let knee = max_knee_difference(&a, &b).to_degrees();
+        let knee = a.max_knee_difference(&b).to_degrees();
         let force = a
             .samples
             .iter()

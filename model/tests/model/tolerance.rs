@@ -50,14 +50,6 @@ fn run(damper: Damper, tolerance: f64) -> (Trajectory, u64) {
     (t, work.evaluations)
 }
 
-fn worst_knee(a: &Trajectory, b: &Trajectory) -> f64 {
-    a.samples
-        .iter()
-        .zip(&b.samples)
-        .map(|(x, y)| (x.loads.knee_angle - y.loads.knee_angle).abs())
-        .fold(0.0, f64::max)
-}
-
 #[test]
 fn the_default_tolerance_keeps_the_knee_within_a_hundredth_of_a_degree() {
     for (name, damper) in sets() {
@@ -65,7 +57,7 @@ fn the_default_tolerance_keeps_the_knee_within_a_hundredth_of_a_degree() {
         let mut line = format!("{name}:");
         for tolerance in [1e-5, 1e-6, 1e-7, 1e-8] {
             let (t, evaluations) = run(damper, tolerance);
-            let error = worst_knee(&t, &reference).to_degrees();
+            let error = t.max_knee_difference(&reference).to_degrees();
             line += &format!(" tol {tolerance:e} {error:.2e} deg ({evaluations} evaluations);");
             if tolerance == DEFAULT_TOLERANCE {
                 assert!(error < 0.01, "{name}: {error} deg at the default tolerance");
