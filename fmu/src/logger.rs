@@ -115,3 +115,134 @@ impl Logger {
 fn c_string(text: &str) -> CString {
     CString::new(text.replace('\0', " ")).unwrap_or_default()
 }
+
+#[cfg(test)]
+mod tests {
+    //! The category filter and the status categories, through a callback
+    //! that records what it is sent.
+
+    use super::*;
+    use std::cell::RefCell;
+    use std::ffi::{c_char, CStr};
+
+    const CATEGORIES: &[(&str, &str)] = &[
+        ("logEvents", ""),
+        ("logCalls", ""),
+        ("logStatusWarning", ""),
+        ("logStatusDiscard", ""),
+        ("logStatusError", ""),
+        ("logStatusFatal", ""),
+        ("logAll", ""),
+    ];
+
+    thread_local! {
+        /// (status, category, message) of every message sent on this thread.
+        static SENT: RefCell<Vec<(fmi2Status, String, String)>> = const { RefCell::new(Vec::new()) };
+    }
+
+    /// The callback as a six-argument function: the logger always sends
+    /// "%s" and one string, which the x86-64 System V and AArch64 ABIs pass
+    /// where a sixth pointer parameter is read (as fmu/tests/api/common).
+    unsafe extern "C" fn record(
+        _env: fmi2ComponentEnvironment,
+        _name: ffi::fmi2String,
+        status: fmi2Status,
+        category: ffi::fmi2String,
+        _format: ffi::fmi2String,
+        message: *const c_char,
+    ) {
+        // SAFETY: the logger passes NUL-terminated strings.
+        let (category, message) = unsafe {
+            (
+                CStr::from_ptr(category).to_string_lossy().into_owned(),
+                CStr::from_ptr(message).to_string_lossy().into_owned(),
+            )
+        };
+        SENT.with(|s| s.borrow_mut().push((status, category, message)));
+    }
+
+    fn logger(debug: bool) -> Logger {
+        type Fixed = unsafe extern "C" fn(
+            fmi2ComponentEnvironment,
+            ffi::fmi2String,
+            fmi2Status,
+            ffi::fmi2String,
+            ffi::fmi2String,
+            *const c_char,
+        );
+        // SAFETY: see `record`.
+        let callback: CallbackLogger = Some(unsafe {
+            std::mem::transmute::<
+                Fixed,
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    ffi::fmi2String,
+                    fmi2Status,
+                    ffi::fmi2String,
+                    ffi::fmi2String,
+                    ...
+                ),
+            >(record)
+        });
+        SENT.with(|s| s.borrow_mut().clear());
+        Logger::new(callback, std::ptr::null_mut(), "test", CATEGORIES, debug)
+    }
+
+    fn sent() -> Vec<(fmi2Status, String, String)> {
+        SENT.with(|s| s.borrow_mut().drain(..).collect())
+    }
+
+    fn names(list: &[&str]) -> Vec<String> {
+        list.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn debug_messages_follow_the_categories_switched_on() {
+        let mut l = logger(false);
+        l.debug("logEvents", "off");
+        assert!(sent().is_empty());
+        // One category: that one only.
+        l.set_categories(true, &names(&["logEvents"])).unwrap();
+        assert!(l.is_on("logEvents") && !l.is_on("logCalls"));
+        l.debug("logCalls", "not this");
+        l.debug("logEvents", "this");
+        assert_eq!(sent(), [(ffi::OK, "logEvents".into(), "this".into())]);
+        // No names: every category; logAll likewise; off again by name.
+        let mut l = logger(false);
+        l.set_categories(true, &[]).unwrap();
+        l.debug("logCalls", "all on");
+        assert_eq!(sent().len(), 1);
+        let mut l = logger(false);
+        l.set_categories(true, &names(&["logAll"])).unwrap();
+        assert!(l.is_on("logCalls") && l.is_on("logEvents"));
+        l.set_categories(false, &names(&["logCalls"])).unwrap();
+        assert!(!l.is_on("logCalls") && l.is_on("logEvents"));
+        // An unknown name is refused and changes nothing.
+        assert_eq!(
+            l.set_categories(false, &names(&["logEvents", "nope"])),
+            Err("nope".into())
+        );
+        assert!(l.is_on("logEvents"));
+        assert!(!l.is_on("nope"));
+        // loggingOn at instantiation: everything.
+        let l = logger(true);
+        l.debug("logCalls", "debug on");
+        assert_eq!(sent().len(), 1);
+    }
+
+    #[test]
+    fn statuses_go_out_in_their_categories_whatever_is_switched_on() {
+        let l = logger(false);
+        l.status(ffi::OK, "fine");
+        assert!(sent().is_empty(), "fmi2OK needs no explanation");
+        for (status, category) in [
+            (ffi::WARNING, "logStatusWarning"),
+            (ffi::DISCARD, "logStatusDiscard"),
+            (ffi::ERROR, "logStatusError"),
+            (ffi::FATAL, "logStatusFatal"),
+        ] {
+            l.status(status, "why");
+            assert_eq!(sent(), [(status, category.to_string(), "why".to_string())]);
+        }
+    }
+}
