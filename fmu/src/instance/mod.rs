@@ -195,7 +195,7 @@ impl<M: Model> Slave for Instance<M> {
             // Outputs and locals (the state derivatives) are the model's;
             // parameters and inputs are the values set.
             if !matches!(spec.causality, Causality::Output | Causality::Local) {
-                return Ok(d.values.reals[r as usize]);
+                return Ok(f64::column(&d.values)[r as usize]);
             }
             let v = d
                 .model
@@ -220,7 +220,7 @@ impl<M: Model> Slave for Instance<M> {
         self.set(refs, values)
     }
     fn get_strings(&self, refs: &[u32]) -> Outcome<Vec<String>> {
-        let column = &self.data.values.strings;
+        let column = String::column(&self.data.values);
         refs.iter()
             .map(|&r| match column.get(r as usize) {
                 Some(s) => Ok(s.clone()),
