@@ -41,15 +41,7 @@ fn winter_source_matches_the_model_bit_for_bit() {
     assert_eq!(fmu.set_int("thigh_source", 2), OK);
     fmu.init(Some(0.344));
     let knee = run(&fmu, 344);
-    let gait = GaitTable::winter();
-    let model = simulate(
-        &SwingConfig::default(),
-        &gait.thigh().unwrap(),
-        gait.toe_off_state(),
-        0.344,
-        1e-3,
-    )
-    .unwrap();
+    let model = winter_model(&SwingConfig::default(), 0.344, 1e-3);
     // Same substeps; the step sizes differ in the last bit (the master's
     // t + h against the model's t0 + i h), hence not bit-identical.
     for (i, k) in knee.iter().enumerate() {
@@ -407,15 +399,7 @@ fn input_derivatives_are_used_within_the_step() {
 /// tolerance (0.01 deg): the FMU cuts each step into the model's substeps.
 #[test]
 fn communication_step_size_does_not_change_the_answer() {
-    let gait = GaitTable::winter();
-    let model = simulate(
-        &SwingConfig::default(),
-        &gait.thigh().unwrap(),
-        gait.toe_off_state(),
-        0.34,
-        1e-3,
-    )
-    .unwrap();
+    let model = winter_model(&SwingConfig::default(), 0.34, 1e-3);
     for (h, per_5_ms) in [(2.5e-3, 2usize), (0.3125e-3, 16), (5e-3, 1)] {
         let fmu = Fmu::new(true);
         assert_eq!(fmu.set_int("thigh_source", 2), OK);

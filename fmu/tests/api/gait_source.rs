@@ -326,19 +326,11 @@ fn serialized_states_continue_identically() {
     assert_eq!(other.step(0.1, 0.05), OK);
     assert_eq!(outputs(&other), (OK, after));
     // A SwingKnee blob is refused: another GUID.
-    let knee = Fmu::new(true);
+    let blob = Fmu::new(true).serialize_state();
     // SAFETY: as above.
     unsafe {
-        assert_eq!(fmi2GetFMUstate(knee.0, &mut state), OK);
-        assert_eq!(fmi2SerializedFMUstateSize(knee.0, state, &mut size), OK);
-        let mut blob = vec![0 as fmi2Byte; size];
         assert_eq!(
-            fmi2SerializeFMUstate(knee.0, state, blob.as_mut_ptr(), size),
-            OK
-        );
-        assert_eq!(fmi2FreeFMUstate(knee.0, &mut state), OK);
-        assert_eq!(
-            fmi2DeSerializeFMUstate(other.0, blob.as_ptr(), size, &mut state),
+            fmi2DeSerializeFMUstate(other.0, blob.as_ptr(), blob.len(), &mut state),
             ERROR
         );
     }

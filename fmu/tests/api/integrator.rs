@@ -6,7 +6,7 @@
 use crate::common::*;
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
-use swingknee_model::{simulate, GaitTable, Integrator, SwingConfig, DEFAULT_TOLERANCE};
+use swingknee_model::{Integrator, SwingConfig, DEFAULT_TOLERANCE};
 
 /// Winter's swing through the FMU (built-in Winter thigh) at communication
 /// step `h` to 0.344 s: the knee angle at every step's end.
@@ -107,15 +107,7 @@ fn the_communication_step_changes_the_answer_only_within_the_tolerance() {
     }
     println!("knee angle at 0.1 ms and 4 ms vs 1 ms steps: {worst:e} rad");
     assert!(worst < 1e-6, "{worst}");
-    let gait = GaitTable::winter();
-    let model = simulate(
-        &SwingConfig::default(),
-        &gait.thigh().unwrap(),
-        gait.toe_off_state(),
-        0.344,
-        1e-3,
-    )
-    .unwrap();
+    let model = winter_model(&SwingConfig::default(), 0.344, 1e-3);
     let d = ms
         .iter()
         .zip(&model.samples[1..])
@@ -147,19 +139,11 @@ fn the_tolerance_and_the_integrator_are_wired() {
     assert!(default < 0.1 * loose, "{default} vs {loose}");
     assert!(default.to_degrees() < 0.01);
     let rk4 = swing(1e-3, |f| assert_eq!(f.set_int("integrator", 2), OK));
-    let gait = GaitTable::winter();
     let config = SwingConfig {
         integrator: Integrator::FixedRk4,
         ..SwingConfig::default()
     };
-    let model = simulate(
-        &config,
-        &gait.thigh().unwrap(),
-        gait.toe_off_state(),
-        0.344,
-        1e-3,
-    )
-    .unwrap();
+    let model = winter_model(&config, 0.344, 1e-3);
     for (f, m) in rk4.iter().zip(&model.samples[1..]) {
         assert!((f.1 - m.loads.knee_angle).abs() < 1e-14, "{f:?}");
     }

@@ -194,3 +194,21 @@ impl Drop for Fmu {
         unsafe { fmi2FreeInstance(self.0) }
     }
 }
+
+/// The model in-process on Winter's splined thigh from his toe-off frame:
+/// what the FMU's built-in Winter source (thigh_source = 2) is checked against.
+pub fn winter_model(
+    config: &swingknee_model::SwingConfig,
+    t_end: f64,
+    output_step: f64,
+) -> swingknee_model::Trajectory {
+    let gait = swingknee_model::GaitTable::winter();
+    swingknee_model::simulate(
+        config,
+        &gait.thigh().unwrap(),
+        gait.toe_off_state(),
+        t_end,
+        output_step,
+    )
+    .unwrap()
+}
