@@ -16,6 +16,11 @@ pub struct CubicSpline {
     knots: Vec<f64>,
     /// Per interval: `[a, b, c, d]` of `a + b u + c u^2 + d u^3`, `u = x - x_i`.
     coefficients: Vec<[f64; 4]>,
+    /// Pieces per unit of x on average (1/s for times): the piece covering
+    /// `x` is guessed from it and then checked against the knots, so that
+    /// on (nearly) uniform samples, such as a motion capture's frames, the
+    /// search is a multiplication instead of a bisection.
+    pieces_per_unit: f64,
 }
 
 impl CubicSpline {
@@ -97,6 +102,7 @@ impl CubicSpline {
         Ok(Self {
             knots: x.to_vec(),
             coefficients,
+            pieces_per_unit: (n - 1) as f64 / (x[n - 1] - x[0]),
         })
     }
 
@@ -118,6 +124,13 @@ impl CubicSpline {
     #[inline]
     pub fn interval(&self, x: f64) -> usize {
         let last = self.coefficients.len() - 1;
+        // The guess (a float-to-int cast saturates: below the knots or NaN
+        // gives 0), kept when it is the piece the search would find.
+        let guess = (((x - self.knots[0]) * self.pieces_per_unit) as usize).min(last);
+        let from_left = guess == 0 || self.knots[guess] <= x;
+        if from_left && (guess == last || x < self.knots[guess + 1]) {
+            return guess;
+        }
         self.knots.partition_point(|&k| k <= x).clamp(1, last + 1) - 1
     }
 
@@ -214,6 +227,30 @@ mod tests {
         // A single cubic has a constant third derivative: the curvature is linear.
         let d2 = |t| s.evaluate(t)[1 + 1];
         assert!((d2(0.5) + d2(3.5) - 2.0 * d2(2.0)).abs() < 1e-10);
+    }
+
+    /// The guessed piece is the bisection's, on uniform and on very uneven
+    /// knots, at the knots themselves, between them, outside them and for
+    /// NaN and the infinities.
+    #[test]
+    fn the_interval_guess_is_the_search() {
+        let uniform: Vec<f64> = (0..28).map(|i| f64::from(i) / 70.0).collect();
+        let uneven = vec![0.0, 1e-3, 2e-3, 0.5, 0.51, 3.0, 3.2, 10.0];
+        for x in [uniform, uneven] {
+            let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
+            let s = CubicSpline::not_a_knot(&x, &y).unwrap();
+            let last = x.len() - 2;
+            let search = |t: f64| x.partition_point(|&k| k <= t).clamp(1, last + 1) - 1;
+            let (lo, hi) = (x[0], x[x.len() - 1]);
+            let mut probes: Vec<f64> = x.clone();
+            probes.extend(x.iter().map(|k| k - 1e-12));
+            probes.extend(x.iter().map(|k| k + 1e-12));
+            probes.extend((0..=1000).map(|i| lo - 1.0 + (hi - lo + 2.0) * f64::from(i) / 1000.0));
+            probes.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e300, 1e300]);
+            for t in probes {
+                assert_eq!(s.interval(t), search(t), "x = {t}");
+            }
+        }
     }
 
     #[test]

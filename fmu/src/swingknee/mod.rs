@@ -150,13 +150,17 @@ impl SwingKnee {
     /// depends on no input that ModelStructure does not declare.
     fn loads_at(&self, sources: &Sources, v: &[f64; 5], t: f64) -> LimbLoads {
         // (Only the angle and velocity matter: the loads do not depend on t.)
+        self.loads_with(&self.thigh_at(sources, v, t))
+    }
+
+    /// The loads at the shank's state under the thigh motion `thigh`.
+    fn loads_with(&self, thigh: &ThighInputs) -> LimbLoads {
         let state = self.shank();
-        let thigh = self.thigh_at(sources, v, t);
         limb_loads_in(
             &self.settings.config,
-            self.phase(&thigh, &state),
+            self.phase(thigh, &state),
             &self.settings.thigh,
-            &thigh,
+            thigh,
             state.shank_angle,
             state.shank_angular_velocity,
         )
@@ -305,41 +309,54 @@ impl Model for SwingKnee {
         let was_extended = swing.events().full_extension.is_some();
         // The motion at the end of the step is taken at the master's time
         // t + h (the swing's own clock, t plus the substeps, may differ from
-        // it in the last bit).
+        // it in the last bit); the step's report has it when they agree.
         let end = {
             let motion = self.motion(sources, &v, &history, t);
-            swing.step_from(t, h, &motion).map_err(|e| e.to_string())?;
-            motion.at(t + h)
+            let report = swing.step_from(t, h, &motion).map_err(|e| e.to_string())?;
+            if report.state.t == t + h {
+                report.thigh
+            } else {
+                motion.at(t + h)
+            }
         };
-        let next = Self {
-            settings: self.settings,
-            swing: Some(swing),
-            history,
-            input_derivatives: [[0.0; 2]; 5],
-            angle_derivatives_given: false,
-            exchange: None,
-            gait: self.gait.clone(),
-            loads: LoadsCache::default(),
-        };
+        // The step is made the instance's, the previous swing, history and
+        // input derivatives kept to put back should its outputs not be finite.
+        let previous = (
+            self.swing.replace(swing),
+            std::mem::replace(&mut self.history, history),
+            std::mem::take(&mut self.input_derivatives),
+            std::mem::replace(&mut self.angle_derivatives_given, false),
+        );
+        // (The loads' field itself: `sources` borrows the gait.)
+        self.loads = LoadsCache::default();
         // With thigh_source = inputs the inputs now hold the motion the step
         // integrated to, extrapolated to its end (canInterpolateInputs), until
         // the master sets them: the outputs read before then are those of
         // that motion, and knee_angle = thigh_angle - shank_angle holds
         // whenever it is read (docs/reliability.md, "Outputs between steps").
-        let end_inputs = match self.settings.source {
-            ThighSource::Inputs => end_fields(&end),
-            ThighSource::Builtin(_) => v,
+        // A built-in motion is the step's own at t + h.
+        let (end_inputs, l) = match self.settings.source {
+            ThighSource::Inputs => {
+                let fields = end_fields(&end);
+                (fields, self.loads_at(sources, &fields, t + h))
+            }
+            ThighSource::Builtin(_) => (v, self.loads_with(&end)),
         };
-        let l = next.loads_at(sources, &end_inputs, t + h);
         let k = l.knee;
         let finite = [k.knee_angle, k.damper_force, k.stop_force, k.knee_torque]
             .iter()
             .chain(&end_fields(&end))
             .all(|v| v.is_finite());
         if !finite {
+            (
+                self.swing,
+                self.history,
+                self.input_derivatives,
+                self.angle_derivatives_given,
+            ) = previous;
             return Err("the outputs are no longer finite".into());
         }
-        let mut notes: Vec<StepNote> = next
+        let mut notes: Vec<StepNote> = self
             .swing
             .as_ref()
             .and_then(|s| extension_note(was_extended, s))
@@ -349,7 +366,6 @@ impl Model for SwingKnee {
             let f = self.settings.frequency;
             notes.extend(sources.leaves_the_data(f, t, t + h).map(StepNote::Warning));
         }
-        *self = next;
         self.loads = LoadsCache(OnceCell::from(l));
         for (slot, v) in INPUTS.iter().zip(end_inputs) {
             values.reals[*slot] = v;

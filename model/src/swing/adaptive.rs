@@ -113,8 +113,8 @@ impl<M: ThighMotion> Run<'_, M> {
 
     /// The next accepted step from where the integrator is (the end of its
     /// step, or the swing's `(t, y)` when it has none), ending at `limit` at
-    /// the latest.
-    fn take(&mut self, t: f64, y: State, limit: f64) -> Result<AcceptedStep, ModelError> {
+    /// the latest; kept as the continuation's step, and returned from there.
+    fn take(&mut self, t: f64, y: State, limit: f64) -> Result<&AcceptedStep, ModelError> {
         let c = self.continuation;
         let (t, y, k1, phase) = match c.step {
             Some(s) => (
@@ -221,66 +221,64 @@ impl<M: ThighMotion> Run<'_, M> {
                 whole
             };
             self.work.steps += 1;
-            self.continuation = Continuation {
-                step: Some(accepted),
-                next_h: next,
-                phase: None,
-            };
-            return Ok(accepted);
+            self.continuation.next_h = next;
+            self.continuation.phase = None;
+            return Ok(self.continuation.step.insert(accepted));
         }
     }
+}
 
-    /// The swing's events within `[before.t, after.t]` of `step`, located
-    /// on its dense output: full extension (at the crossing, where the step
-    /// ends at the stop), peak flexion (where the knee's rate changes sign).
-    fn locate(
-        &self,
-        events: &mut SwingEvents,
-        step: &AcceptedStep,
-        before: &EventPoint,
-        after: &EventPoint,
-    ) {
-        let theta = |t: f64| ((t - step.t0) / step.h).clamp(0.0, 1.0);
-        let (a, b) = (theta(before.t), theta(after.t));
-        let point = |s: f64| {
-            let t = step.t0 + s * step.h;
-            let y = dopri::dense(step.y0, step.y1, &step.k, step.h, s);
-            let state = ShankState {
-                t,
-                shank_angle: y[0],
-                shank_angular_velocity: y[1],
-            };
-            EventPoint::at(self.config, &self.thigh.at(t), &state)
+/// The swing's events within `[before.t, after.t]` of `step`, located
+/// on its dense output: full extension (at the crossing, where the step
+/// ends at the stop), peak flexion (where the knee's rate changes sign).
+fn locate<M: ThighMotion>(
+    config: &SwingConfig,
+    thigh: &M,
+    events: &mut SwingEvents,
+    step: &AcceptedStep,
+    before: &EventPoint,
+    after: &EventPoint,
+) {
+    let theta = |t: f64| ((t - step.t0) / step.h).clamp(0.0, 1.0);
+    let (a, b) = (theta(before.t), theta(after.t));
+    let point = |s: f64| {
+        let t = step.t0 + s * step.h;
+        let y = dopri::dense(step.y0, step.y1, &step.k, step.h, s);
+        let state = ShankState {
+            t,
+            shank_angle: y[0],
+            shank_angular_velocity: y[1],
         };
-        // Where a field of the event point falls through 0 between the two.
-        let zero = |field: fn(&EventPoint) -> f64| {
-            let s = dopri::illinois(
-                |s| field(&point(s)),
-                (a, field(before)),
-                (b, field(after)),
-                1e-13,
-                60,
-            );
-            point(s)
+        EventPoint::at(config, &thigh.at(t), &state)
+    };
+    // Where a field of the event point falls through 0 between the two.
+    let zero = |field: fn(&EventPoint) -> f64| {
+        let s = dopri::illinois(
+            |s| field(&point(s)),
+            (a, field(before)),
+            (b, field(after)),
+            1e-13,
+            60,
+        );
+        point(s)
+    };
+    if events.full_extension.is_none() && before.knee_angle > 0.0 {
+        let at_contact = step.ends_at_event && step.phase == StopPhase::Free && b == 1.0;
+        let found = if at_contact {
+            Some(*after)
+        } else if after.knee_angle <= 0.0 {
+            Some(zero(|p| p.knee_angle))
+        } else {
+            None
         };
-        if events.full_extension.is_none() && before.knee_angle > 0.0 {
-            let at_contact = step.ends_at_event && step.phase == StopPhase::Free && b == 1.0;
-            let found = if at_contact {
-                Some(*after)
-            } else if after.knee_angle <= 0.0 {
-                Some(zero(|p| p.knee_angle))
-            } else {
-                None
-            };
-            events.full_extension = found.map(|p| FullExtension {
-                t: p.t,
-                shank_angular_velocity: p.shank_angular_velocity,
-                knee_rate: p.knee_rate,
-            });
-        }
-        if before.knee_rate > 0.0 && after.knee_rate <= 0.0 {
-            events.record(&zero(|p| p.knee_rate), None);
-        }
+        events.full_extension = found.map(|p| FullExtension {
+            t: p.t,
+            shank_angular_velocity: p.shank_angular_velocity,
+            knee_rate: p.knee_rate,
+        });
+    }
+    if before.knee_rate > 0.0 && after.knee_rate <= 0.0 {
+        events.record(&zero(|p| p.knee_rate), None);
     }
 }
 
@@ -295,8 +293,9 @@ impl Swing {
         let start = self.state;
         let target = start.t + dt;
         let ahead = thigh.looks_ahead();
+        let config = &self.config;
         let mut run = Run {
-            config: &self.config,
+            config,
             thigh,
             tolerance,
             continuation: self.continuation,
@@ -319,9 +318,10 @@ impl Swing {
         events.record(&before, None);
         let mut taken = 0;
         let (state, end_thigh) = loop {
-            let step = match run.continuation.step {
-                Some(s) if s.t1 > t => s,
-                _ => {
+            // (Borrowed, not copied: a step is some 200 bytes.)
+            let step = match run.continuation.step.as_ref().filter(|s| s.t1 > t) {
+                Some(s) => s,
+                None => {
                     taken += 1;
                     run.take(t, y, limit)?
                 }
@@ -347,7 +347,7 @@ impl Swing {
             }
             let u = thigh.at(end);
             let after = EventPoint::at(&self.config, &u, &state);
-            run.locate(&mut events, &step, &before, &after);
+            locate(config, thigh, &mut events, step, &before, &after);
             events.record(&after, Some(&before));
             before = after;
             (t, y) = (end, y_end);
