@@ -73,11 +73,54 @@ pub fn knee_loads_in(
     shank_angle: f64,
     shank_velocity: f64,
 ) -> KneeLoads {
+    let trig = SegmentTrig::of(thigh.angle, shank_angle);
+    knee_loads_with(config, phase, thigh, &trig, shank_angle, shank_velocity)
+}
+
+/// The sines and cosines of the thigh and shank angles, which the knee's
+/// and the limb's loads share (computed once for both, [`crate::loads`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SegmentTrig {
+    pub(crate) sin_t: f64,
+    pub(crate) cos_t: f64,
+    pub(crate) sin_s: f64,
+    pub(crate) cos_s: f64,
+}
+
+impl SegmentTrig {
+    /// Of the thigh angle `thigh` and the shank angle `shank`, rad.
+    #[inline]
+    pub(crate) fn of(thigh: f64, shank: f64) -> Self {
+        let (sin_t, cos_t) = thigh.sin_cos();
+        let (sin_s, cos_s) = shank.sin_cos();
+        Self {
+            sin_t,
+            cos_t,
+            sin_s,
+            cos_s,
+        }
+    }
+}
+
+/// [`knee_loads_in`] with the segments' sines and cosines given.
+#[inline]
+pub(crate) fn knee_loads_with(
+    config: &SwingConfig,
+    phase: StopPhase,
+    thigh: &ThighInputs,
+    trig: &SegmentTrig,
+    shank_angle: f64,
+    shank_velocity: f64,
+) -> KneeLoads {
     let leg = &config.leg;
     let knee_angle = thigh.angle - shank_angle;
     let knee_rate = thigh.angular_velocity - shank_velocity;
-    let (sin_t, cos_t) = thigh.angle.sin_cos();
-    let (sin_s, cos_s) = shank_angle.sin_cos();
+    let SegmentTrig {
+        sin_t,
+        cos_t,
+        sin_s,
+        cos_s,
+    } = *trig;
     // sin and cos of theta_k = theta_t - theta_s from those of the segments.
     let (x, arm) = length_and_arm(
         leg,

@@ -19,7 +19,7 @@
 //! a couple between the segments (F_stop r_b on the thigh, its opposite on the
 //! shank), so it puts no net force on the joint.
 
-use crate::dynamics::{knee_loads_in, KneeLoads};
+use crate::dynamics::{knee_loads_with, KneeLoads, SegmentTrig};
 use crate::stop::StopPhase;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
@@ -96,9 +96,9 @@ pub fn limb_loads_in(
     shank_velocity: f64,
 ) -> LimbLoads {
     let leg = &config.leg;
-    let knee = knee_loads_in(config, phase, thigh, shank_angle, shank_velocity);
-    let (st, ct) = thigh.angle.sin_cos();
-    let (ss, cs) = shank_angle.sin_cos();
+    let trig = SegmentTrig::of(thigh.angle, shank_angle);
+    let knee = knee_loads_with(config, phase, thigh, &trig, shank_angle, shank_velocity);
+    let (st, ct, ss, cs) = (trig.sin_t, trig.cos_t, trig.sin_s, trig.cos_s);
     let (wt, at) = (thigh.angular_velocity, thigh.angular_acceleration);
     let (ws, as_) = (shank_velocity, knee.shank_angular_acceleration);
     let a_h = (thigh.hip_acceleration_x, thigh.hip_acceleration_y);
