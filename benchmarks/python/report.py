@@ -131,7 +131,48 @@ def build(rust, python, smoke):
         lines.append(f"| {b['generations']} | {b['swings']} | {secs(b['median_s'])} | "
                      f"{b['swings'] / b['median_s']:,.0f} | {us(b['median_s'] / b['swings'])} |")
     budgets = "\n".join(lines)
-    return main, steps, budgets
+
+    # Where one swing's time goes: the evaluations at the measured cost of
+    # one, and the rest per communication point.
+    evaluation = one("rhs_evaluation")["median_s"]
+    integration = direct["evaluations"] * evaluation
+    per_point = (direct["median_s"] - integration) / direct["steps"]
+    layer = (fmu["median_s"] - direct["median_s"]) / direct["steps"]
+    split = "\n".join([
+        "| Part | Per swing | Share of the FMU swing |",
+        "|---|---|---|",
+        f"| Integration: {direct['evaluations']} right-hand side evaluations at "
+        f"{evaluation * 1e9:.0f} ns each | {us(integration)} | {integration / fmu['median_s']:.0%} |",
+        f"| model/'s work per communication point (dense output, events, the output's loads, "
+        f"the step's bookkeeping): {per_point * 1e9:.0f} ns x {direct['steps']} | "
+        f"{us(per_point * direct['steps'])} | {per_point * direct['steps'] / fmu['median_s']:.0%} |",
+        f"| The FMI layer (fmi2DoStep, fmi2GetReal of 7 outputs, the limb loads, the checks): "
+        f"{layer * 1e9:.0f} ns x {direct['steps']} | {us(layer * direct['steps'])} | "
+        f"{layer * direct['steps'] / fmu['median_s']:.0%} |",
+        f"| Total through the FMU | {us(fmu['median_s'])} | 100% |",
+    ])
+
+    lines = ["| F_s | Swing | Communication steps | Evaluations | model/ direct | Through the FMU | "
+             "FMU per ms of swing |",
+             "|---|---|---|---|---|---|---|"]
+    for d in sorted((r for r in rust if r["name"] == "duration_direct"), key=lambda r: r["t_end"]):
+        f = one("duration_fmu", frequency=d["frequency"])
+        lines.append(f"| {d['frequency']:g} | {d['t_end']:.3f} s | {d['steps']} | {d['evaluations']} | "
+                     f"{us(d['median_s'])} | {us(f['median_s'])} | "
+                     f"{us(f['median_s'] / (d['t_end'] * 1e3))} |")
+    durations = "\n".join(lines)
+
+    lines = ["| Damper | Parameter | Evaluations | Steps (rejected) | model/ direct | Against Table 2 |",
+             "|---|---|---|---|---|---|"]
+    rows = [r for r in rust if r["name"] == "stiffness_direct"]
+    for kind in ("mr", "hydraulic"):
+        of_kind = sorted((r for r in rows if r["damper"] == kind), key=lambda r: r["value"])
+        for r in of_kind:
+            lines.append(f"| {'MR' if kind == 'mr' else 'hydraulic'} | {r['parameter']} = {r['value']:.4g} | "
+                         f"{r['evaluations']:,} | {r['steps']:,} ({r['rejected']:,}) | {us(r['median_s'])} | "
+                         f"{r['median_s'] / of_kind[0]['median_s']:,.1f}x |")
+    stiffness = "\n".join(lines)
+    return main, steps, budgets, split, durations, stiffness
 
 
 WORK_PRECISION_INTRO = """\
@@ -162,12 +203,13 @@ def main():
     ap.add_argument("--smoke", action="store_true")
     ap.add_argument("--work-precision", help="the markdown table of work_precision.py")
     a = ap.parse_args()
-    main_table, steps, budgets = build(load(a.rust), load(a.python), a.smoke)
+    main_table, steps, budgets, split, durations, stiffness = build(
+        load(a.rust), load(a.python), a.smoke)
     work_precision = WORK_PRECISION_INTRO
     if a.work_precision:
         work_precision += "\n" + Path(a.work_precision).read_text(encoding="utf-8")
     print(("SMOKE RUN (tiny budgets, single runs: not measurements)\n\n" if a.smoke else "")
-          + main_table + "\n\n" + steps + "\n\n" + budgets)
+          + "\n\n".join([main_table, split, steps, durations, stiffness, budgets]))
     if not a.out:
         return
     import numpy
@@ -213,6 +255,17 @@ How the alternatives are set up (`benchmarks/python/`):
   rayon evaluator, one FMU instance per thread, its state saved after
   initialisation and restored per candidate.
 
+## Where one swing's time goes
+
+The swing of the first table (Table 2 MR damper, 0.344 s, 1 ms steps, the
+default tolerance) split by measurements of this run: the right-hand side
+evaluated alone (the thigh's splines and the knee's loads, over the swing's
+times) times the evaluations the swing took; model/'s remaining time per
+communication point; and what the FMU adds per step (its time less
+model/'s).
+
+{split}
+
 ## Error against cost: the work-precision diagram
 
 {work_precision}
@@ -227,6 +280,29 @@ step count is the work per point (the dense output, the events' bookkeeping,
 the outputs and, through the FMU, the calls).
 
 {steps}
+
+## Cost against the swing's duration
+
+The same swing with the gait replayed slower or faster (the frequency scale
+F_s of the robustness study: the swing lasts 0.344 s / F_s), Table 2 MR
+damper, 1 ms communication steps, the default tolerance. The evaluations
+grow more slowly than the duration (a faster swing's thigh turns faster and
+needs shorter steps), so the cost follows the number of communication
+points.
+
+{durations}
+
+## Cost against the damper's stiffness
+
+model/ direct, 0.344 s at 1 ms, the default tolerance, with the MR damper's
+viscous coefficient c_o or the hydraulic damper's spring K raised to the stiff
+cases of docs/reliability.md (the other parameters those of Table 2). An
+explicit integrator's stable step falls as the damping or the stiffness
+rises: once the damper, not the accuracy, sets the step, the evaluations
+grow with c_o and K (the stable step bounds a step's cost, never its
+answer: the stiff cases stay stable, docs/reliability.md).
+
+{stiffness}
 
 ## Fit time against the budget
 

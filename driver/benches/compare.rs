@@ -16,7 +16,10 @@ use swingknee_driver::simulation::case::{DamperKind, DamperParams, SwingCase, Th
 use swingknee_driver::simulation::evaluator::Evaluator;
 use swingknee_driver::simulation::fmu::FmuFile;
 use swingknee_driver::simulation::study::Study;
-use swingknee_model::{simulate, ForceConvention, GaitTable, SwingConfig, DEFAULT_WINDOW};
+use swingknee_model::{
+    knee_loads, simulate, simulate_with_work, Damper, ForceConvention, GaitTable, HydraulicDamper,
+    MrDamper, Scaled, SwingConfig, ThighMotion, DEFAULT_WINDOW,
+};
 
 /// One swing of the issue: toe-off to the end of the metric window.
 const SWING_END: f64 = 0.344;
@@ -96,7 +99,7 @@ fn main() {
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/SwingKnee.fmu")
         });
     let fmu = FmuFile::open(&fmu_path).unwrap_or_else(|e| {
-        eprintln!("compare: {e} (build it with bash scripts/build-fmu)");
+        eprintln!("compare: {e}");
         std::process::exit(1)
     });
     let (repeats, batch): (usize, usize) = if smoke { (1, 2) } else { (7, 200) };
@@ -131,7 +134,13 @@ fn main() {
                 std::hint::black_box(t);
             }
         });
-        let extra = format!(", \"step\": {step:e}, \"steps\": {steps}");
+        let evaluations =
+            simulate_with_work(&config, &thigh, gait.toe_off_state(), SWING_END, step)
+                .expect("the swing runs")
+                .1
+                .evaluations;
+        let extra =
+            format!(", \"step\": {step:e}, \"steps\": {steps}, \"evaluations\": {evaluations}");
         emit("swing_direct", direct, &runs, &extra);
         let case = SwingCase {
             damper: DamperParams::new(DamperKind::Mr, DamperKind::Mr.table_2()),
@@ -150,6 +159,116 @@ fn main() {
             }
         });
         emit("swing_fmu", via_fmu, &runs, &extra);
+    }
+
+    // 1a. One right-hand side evaluation (the thigh's splines and the
+    // knee's loads, the unit the integrators' work is counted in) over the
+    // swing's times, so that a swing's time splits into integration and the
+    // work per communication point.
+    let times: Vec<f64> = (0..1000)
+        .map(|i| f64::from(i) * SWING_END / 1000.0)
+        .collect();
+    let (evaluation, runs) = time_per(repeats, batch * times.len(), || {
+        for _ in 0..batch {
+            for &t in &times {
+                let u = thigh.at(std::hint::black_box(t));
+                std::hint::black_box(knee_loads(&config, &u, 0.3 * t - 0.2, -1.0));
+            }
+        }
+    });
+    emit("rhs_evaluation", evaluation, &runs, "");
+
+    // 1b. Cost against the swing's duration: the gait replayed slower or
+    // faster (the frequency scale F_s of the robustness study), the swing
+    // lasting 0.344 s / F_s, at 1 ms communication steps.
+    for frequency in [0.7, 0.85, 1.0, 1.2, 1.4] {
+        let t_end = SWING_END / frequency;
+        let steps = ((t_end / 1e-3) * (1.0 - 1e-12)).ceil() as usize;
+        let scaled = Scaled::new(&thigh, 1.0, frequency).expect("a positive scale");
+        let run = || simulate_with_work(&config, &scaled, gait.toe_off_state(), t_end, 1e-3);
+        let evaluations = run().expect("the swing runs").1.evaluations;
+        let (direct, runs) = time_per(repeats, batch, || {
+            for _ in 0..batch {
+                std::hint::black_box(run().expect("the swing runs"));
+            }
+        });
+        let extra = format!(
+            ", \"frequency\": {frequency}, \"t_end\": {t_end:e}, \"steps\": {steps}, \"evaluations\": {evaluations}"
+        );
+        emit("duration_direct", direct, &runs, &extra);
+        let case = SwingCase {
+            damper: DamperParams::new(DamperKind::Mr, DamperKind::Mr.table_2()),
+            convention: ForceConvention::Physical,
+            thigh: ThighChoice::Winter {
+                amplitude: 1.0,
+                frequency,
+            },
+            initial: gait.toe_off_state(),
+            t_end,
+            step: 1e-3,
+        };
+        let (via_fmu, runs) = time_per(repeats, batch, || {
+            for _ in 0..batch {
+                std::hint::black_box(instance.run(&case).expect("the FMU swing runs"));
+            }
+        });
+        emit("duration_fmu", via_fmu, &runs, &extra);
+    }
+
+    // 1c. Cost against the damper's stiffness: the MR damper's viscous
+    // coefficient and the hydraulic damper's spring raised to the stiff
+    // cases of docs/reliability.md, model/ direct at 1 ms.
+    let mr = |c_o: f64| {
+        Damper::Mr(MrDamper {
+            c_o,
+            ..MrDamper::TABLE_2
+        })
+    };
+    let hydraulic = |k: f64| {
+        Damper::Hydraulic(HydraulicDamper {
+            k,
+            ..HydraulicDamper::TABLE_2
+        })
+    };
+    let dampers = [
+        (
+            "mr",
+            "c_o",
+            MrDamper::TABLE_2.c_o,
+            mr(MrDamper::TABLE_2.c_o),
+        ),
+        ("mr", "c_o", 1e4, mr(1e4)),
+        ("mr", "c_o", 1e5, mr(1e5)),
+        ("mr", "c_o", 1e6, mr(1e6)),
+        (
+            "hydraulic",
+            "K",
+            HydraulicDamper::TABLE_2.k,
+            hydraulic(HydraulicDamper::TABLE_2.k),
+        ),
+        ("hydraulic", "K", 1e5, hydraulic(1e5)),
+        ("hydraulic", "K", 1e6, hydraulic(1e6)),
+    ];
+    for (kind, parameter, value, damper) in dampers {
+        let stiff = SwingConfig { damper, ..config };
+        let run = || simulate_with_work(&stiff, &thigh, gait.toe_off_state(), SWING_END, 1e-3);
+        let work = run().expect("the swing runs").1;
+        // About as many swings as a tenth of a second of work, at least one.
+        let n = if smoke {
+            1
+        } else {
+            (20_000 / work.evaluations.max(1) as usize).clamp(1, batch)
+        };
+        let (direct, runs) = time_per(repeats, n, || {
+            for _ in 0..n {
+                std::hint::black_box(run().expect("the swing runs"));
+            }
+        });
+        let extra = format!(
+            ", \"damper\": \"{kind}\", \"parameter\": \"{parameter}\", \"value\": {value:e}, \"evaluations\": {}, \"steps\": {}, \"rejected\": {}",
+            work.evaluations, work.steps, work.rejected
+        );
+        emit("stiffness_direct", direct, &runs, &extra);
     }
 
     // 2. The fixed-budget MR fit through the FMU, on 1 and 2 threads, and
