@@ -11,8 +11,9 @@ method and setting, log-log.
   timed here (a whole simulate_fmu call: what a user of fmpy pays).
 
 Errors are against model/'s adaptive integrator at tolerance 1e-12 (which agrees with
-SciPy at rtol 1e-12 to 6e-9 rad). SciPy and CVode run on the two Table 2 dampers
-only (their Python cost makes the full set slow); model/ on every set.
+SciPy at rtol 1e-12 to 6e-9 rad). Every method runs on every parameter set of the
+Rust example (`--sets`: the paper's Table 2 dampers, the study's fitted optima, a
+stiff MR damper); with --smoke, SciPy and CVode run on the Table 2 MR damper only.
 
     python benchmarks/python/work_precision.py --fmu target/fmu/SwingKnee.fmu \
         --png docs/work-precision.png --markdown out.md [--repeats 3] [--smoke]
@@ -34,8 +35,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 T_END, STEP = 0.344, 1e-3
 TIMES = np.round(np.arange(0, round(T_END / STEP) + 1) * STEP, 12)
-SETS = {"mr_table2": ("MR, Table 2", "mr_physical", 1),
-        "hydraulic_table2": ("hydraulic, Table 2", "hydraulic", 2)}
+# Plot titles of the Rust example's parameter sets.
+TITLES = {"mr_table2": "MR, Table 2", "hydraulic_table2": "hydraulic, Table 2",
+          "mr_fitted": "MR, fitted", "hydraulic_fitted": "hydraulic, fitted",
+          "mr_stiff": "MR, stiff"}
 
 
 def cargo_example(*args: str) -> list[dict]:
@@ -50,6 +53,12 @@ def reference_knees() -> dict[str, np.ndarray]:
     for row in cargo_example("--reference"):
         out.setdefault(row["set"], []).append(float(row["knee_angle"]))
     return {k: np.array(v) for k, v in out.items()}
+
+
+def parameter_sets() -> dict[str, tuple[str, list[float]]]:
+    """The sets the Rust example runs: name -> (damper, [p1, p2, p3])."""
+    return {r["set"]: (r["damper"], [float(r[k]) for k in ("p1", "p2", "p3")])
+            for r in cargo_example("--sets")}
 
 
 def load_generator():
@@ -69,7 +78,7 @@ def median_time(run, repeats: int) -> tuple[float, object]:
     return sorted(times)[len(times) // 2], result
 
 
-def scipy_points(reference, repeats, smoke):
+def scipy_points(sets, reference, repeats, smoke):
     g = load_generator()
     data = g.load_data(g.DEFAULT_DATA)
     inputs = g.make_inputs(g.make_splines(data))
@@ -77,7 +86,15 @@ def scipy_points(reference, repeats, smoke):
     thigh = np.array([inputs(t)[0] for t in TIMES])
     rtols = [1e-3, 1e-6] if smoke else [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
     rows = []
-    for key, (_, law, _) in SETS.items():
+    table_2 = dict(mr=dict(g.MR), hydraulic=dict(g.HYD))
+    for key, (damper, p) in sets.items():
+        # The generator's laws read its module-level Table 2 parameters.
+        if damper == "mr":
+            g.MR = dict(table_2["mr"], c_o=p[0], f_c=p[1], f_o=p[2])
+            law = "mr_physical"
+        else:
+            g.HYD = dict(table_2["hydraulic"], K=p[0], l_o=p[1], C=p[2])
+            law = "hydraulic"
         for method in ["RK45", "DOP853", "LSODA"]:
             for rtol in rtols:
                 def run():
@@ -86,21 +103,25 @@ def scipy_points(reference, repeats, smoke):
                 error = float(np.max(np.abs(thigh - states[:, 0] - reference[key])))
                 rows.append(dict(set=key, method=f"scipy {method}", setting=rtol,
                                  error=error, us=seconds * 1e6))
+    g.MR, g.HYD = table_2["mr"], table_2["hydraulic"]
     return rows
 
 
-def cvode_points(fmu, reference, repeats, smoke):
+def cvode_points(fmu, sets, reference, repeats, smoke):
     from fmpy import simulate_fmu
 
     rtols = [1e-4, 1e-7] if smoke else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
     rows = []
-    for key, (_, _, damper) in SETS.items():
+    names = dict(mr=(1, ("c_o", "f_c", "f_o")), hydraulic=(2, ("K", "l_o", "C")))
+    for key, (damper, p) in sets.items():
+        selector, variables = names[damper]
+        start = {"thigh_source": 2, "damper": selector, **dict(zip(variables, p))}
         for rtol in rtols:
             def run():
                 return simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode",
                                     relative_tolerance=rtol, output_interval=STEP,
                                     stop_time=T_END, output=["knee_angle"],
-                                    start_values={"thigh_source": 2, "damper": damper})
+                                    start_values=start)
             seconds, result = median_time(run, repeats)
             # Event rows repeat a time: keep the last row at each grid time.
             knee = np.interp(TIMES, result["time"], result["knee_angle"])
@@ -123,8 +144,16 @@ def plot(rows, png):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
-    for ax, (key, (title, _, _)) in zip(axes, SETS.items()):
+    keys = list(dict.fromkeys(r["set"] for r in rows))
+    columns = min(3, len(keys))
+    lines = math.ceil(len(keys) / columns)
+    fig, axes = plt.subplots(lines, columns, figsize=(5.5 * columns, 4.5 * lines),
+                             sharey=True, squeeze=False)
+    axes = axes.ravel()
+    for ax in axes[len(keys):]:
+        ax.axis("off")
+    for ax, key in zip(axes, keys):
+        title = TITLES.get(key, key)
         methods = sorted({r["method"] for r in rows if r["set"] == key})
         for m in methods:
             # In the order of the setting, loosest first (a noisy time can
@@ -138,8 +167,13 @@ def plot(rows, png):
         ax.set_title(f"Winter's swing, {title}")
         ax.set_xlabel("time per swing (us)")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("max |knee angle error| (deg)")
-    axes[1].legend(fontsize=8)
+    for ax in axes[::columns]:
+        ax.set_ylabel("max |knee angle error| (deg)")
+    handles, labels = axes[0].get_legend_handles_labels()
+    if len(keys) < len(axes):
+        axes[-1].legend(handles, labels, loc="center", fontsize=10)
+    else:
+        axes[0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(png, dpi=110)
 
@@ -163,9 +197,11 @@ def main():
     ap.add_argument("--smoke", action="store_true")
     a = ap.parse_args()
     reference = reference_knees()
+    sets = parameter_sets()
     rows = rust_points(1 if a.smoke else 5)
-    rows += scipy_points(reference, 1 if a.smoke else a.repeats, a.smoke)
-    rows += cvode_points(a.fmu, reference, 1 if a.smoke else a.repeats, a.smoke)
+    python_sets = {k: v for k, v in sets.items() if k == "mr_table2"} if a.smoke else sets
+    rows += scipy_points(python_sets, reference, 1 if a.smoke else a.repeats, a.smoke)
+    rows += cvode_points(a.fmu, python_sets, reference, 1 if a.smoke else a.repeats, a.smoke)
     text = markdown(rows)
     print(text)
     if a.markdown:

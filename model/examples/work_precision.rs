@@ -8,12 +8,13 @@
 //! and CVode's points and draws the diagram of docs/performance.md.
 //!
 //! ```text
-//! cargo run --release -p swingknee-model --example work_precision -- [repeats] [--reference]
+//! cargo run --release -p swingknee-model --example work_precision -- [repeats] [--reference | --sets]
 //! ```
 //!
 //! With `--reference` it prints the reference knee angles instead
 //! (`set,time,knee_angle`), which the Python side measures its errors
-//! against.
+//! against; with `--sets` the parameter sets (`set,damper,p1,p2,p3`: MR
+//! c_o, f_c, f_o or hydraulic K, l_o, C, SI units), which it runs too.
 
 use std::hint::black_box;
 use std::process::ExitCode;
@@ -77,6 +78,19 @@ fn seconds_per_swing(
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let reference_only = args.iter().any(|a| a == "--reference");
+    if args.iter().any(|a| a == "--sets") {
+        println!("set,damper,p1,p2,p3");
+        for (name, damper) in sets() {
+            match damper {
+                Damper::Mr(m) => println!("{name},mr,{:?},{:?},{:?}", m.c_o, m.f_c, m.f_o),
+                Damper::Hydraulic(h) => {
+                    println!("{name},hydraulic,{:?},{:?},{:?}", h.k, h.l_o, h.c)
+                }
+                Damper::None => println!("{name},none,0.0,0.0,0.0"),
+            }
+        }
+        return ExitCode::SUCCESS;
+    }
     let repeats = match args.iter().find(|a| !a.starts_with("--")) {
         None => 5,
         Some(text) => match text.parse::<usize>() {
