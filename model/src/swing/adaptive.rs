@@ -94,7 +94,9 @@ struct Run<'a, M> {
     tolerance: f64,
     continuation: Continuation,
     work: Work,
+    /// Steps tried so far in this [`Swing::step`], and how many it may try.
     attempts: u64,
+    max_attempts: u64,
 }
 
 impl<M: ThighMotion> Run<'_, M> {
@@ -144,7 +146,7 @@ impl<M: ThighMotion> Run<'_, M> {
         };
         loop {
             self.attempts += 1;
-            if self.attempts > MAX_SUBSTEPS_PER_STEP {
+            if self.attempts > self.max_attempts {
                 return Err(ModelError::TooManySteps {
                     t,
                     steps: self.attempts,
@@ -301,16 +303,18 @@ impl Swing {
             continuation: self.continuation,
             work: self.work,
             attempts: 0,
+            max_attempts: MAX_SUBSTEPS_PER_STEP,
         };
         // A kept step the swing's time is not in (the time was moved) is
-        // not continued.
+        // not continued. One that ended within rounding of the last target
+        // is: the swing took its end state there (below).
+        let close = 4.0 * f64::EPSILON * target.abs().max(1.0);
         if let Some(s) = run.continuation.step {
-            if !(s.t0 <= start.t && start.t <= s.t1) {
+            if !(s.t0 <= start.t && start.t <= s.t1 + close) {
                 run.continuation.step = None;
                 run.continuation.phase = (start.t >= s.t1).then(|| s.phase_after());
             }
         }
-        let close = 4.0 * f64::EPSILON * target.abs().max(1.0);
         let limit = if ahead { f64::INFINITY } else { target };
         let mut events = self.events;
         let (mut t, mut y) = (start.t, [start.shank_angle, start.shank_angular_velocity]);

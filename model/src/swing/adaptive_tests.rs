@@ -3,10 +3,12 @@
 //! the answer, the contact and the swing's events located, a stiff damper,
 //! a motion rebuilt every step, and what it costs.
 
+use super::{Continuation, Run};
 use crate::simulate::simulate_with_work;
 use crate::{
-    simulate, Damper, ExtensionStop, ExtrapolatedInputs, GaitTable, Integrator, MrDamper,
-    SampledThigh, ShankState, Swing, SwingConfig, ThighInputs, ThighMotion, Trajectory, Work,
+    simulate, Damper, ExtensionStop, ExtrapolatedInputs, GaitTable, Integrator, ModelError,
+    MrDamper, SampledThigh, ShankState, Swing, SwingConfig, ThighInputs, ThighMotion, Trajectory,
+    Work,
 };
 
 fn winter() -> (GaitTable, SampledThigh) {
@@ -355,4 +357,93 @@ fn no_damper_of_the_fits_ranges_makes_the_steps_collapse() {
     }
     println!("most evaluations: {most:?}");
     assert!(most.0 < 5000, "{most:?}");
+}
+
+/// Every right-hand side evaluation is counted, and each accepted step
+/// reuses its predecessor's last stage (first same as last): a swing costs
+/// its first stage, six per step tried, and at each event at most a fresh
+/// first stage and a step redone to the crossing.
+#[test]
+fn the_work_counts_every_evaluation() {
+    let (_, work) = adaptive(&SwingConfig::default(), 1e-7, 1e-3);
+    let tried = work.steps + work.rejected;
+    let (least, most) = (1 + 6 * tried + work.events, 1 + 6 * tried + 7 * work.events);
+    println!("{work:?}: between {least} and {most}");
+    assert!(work.rejected > 0 && work.events > 0, "{work:?}");
+    assert!(
+        (least..=most).contains(&work.evaluations),
+        "{work:?}: expected {least} to {most} evaluations"
+    );
+}
+
+/// Winter's thigh with a knot every `spacing` s after any time, or at the
+/// time itself (`spacing` 0, as a scaled time's rounding can give).
+struct KnotEvery {
+    thigh: SampledThigh,
+    spacing: f64,
+}
+
+impl ThighMotion for KnotEvery {
+    fn at(&self, t: f64) -> ThighInputs {
+        self.thigh.at(t)
+    }
+    fn next_knot(&self, t: f64) -> Option<f64> {
+        Some(t + self.spacing)
+    }
+}
+
+fn run_on<'a>(
+    config: &'a SwingConfig,
+    thigh: &'a KnotEvery,
+    max_attempts: u64,
+) -> Run<'a, KnotEvery> {
+    Run {
+        config,
+        thigh,
+        tolerance: 1e-7,
+        continuation: Continuation::default(),
+        work: Work::default(),
+        attempts: 0,
+        max_attempts,
+    }
+}
+
+/// The steps one call may try are bounded: the last allowed succeeds, the
+/// next is refused with the count.
+#[test]
+fn the_steps_a_call_may_try_are_bounded() {
+    let (gait, thigh) = winter();
+    let config = SwingConfig::default();
+    let motion = KnotEvery {
+        thigh,
+        spacing: 1e-6,
+    };
+    let mut run = run_on(&config, &motion, 5);
+    let s = gait.toe_off_state();
+    let (mut t, mut y) = (s.t, [s.shank_angle, s.shank_angular_velocity]);
+    for _ in 0..5 {
+        let step = run.take(t, y, f64::INFINITY).expect("within the bound");
+        (t, y) = (step.t1, step.y1);
+    }
+    match run.take(t, y, f64::INFINITY) {
+        Err(ModelError::TooManySteps { steps: 6, .. }) => {}
+        other => panic!("expected the sixth step refused, got {other:?}"),
+    }
+}
+
+/// A knot at the step's start (not after it) is passed: the step advances.
+#[test]
+fn a_knot_at_the_start_is_passed() {
+    let (gait, thigh) = winter();
+    let config = SwingConfig::default();
+    let motion = KnotEvery {
+        thigh,
+        spacing: 0.0,
+    };
+    let mut run = run_on(&config, &motion, 10);
+    let s = gait.toe_off_state();
+    let step = run
+        .take(s.t, [s.shank_angle, s.shank_angular_velocity], 0.01)
+        .expect("a step");
+    assert!(step.t1 > step.t0, "{} to {}", step.t0, step.t1);
 }
