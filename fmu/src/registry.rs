@@ -102,4 +102,14 @@ mod tests {
             assert!(std::ptr::eq(by_guid((m.guid)()).unwrap(), m));
         }
     }
+
+    /// The GUID fmi2Instantiate checks is the one the packaged
+    /// modelDescription.xml carries, generated from the table.
+    #[test]
+    fn each_guid_is_its_model_descriptions() {
+        for m in &MODELS {
+            let description = fmi_description::model_description(m.spec).unwrap();
+            assert_eq!((m.guid)(), description.guid, "{}", m.spec.model_name);
+        }
+    }
 }

@@ -327,6 +327,25 @@ fn output_derivatives_and_input_derivatives_are_refused_when_the_model_has_none(
     refused(i.set_input_derivatives(&[(2, 1, 0.0)]), "not a Real input");
 }
 
+/// A model with providesDirectionalDerivative = false (the test model, as
+/// GaitSource) refuses fmi2GetDirectionalDerivative, writing nothing: a
+/// parameter is not a known, and with no knowns (all this model could
+/// have, without inputs or states) the model itself refuses.
+#[test]
+fn directional_derivatives_are_refused_when_the_model_provides_none() {
+    let i = started();
+    let mut out = [7.0];
+    refused(
+        i.directional_derivative(&[2], &[0], &[1.0], &mut out),
+        "is not a known",
+    );
+    refused(
+        i.directional_derivative(&[2], &[], &[], &mut out),
+        "providesDirectionalDerivative is false",
+    );
+    assert_eq!(out, [7.0]);
+}
+
 #[test]
 fn an_output_that_overflows_is_refused_naming_the_parameters() {
     let mut i = Instance::<Decay>::new(&GaitTable::winter(), Interface::CoSimulation).unwrap();

@@ -111,6 +111,21 @@ fn wrong_calls_are_refused_with_a_message_and_reset_recovers() {
     );
 }
 
+/// The two functions an importer calls before any instance: the FMI
+/// version and the types platform, as FMI 2.0 spells them.
+#[test]
+fn version_and_types_platform() {
+    // SAFETY: both return static NUL-terminated strings.
+    let (version, platform) = unsafe {
+        (
+            std::ffi::CStr::from_ptr(fmi2GetVersion()),
+            std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()),
+        )
+    };
+    assert_eq!(version, c"2.0");
+    assert_eq!(platform, c"default");
+}
+
 #[test]
 fn a_bad_guid_or_type_gives_no_instance() {
     let callbacks = CallbackFunctions {

@@ -238,6 +238,13 @@ fn full_extension_is_logged_in_both_interfaces() {
         assert_eq!(cs.step(k as f64 * 1e-3, 1e-3), OK);
     }
     let (t_cs, v_cs) = extension(from);
+    let said = |from: usize| {
+        log_since(from)
+            .iter()
+            .filter(|(_, m)| m.starts_with("full extension at t = "))
+            .count()
+    };
+    assert_eq!(said(from), 1, "said once, at the step that reaches it");
     let me = Me::start(|f| {
         on(f);
         assert_eq!(f.set_int("thigh_source", 2), OK);
@@ -256,6 +263,31 @@ fn full_extension_is_logged_in_both_interfaces() {
         (t_me - t_cs).abs() < 1e-4 && (v_me - v_cs).abs() < 0.05,
         "{t_me} {v_me} vs {t_cs} {v_cs}"
     );
+}
+
+/// An importer may go to Event Mode at the crossing with no completed
+/// integrator step there: fmi2NewDiscreteStates accepts the point, and the
+/// full extension is logged there, once.
+#[test]
+fn an_event_iteration_alone_logs_the_full_extension() {
+    let me = Me::start(|f| {
+        let category = c"logEvents".as_ptr();
+        // SAFETY: one category name.
+        assert_eq!(unsafe { fmi2SetDebugLogging(f.0, 1, 1, &category) }, OK);
+        assert_eq!(f.set_int("thigh_source", 2), OK);
+    });
+    // Just past Winter's full extension, the knee 0.01 rad beyond it.
+    me.set_time(0.29);
+    let thigh = me.0.get_real("knee_angle").1 + me.0.get_real("shank_angle").1;
+    me.set_states([thigh + 0.01, -3.0]);
+    let from = log_len();
+    me.event();
+    let notes: Vec<String> = log_since(from)
+        .into_iter()
+        .map(|(_, m)| m)
+        .filter(|m| m.starts_with("full extension at t = "))
+        .collect();
+    assert_eq!(notes.len(), 1, "{notes:?}");
 }
 
 /// A knee that starts inside the stop starts in contact: the pad pushes
