@@ -447,3 +447,39 @@ fn a_knot_at_the_start_is_passed() {
         .expect("a step");
     assert!(step.t1 > step.t0, "{} to {}", step.t0, step.t1);
 }
+
+/// The step that carries the knee into the stop ends at the crossing: the
+/// knee angle at its end is 0 to within the dense output's error (the
+/// crossing is found on the step's interpolant, then the step redone to
+/// it), not somewhere inside the pad (a millisecond's travel at the
+/// impact's 9 rad/s is 1e-2 rad).
+#[test]
+fn the_step_into_the_stop_ends_at_the_crossing() {
+    let (gait, thigh) = winter();
+    let config = SwingConfig::default();
+    let mut run = Run {
+        config: &config,
+        thigh: &thigh,
+        tolerance: 1e-7,
+        continuation: Continuation::default(),
+        work: Work::default(),
+        attempts: 0,
+        max_attempts: 10_000,
+    };
+    let s = gait.toe_off_state();
+    let (mut t, mut y) = (s.t, [s.shank_angle, s.shank_angular_velocity]);
+    let mut contacts = 0;
+    while t < 0.344 {
+        let step = *run.take(t, y, f64::INFINITY).unwrap();
+        if step.ends_at_event && step.phase == crate::StopPhase::Free {
+            let knee = thigh.at(step.t1).angle - step.y1[0];
+            assert!(
+                knee.abs() < 1e-8,
+                "knee angle {knee:e} rad at the step's end"
+            );
+            contacts += 1;
+        }
+        (t, y) = (step.t1, step.y1);
+    }
+    assert_eq!(contacts, 1, "one contact in Winter's swing");
+}
