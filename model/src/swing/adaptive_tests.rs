@@ -141,6 +141,14 @@ fn the_swing_s_events_are_located_exactly() {
     );
     println!("adaptive {a:?}\nRK4 1 us {b:?}");
     assert!((fa.t - fb.t).abs() < 1e-8, "{fa:?} {fb:?}");
+    // Without the stop no step ends at the crossing: it is found on the
+    // dense output, not interpolated between points a step apart.
+    let free_ours = adaptive(&no_stop(), 1e-10, 1e-3)
+        .0
+        .events
+        .full_extension
+        .unwrap();
+    assert!((free_ours.t - fb.t).abs() < 1e-8, "{free_ours:?} {fb:?}");
     assert!((fa.shank_angular_velocity - fb.shank_angular_velocity).abs() < 1e-5);
     assert!((fa.knee_rate - fb.knee_rate).abs() < 1e-5);
     assert!((a.max_flexion.0 - b.max_flexion.0).abs() < 1e-9);
@@ -482,4 +490,53 @@ fn the_step_into_the_stop_ends_at_the_crossing() {
         (t, y) = (step.t1, step.y1);
     }
     assert_eq!(contacts, 1, "one contact in Winter's swing");
+}
+
+/// A knee already inside the pad while the held phase says free (a graze:
+/// the knee within the crossing's rounding of the stop) keeps the step
+/// whole and changes the phase at its end, so that the pad acts from there.
+#[test]
+fn a_graze_changes_the_phase_at_the_step_s_end() {
+    let (_, thigh) = winter();
+    let config = SwingConfig::default();
+    let t = 0.2864;
+    let motion = KnotEvery {
+        thigh,
+        spacing: 1.0,
+    };
+    let mut run = run_on(&config, &motion, 10);
+    run.continuation.phase = Some(crate::StopPhase::Free);
+    // 1e-9 rad inside the pad and extending at 9 rad/s, the shank ahead
+    // of the thigh.
+    let u = motion.at(t);
+    let step = *run
+        .take(t, [u.angle + 1e-9, u.angular_velocity + 9.0], t + 1e-4)
+        .unwrap();
+    assert!(step.ends_at_event, "{step:?}");
+    assert_eq!(step.phase_after(), crate::StopPhase::Contact);
+}
+
+/// A step from a time other than the swing's (its clock moved, as
+/// `Swing::step_from` allows) integrates from the swing's state at that
+/// time, not from the step the integrator kept for the old time.
+#[test]
+fn a_moved_clock_integrates_from_the_state_at_the_new_time() {
+    let (gait, thigh) = winter();
+    let config = SwingConfig::default();
+    let mut moved = Swing::new(config, gait.toe_off_state()).unwrap();
+    for _ in 0..200 {
+        moved.step(1e-3, &thigh).unwrap();
+    }
+    let at = moved.state();
+    let new_time = 0.1;
+    let end = moved.step_from(new_time, 1e-3, &thigh).unwrap().state;
+    let fresh = ShankState { t: new_time, ..at };
+    let expected = Swing::new(config, fresh)
+        .unwrap()
+        .step(1e-3, &thigh)
+        .unwrap()
+        .state;
+    assert_eq!(end.t, expected.t);
+    let d = (end.shank_angle - expected.shank_angle).abs();
+    assert!(d < 1e-9, "{d:e} rad from a fresh start there");
 }
