@@ -151,6 +151,19 @@ def build(rust, python, smoke):
         f"{layer * direct['steps'] / fmu['median_s']:.0%} |",
         f"| Total through the FMU | {us(fmu['median_s'])} | 100% |",
     ])
+    # What the 40 us goal would take, read against the split (at this
+    # host's scale of the goal).
+    goal = GOALS["swing_fmu_us"] * 1e-6 * speed
+    if integration >= goal:
+        split += (f"\n\nThe integration alone ({us(integration)}) is above the {us(goal)} goal "
+                  f"(at this host's scale): at the default tolerance the goal needs fewer "
+                  f"evaluations than the tolerance takes, or a right-hand side about "
+                  f"{integration / goal:.1f}x cheaper, before any work per point.")
+    else:
+        split += (f"\n\nThe integration alone ({us(integration)}) is within the {us(goal)} goal "
+                  f"(at this host's scale); the rest is the work per point, "
+                  f"{us((fmu['median_s'] - integration) / direct['steps'])} per communication step "
+                  f"in all.")
 
     lines = ["| F_s | Swing | Communication steps | Evaluations | model/ direct | Through the FMU | "
              "FMU per ms of swing |",
