@@ -149,6 +149,12 @@ fn the_swing_s_events_are_located_exactly() {
         .full_extension
         .unwrap();
     assert!((free_ours.t - fb.t).abs() < 1e-8, "{free_ours:?} {fb:?}");
+    // At the default tolerance and 0.1 ms communication steps, several
+    // within the step into the stop, the contact is where that step ends,
+    // not a communication point before it.
+    let at_default = adaptive(&config, crate::DEFAULT_TOLERANCE, 1e-4).0;
+    let d = at_default.events.full_extension.unwrap();
+    assert!((d.t - fb.t).abs() < 1e-6, "{d:?} {fb:?}");
     assert!((fa.shank_angular_velocity - fb.shank_angular_velocity).abs() < 1e-5);
     assert!((fa.knee_rate - fb.knee_rate).abs() < 1e-5);
     assert!((a.max_flexion.0 - b.max_flexion.0).abs() < 1e-9);
