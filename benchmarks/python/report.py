@@ -204,10 +204,8 @@ relative tolerances 1e-4 to 1e-10 (a whole `simulate_fmu` call, what a user of
 fmpy pays). Errors are against model/'s adaptive integrator at 1e-12 (which
 agrees with SciPy at rtol 1e-12 to 6e-9 rad). The dashed line is 0.01 deg,
 what the default tolerance must keep (docs/model.md). Every method runs on
-every parameter set: the paper's Table 2 dampers, the study's fitted optima
-(MR c_o = 923.4 N s/m, f_c = 0, f_o = -97.04 N; hydraulic K = 4631 N/m,
-l_o = 0.188 m, C = 773.2 N s/m) and a stiff MR damper (c_o = 1e5 N s/m,
-f_c = 1e3 N, f_o = -150 N), a panel each.
+every parameter set (the paper's Table 2 dampers, the study's fitted optima
+and a stiff MR damper: the first table), a panel each.
 """
 
 

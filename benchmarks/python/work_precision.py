@@ -178,6 +178,17 @@ def plot(rows, png):
     fig.savefig(png, dpi=110)
 
 
+def sets_markdown(sets) -> str:
+    units = dict(mr=("c_o", "N s/m", "f_c", "N", "f_o", "N"),
+                 hydraulic=("K", "N/m", "l_o", "m", "C", "N s/m"))
+    lines = ["| Set | Damper | Parameters |", "|---|---|---|"]
+    for key, (damper, p) in sets.items():
+        u = units[damper]
+        text = ", ".join(f"{u[2 * i]} = {v:.6g} {u[2 * i + 1]}" for i, v in enumerate(p))
+        lines.append(f"| {key} | {damper} | {text} |")
+    return "\n".join(lines)
+
+
 def markdown(rows) -> str:
     lines = ["| Set | Method | Setting | Max knee error (deg) | Time per swing | Evaluations |",
              "|---|---|---|---|---|---|"]
@@ -202,7 +213,7 @@ def main():
     python_sets = {k: v for k, v in sets.items() if k == "mr_table2"} if a.smoke else sets
     rows += scipy_points(python_sets, reference, 1 if a.smoke else a.repeats, a.smoke)
     rows += cvode_points(a.fmu, python_sets, reference, 1 if a.smoke else a.repeats, a.smoke)
-    text = markdown(rows)
+    text = sets_markdown(sets) + "\n\n" + markdown(rows)
     print(text)
     if a.markdown:
         Path(a.markdown).write_text(text + "\n", encoding="utf-8")
