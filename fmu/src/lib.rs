@@ -32,6 +32,7 @@
 
 pub mod exports;
 pub mod ffi;
+pub mod ffi3;
 pub mod gaitsource;
 pub mod instance;
 pub mod lifecycle;

@@ -9,12 +9,26 @@
 use std::ffi::CString;
 
 use crate::ffi::{self, fmi2ComponentEnvironment, fmi2Status, CallbackLogger};
+use crate::ffi3::{fmi3InstanceEnvironment, LogMessageCallback};
+
+/// The importer's callback, of either standard.
+enum Sink {
+    /// FMI 2.0's `fmi2CallbackLogger` (printf-style, with the instance's name).
+    Fmi2 {
+        callback: CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: CString,
+    },
+    /// FMI 3.0's `fmi3LogMessageCallback` (the message as it is).
+    Fmi3 {
+        callback: LogMessageCallback,
+        environment: fmi3InstanceEnvironment,
+    },
+}
 
 /// Where and how an instance logs.
 pub struct Logger {
-    callback: CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    instance_name: CString,
+    sink: Sink,
     categories: &'static [(&'static str, &'static str)],
     enabled: Vec<bool>,
 }
@@ -35,9 +49,28 @@ impl Logger {
         debug: bool,
     ) -> Self {
         Self {
-            callback,
-            environment,
-            instance_name: c_string(instance_name),
+            sink: Sink::Fmi2 {
+                callback,
+                environment,
+                instance_name: c_string(instance_name),
+            },
+            categories,
+            enabled: vec![debug; categories.len()],
+        }
+    }
+
+    /// A logger to an FMI 3.0 importer's callback, as [`Logger::new`].
+    pub fn fmi3(
+        callback: LogMessageCallback,
+        environment: fmi3InstanceEnvironment,
+        categories: &'static [(&'static str, &'static str)],
+        debug: bool,
+    ) -> Self {
+        Self {
+            sink: Sink::Fmi3 {
+                callback,
+                environment,
+            },
             categories,
             enabled: vec![debug; categories.len()],
         }
@@ -91,22 +124,36 @@ impl Logger {
     }
 
     fn send(&self, status: fmi2Status, category: &str, message: &str) {
-        if let Some(callback) = self.callback {
-            let (category, message) = (c_string(category), c_string(message));
-            // SAFETY: the master gave this callback for this instance; every
-            // string is NUL-terminated and outlives the call; the message goes
-            // in as the argument of a "%s" format so that a '%' in it is never
-            // read as a conversion.
-            unsafe {
-                callback(
-                    self.environment,
-                    self.instance_name.as_ptr(),
-                    status,
-                    category.as_ptr(),
-                    c"%s".as_ptr(),
-                    message.as_ptr(),
-                );
+        let (category, message) = (c_string(category), c_string(message));
+        match &self.sink {
+            Sink::Fmi2 {
+                callback: Some(callback),
+                environment,
+                instance_name,
+            } => {
+                // SAFETY: the master gave this callback for this instance;
+                // every string is NUL-terminated and outlives the call; the
+                // message goes in as the argument of a "%s" format so that a
+                // '%' in it is never read as a conversion.
+                unsafe {
+                    callback(
+                        *environment,
+                        instance_name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        c"%s".as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
             }
+            Sink::Fmi3 {
+                callback: Some(callback),
+                environment,
+            } => {
+                // SAFETY: as above; FMI 3.0 passes the message as it is.
+                unsafe { callback(*environment, status, category.as_ptr(), message.as_ptr()) }
+            }
+            _ => {}
         }
     }
 }
@@ -228,6 +275,44 @@ mod tests {
         let l = logger(true);
         l.debug("logCalls", "debug on");
         assert_eq!(sent().len(), 1);
+    }
+
+    /// FMI 3.0's callback: the message as it is (no format), with its
+    /// status and category.
+    unsafe extern "C" fn record3(
+        _env: fmi3InstanceEnvironment,
+        status: fmi2Status,
+        category: ffi::fmi2String,
+        message: ffi::fmi2String,
+    ) {
+        // SAFETY: the logger passes NUL-terminated strings.
+        let (category, message) = unsafe {
+            (
+                CStr::from_ptr(category).to_string_lossy().into_owned(),
+                CStr::from_ptr(message).to_string_lossy().into_owned(),
+            )
+        };
+        SENT.with(|s| s.borrow_mut().push((status, category, message)));
+    }
+
+    #[test]
+    fn an_fmi3_logger_sends_the_message_as_it_is() {
+        SENT.with(|s| s.borrow_mut().clear());
+        let mut l = Logger::fmi3(Some(record3), std::ptr::null_mut(), CATEGORIES, false);
+        l.status(ffi::ERROR, "100% wrong");
+        l.debug("logEvents", "off");
+        l.set_categories(true, &names(&["logEvents"])).unwrap();
+        l.debug("logEvents", "on");
+        assert_eq!(
+            sent(),
+            [
+                (ffi::ERROR, "logStatusError".into(), "100% wrong".into()),
+                (ffi::OK, "logEvents".into(), "on".into())
+            ]
+        );
+        // No callback: nothing sent, nothing breaks.
+        Logger::fmi3(None, std::ptr::null_mut(), CATEGORIES, true).status(ffi::ERROR, "x");
+        assert!(sent().is_empty());
     }
 
     #[test]

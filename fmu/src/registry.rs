@@ -54,6 +54,22 @@ pub fn by_guid(guid: &str) -> Option<&'static Entry> {
     MODELS.iter().find(|m| (m.guid)() == guid)
 }
 
+/// The model whose FMI 3.0 instantiation token is `token`.
+pub fn by_token(token: &str) -> Option<&'static Entry> {
+    static TOKENS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    let tokens = TOKENS.get_or_init(|| {
+        MODELS
+            .iter()
+            .map(|m| fmi_description::instantiation_token(m.spec))
+            .collect()
+    });
+    MODELS
+        .iter()
+        .zip(tokens)
+        .find(|(_, t)| *t == token)
+        .map(|(m, _)| m)
+}
+
 /// The model whose modelIdentifier is `identifier`.
 pub fn by_identifier(identifier: &str) -> Option<&'static Entry> {
     MODELS

@@ -1,6 +1,6 @@
-//! The FMU's resources folder, found through fmuResourceLocation (a URI,
-//! parsed with the `url` crate: percent-encoding, hosts and platform paths are
-//! its job, not a regex's).
+//! The FMU's resources folder, found through FMI 2.0's fmuResourceLocation (a
+//! URI, parsed with the `url` crate: percent-encoding, hosts and platform paths
+//! are its job, not a regex's) or FMI 3.0's resourcePath (a path).
 
 use swingknee_model::GaitTable;
 
@@ -19,6 +19,17 @@ pub fn gait_table(location: &str) -> Result<GaitTable, String> {
     let folder = url
         .to_file_path()
         .map_err(|_| format!("fmuResourceLocation {location:?} is not a local path"))?;
+    read(&folder)
+}
+
+/// Reads resources/winter_swing.csv in the folder `resource_path` (FMI 3.0's
+/// resourcePath: a path, not a URI).
+pub fn gait_table_at(resource_path: &str) -> Result<GaitTable, String> {
+    read(std::path::Path::new(resource_path))
+}
+
+/// The gait table in `folder`.
+fn read(folder: &std::path::Path) -> Result<GaitTable, String> {
     let path = folder.join(GAIT_FILE);
     let text = std::fs::read_to_string(&path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;

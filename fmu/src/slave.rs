@@ -45,6 +45,15 @@ impl Saved {
     }
 }
 
+/// The sizes of a model's Model Exchange vectors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Counts {
+    /// The continuous states.
+    pub continuous_states: usize,
+    /// The event indicators.
+    pub event_indicators: usize,
+}
+
 /// One instance, as the C functions see it. Every method leaves the
 /// instance unchanged when it fails (all-or-nothing), so that the master
 /// loses nothing through a bad call.
@@ -104,6 +113,8 @@ pub trait Slave: Send {
 
     // Model Exchange (refused on a Co-Simulation instance).
 
+    /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
+    fn counts(&self) -> Counts;
     /// fmi2SetTime.
     fn set_time(&mut self, t: f64) -> Outcome;
     /// fmi2SetContinuousStates.

@@ -52,8 +52,8 @@ pub struct Abilities {
     pub directional_derivatives: bool,
     /// The continuous states of Model Exchange, in state-vector order.
     pub states: &'static [StateSpec],
-    /// numberOfEventIndicators.
-    pub event_indicators: u32,
+    /// The variables that are the event indicators, in order.
+    pub event_indicators: &'static [&'static str],
     /// The default experiment's tolerance: the start value of the model's
     /// `tolerance` parameter, if it has one.
     pub tolerance: Option<f64>,

@@ -33,9 +33,15 @@ pub enum XmlError {
 /// `desc` as the text of a `modelDescription.xml`: an `<?xml version="1.0"
 /// encoding="UTF-8"?>` declaration, then the document indented by two spaces.
 pub fn to_xml(desc: &FmiModelDescription) -> Result<String, XmlError> {
+    document(desc)
+}
+
+/// `root` as an `<fmiModelDescription>` document (either FMI version): the XML
+/// declaration, then the element indented by two spaces, then a newline.
+pub(crate) fn document(root: &impl serde::Serialize) -> Result<String, XmlError> {
     let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
     writer.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    writer.write_serializable("fmiModelDescription", desc)?;
+    writer.write_serializable("fmiModelDescription", root)?;
     let mut text = String::from_utf8(writer.into_inner())?;
     text.push('\n');
     Ok(text)

@@ -37,26 +37,16 @@ pub fn model_description(spec: &ModelSpec) -> Result<FmiModelDescription, SpecEr
         generation_tool: text(spec.generation_tool),
         generation_date_and_time: None,
         variable_naming_convention: Some(VariableNamingConvention::Flat),
-        number_of_event_indicators: Some(spec.event_indicators),
+        number_of_event_indicators: Some(spec.event_indicators.len() as u32),
         model_exchange: spec
             .model_exchange
             .as_ref()
             .map(|caps| model_exchange(spec.model_identifier, caps)),
         co_simulation: Some(co_simulation(spec.model_identifier, &spec.capabilities)),
-        unit_definitions: non_empty(spec.units.iter().map(unit).collect())
-            .map(|units| UnitDefinitions { units }),
+        unit_definitions: unit_definitions(spec),
         type_definitions: non_empty(spec.enumeration_types.iter().map(simple_type).collect())
             .map(|simple_types| TypeDefinitions { simple_types }),
-        log_categories: non_empty(
-            spec.log_categories
-                .iter()
-                .map(|(name, description)| Category {
-                    name: (*name).to_owned(),
-                    description: text(description),
-                })
-                .collect(),
-        )
-        .map(|categories| LogCategories { categories }),
+        log_categories: log_categories(spec),
         default_experiment: default_experiment(&spec.default_experiment),
         model_variables: ModelVariables {
             variables: spec
@@ -69,8 +59,27 @@ pub fn model_description(spec: &ModelSpec) -> Result<FmiModelDescription, SpecEr
     })
 }
 
+/// `<UnitDefinitions>` (the same XML in FMI 2.0 and 3.0).
+pub(crate) fn unit_definitions(spec: &ModelSpec) -> Option<UnitDefinitions> {
+    non_empty(spec.units.iter().map(unit).collect()).map(|units| UnitDefinitions { units })
+}
+
+/// `<LogCategories>` (the same XML in FMI 2.0 and 3.0).
+pub(crate) fn log_categories(spec: &ModelSpec) -> Option<LogCategories> {
+    non_empty(
+        spec.log_categories
+            .iter()
+            .map(|(name, description)| Category {
+                name: (*name).to_owned(),
+                description: text(description),
+            })
+            .collect(),
+    )
+    .map(|categories| LogCategories { categories })
+}
+
 /// An optional text attribute: absent rather than empty.
-fn text(s: &str) -> Option<String> {
+pub(crate) fn text(s: &str) -> Option<String> {
     (!s.is_empty()).then(|| s.to_owned())
 }
 
@@ -171,7 +180,7 @@ fn simple_type(t: &EnumerationTypeSpec) -> SimpleType {
     }
 }
 
-fn default_experiment(de: &DefaultExperimentSpec) -> Option<DefaultExperiment> {
+pub(crate) fn default_experiment(de: &DefaultExperimentSpec) -> Option<DefaultExperiment> {
     let out = DefaultExperiment {
         start_time: de.start_time,
         stop_time: de.stop_time,

@@ -53,9 +53,32 @@ pub const ENCODING_TAG: &str = "swingknee-xml/guid/v1";
 /// `{0123abcd-4567-89ef-0123-456789abcdef}`. Stable across runs and platforms; does not
 /// validate `spec`.
 pub fn guid(spec: &ModelSpec) -> String {
+    fingerprint(ENCODING_TAG, spec, |_| {})
+}
+
+/// The first bytes of the hash input of an FMI 3.0 instantiation token.
+pub const FMI3_ENCODING_TAG: &str = "swingknee-xml/instantiation-token/v1";
+
+/// The FMI 3.0 `instantiationToken` of the interface `spec` defines: the same
+/// canonical encoding as [`guid`] (the FMI 3.0 interface is derived from the table by
+/// fixed rules, [`crate::fmi3`]) under its own tag, so that a GUID is never a token.
+///
+/// FMI 3.0 names the event indicators' variables where FMI 2.0 counts them, so the
+/// token hashes their names too.
+pub fn instantiation_token(spec: &ModelSpec) -> String {
+    fingerprint(FMI3_ENCODING_TAG, spec, |enc| {
+        enc.len(spec.event_indicators.len());
+        spec.event_indicators.iter().for_each(|name| enc.str(name));
+    })
+}
+
+/// The digest of `tag`, the encoding of `spec` and what `more` adds, in the
+/// `{8-4-4-4-12}` form.
+fn fingerprint(tag: &str, spec: &ModelSpec, more: impl FnOnce(&mut Encoder)) -> String {
     let mut enc = Encoder(Sha256::new());
-    enc.str(ENCODING_TAG);
+    enc.str(tag);
     encode_spec(&mut enc, spec);
+    more(&mut enc);
     let digest = enc.0.finalize();
     let hex: String = digest[..16].iter().map(|b| format!("{b:02x}")).collect();
     format!(
@@ -125,7 +148,8 @@ fn encode_spec(enc: &mut Encoder, spec: &ModelSpec) {
 
     // Model Exchange, its states and event indicators (a version 1 table, with none
     // of them, encodes as before: the tag and the fields are only written when used).
-    if spec.model_exchange.is_some() || !spec.states.is_empty() || spec.event_indicators > 0 {
+    if spec.model_exchange.is_some() || !spec.states.is_empty() || !spec.event_indicators.is_empty()
+    {
         enc.str("modelExchange");
         enc.opt(spec.model_exchange, |enc, me| {
             enc.bool(me.needs_execution_tool);
@@ -136,7 +160,7 @@ fn encode_spec(enc: &mut Encoder, spec: &ModelSpec) {
             enc.bool(me.can_serialize_fmu_state);
             enc.bool(me.provides_directional_derivative);
         });
-        enc.u32(spec.event_indicators);
+        enc.len(spec.event_indicators.len());
         enc.len(spec.states.len());
         for s in spec.states {
             enc.str(s.state);

@@ -1,4 +1,4 @@
-//! An FMI 2.0 `modelDescription.xml` from one `const` variable table, for any
+//! An FMI 2.0 or 3.0 `modelDescription.xml` from one `const` variable table, for any
 //! model (this project's FMUs use it for SwingKnee and GaitSource).
 //!
 //! This crate owns everything about an FMU's XML interface:
@@ -17,6 +17,9 @@
 //! - [`schema`]: serde structs mirroring `fmi2ModelDescription.xsd`;
 //!   [`model_description`] builds one from a table, [`to_xml`] writes it and
 //!   [`from_xml`] reads any FMI 2.0 model description back.
+//! - [`fmi3`]: the FMI 3.0 description of the same table, derived by fixed rules
+//!   (value references offset per type, `time`, ModelStructure by value reference),
+//!   and [`instantiation_token`], its fingerprint.
 //!
 //! No XML is written by hand: the document is the serde serialisation of [`schema`].
 //!
@@ -41,6 +44,7 @@
 
 mod attributes;
 mod codec;
+pub mod fmi3;
 mod generate;
 mod guid;
 pub mod lookup;
@@ -56,7 +60,7 @@ pub mod xsd;
 pub use attributes::{BaseType, Causality, Initial, Variability};
 pub use codec::{from_xml, to_xml, XmlError};
 pub use generate::{model_description, FMI_VERSION};
-pub use guid::{guid, ENCODING_TAG};
+pub use guid::{guid, instantiation_token, ENCODING_TAG, FMI3_ENCODING_TAG};
 pub use schema::FmiModelDescription;
 pub use spec_error::SpecError;
 pub use table::{

@@ -8,6 +8,22 @@ use crate::attributes::{BaseType, Causality, Initial, Variability};
 /// A way in which a [`ModelSpec`](crate::ModelSpec) breaks the FMI 2.0 rules.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SpecError {
+    /// FMI 3.0 value references are the table's plus an offset per base type
+    /// ([`crate::fmi3::value_reference`]), which leaves each type 1000.
+    #[error("variable {name:?}: value reference {value_reference} does not fit FMI 3.0's numbering (below 1000 per base type)")]
+    Fmi3ValueReference {
+        /// The variable.
+        name: &'static str,
+        /// Its value reference.
+        value_reference: u32,
+    },
+    /// The FMI 3.0 description does not write enumerations (no table here has one).
+    #[error("variable {0:?}: enumerations are not written as FMI 3.0")]
+    Fmi3Enumeration(&'static str),
+    /// An event indicator that is not a continuous Real output or local variable, or
+    /// is named twice.
+    #[error("event indicator {0:?} is not a continuous Real output or local variable, or is named twice")]
+    BadEventIndicator(&'static str),
     /// `modelIdentifier` is "Short class name according to C-syntax", and it names the
     /// shared library.
     #[error("model identifier {0:?} is not a C identifier")]

@@ -352,8 +352,11 @@ pub struct ModelSpec {
     /// The continuous states, in the order of the state vector of
     /// `fmi2GetContinuousStates` (empty: none).
     pub states: &'static [StateSpec],
-    /// `numberOfEventIndicators`: the length of `fmi2GetEventIndicators`' vector.
-    pub event_indicators: u32,
+    /// The variables whose values are the event indicators, in the order of
+    /// `fmi2GetEventIndicators`' vector (continuous Reals, output or local): FMI 2.0
+    /// writes only their number (`numberOfEventIndicators`), FMI 3.0 names them
+    /// (`ModelStructure/EventIndicator`).
+    pub event_indicators: &'static [&'static str],
     /// `ModelVariables`, in order: the n-th entry has ScalarVariable index n + 1, the index
     /// `ModelStructure` refers to.
     pub variables: &'static [VariableSpec],

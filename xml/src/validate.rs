@@ -30,7 +30,8 @@ impl ModelSpec {
             check_variable(self, v)?;
         }
         check_dependencies(self)?;
-        check_states(self)
+        check_states(self)?;
+        check_event_indicators(self)
     }
 }
 
@@ -355,6 +356,24 @@ fn check_states(spec: &ModelSpec) -> Result<(), SpecError> {
         }
         last_derivative = index;
         check_known_list(spec, s.derivative, s.dependencies)?;
+    }
+    Ok(())
+}
+
+/// Event indicators are continuous Reals computed by the model (FMI 3.0's
+/// `EventIndicator` "must refer to a variable with variability = continuous"), each
+/// named once.
+fn check_event_indicators(spec: &ModelSpec) -> Result<(), SpecError> {
+    let mut used = HashSet::new();
+    for &name in spec.event_indicators {
+        let computed = spec.by_name(name).is_some_and(|v| {
+            v.kind.base_type() == BaseType::Real
+                && v.variability == Variability::Continuous
+                && matches!(v.causality, Causality::Output | Causality::Local)
+        });
+        if !computed || !used.insert(name) {
+            return Err(SpecError::BadEventIndicator(name));
+        }
     }
     Ok(())
 }

@@ -1,4 +1,8 @@
-//! Saving, restoring, freeing and (de)serializing FMU states.
+//! Saving, restoring, freeing and (de)serializing FMU states. The bodies are
+//! shared with FMI 3.0's functions of the same names (`fmi3/fmu_state.rs`):
+//! a state handle is a boxed [`Saved`] in both.
+
+use std::ffi::c_void;
 
 use super::*;
 
@@ -8,28 +12,7 @@ fmi_function! {
     /// # Safety
     /// `c` live; `state` valid; `*state` null or from this FMU.
     fn fmi2GetFMUstate(c, state: *mut fmi2FMUstate) under state::ANY_BUT_FATAL => |i| {
-        if state.is_null() {
-            return Err(Failure::Error(
-                "FMUstate is a null pointer".into(),
-            ));
-        }
-        store(state, i.slave.save());
-        Ok(OK)
-    }
-}
-
-/// Puts `saved` into `*state`, reusing a saved state there.
-///
-/// # Safety
-/// `state` valid; `*state` null or a [`Saved`] from this FMU.
-unsafe fn store(state: *mut fmi2FMUstate, saved: Saved) {
-    // SAFETY: per the contract.
-    unsafe {
-        if (*state).is_null() {
-            *state = Box::into_raw(Box::new(saved)) as fmi2FMUstate;
-        } else {
-            *(*state as *mut Saved) = saved;
-        }
+        get_state(i, state)
     }
 }
 
@@ -37,15 +20,9 @@ fmi_function! {
     /// Restores a saved state.
     ///
     /// # Safety
-    /// `c` live; `state` null or from fmi2GetFMUstate / fmi2DeSerializeFMUstate.
+    /// `c` live; `state` null or from fmi2GetFMUstate of this FMU.
     fn fmi2SetFMUstate(c, state: fmi2FMUstate) under state::ANY_BUT_FATAL => |i| {
-        if state.is_null() {
-            return Err(Failure::Error(
-                "FMUstate is a null pointer".into(),
-            ));
-        }
-        i.slave.restore(&*(state as *const Saved))?;
-        Ok(OK)
+        set_state(i, state)
     }
 }
 
@@ -53,93 +30,179 @@ fmi_function! {
     /// Frees a saved state and nulls the handle.
     ///
     /// # Safety
-    /// `c` live; `state` null or valid, `*state` null or a saved state.
+    /// `c` live; `state` null or valid, `*state` null or from this FMU.
     fn fmi2FreeFMUstate(c, state: *mut fmi2FMUstate) under state::ANY_BUT_FATAL => |_| {
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut Saved));
-            *state = std::ptr::null_mut();
-        }
-        Ok(OK)
+        free_state(state)
     }
-}
-
-/// # Safety
-/// `state` null or a saved state.
-unsafe fn saved<'a>(state: fmi2FMUstate) -> Outcome<&'a Saved> {
-    if state.is_null() {
-        return Err(Failure::Error("FMUstate is a null pointer".into()));
-    }
-    // SAFETY: per the contract.
-    Ok(unsafe { &*(state as *const Saved) })
 }
 
 fmi_function! {
-    /// Size of a serialized state.
+    /// The size of a saved state's serialized form.
     ///
     /// # Safety
-    /// `c` live; `state` a saved state; `size` valid.
+    /// `c` live; `state` from this FMU; `size` valid.
     fn fmi2SerializedFMUstateSize(
         c,
         state: fmi2FMUstate,
         size: *mut usize,
     ) under state::ANY_BUT_FATAL => |i| {
-        let data = saved(state)?;
-        let out = slice_mut(size, 1, "size")?;
-        out[0] = i.slave.serialize(data)?.len();
-        Ok(OK)
+        state_size(i, state, size)
     }
 }
 
 fmi_function! {
-    /// Serializes a saved state into `size` bytes.
+    /// Serializes a saved state into `bytes` (exactly its size).
     ///
     /// # Safety
-    /// `c` live; `state` a saved state; `bytes` points to `size` bytes.
+    /// `c` live; `state` from this FMU; `bytes` points to `size` bytes.
     fn fmi2SerializeFMUstate(
         c,
         state: fmi2FMUstate,
         bytes: *mut fmi2Byte,
         size: usize,
     ) under state::ANY_BUT_FATAL => |i| {
-        let blob = i.slave.serialize(saved(state)?)?;
-        if size != blob.len() {
-            return Err(Failure::Error(format!(
-                "size = {size} but the state takes {} bytes (fmi2SerializedFMUstateSize)",
-                blob.len()
-            )));
-        }
-        let out = slice_mut(
-            bytes as *mut u8,
-            size,
-            "serializedState",
-        )?;
-        out.copy_from_slice(&blob);
-        Ok(OK)
+        serialize(i, state, bytes as *mut u8, size)
     }
 }
 
 fmi_function! {
-    /// Reads a serialized state into `*state` (new or reused).
+    /// Reads a serialized state into `*state` (reused if not null), checked
+    /// field by field.
     ///
     /// # Safety
-    /// `c` live; `bytes` points to `size` bytes; `state` valid.
+    /// `c` live; `bytes` points to `size` bytes; `state` valid, `*state` null
+    /// or from this FMU.
     fn fmi2DeSerializeFMUstate(
         c,
         bytes: *const fmi2Byte,
         size: usize,
         state: *mut fmi2FMUstate,
     ) under state::ANY_BUT_FATAL => |i| {
-        let blob = slice(
-            bytes as *const u8,
-            size,
-            "serializedState",
-        )?;
-        if state.is_null() {
-            return Err(Failure::Error(
-                "FMUstate is a null pointer".into(),
-            ));
-        }
-        store(state, i.slave.deserialize(blob)?);
-        Ok(OK)
+        deserialize(i, bytes as *const u8, size, state)
     }
+}
+
+/// fmi2GetFMUstate, fmi3GetFMUState.
+///
+/// # Safety
+/// `state` null or valid; `*state` null or a [`Saved`] from this FMU.
+pub(super) unsafe fn get_state(i: &mut Instance, state: *mut *mut c_void) -> Outcome<fmi2Status> {
+    if state.is_null() {
+        return Err(Failure::Error("FMUstate is a null pointer".into()));
+    }
+    // SAFETY: per the contract.
+    unsafe { store(state, i.slave.save()) };
+    Ok(OK)
+}
+
+/// fmi2SetFMUstate, fmi3SetFMUState.
+///
+/// # Safety
+/// `state` null or a [`Saved`] from this FMU.
+pub(super) unsafe fn set_state(i: &mut Instance, state: *mut c_void) -> Outcome<fmi2Status> {
+    // SAFETY: per the contract.
+    i.slave.restore(unsafe { saved(state) }?)?;
+    Ok(OK)
+}
+
+/// fmi2FreeFMUstate, fmi3FreeFMUState.
+///
+/// # Safety
+/// `state` null or valid; `*state` null or a [`Saved`] from this FMU.
+pub(super) unsafe fn free_state(state: *mut *mut c_void) -> Outcome<fmi2Status> {
+    // SAFETY: per the contract; the box came from `store`.
+    unsafe {
+        if !state.is_null() && !(*state).is_null() {
+            drop(Box::from_raw(*state as *mut Saved));
+            *state = std::ptr::null_mut();
+        }
+    }
+    Ok(OK)
+}
+
+/// fmi2SerializedFMUstateSize, fmi3SerializedFMUStateSize.
+///
+/// # Safety
+/// `state` null or a [`Saved`]; `size` null or valid.
+pub(super) unsafe fn state_size(
+    i: &mut Instance,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Outcome<fmi2Status> {
+    // SAFETY: per the contract.
+    let (data, out) = unsafe { (saved(state)?, slice_mut(size, 1, "size")?) };
+    out[0] = i.slave.serialize(data)?.len();
+    Ok(OK)
+}
+
+/// fmi2SerializeFMUstate, fmi3SerializeFMUState.
+///
+/// # Safety
+/// `state` null or a [`Saved`]; `bytes` null or `size` writable bytes.
+pub(super) unsafe fn serialize(
+    i: &mut Instance,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> Outcome<fmi2Status> {
+    // SAFETY: per the contract.
+    let blob = i.slave.serialize(unsafe { saved(state) }?)?;
+    if size != blob.len() {
+        return Err(Failure::Error(format!(
+            "size = {size} but the state takes {} bytes (the SerializedFMUStateSize function says so)",
+            blob.len()
+        )));
+    }
+    // SAFETY: per the contract.
+    unsafe { slice_mut(bytes, size, "serializedState") }?.copy_from_slice(&blob);
+    Ok(OK)
+}
+
+/// fmi2DeSerializeFMUstate, fmi3DeserializeFMUState.
+///
+/// # Safety
+/// `bytes` null or `size` readable bytes; `state` null or valid, `*state`
+/// null or a [`Saved`] from this FMU.
+pub(super) unsafe fn deserialize(
+    i: &mut Instance,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Outcome<fmi2Status> {
+    // SAFETY: per the contract.
+    let blob = unsafe { slice(bytes, size, "serializedState") }?;
+    if state.is_null() {
+        return Err(Failure::Error("FMUstate is a null pointer".into()));
+    }
+    let data = i.slave.deserialize(blob)?;
+    // SAFETY: per the contract.
+    unsafe { store(state, data) };
+    Ok(OK)
+}
+
+/// Puts `saved` into `*state`, reusing a saved state there.
+///
+/// # Safety
+/// `state` valid; `*state` null or a [`Saved`] from this FMU.
+unsafe fn store(state: *mut *mut c_void, saved: Saved) {
+    // SAFETY: per the contract.
+    unsafe {
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(saved)) as *mut c_void;
+        } else {
+            *(*state as *mut Saved) = saved;
+        }
+    }
+}
+
+/// The saved state behind a handle.
+///
+/// # Safety
+/// `state` null or a saved state.
+unsafe fn saved<'a>(state: *mut c_void) -> Outcome<&'a Saved> {
+    if state.is_null() {
+        return Err(Failure::Error("FMUstate is a null pointer".into()));
+    }
+    // SAFETY: per the contract.
+    Ok(unsafe { &*(state as *const Saved) })
 }

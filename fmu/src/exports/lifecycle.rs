@@ -51,54 +51,85 @@ pub unsafe extern "C" fn fmi2Instantiate(
             model.map_or(&[], |m| m.spec.log_categories),
             logging_on != 0,
         );
-        let refuse = |message: String| {
-            logger.status(ERROR, &format!("fmi2Instantiate: {message}"));
-            None
-        };
-        let Some(_) = name.as_deref().filter(|n| !n.is_empty()) else {
-            return refuse("instanceName must be a non-empty string".into());
-        };
         let Some(interface) = Interface::from_code(fmu_type) else {
-            return refuse(format!(
-                "fmuType = {fmu_type}: this FMU supports Model Exchange ({MODEL_EXCHANGE}) and Co-Simulation ({CO_SIMULATION})"
+            logger.status(ERROR, &format!(
+                "fmi2Instantiate: fmuType = {fmu_type}: this FMU supports Model Exchange ({MODEL_EXCHANGE}) and Co-Simulation ({CO_SIMULATION})"
             ));
+            return None;
         };
-        let Some(model) = model else {
-            let known: Vec<String> = crate::registry::MODELS
-                .iter()
-                .map(|m| format!("{} {}", m.spec.model_identifier, (m.guid)()))
-                .collect();
-            return refuse(format!(
+        let gait = || match location.as_deref() {
+            None | Some("") => Ok(None),
+            Some(url) => crate::resources::gait_table(url).map(Some),
+        };
+        create(
+            logger,
+            "fmi2Instantiate",
+            name.as_deref(),
+            model,
+            interface,
+            gait,
+            || {
+                let known: Vec<String> = crate::registry::MODELS
+                    .iter()
+                    .map(|m| format!("{} {}", m.spec.model_identifier, (m.guid)()))
+                    .collect();
+                format!(
                 "GUID {:?} is none of this binary's ({}): modelDescription.xml and binary from different builds?",
                 given_guid.as_deref().unwrap_or("(null)"),
                 known.join(", ")
-            ));
-        };
-        let gait = match location.as_deref() {
-            None | Some("") => {
-                logger.status(
-                    WARNING,
-                    "fmi2Instantiate: no fmuResourceLocation given; using the Winter data built into the binary",
-                );
-                GaitTable::winter()
-            }
-            Some(url) => match crate::resources::gait_table(url) {
-                Ok(gait) => gait,
-                Err(e) => return refuse(e),
+            )
             },
-        };
-        match (model.instantiate)(&gait, interface) {
-            Ok(slave) => Some(Box::new(Instance {
-                logger,
-                slave,
-                strings: Vec::new(),
-            })),
-            Err(e) => refuse(e),
-        }
+        )
     }));
     match result {
         Ok(Some(instance)) => Box::into_raw(instance) as fmi2Component,
         _ => std::ptr::null_mut(),
+    }
+}
+
+/// What fmi2Instantiate and fmi3Instantiate* share once the logger exists and
+/// the model is looked up: the instance name checked, the model found (else
+/// `unknown_model` says why), the gait table read from the resources (`None`:
+/// no resource location given, the built-in data), the instance made for
+/// `interface`. None, with the reason logged under `function`'s name, on any
+/// problem.
+pub(super) fn create(
+    logger: Logger,
+    function: &str,
+    name: Option<&str>,
+    model: Option<&'static crate::registry::Entry>,
+    interface: Interface,
+    gait: impl FnOnce() -> Result<Option<GaitTable>, String>,
+    unknown_model: impl FnOnce() -> String,
+) -> Option<Box<Instance>> {
+    let refuse = |message: String| {
+        logger.status(ERROR, &format!("{function}: {message}"));
+        None
+    };
+    if name.is_none_or(str::is_empty) {
+        return refuse("instanceName must be a non-empty string".into());
+    }
+    let Some(model) = model else {
+        return refuse(unknown_model());
+    };
+    let gait = match gait() {
+        Ok(Some(gait)) => gait,
+        Ok(None) => {
+            logger.status(
+                WARNING,
+                &format!("{function}: no resource location given; using the Winter data built into the binary"),
+            );
+            GaitTable::winter()
+        }
+        Err(e) => return refuse(e),
+    };
+    match (model.instantiate)(&gait, interface) {
+        Ok(slave) => Some(Box::new(Instance {
+            logger,
+            slave,
+            strings: Vec::new(),
+        })),
+        Err(e) => refuse(e),
     }
 }
 
@@ -108,11 +139,21 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` is null or a live instance, not used after this call.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    // SAFETY: the contract is `free`'s.
+    unsafe { free(c) }
+}
+
+/// Frees an instance of either standard.
+///
+/// # Safety
+/// `c` is null or a live instance, not used after this call.
+pub(super) unsafe fn free(c: fmi2Component) {
     if c.is_null() {
         return;
     }
     let _ = catch_unwind(|| {
-        // SAFETY: `c` came from Box::into_raw in fmi2Instantiate and is freed once.
+        // SAFETY: `c` came from Box::into_raw in an instantiate function and
+        // is freed once.
         drop(unsafe { Box::from_raw(c as *mut Instance) });
     });
 }
@@ -128,22 +169,30 @@ fmi_function! {
         n: usize,
         categories: *const fmi2String,
     ) under state::ANY_BUT_FATAL => |i| {
-        let names = slice(categories, n, "categories")?;
-        let mut list = Vec::with_capacity(n);
-        for &p in names {
-            list.push(string(p).ok_or_else(|| {
-                Failure::Error("a category is a null pointer".into())
-            })?);
-        }
-        i.logger
-            .set_categories(logging_on != 0, &list)
-            .map_err(|name| {
-                Failure::Error(format!(
-                    "unknown log category {name:?}"
-                ))
-            })?;
+        set_debug_logging(i, logging_on != 0, slice(categories, n, "categories")?)?;
         Ok(OK)
     }
+}
+
+/// Switches the named log categories (all, for none) on or off (FMI 2.0 and
+/// 3.0 alike).
+///
+/// # Safety
+/// Each pointer of `names` is null or NUL-terminated.
+pub(super) unsafe fn set_debug_logging(
+    i: &mut Instance,
+    on: bool,
+    names: &[*const c_char],
+) -> Outcome {
+    let mut list = Vec::with_capacity(names.len());
+    for &p in names {
+        // SAFETY: per the contract.
+        let name = unsafe { string(p) };
+        list.push(name.ok_or_else(|| Failure::Error("a category is a null pointer".into()))?);
+    }
+    i.logger
+        .set_categories(on, &list)
+        .map_err(|name| Failure::Error(format!("unknown log category {name:?}")))
 }
 
 fmi_function! {
@@ -161,15 +210,28 @@ fmi_function! {
         stop_time_defined: fmi2Boolean,
         stop_time: fmi2Real,
     ) under state::BEFORE_INITIALIZATION => |i| {
+        let tolerance = (tolerance_defined != 0).then_some(tolerance);
         let stop = (stop_time_defined != 0).then_some(stop_time);
-        let mut experiment = *i.slave.experiment();
-        experiment.setup(start_time, stop).map_err(Failure::Error)?;
-        if tolerance_defined != 0 {
-            i.slave.set_tolerance(tolerance)?;
-        }
-        *i.slave.experiment() = experiment;
+        setup_experiment(i, tolerance, start_time, stop)?;
         Ok(OK)
     }
+}
+
+/// The start and stop time, and the tolerance when defined, set all or
+/// nothing (fmi2SetupExperiment; part of fmi3EnterInitializationMode).
+pub(super) fn setup_experiment(
+    i: &mut Instance,
+    tolerance: Option<f64>,
+    start_time: f64,
+    stop: Option<f64>,
+) -> Outcome {
+    let mut experiment = *i.slave.experiment();
+    experiment.setup(start_time, stop).map_err(Failure::Error)?;
+    if let Some(tolerance) = tolerance {
+        i.slave.set_tolerance(tolerance)?;
+    }
+    *i.slave.experiment() = experiment;
+    Ok(())
 }
 
 fmi_function! {

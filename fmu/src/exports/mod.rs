@@ -1,6 +1,8 @@
 //! The 44 functions of the FMI 2.0 API (the common ones, Co-Simulation's and
-//! Model Exchange's), over whichever model [`crate::registry`] gave the
-//! instance.
+//! Model Exchange's) and FMI 3.0's ([`fmi3`]), over whichever model
+//! [`crate::registry`] gave the instance. An `fmi3Instance` is an
+//! `fmi2Component` (both `void*`) and `fmi3Status` is `fmi2Status` (the same
+//! codes), so one guard and one macro serve both standards.
 //!
 //! Every function goes through `guard`: a null-instance check, the state
 //! mask of FMI 2.0 section 4.2.4 ("illegal call sequence" otherwise),
@@ -27,7 +29,7 @@ use crate::model::StepNote;
 use crate::slave::{Failure, Outcome, Saved, Slave};
 use crate::state::{self, Mask, State};
 
-/// What an fmi2Component points to.
+/// What an fmi2Component or fmi3Instance points to.
 struct Instance {
     /// Logging to the master.
     logger: Logger,
@@ -86,7 +88,7 @@ unsafe fn guard(
             // Only a discarded step enters stepFailed (FMI 2.0 section 4.2.4);
             // fmi2Get*Status also answer fmi2Discard ("status not
             // available"), which leaves the state as it was.
-            if function == "fmi2DoStep" {
+            if matches!(function, "fmi2DoStep" | "fmi3DoStep") {
                 instance.slave.experiment().state = State::StepFailed;
             }
             DISCARD
@@ -184,12 +186,14 @@ fn co_simulation_only(i: &mut Instance) -> Outcome {
 }
 
 mod exchange;
+mod fmi3;
 mod fmu_state;
 mod lifecycle;
 mod stepping;
 mod values;
 
 pub use exchange::*;
+pub use fmi3::*;
 pub use fmu_state::*;
 pub use lifecycle::*;
 pub use stepping::*;

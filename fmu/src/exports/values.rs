@@ -69,19 +69,29 @@ fmi_function! {
         value: *mut fmi2String,
     ) under state::GET => |i| {
         let refs = slice(vr, nvr, "vr")?;
-        let out = slice_mut(value, nvr, "value")?;
-        let texts = i.slave.get_strings(refs)?;
-        // A text with a NUL byte cannot be a C string; FMI texts are C
-        // strings, so fmi2SetString never stores one.
-        i.strings = texts
-            .into_iter()
-            .map(|t| CString::new(t).map_err(|_| Failure::Error("a String holds a NUL byte".into())))
-            .collect::<Outcome<_>>()?;
-        for (slot, text) in out.iter_mut().zip(&i.strings) {
-            *slot = text.as_ptr();
-        }
+        hand_out_strings(i, refs, slice_mut(value, nvr, "value")?)?;
         Ok(OK)
     }
+}
+
+/// The texts of `refs` into `out` as C strings that the instance holds until
+/// its next fmi2GetString or fmi3GetString (FMI 2.0 and 3.0 alike).
+pub(super) fn hand_out_strings(
+    i: &mut Instance,
+    refs: &[u32],
+    out: &mut [*const c_char],
+) -> Outcome {
+    let texts = i.slave.get_strings(refs)?;
+    // A text with a NUL byte cannot be a C string; FMI texts are C strings,
+    // so no setter stores one.
+    i.strings = texts
+        .into_iter()
+        .map(|t| CString::new(t).map_err(|_| Failure::Error("a String holds a NUL byte".into())))
+        .collect::<Outcome<_>>()?;
+    for (slot, text) in out.iter_mut().zip(&i.strings) {
+        *slot = text.as_ptr();
+    }
+    Ok(())
 }
 
 fmi_function! {
@@ -152,20 +162,27 @@ fmi_function! {
         value: *const fmi2String,
     ) under state::SET_DISCRETE => |i| {
         let refs = slice(vr, nvr, "vr")?;
-        let pointers = slice(value, nvr, "value")?;
-        let mut texts = Vec::with_capacity(nvr);
-        for (k, &p) in pointers.iter().enumerate() {
-            if p.is_null() {
-                return Err(Failure::Error(format!("value[{k}] is a null pointer")));
-            }
-            // The body runs in `fmi_function!`'s unsafe block: per the
-            // contract, `p` is a NUL-terminated string.
-            let text = CStr::from_ptr(p).to_str().map_err(|_| {
-                Failure::Error(format!("value[{k}] is not UTF-8"))
-            })?;
-            texts.push(text.to_owned());
-        }
+        let texts = texts(slice(value, nvr, "value")?)?;
         i.slave.set_strings(refs, &texts)?;
         Ok(OK)
     }
+}
+
+/// The UTF-8 texts behind C string `pointers` (FMI 2.0 and 3.0 alike).
+///
+/// # Safety
+/// Each pointer is null or NUL-terminated.
+pub(super) unsafe fn texts(pointers: &[*const c_char]) -> Outcome<Vec<String>> {
+    let mut texts = Vec::with_capacity(pointers.len());
+    for (k, &p) in pointers.iter().enumerate() {
+        if p.is_null() {
+            return Err(Failure::Error(format!("value[{k}] is a null pointer")));
+        }
+        // SAFETY: per the contract, `p` is a NUL-terminated string.
+        let text = unsafe { CStr::from_ptr(p) }
+            .to_str()
+            .map_err(|_| Failure::Error(format!("value[{k}] is not UTF-8")))?;
+        texts.push(text.to_owned());
+    }
+    Ok(texts)
 }

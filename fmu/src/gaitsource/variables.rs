@@ -126,7 +126,7 @@ pub static MODEL: ModelSpec = table::model(
         directional_derivatives: false,
         states: &[],
         tolerance: None,
-        event_indicators: 0,
+        event_indicators: &[],
     },
 );
 

@@ -80,7 +80,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub(super) fn exchange_indicators(&self, z: &mut [f64]) -> Outcome {
-        self.check_vector("ni", z.len(), M::SPEC.event_indicators as usize)?;
+        self.check_vector("ni", z.len(), M::SPEC.event_indicators.len())?;
         let d = &self.data;
         let mut buffer = vec![0.0; z.len()];
         d.model

@@ -12,7 +12,7 @@ use swingknee_model::GaitTable;
 
 use crate::lifecycle::{Experiment, Interface};
 use crate::model::{EventUpdate, Model, StepEnd, StepNote};
-use crate::slave::{error, Failure, Outcome, Saved, Slave};
+use crate::slave::{error, Counts, Failure, Outcome, Saved, Slave};
 use crate::snapshot::{Reader, Writer};
 use crate::state::State;
 use crate::values::{Scalar, Values};
@@ -322,6 +322,12 @@ impl<M: Model> Slave for Instance<M> {
         out: &mut [f64],
     ) -> Outcome {
         self.directional_derivative_of(unknowns, knowns, seed, out)
+    }
+    fn counts(&self) -> Counts {
+        Counts {
+            continuous_states: M::SPEC.states.len(),
+            event_indicators: M::SPEC.event_indicators.len(),
+        }
     }
     fn set_time(&mut self, t: f64) -> Outcome {
         self.exchange_set_time(t)

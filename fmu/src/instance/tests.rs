@@ -75,7 +75,7 @@ static DECAY: ModelSpec = model(
             derivative: "der(y)",
             dependencies: &["y"],
         }],
-        event_indicators: 1,
+        event_indicators: &["y"],
     },
 );
 

@@ -173,7 +173,7 @@ pub static MODEL: ModelSpec = table::model(
         max_output_derivative_order: 0,
         directional_derivatives: true,
         states: STATES,
-        event_indicators: EVENT_INDICATORS.len() as u32,
+        event_indicators: EVENT_INDICATORS,
         tolerance: Some(DEFAULT_TOLERANCE),
     },
 );

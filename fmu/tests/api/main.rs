@@ -8,6 +8,7 @@ mod c_api;
 mod concurrency;
 mod dependencies;
 mod exchange;
+mod fmi3;
 mod fuzz_exchange;
 mod fuzz_sequences;
 mod gait_file;

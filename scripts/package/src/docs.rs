@@ -56,6 +56,28 @@ pub fn index_html(spec: &ModelSpec) -> Result<String, PackageError> {
     render(template, spec)
 }
 
+/// The FMI 3.0 package's page: the FMI 2.0 page with a section, first in the
+/// body, on what differs (value references, the instantiation token).
+pub fn index_html_fmi3(spec: &ModelSpec) -> Result<String, PackageError> {
+    use fmi_description::fmi3::{BOOLEAN_OFFSET, INT32_OFFSET, STRING_OFFSET, TIME};
+    let page = index_html(spec)?;
+    let section = format!(
+        "<body>\n<section id=\"fmi3\"><h2>This is the FMI 3.0 package</h2>\n\
+<p>The model, its variables and their meaning are those of the FMI 2.0 package, described below. \
+FMI 3.0 numbers value references across all types, so the references in the tables below \
+(FMI 2.0's, unique per type) become: Float64 (Real) the same, Int32 (Integer) {INT32_OFFSET} + the \
+number shown, Boolean {BOOLEAN_OFFSET} +, String {STRING_OFFSET} +; the independent variable \
+<code>time</code> is {TIME}. instantiationToken: <code>{}</code>. Co-Simulation has no event mode, \
+early return or intermediate update here; Model Exchange has the same states, event \
+indicators and events as in FMI 2.0.</p></section>\n",
+        escape(&fmi_description::instantiation_token(spec))
+    );
+    if !page.contains("<body>") {
+        return Err(PackageError::Template("the page has no <body>".into()));
+    }
+    Ok(page.replacen("<body>\n", &section, 1))
+}
+
 /// Fills the placeholders of `template` from `spec`.
 pub fn render(template: &str, spec: &ModelSpec) -> Result<String, PackageError> {
     render_part(template, spec, false)
@@ -342,7 +364,10 @@ fn capabilities(spec: &ModelSpec) -> String {
                 "providesDirectionalDerivative",
                 m.provides_directional_derivative.to_string(),
             ),
-            ("numberOfEventIndicators", spec.event_indicators.to_string()),
+            (
+                "numberOfEventIndicators",
+                spec.event_indicators.len().to_string(),
+            ),
             ("continuous states", spec.states.len().to_string()),
         ];
         html.push_str("\n<p>Model Exchange:</p>\n");

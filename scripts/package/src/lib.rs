@@ -1,15 +1,17 @@
 //! # swingknee-package: writes `SwingKnee.fmu`, `GaitSource.fmu` and the SSP package
 //!
-//! An FMI 2.0 FMU is a zip archive with a fixed layout (FMI 2.0 section 2.3). This
-//! crate assembles it from things that cannot drift from the binary:
+//! An FMU is a zip archive with a fixed layout (FMI 2.0 section 2.3, FMI 3.0 section
+//! 2.5); one binary serves both standards, each packaged with its own model
+//! description ([`Standard`]). This crate assembles them from things that cannot
+//! drift from the binary:
 //!
 //! | Entry | From |
 //! |---|---|
-//! | `modelDescription.xml` | generated from the model's variable table (`swingknee_fmu::swingknee::variables::MODEL` or `swingknee_fmu::gaitsource::variables::MODEL`) by `fmi-description` |
-//! | `binaries/linux64/<modelIdentifier>.so` | the FMU crate's cdylib, copied unchanged |
+//! | `modelDescription.xml` | FMI 2.0 or 3.0, generated from the model's variable table (`swingknee_fmu::swingknee::variables::MODEL` or `swingknee_fmu::gaitsource::variables::MODEL`) by `fmi-description` |
+//! | `binaries/linux64/<modelIdentifier>.so` (FMI 3.0: `binaries/x86_64-linux/`) | the FMU crate's cdylib, copied unchanged |
 //! | `resources/winter_swing.csv` | the Winter data the model crate embeds (`model/data/`) |
 //! | `resources/PROVENANCE.md` | `model/data/PROVENANCE.md` |
-//! | `documentation/index.html` | the model's template (or `templates/model.html`) with the variables table generated from the same table |
+//! | `documentation/index.html` | the model's template (or `templates/model.html`) with the variables table generated from the same table (FMI 3.0: and a first section on what differs) |
 //!
 //! Every entry is deflate-compressed, named with forward slashes, and stamped with the
 //! zip epoch (1980-01-01), so the same inputs give the same bytes.
@@ -114,22 +116,42 @@ pub struct Entry {
     pub mode: u32,
 }
 
-/// The archive path of the shared library for `spec`: FMI 2.0 names it after the
-/// `modelIdentifier`, `binaries/linux64/<modelIdentifier>.so`.
-pub fn library_entry(spec: &ModelSpec) -> String {
-    format!("binaries/linux64/{}.so", spec.model_identifier)
+/// Which standard a package is for: one binary serves both, with its own
+/// model description and binaries folder for each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    /// FMI 2.0: `binaries/linux64/`, a GUID.
+    Fmi2,
+    /// FMI 3.0: `binaries/x86_64-linux/` (the platform tuple), an instantiation token.
+    Fmi3,
+}
+
+/// The archive path of the shared library for `spec`, named after the
+/// `modelIdentifier`: `binaries/linux64/<modelIdentifier>.so` in FMI 2.0,
+/// `binaries/x86_64-linux/<modelIdentifier>.so` in FMI 3.0.
+pub fn library_entry(spec: &ModelSpec, standard: Standard) -> String {
+    let platform = match standard {
+        Standard::Fmi2 => "linux64",
+        Standard::Fmi3 => "x86_64-linux",
+    };
+    format!("binaries/{platform}/{}.so", spec.model_identifier)
 }
 
 /// The text of `modelDescription.xml` for `spec` (validated first).
-pub fn model_description_xml(spec: &ModelSpec) -> Result<String, PackageError> {
-    let desc = fmi_description::model_description(spec)?;
-    Ok(fmi_description::to_xml(&desc)?)
+pub fn model_description_xml(spec: &ModelSpec, standard: Standard) -> Result<String, PackageError> {
+    Ok(match standard {
+        Standard::Fmi2 => fmi_description::to_xml(&fmi_description::model_description(spec)?)?,
+        Standard::Fmi3 => {
+            fmi_description::fmi3::to_xml(&fmi_description::fmi3::model_description(spec)?)?
+        }
+    })
 }
 
 /// All entries of the FMU, in archive order, with `library` as the shared library's
 /// bytes (checked to be an ELF file).
 pub fn entries(
     spec: &ModelSpec,
+    standard: Standard,
     library: Vec<u8>,
     library_path: &Path,
 ) -> Result<Vec<Entry>, PackageError> {
@@ -142,15 +164,24 @@ pub fn entries(
         mode: FILE_MODE,
     };
     Ok(vec![
-        text(MODEL_DESCRIPTION_ENTRY, &model_description_xml(spec)?),
+        text(
+            MODEL_DESCRIPTION_ENTRY,
+            &model_description_xml(spec, standard)?,
+        ),
         Entry {
-            name: library_entry(spec),
+            name: library_entry(spec, standard),
             data: library,
             mode: LIBRARY_MODE,
         },
         text(WINTER_DATA_ENTRY, WINTER_SWING_CSV),
         text(PROVENANCE_ENTRY, PROVENANCE_MD),
-        text(DOCUMENTATION_ENTRY, &docs::index_html(spec)?),
+        text(
+            DOCUMENTATION_ENTRY,
+            &match standard {
+                Standard::Fmi2 => docs::index_html(spec)?,
+                Standard::Fmi3 => docs::index_html_fmi3(spec)?,
+            },
+        ),
     ])
 }
 
@@ -173,12 +204,17 @@ pub fn write_archive<W: Write + Seek>(entries: &[Entry], writer: W) -> Result<W,
 /// Packages the FMU of `spec` with the shared library at `library` into `out`
 /// (folders created as needed; written to a temporary file beside `out` and renamed,
 /// so a failed run leaves no half-written FMU).
-pub fn write_fmu(spec: &ModelSpec, library: &Path, out: &Path) -> Result<(), PackageError> {
+pub fn write_fmu(
+    spec: &ModelSpec,
+    standard: Standard,
+    library: &Path,
+    out: &Path,
+) -> Result<(), PackageError> {
     let bytes = fs::read(library).map_err(|source| PackageError::ReadLibrary {
         path: library.to_owned(),
         source,
     })?;
-    write_zip(&entries(spec, bytes, library)?, out)
+    write_zip(&entries(spec, standard, bytes, library)?, out)
 }
 
 /// Writes `entries` as a zip archive to `out`: folders created as needed, written to
@@ -221,7 +257,7 @@ mod tests {
     }
 
     fn archive() -> ZipArchive<Cursor<Vec<u8>>> {
-        let entries = entries(&MODEL, fake_library(), Path::new("lib.so")).unwrap();
+        let entries = entries(&MODEL, Standard::Fmi2, fake_library(), Path::new("lib.so")).unwrap();
         let bytes = write_archive(&entries, Cursor::new(Vec::new()))
             .unwrap()
             .into_inner();
@@ -300,7 +336,7 @@ mod tests {
 
     #[test]
     fn packaging_is_reproducible() {
-        let entries = entries(&MODEL, fake_library(), Path::new("lib.so")).unwrap();
+        let entries = entries(&MODEL, Standard::Fmi2, fake_library(), Path::new("lib.so")).unwrap();
         let a = write_archive(&entries, Cursor::new(Vec::new()))
             .unwrap()
             .into_inner();
@@ -314,6 +350,7 @@ mod tests {
     fn a_file_that_is_not_a_shared_library_is_refused() {
         let err = entries(
             &MODEL,
+            Standard::Fmi2,
             b"!<arch>\n".to_vec(),
             Path::new("libswingknee_fmu.rlib"),
         )
@@ -332,11 +369,11 @@ mod tests {
         fs::create_dir_all(&dir).unwrap();
         fs::write(&library, fake_library()).unwrap();
         let out = dir.join("sub").join("SwingKnee.fmu");
-        write_fmu(&MODEL, &library, &out).unwrap();
+        write_fmu(&MODEL, Standard::Fmi2, &library, &out).unwrap();
         let zip = ZipArchive::new(fs::File::open(&out).unwrap()).unwrap();
         assert_eq!(zip.len(), 5);
         assert!(!dir.join("sub").join("SwingKnee.fmu.partial").exists());
-        let missing = write_fmu(&MODEL, &dir.join("nope.so"), &out).unwrap_err();
+        let missing = write_fmu(&MODEL, Standard::Fmi2, &dir.join("nope.so"), &out).unwrap_err();
         assert!(missing.to_string().contains("nope.so"), "{missing}");
         fs::remove_dir_all(&dir).unwrap();
     }

@@ -6,6 +6,8 @@
 //!     --library target/release/libswingknee_fmu.so --dir target/fmu
 //! cargo run --release -p swingknee-package --bin package-fmu -- --model SwingKnee \
 //!     --library target/release/libswingknee_fmu.so --out target/fmu/SwingKnee.fmu
+//! cargo run --release -p swingknee-package --bin package-fmu -- --all --fmi 3 \
+//!     --library target/release/libswingknee_fmu.so --dir target/fmu/fmi3
 //! ```
 //!
 //! Prints the paths written. `scripts/build-fmu` builds the library and runs this
@@ -17,8 +19,9 @@ use anyhow::Context as _;
 use clap::Parser;
 use fmi_description::ModelSpec;
 use swingknee_fmu::registry::{self, MODELS};
+use swingknee_package::Standard;
 
-/// Packs an FMI 2.0 FMU (Model Exchange and Co-Simulation) of the SwingKnee project: modelDescription.xml
+/// Packs an FMI 2.0 or 3.0 FMU (Model Exchange and Co-Simulation) of the SwingKnee project: modelDescription.xml
 /// and documentation/index.html generated from the model's variable table, the shared
 /// library, and the Winter data with its provenance.
 #[derive(Debug, Parser)]
@@ -37,6 +40,10 @@ struct Cli {
     /// target/release/libswingknee_fmu.so); stored as binaries/linux64/<model>.so.
     #[arg(long, value_name = "PATH")]
     library: PathBuf,
+    /// The FMI version to package for: 2 (binaries/linux64/) or 3
+    /// (binaries/x86_64-linux/, an FMI 3.0 model description).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    fmi: u8,
     /// The .fmu to write (folders are created; an existing file is replaced);
     /// `<model>.fmu` in the current folder by default.
     #[arg(long, value_name = "PATH")]
@@ -59,8 +66,13 @@ fn main() -> anyhow::Result<()> {
             vec![(model.spec, out)]
         }
     };
+    let standard = if cli.fmi == 3 {
+        Standard::Fmi3
+    } else {
+        Standard::Fmi2
+    };
     for (spec, out) in jobs {
-        swingknee_package::write_fmu(spec, &cli.library, &out)
+        swingknee_package::write_fmu(spec, standard, &cli.library, &out)
             .with_context(|| format!("packaging {}", out.display()))?;
         println!("{}", out.display());
     }

@@ -223,16 +223,16 @@ fn unused_model_exchange_fields_keep_the_pinned_guid() {
         guid(&ModelSpec {
             model_exchange: None,
             states: &[],
-            event_indicators: 0,
+            event_indicators: &[],
             ..SPEC
         }),
         PINNED
     );
     // Each field alone, once used, is part of the interface.
     changes(
-        "the event indicator count alone",
+        "the event indicators alone",
         &ModelSpec {
-            event_indicators: 1,
+            event_indicators: &["knee_velocity"],
             ..SPEC
         },
     );
@@ -247,7 +247,7 @@ fn unused_model_exchange_fields_keep_the_pinned_guid() {
     let without_me = ModelSpec {
         model_exchange: None,
         states: &[],
-        event_indicators: 0,
+        event_indicators: &[],
         ..*ME_SPEC
     };
     assert_ne!(
@@ -290,9 +290,9 @@ fn model_exchange_changes_change_the_guid() {
         &me_with_states(|s| s[1].derivative = "internal_state"),
     );
     me_changes(
-        "the event indicator count",
+        "the event indicators",
         &ModelSpec {
-            event_indicators: 2,
+            event_indicators: &["x", "v"],
             ..*ME_SPEC
         },
     );

@@ -1,6 +1,7 @@
 //! Integration tests of fmi-description, in one test binary so that the test table in
 //! `support` is shared without duplication.
 
+mod fmi3;
 mod fmpy_check;
 mod guid;
 mod me_generate;

@@ -91,7 +91,7 @@ fn number_of_event_indicators_is_the_table_s() {
         start_tag(&text, "fmiModelDescription")
     );
     let three = ModelSpec {
-        event_indicators: 3,
+        event_indicators: &["x", "v", "knee_velocity"],
         ..*ME_SPEC
     };
     assert_eq!(generated(&three).number_of_event_indicators, Some(3));

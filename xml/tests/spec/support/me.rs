@@ -129,7 +129,7 @@ pub static ME_SPEC: LazyLock<ModelSpec> = LazyLock::new(|| {
     ModelSpec {
         model_exchange: Some(ME_CAPS),
         states: &ME_STATES,
-        event_indicators: 1,
+        event_indicators: &["x"],
         variables: variables.leak(),
         output_dependencies: output_dependencies.leak(),
         ..SPEC

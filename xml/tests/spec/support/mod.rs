@@ -311,7 +311,7 @@ pub static SPEC: ModelSpec = ModelSpec {
     },
     model_exchange: None,
     states: &[],
-    event_indicators: 0,
+    event_indicators: &[],
     variables: &VARIABLES,
     output_dependencies: &[
         ("knee_angle", &["thigh_angle"]),

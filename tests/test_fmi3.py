@@ -1,0 +1,137 @@
+"""The FMI 3.0 FMUs (target/fmu/fmi3/): fmpy validates them and simulates both
+interfaces of both models; SwingKnee's knee angle is the FMI 2.0 FMU's (the same
+binary: bit for bit in Co-Simulation at the same steps, within the solver's
+tolerance as Model Exchange), GaitSource's motion likewise; rust-fmi's fmi-sim
+runs them too."""
+
+import subprocess
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT, _packaged
+from test_fmi_sim import fmi_sim
+from test_model_exchange import STOP, before_extension
+
+FMI3 = ROOT / "target" / "fmu" / "fmi3"
+MODELS = ["SwingKnee", "GaitSource"]
+
+
+def fmi3_fmu(model):
+    return _packaged(FMI3 / f"{model}.fmu")
+
+
+def fmi2_fmu(model):
+    return _packaged(ROOT / "target" / "fmu" / f"{model}.fmu")
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmpy_validates_the_fmi3_fmu(model):
+    problems = validate_fmu(fmi3_fmu(model))
+    for p in problems:
+        print("validate_fmu:", p)
+    assert problems == []
+    md = read_model_description(fmi3_fmu(model))
+    assert md.fmiVersion == "3.0"
+    assert md.coSimulation is not None and md.modelExchange is not None
+    time = [v for v in md.modelVariables if v.causality == "independent"]
+    assert [(v.name, v.valueReference) for v in time] == [("time", 4000)]
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_value_references_follow_the_fmi2_table(model):
+    """Float64 keep FMI 2.0's value references, the other types are offset."""
+    offsets = {"Float64": 0, "Int32": 1000, "Boolean": 2000, "String": 3000}
+    fmi2 = {v.name: v for v in read_model_description(fmi2_fmu(model)).modelVariables}
+    fmi3 = [v for v in read_model_description(fmi3_fmu(model)).modelVariables if v.name != "time"]
+    assert sorted(v.name for v in fmi3) == sorted(fmi2)
+    for v in fmi3:
+        assert v.valueReference == fmi2[v.name].valueReference + offsets[v.type], v.name
+        assert (v.causality, v.variability) == (fmi2[v.name].causality, fmi2[v.name].variability)
+
+
+SWINGKNEE_OUTPUTS = ["knee_angle", "shank_angle", "damper_force", "knee_force_x", "hip_torque"]
+
+
+@pytest.mark.parametrize("damper", [1, 2])
+def test_co_simulation_is_the_fmi2_fmus_bit_for_bit(damper):
+    runs = [
+        simulate_fmu(
+            path, fmi_type="CoSimulation", stop_time=0.344, output_interval=1e-3,
+            start_values={"thigh_source": 2, "damper": damper}, output=SWINGKNEE_OUTPUTS,
+        )
+        for path in (fmi2_fmu("SwingKnee"), fmi3_fmu("SwingKnee"))
+    ]
+    assert len(runs[0]) == len(runs[1]) == 345
+    for name in ["time"] + SWINGKNEE_OUTPUTS:
+        worst = np.max(np.abs(runs[0][name] - runs[1][name]))
+        print(f"damper {damper}: max |{name} FMI 3.0 - FMI 2.0| = {worst:.1e}")
+        assert worst == 0.0, name
+
+
+def test_model_exchange_agrees_with_co_simulation():
+    """fmpy's CVode on the FMI 3.0 ME interface against Co-Simulation at tolerance
+    1e-10, before the first full extension: the bound of the FMI 2.0 FMU's ME test
+    (test_model_exchange.py, where the figures are 1.7e-6 to 2.6e-6 deg)."""
+    me = simulate_fmu(
+        fmi3_fmu("SwingKnee"), fmi_type="ModelExchange", solver="CVode",
+        relative_tolerance=1e-9, stop_time=STOP, output_interval=1e-4, record_events=True,
+        start_values={"thigh_source": 2}, output=["knee_angle"],
+    )
+    # FMI 3.0 passes the tolerance with fmi3EnterInitializationMode, after the
+    # start values of Instantiated: fmpy's relative_tolerance is what counts.
+    cs = simulate_fmu(
+        fmi3_fmu("SwingKnee"), fmi_type="CoSimulation", relative_tolerance=1e-10, stop_time=STOP,
+        output_interval=1e-4, start_values={"thigh_source": 2}, output=["knee_angle"],
+    )
+    worst = before_extension(cs, me["time"], me["knee_angle"])
+    print(f"FMI 3.0 ME (CVode 1e-9) vs CS (1e-10) before the first full extension: {worst:.2e} deg")
+    assert worst < 1e-5
+
+
+@pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
+def test_gait_source_is_the_fmi2_fmus(fmi_type):
+    outputs = ["thigh_angle", "thigh_angular_velocity", "hip_acceleration_x"]
+    runs = [
+        simulate_fmu(path, fmi_type=fmi_type, stop_time=0.344, output_interval=1e-3, output=outputs)
+        for path in (fmi2_fmu("GaitSource"), fmi3_fmu("GaitSource"))
+    ]
+    for name in outputs:
+        worst = np.max(np.abs(runs[0][name] - runs[1][name]))
+        print(f"GaitSource {fmi_type}: max |{name} FMI 3.0 - FMI 2.0| = {worst:.1e}")
+        assert worst == 0.0, name
+
+
+@pytest.mark.parametrize("interface", ["co-simulation", "model-exchange"])
+def test_fmi_sim_runs_the_fmi3_fmu(tmp_path, interface):
+    """rust-fmi's fmi-sim (its FMI 3.0 importer) on SwingKnee up to 0.28 s (before
+    the first full extension): its Co-Simulation run at 1 ms is the FMI 2.0 FMU's
+    under fmpy to 1e-9 rad; its Model Exchange run (explicit Euler, 1e-5 s) within
+    the error that solver gives the FMI 2.0 FMU (test_model_exchange.py: 6e-3 deg)."""
+    out = tmp_path / "out.csv"
+    steps = {"co-simulation": ["--step", "0.001"],
+             "model-exchange": ["--step", "1e-5", "--output-interval", "1e-5"]}[interface]
+    done = subprocess.run(
+        [fmi_sim(), "--model", fmi3_fmu("SwingKnee"), "-o", str(out), "-q", interface,
+         "--init-values", "thigh_source=2", *steps, "-n", "0", "-f", "0.28"],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    got = np.genfromtxt(out, delimiter=",", names=True)
+    ref = simulate_fmu(
+        fmi2_fmu("SwingKnee"), fmi_type="CoSimulation", stop_time=0.28, output_interval=1e-3,
+        start_values={"thigh_source": 2}, output=["knee_angle"],
+    )
+    ref_at = np.interp(got["time"], ref["time"], ref["knee_angle"])
+    if interface == "co-simulation":
+        assert np.allclose(got["time"], ref["time"], atol=1e-12)
+        worst = np.max(np.abs(got["knee_angle"] - ref["knee_angle"]))
+        print(f"fmi-sim FMI 3.0 CS: max |knee_angle - FMI 2.0 CS| = {worst:.2e} rad")
+        assert worst < 1e-9
+    else:
+        worst = np.degrees(np.max(np.abs(got["knee_angle"] - ref_at)))
+        print(f"fmi-sim FMI 3.0 ME (Euler 1e-5 s): max |knee_angle - FMI 2.0 CS| = {worst:.2e} deg")
+        assert len(got) > 20000
+        assert worst < 6e-3
