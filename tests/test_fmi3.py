@@ -91,6 +91,36 @@ def test_model_exchange_agrees_with_co_simulation():
     assert worst < 1e-5
 
 
+def test_fmpy_sees_the_early_return_at_full_extension():
+    """With early return allowed and 10 ms steps, fmpy's master gets a row at the
+    knee's first full extension (where the knee angle is 0), which it has not
+    without: at the contact time of the FMI 2.0 FMU's swing (its knee angle at
+    0.1 ms, tolerance 1e-10, through 0, interpolated linearly: 1e-8 s)."""
+    common = dict(fmi_type="CoSimulation", stop_time=0.344, output_interval=0.01,
+                  start_values={"thigh_source": 2}, output=["knee_angle"])
+    early = simulate_fmu(fmi3_fmu("SwingKnee"), early_return_allowed=True, **common)
+    plain = simulate_fmu(fmi3_fmu("SwingKnee"), **common)
+    def off_grid(run):
+        """The rows neither on the 10 ms grid nor at the stop time."""
+        return [(t, k) for t, k in zip(run["time"], run["knee_angle"])
+                if abs(t - round(t / 0.01) * 0.01) > 1e-9 and abs(t - 0.344) > 1e-12]
+
+    assert off_grid(plain) == []
+    off_grid = off_grid(early)
+    print(f"rows off the 10 ms grid with early return: {off_grid}")
+    assert len(off_grid) == 1
+    t_contact, knee = off_grid[0]
+    assert abs(knee) < 1e-6
+    fine = simulate_fmu(fmi2_fmu("SwingKnee"), fmi_type="CoSimulation", stop_time=0.344,
+                        output_interval=1e-4, start_values={"thigh_source": 2, "tolerance": 1e-10},
+                        output=["knee_angle"])
+    k = int(np.argmax(fine["knee_angle"] <= 0.0))
+    t0, t1, k0, k1 = fine["time"][k - 1], fine["time"][k], fine["knee_angle"][k - 1], fine["knee_angle"][k]
+    crossing = t0 + (t1 - t0) * k0 / (k0 - k1)
+    print(f"early return at {t_contact:.9f} s, FMI 2.0 crossing {crossing:.9f} s")
+    assert abs(t_contact - crossing) < 1e-6
+
+
 @pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
 def test_gait_source_is_the_fmi2_fmus(fmi_type):
     outputs = ["thigh_angle", "thigh_angular_velocity", "hip_acceleration_x"]

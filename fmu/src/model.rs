@@ -150,6 +150,21 @@ pub trait Model: Clone + Send + PartialEq + std::fmt::Debug + 'static {
         h: f64,
     ) -> Result<Vec<StepNote>, String>;
 
+    /// FMI 3.0 early return: the time in (`experiment.time`, `experiment.time` +
+    /// `h`) of the first event that a step by `h` would pass and that the
+    /// importer should see at its instant, if any (SwingKnee: the knee's first
+    /// full extension). Changes nothing. Models without such events say None.
+    fn next_event(
+        &self,
+        fixed: &Self::Fixed,
+        values: &Values,
+        experiment: &Experiment,
+        h: f64,
+    ) -> Result<Option<f64>, String> {
+        let _ = (fixed, values, experiment, h);
+        Ok(None)
+    }
+
     /// Appends the model's part of a serialized FMU state.
     fn write(&self, w: &mut Writer);
     /// Reads what [`Model::write`] wrote, given the values and lifecycle

@@ -128,6 +128,7 @@ pub(super) fn create(
             logger,
             slave,
             strings: Vec::new(),
+            early_return: false,
         })),
         Err(e) => refuse(e),
     }

@@ -37,6 +37,9 @@ struct Instance {
     slave: Box<dyn Slave>,
     /// The texts fmi2GetString last handed out (valid until the next call).
     strings: Vec<std::ffi::CString>,
+    /// FMI 3.0 Co-Simulation: the importer allows fmi3DoStep to return early
+    /// (earlyReturnAllowed at instantiation; false in FMI 2.0).
+    early_return: bool,
 }
 
 /// Runs `body` on the instance behind `c` if its state allows `function`.

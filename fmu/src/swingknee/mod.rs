@@ -292,6 +292,29 @@ impl Model for SwingKnee {
         self.changed();
         Ok(())
     }
+    /// The knee's first full extension, if a step by `h` would reach it: the
+    /// step taken on a copy of the swing, with the motion the step would use.
+    fn next_event(
+        &self,
+        sources: &Sources,
+        values: &Values,
+        e: &Experiment,
+        h: f64,
+    ) -> Result<Option<f64>, String> {
+        let Some(swing) = self.swing.as_ref() else {
+            return Ok(None);
+        };
+        if swing.events().full_extension.is_some() {
+            return Ok(None);
+        }
+        let sources = user_gait::sources(&self.gait, sources);
+        let (t, v) = (e.time, inputs(values));
+        let history = self.history_at(t, v[0]);
+        let motion = self.motion(sources, &v, &history, t);
+        let mut ahead = swing.clone();
+        ahead.step_from(t, h, &motion).map_err(|e| e.to_string())?;
+        Ok(ahead.events().full_extension.map(|f| f.t))
+    }
     fn step(
         &mut self,
         sources: &Sources,

@@ -137,7 +137,7 @@ fn co_simulation(spec: &ModelSpec) -> CoSimulation3 {
             .can_handle_variable_communication_step_size,
         max_output_derivative_order: caps.max_output_derivative_order,
         provides_intermediate_update: false,
-        might_return_early_from_do_step: false,
+        might_return_early_from_do_step: !spec.event_indicators.is_empty(),
         can_return_early_after_intermediate_update: false,
         has_event_mode: false,
     }

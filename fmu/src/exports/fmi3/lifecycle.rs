@@ -8,21 +8,32 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
 
-/// What both fmi3Instantiate functions do: the model by its instantiation token,
-/// the gait table from `resourcePath` (a folder path in FMI 3.0), an instance for
-/// `interface`; null, with the reason logged, on any problem.
-///
-/// # Safety
-/// The strings are null or NUL-terminated.
-unsafe fn instantiate(
-    interface: Interface,
+/// The arguments both fmi3Instantiate functions share.
+struct Request {
     instance_name: fmi3String,
     token: fmi3String,
     resource_path: fmi3String,
     logging_on: u8,
     environment: fmi3InstanceEnvironment,
     log_message: LogMessageCallback,
-) -> fmi3Instance {
+}
+
+/// What both fmi3Instantiate functions do: the model by its instantiation token,
+/// the gait table from `resourcePath` (a folder path in FMI 3.0), an instance for
+/// `interface` (whose steps may return early when `early_return`); null, with the
+/// reason logged, on any problem.
+///
+/// # Safety
+/// The strings are null or NUL-terminated.
+unsafe fn instantiate(interface: Interface, request: Request, early_return: bool) -> fmi3Instance {
+    let Request {
+        instance_name,
+        token,
+        resource_path,
+        logging_on,
+        environment,
+        log_message,
+    } = request;
     // SAFETY: the strings are null or NUL-terminated per the contract.
     let (name, token, resources) =
         unsafe { (string(instance_name), string(token), string(resource_path)) };
@@ -72,7 +83,10 @@ unsafe fn instantiate(
         )
     }));
     match result {
-        Ok(Some(instance)) => Box::into_raw(instance) as fmi3Instance,
+        Ok(Some(mut instance)) => {
+            instance.early_return = early_return;
+            Box::into_raw(instance) as fmi3Instance
+        }
         _ => std::ptr::null_mut(),
     }
 }
@@ -95,20 +109,24 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     unsafe {
         instantiate(
             Interface::ModelExchange,
-            instance_name,
-            instantiation_token,
-            resource_path,
-            logging_on,
-            instance_environment,
-            log_message,
+            Request {
+                instance_name,
+                token: instantiation_token,
+                resource_path,
+                logging_on,
+                environment: instance_environment,
+                log_message,
+            },
+            false,
         )
     }
 }
 
-/// Creates a Co-Simulation instance. Event mode and early return are not
-/// offered (hasEventMode and mightReturnEarlyFromDoStep are false): an importer
-/// that asks for Event Mode is refused; one that allows early return gets steps
-/// that never return early, which the standard permits.
+/// Creates a Co-Simulation instance. With `earlyReturnAllowed`, fmi3DoStep
+/// returns early at the model's events (SwingKnee: the knee's first full
+/// extension; mightReturnEarlyFromDoStep says which models may). Event Mode is
+/// not offered (hasEventMode is false): an importer that asks for it is
+/// refused.
 ///
 /// # Safety
 /// Strings must be null or NUL-terminated; `required_intermediate` points to
@@ -121,7 +139,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _visible: u8,
     logging_on: u8,
     event_mode_used: u8,
-    _early_return_allowed: u8,
+    early_return_allowed: u8,
     _required_intermediate: *const fmi3ValueReference,
     n_required: usize,
     instance_environment: fmi3InstanceEnvironment,
@@ -144,12 +162,15 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     unsafe {
         instantiate(
             Interface::CoSimulation,
-            instance_name,
-            instantiation_token,
-            resource_path,
-            logging_on,
-            instance_environment,
-            log_message,
+            Request {
+                instance_name,
+                token: instantiation_token,
+                resource_path,
+                logging_on,
+                environment: instance_environment,
+                log_message,
+            },
+            boolean(early_return_allowed),
         )
     }
 }

@@ -12,10 +12,16 @@
 //! `nValues` of every getter and setter (scalars only: it must equal the number of
 //! value references), the out-arguments of fmi3DoStep and fmi3UpdateDiscreteStates.
 //!
+//! Early return: an instance made with `earlyReturnAllowed` ends fmi3DoStep at
+//! the model's next event inside the step ([`crate::model::Model::next_event`];
+//! SwingKnee: the knee's first full extension), with `earlyReturn` and
+//! `lastSuccessfulTime` there, so that the importer reads the outputs at the
+//! impact.
+//!
 //! Refused with fmi3Error and a message, as the model description declares: Event
-//! Mode in Co-Simulation (hasEventMode false), early return and intermediate update
-//! (their flags false), Scheduled Execution (not declared), clocks, configuration
-//! mode (no structural parameters), adjoint derivatives, per-element dependencies,
+//! Mode in Co-Simulation (hasEventMode false), intermediate update (its flag
+//! false), Scheduled Execution (not declared), clocks, configuration mode (no
+//! structural parameters), adjoint derivatives, per-element dependencies,
 //! fmi3EvaluateDiscreteStates; and every getter and setter of a type the FMU has no
 //! variable of (Float32, the 8-, 16- and 64-bit integers, UInt32, Binary, Clock),
 //! which accept only an empty list.

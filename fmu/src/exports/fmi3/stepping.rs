@@ -4,8 +4,10 @@
 use super::*;
 
 fmi_function! {
-    /// One communication step. The step never returns early (mightReturnEarlyFromDoStep
-    /// is false), needs no event handling (no Event Mode) and never asks to
+    /// One communication step, which ends early at the model's next event when
+    /// the importer allowed early return (`earlyReturn` true,
+    /// `lastSuccessfulTime` the event's time; the importer continues from
+    /// there). It needs no event handling (no Event Mode) and never asks to
     /// terminate; `lastSuccessfulTime` is the step's end, or its start when the
     /// step is discarded (the instance is then as before the call).
     ///
@@ -25,9 +27,15 @@ fmi_function! {
         put(terminate_simulation, false, "terminateSimulation")?;
         put(early_return, false, "earlyReturn")?;
         put(last_successful_time, i.slave.experiment().time, "lastSuccessfulTime")?;
-        for note in i.slave.do_step(t, h)? {
+        let (notes, early) = if i.early_return {
+            i.slave.do_step_returning_early(t, h)?
+        } else {
+            (i.slave.do_step(t, h)?, false)
+        };
+        for note in notes {
             log_note(i, "fmi3DoStep", note);
         }
+        put(early_return, early, "earlyReturn")?;
         put(last_successful_time, i.slave.experiment().time, "lastSuccessfulTime")?;
         Ok(OK)
     }
