@@ -1205,13 +1205,6 @@ impl Coverage {
     }
 }
 
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
-
 #[test]
 fn random_call_sequences_follow_the_state_machine() {
     let mut runner = TestRunner::new(Config {

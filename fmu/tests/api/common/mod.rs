@@ -212,3 +212,12 @@ pub fn winter_model(
     )
     .unwrap()
 }
+
+/// The number of proptest cases: `PROPTEST_CASES` when set (a long run),
+/// else `default`.
+pub fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}

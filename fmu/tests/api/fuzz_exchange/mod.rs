@@ -18,6 +18,7 @@
 //! `PROPTEST_CASES=3000 cargo test --release -p swingknee-fmu --test api fuzz_exchange -- --nocapture`
 //! for a long run; the default is a few seconds.
 
+use crate::common::cases;
 use proptest::test_runner::{Config, RngAlgorithm, TestRunner};
 
 use crate::common::log_clear;
@@ -304,13 +305,6 @@ impl Coverage {
     fn share(&self, s: S) -> f64 {
         self.per_state[s as usize] as f64 / self.calls() as f64
     }
-}
-
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
 }
 
 fn fuzz(target: &'static Target, name: &str, default: u32) -> Coverage {

@@ -1,0 +1,491 @@
+//! Call-sequence fuzzing of the FMI 3.0 functions, in-process and state-aware:
+//! each sequence is a list of random numbers that a reference model of the FMI
+//! 3.0 state machines (Co-Simulation without Event Mode, section 4.2; Model
+//! Exchange, section 3.2; written here from the standard's diagrams, not from
+//! fmu/src/state.rs) turns into calls as it goes: most drawn from those the
+//! standard allows in the current state, with plausible arguments (which the
+//! FMU owes fmi3OK), a tenth hostile (a call the state forbids, a NaN, an
+//! unknown or mistyped value reference, a wrong `nValues`, a null pointer, a
+//! refused function), checked against the status the model expects. Checked
+//! after every call: that status; a message logged for every fmi3Error; every
+//! value read with fmi3OK finite; never fmi3Fatal, no panic, no abort. Coverage
+//! floors keep it from going vacuous: most calls in Step Mode (CS) or
+//! Continuous-Time Mode (ME), and many successful steps.
+//!
+//! `PROPTEST_CASES=12000 cargo test --release -p swingknee-fmu --test api fmi3::fuzz -- --nocapture`
+//! makes about 10^6 calls; the default is a few hundred sequences.
+
+use std::ptr::{null, null_mut};
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRunner};
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::{ERROR, FATAL, OK};
+use swingknee_fmu::ffi3::*;
+use swingknee_fmu::swingknee::variables::vr;
+
+use super::*;
+use crate::common::cases;
+
+/// The FMI 3.0 states this FMU's instances can be in (the standard's error
+/// state is folded into Terminated, where this FMU also allows reading values,
+/// as docs/reliability.md says).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum S {
+    Instantiated,
+    Init,
+    Step,
+    Event,
+    Continuous,
+    Terminated,
+}
+use S::*;
+
+/// The reference model of one instance.
+#[derive(Debug, Clone, Copy)]
+struct Model {
+    co_simulation: bool,
+    s: S,
+    time: f64,
+    /// The ME states the importer set (shank angle, velocity).
+    x: [f64; 2],
+    /// fmi3ExitInitializationMode succeeded since instantiation or reset (the
+    /// outputs exist).
+    initialized: bool,
+}
+
+/// What the model expects of a call: the status, and the state after it.
+struct Expected {
+    status: i32,
+    next: S,
+}
+
+/// The calls the fuzzer makes; `legal` ones come with plausible arguments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Call {
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    SetParameter,
+    SetInput,
+    SetSelector,
+    Get,
+    DoStep,
+    UpdateDiscreteStates,
+    EnterContinuousTime,
+    EnterEventMode,
+    SetTime,
+    SetStates,
+    Derivatives,
+    Indicators,
+    CompletedStep,
+    SaveRestore,
+    // Hostile: each returns fmi3Error wherever it is made.
+    NanParameter,
+    WrongType,
+    WrongCount,
+    NullValues,
+    Refused,
+}
+use Call::*;
+
+/// The legal calls of state `s` (the standard's transitions and the getters
+/// and setters each state allows), the first ones the likelier.
+fn legal(s: S, co_simulation: bool) -> &'static [Call] {
+    match (s, co_simulation) {
+        (Instantiated, _) => &[EnterInit, SetParameter, SetSelector, SetInput, Reset],
+        (Init, _) => &[
+            ExitInit,
+            SetParameter,
+            SetSelector,
+            SetInput,
+            Get,
+            SaveRestore,
+        ],
+        (Step, true) => &[
+            DoStep,
+            DoStep,
+            DoStep,
+            Get,
+            SetInput,
+            SetParameter,
+            SaveRestore,
+            Terminate,
+        ],
+        (Event, false) => &[
+            EnterContinuousTime,
+            UpdateDiscreteStates,
+            Get,
+            SetInput,
+            Indicators,
+            Derivatives,
+        ],
+        (Continuous, false) => &[
+            SetTime,
+            SetStates,
+            Derivatives,
+            CompletedStep,
+            SetTime,
+            SetStates,
+            Derivatives,
+            CompletedStep,
+            Indicators,
+            Get,
+            SetInput,
+            EnterEventMode,
+            SaveRestore,
+            Terminate,
+        ],
+        (Terminated, _) => &[Reset, Get],
+        _ => unreachable!("no such state for this interface"),
+    }
+}
+
+/// A call the standard forbids in `s` (each is legal in some other state).
+fn forbidden(s: S, co_simulation: bool, pick: u32) -> Option<Call> {
+    let candidates: &[Call] = match (s, co_simulation) {
+        (Instantiated, true) => &[ExitInit, DoStep, Terminate, Get],
+        (Instantiated, false) => &[ExitInit, SetTime, SetStates, CompletedStep, Get],
+        (Init, true) => &[EnterInit, DoStep, Terminate],
+        (Init, false) => &[EnterInit, SetStates, CompletedStep, EnterContinuousTime],
+        (Step, true) => &[EnterInit, ExitInit, SetSelector],
+        (Event, false) => &[
+            EnterInit,
+            ExitInit,
+            SetStates,
+            CompletedStep,
+            EnterEventMode,
+        ],
+        (Continuous, false) => &[
+            EnterInit,
+            ExitInit,
+            UpdateDiscreteStates,
+            EnterContinuousTime,
+        ],
+        (Terminated, _) => &[EnterInit, ExitInit],
+        _ => &[],
+    };
+    (!candidates.is_empty()).then(|| candidates[pick as usize % candidates.len()])
+}
+
+/// The status and next state the standard (and this FMU's documented choices)
+/// give `call` in `m`'s state, with plausible arguments.
+fn expected(m: &Model, call: Call) -> Expected {
+    let ok = |next| Expected { status: OK, next };
+    let error = Expected {
+        status: ERROR,
+        next: Terminated,
+    };
+    let s = m.s;
+    match call {
+        EnterInit if s == Instantiated => ok(Init),
+        ExitInit if s == Init => ok(if m.co_simulation { Step } else { Event }),
+        Terminate if matches!(s, Step | Event | Continuous) => ok(Terminated),
+        Reset => ok(Instantiated),
+        SetParameter | SetSelector if matches!(s, Instantiated | Init) => ok(s),
+        // c_o is tunable: settable in Step and Event Mode too.
+        SetParameter if matches!(s, Step | Event) => ok(s),
+        SetInput if matches!(s, Instantiated | Init | Step | Event | Continuous) => ok(s),
+        Get if s != Instantiated => ok(s),
+        DoStep if s == Step && m.co_simulation => ok(Step),
+        UpdateDiscreteStates | EnterContinuousTime if s == Event => {
+            ok(if call == EnterContinuousTime {
+                Continuous
+            } else {
+                Event
+            })
+        }
+        EnterEventMode if s == Continuous => ok(Event),
+        SetTime if matches!(s, Event | Continuous) => ok(s),
+        SetStates | CompletedStep if s == Continuous => ok(s),
+        Derivatives | Indicators if matches!(s, Event | Continuous) => ok(s),
+        SaveRestore => ok(s),
+        _ => error,
+    }
+}
+
+/// One sequence's harness: the instance, its model, what it counted.
+struct Harness {
+    fmu: Fmu3,
+    m: Model,
+    calls: usize,
+    in_main_mode: usize,
+    steps: usize,
+    hostile: usize,
+}
+
+impl Harness {
+    fn new(co_simulation: bool) -> Self {
+        let fmu = Fmu3::new(co_simulation);
+        // Winter's thigh: the swing a master would step.
+        assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
+        Harness {
+            fmu,
+            m: Model {
+                co_simulation,
+                s: Instantiated,
+                time: 0.0,
+                x: [-0.876155, -2.41],
+                initialized: false,
+            },
+            calls: 0,
+            in_main_mode: 0,
+            steps: 0,
+            hostile: 0,
+        }
+    }
+
+    /// Makes `call` and checks it against `want`.
+    fn play(&mut self, call: Call, want: Expected, seed: u32) -> Result<(), TestCaseError> {
+        let c = self.fmu.0;
+        let m = self.m;
+        self.calls += 1;
+        if matches!(m.s, Step | Continuous) {
+            self.in_main_mode += 1;
+        }
+        let mut read = Vec::new();
+        // SAFETY: a live instance; every buffer is as long as its count, or
+        // the null / wrong count the hostile calls are about.
+        let status = unsafe {
+            match call {
+                EnterInit => fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0),
+                ExitInit => fmi3ExitInitializationMode(c),
+                Terminate => fmi3Terminate(c),
+                Reset => fmi3Reset(c),
+                SetParameter => {
+                    let value = 100.0 + f64::from(seed % 400);
+                    fmi3SetFloat64(c, &vr("c_o"), 1, &value, 1)
+                }
+                SetInput => {
+                    let value = f64::from(seed % 100) / 100.0 - 0.5;
+                    fmi3SetFloat64(c, &vr("thigh_angle"), 1, &value, 1)
+                }
+                SetSelector => {
+                    fmi3SetInt32(c, &(1000 + vr("damper")), 1, &(1 + (seed % 2) as i32), 1)
+                }
+                Get => {
+                    let refs = [
+                        vr("knee_angle"),
+                        vr("damper_force"),
+                        vr("hip_torque"),
+                        fmi_description::fmi3::TIME,
+                    ];
+                    read = vec![f64::NAN; 4];
+                    fmi3GetFloat64(c, refs.as_ptr(), 4, read.as_mut_ptr(), 4)
+                }
+                DoStep => {
+                    let h = [1e-3, 5e-4, 2e-3, 1e-2][seed as usize % 4];
+                    let (mut a, mut b, mut e, mut last) = (true, true, true, f64::NAN);
+                    let s = fmi3DoStep(c, m.time, h, 0, &mut a, &mut b, &mut e, &mut last);
+                    if s == OK {
+                        self.steps += 1;
+                        self.m.time = last;
+                    }
+                    s
+                }
+                UpdateDiscreteStates => {
+                    let mut f = [false; 5];
+                    let mut next = 0.0;
+                    let [a, b, d, e, g] = &mut f;
+                    fmi3UpdateDiscreteStates(c, a, b, d, e, g, &mut next)
+                }
+                EnterContinuousTime => fmi3EnterContinuousTimeMode(c),
+                EnterEventMode => fmi3EnterEventMode(c),
+                SetTime => {
+                    self.m.time += 1e-4 * f64::from(1 + seed % 10);
+                    fmi3SetTime(c, self.m.time)
+                }
+                SetStates => {
+                    // An explicit Euler step of 0.1 ms from the model's states.
+                    let mut dx = [0.0; 2];
+                    let s = fmi3GetContinuousStateDerivatives(c, dx.as_mut_ptr(), 2);
+                    if s == OK {
+                        self.m.x = [self.m.x[0] + 1e-4 * dx[0], self.m.x[1] + 1e-4 * dx[1]];
+                    }
+                    fmi3SetContinuousStates(c, self.m.x.as_ptr(), 2)
+                }
+                Derivatives => {
+                    read = vec![f64::NAN; 2];
+                    fmi3GetContinuousStateDerivatives(c, read.as_mut_ptr(), 2)
+                }
+                Indicators => {
+                    read = vec![f64::NAN; 1];
+                    fmi3GetEventIndicators(c, read.as_mut_ptr(), 1)
+                }
+                CompletedStep => {
+                    let (mut enter, mut stop) = (false, false);
+                    let s = fmi3CompletedIntegratorStep(c, 1, &mut enter, &mut stop);
+                    if s == OK {
+                        self.steps += 1;
+                    }
+                    s
+                }
+                SaveRestore => {
+                    let mut state: fmi3FMUState = null_mut();
+                    let mut s = fmi3GetFMUState(c, &mut state);
+                    if s == OK {
+                        s = fmi3SetFMUState(c, state);
+                        fmi3FreeFMUState(c, &mut state);
+                    }
+                    s
+                }
+                NanParameter => fmi3SetFloat64(c, &vr("c_o"), 1, &f64::NAN, 1),
+                WrongType => fmi3SetInt32(c, &vr("c_o"), 1, &1, 1),
+                WrongCount => fmi3SetFloat64(c, &vr("c_o"), 1, &1.0, 2),
+                NullValues => fmi3SetFloat64(c, &vr("c_o"), 1, null(), 1),
+                Refused => match seed % 4 {
+                    0 => fmi3EnterStepMode(c),
+                    1 => fmi3EnterConfigurationMode(c),
+                    2 => {
+                        fmi3GetAdjointDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
+                    }
+                    _ => fmi3GetClock(c, &0, 1, null_mut()),
+                },
+            }
+        };
+        let log = messages();
+        prop_assert_ne!(status, FATAL, "{:?} in {:?}", call, m.s);
+        prop_assert_eq!(status, want.status, "{:?} in {:?}: {:?}", call, m.s, log);
+        if status == ERROR {
+            prop_assert!(
+                log.iter()
+                    .any(|(s, _, message)| *s == ERROR && !message.is_empty()),
+                "{:?}: an error without a message",
+                call
+            );
+        }
+        if status == OK {
+            prop_assert!(
+                read.iter().all(|v| v.is_finite()),
+                "{:?} read {:?}",
+                call,
+                read
+            );
+        }
+        if call == ExitInit && status == OK {
+            self.m.initialized = true;
+        }
+        self.m.s = want.next;
+        if want.next == Instantiated {
+            self.m.time = 0.0;
+            self.m.x = [-0.876155, -2.41];
+            self.m.initialized = false;
+        }
+        Ok(())
+    }
+}
+
+/// The coverage of a run.
+#[derive(Debug, Default)]
+struct Coverage {
+    sequences: usize,
+    calls: usize,
+    in_main_mode: usize,
+    steps: usize,
+    hostile: usize,
+}
+
+fn fuzz(co_simulation: bool, default: u32) -> Coverage {
+    let mut runner = TestRunner::new(Config {
+        cases: cases(default),
+        failure_persistence: None,
+        rng_algorithm: RngAlgorithm::XorShift,
+        ..Config::default()
+    });
+    let coverage = std::cell::RefCell::new(Coverage::default());
+    runner
+        .run(&prop::collection::vec(any::<u32>(), 20..120), |seeds| {
+            messages();
+            let mut h = Harness::new(co_simulation);
+            for (k, &seed) in seeds.iter().enumerate() {
+                // A legal prefix (instantiated, initialised) for the first
+                // calls; then a tenth hostile.
+                let hostile = k >= 2 && seed % 10 == 0;
+                let call = if hostile {
+                    h.hostile += 1;
+                    let pick = seed / 10;
+                    match pick % 6 {
+                        0 => NanParameter,
+                        1 => WrongType,
+                        2 => WrongCount,
+                        3 => NullValues,
+                        4 => Refused,
+                        _ => forbidden(h.m.s, co_simulation, pick / 6).unwrap_or(Refused),
+                    }
+                } else if k == 0 {
+                    EnterInit
+                } else if k == 1 {
+                    ExitInit
+                } else if h.m.s == Terminated && !h.m.initialized {
+                    // Nothing to read before the first initialisation.
+                    Reset
+                } else {
+                    let calls = legal(h.m.s, co_simulation);
+                    // The first calls of the list are likelier.
+                    let r = (seed / 10) as usize % (calls.len() * 2);
+                    calls[if r < calls.len() { 0 } else { r - calls.len() }]
+                };
+                let want = if matches!(
+                    call,
+                    NanParameter | WrongType | WrongCount | NullValues | Refused
+                ) {
+                    Expected {
+                        status: ERROR,
+                        next: Terminated,
+                    }
+                } else {
+                    expected(&h.m, call)
+                };
+                h.play(call, want, seed)?;
+            }
+            let mut c = coverage.borrow_mut();
+            c.sequences += 1;
+            c.calls += h.calls;
+            c.in_main_mode += h.in_main_mode;
+            c.steps += h.steps;
+            c.hostile += h.hostile;
+            Ok(())
+        })
+        .unwrap();
+    coverage.into_inner()
+}
+
+#[test]
+fn co_simulation_sequences_follow_the_fmi3_state_machine() {
+    let c = fuzz(true, 150);
+    let share = c.in_main_mode as f64 / c.calls as f64;
+    println!(
+        "FMI 3.0 CS: {} sequences, {} calls, {:.1} % in Step Mode, {} successful fmi3DoStep, {} hostile calls",
+        c.sequences,
+        c.calls,
+        100.0 * share,
+        c.steps,
+        c.hostile
+    );
+    assert!(share > 0.3, "too few calls in Step Mode: {share}");
+    assert!(c.steps > 10 * c.sequences, "too few steps: {}", c.steps);
+}
+
+#[test]
+fn model_exchange_sequences_follow_the_fmi3_state_machine() {
+    let c = fuzz(false, 150);
+    let share = c.in_main_mode as f64 / c.calls as f64;
+    println!(
+        "FMI 3.0 ME: {} sequences, {} calls, {:.1} % in Continuous-Time Mode, {} successful fmi3CompletedIntegratorStep, {} hostile calls",
+        c.sequences,
+        c.calls,
+        100.0 * share,
+        c.steps,
+        c.hostile
+    );
+    assert!(
+        share > 0.3,
+        "too few calls in Continuous-Time Mode: {share}"
+    );
+    assert!(
+        c.steps > c.sequences,
+        "too few integrator steps: {}",
+        c.steps
+    );
+}

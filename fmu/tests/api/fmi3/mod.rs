@@ -1,0 +1,161 @@
+//! The FMI 3.0 C API from the outside: an in-process FMI 3.0 importer (this
+//! module) against the FMI 2.0 functions of the same binary (`agreement`), the
+//! refusals the model description declares and the wrong-state and bad-argument
+//! cases (`refusals`), FMU states and GaitSource (`states`), early return
+//! (`early_return`).
+
+mod agreement;
+mod early_return;
+mod fuzz;
+mod refusals;
+mod states;
+
+use std::cell::RefCell;
+use std::ffi::{CStr, CString};
+use std::ptr::{null, null_mut};
+
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::{ERROR, OK};
+use swingknee_fmu::ffi3::*;
+use swingknee_fmu::swingknee::variables::MODEL;
+
+thread_local! {
+    /// (status, category, message) of every FMI 3.0 message on this thread.
+    static LOG3: RefCell<Vec<(i32, String, String)>> = const { RefCell::new(Vec::new()) };
+}
+
+pub unsafe extern "C" fn record(
+    _env: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    category: fmi3String,
+    message: fmi3String,
+) {
+    // SAFETY: the FMU passes NUL-terminated strings.
+    let (category, message) = unsafe {
+        (
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+            CStr::from_ptr(message).to_string_lossy().into_owned(),
+        )
+    };
+    LOG3.with(|l| l.borrow_mut().push((status, category, message)));
+}
+
+/// The messages logged on this thread since the last call.
+pub fn messages() -> Vec<(i32, String, String)> {
+    LOG3.with(|l| l.borrow_mut().drain(..).collect())
+}
+
+/// The last message, which must be an error's naming `function`.
+pub fn last_error(function: &str) -> String {
+    let log = messages();
+    let (status, category, message) = log.last().expect("a message").clone();
+    assert_eq!(
+        (status, category.as_str()),
+        (ERROR, "logStatusError"),
+        "{message}"
+    );
+    assert!(message.starts_with(function), "{message}");
+    message
+}
+
+/// An FMI 3.0 instance, freed on drop.
+pub struct Fmu3(pub fmi3Instance);
+
+impl Drop for Fmu3 {
+    fn drop(&mut self) {
+        // SAFETY: a live instance, freed once.
+        unsafe { fmi3FreeInstance(self.0) }
+    }
+}
+
+pub fn token(spec: &fmi_description::ModelSpec) -> CString {
+    CString::new(fmi_description::instantiation_token(spec)).unwrap()
+}
+
+impl Fmu3 {
+    /// A SwingKnee instance of FMI 3.0 Co-Simulation (true) or Model
+    /// Exchange, with the built-in data.
+    pub fn new(co_simulation: bool) -> Self {
+        Self::of(&MODEL, co_simulation)
+    }
+
+    pub fn of(spec: &fmi_description::ModelSpec, co_simulation: bool) -> Self {
+        let c = instantiate(spec, co_simulation, "i3");
+        assert!(!c.is_null(), "{:?}", messages());
+        messages();
+        Self(c)
+    }
+
+    pub fn init(&self) {
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!(fmi3EnterInitializationMode(self.0, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(fmi3ExitInitializationMode(self.0), OK);
+        }
+    }
+
+    pub fn get(&self, refs: &[u32]) -> (i32, Vec<f64>) {
+        let mut out = vec![f64::NAN; refs.len()];
+        // SAFETY: as long as the references.
+        let s = unsafe {
+            fmi3GetFloat64(
+                self.0,
+                refs.as_ptr(),
+                refs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        (s, out)
+    }
+
+    pub fn set_int(&self, vr3: u32, value: i32) -> i32 {
+        // SAFETY: one reference, one value.
+        unsafe { fmi3SetInt32(self.0, &vr3, 1, &value, 1) }
+    }
+
+    pub fn step(&self, t: f64, h: f64) -> (i32, [bool; 3], f64) {
+        let (mut flags, mut last) = ([true; 3], f64::NAN);
+        let [a, b, c] = &mut flags;
+        // SAFETY: valid out-pointers.
+        let s = unsafe { fmi3DoStep(self.0, t, h, 0, a, b, c, &mut last) };
+        (s, flags, last)
+    }
+}
+
+pub fn instantiate(
+    spec: &fmi_description::ModelSpec,
+    co_simulation: bool,
+    name: &str,
+) -> fmi3Instance {
+    let (name, token) = (CString::new(name).unwrap(), token(spec));
+    // SAFETY: valid strings and callback.
+    unsafe {
+        if co_simulation {
+            fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                token.as_ptr(),
+                null(),
+                0,
+                0,
+                0,
+                0,
+                null(),
+                0,
+                null_mut(),
+                Some(record),
+                None,
+            )
+        } else {
+            fmi3InstantiateModelExchange(
+                name.as_ptr(),
+                token.as_ptr(),
+                null(),
+                0,
+                0,
+                null_mut(),
+                Some(record),
+            )
+        }
+    }
+}

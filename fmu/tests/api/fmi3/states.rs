@@ -1,0 +1,77 @@
+//! FMU states through FMI 3.0, and GaitSource under its own token.
+
+use std::ptr::null_mut;
+
+use fmi_description::fmi3::TIME;
+use swingknee_fmu::exports::*;
+use swingknee_fmu::ffi::{ERROR, OK};
+use swingknee_fmu::ffi3::*;
+use swingknee_fmu::gaitsource::variables as gait;
+use swingknee_fmu::swingknee::variables::vr;
+
+use super::*;
+
+#[test]
+fn gait_source_answers_under_its_own_token() {
+    let fmu = Fmu3::of(&gait::MODEL, true);
+    fmu.init();
+    let (s, ..) = fmu.step(0.0, 0.01);
+    assert_eq!(s, OK);
+    let (s, v) = fmu.get(&[gait::vr("thigh_angle"), TIME]);
+    assert_eq!((s, v[1]), (OK, 0.01));
+    assert!(v[0].is_finite());
+}
+
+#[test]
+fn a_state_serialized_through_fmi3_continues_bit_for_bit() {
+    let fmu = Fmu3::new(true);
+    fmu.init();
+    for k in 0..100 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3).0, OK);
+    }
+    let other = Fmu3::new(true);
+    // SAFETY: live instances; buffers of the sizes given; each state freed by
+    // the instance that made it.
+    unsafe {
+        let mut state: fmi3FMUState = null_mut();
+        assert_eq!(fmi3GetFMUState(fmu.0, &mut state), OK);
+        let mut size = 0;
+        assert_eq!(fmi3SerializedFMUStateSize(fmu.0, state, &mut size), OK);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            fmi3SerializeFMUState(fmu.0, state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        assert_eq!(fmi3FreeFMUState(fmu.0, &mut state), OK);
+        let mut restored: fmi3FMUState = null_mut();
+        assert_eq!(
+            fmi3DeserializeFMUState(other.0, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
+        assert_eq!(fmi3SetFMUState(other.0, restored), OK);
+        assert_eq!(fmi3FreeFMUState(other.0, &mut restored), OK);
+        // A buffer of the wrong size is refused.
+        let mut again: fmi3FMUState = null_mut();
+        assert_eq!(fmi3GetFMUState(fmu.0, &mut again), OK);
+        assert_eq!(
+            fmi3SerializeFMUState(fmu.0, again, bytes.as_mut_ptr(), size - 1),
+            ERROR
+        );
+        last_error("fmi3SerializeFMUState");
+    }
+    let fmu = Fmu3::new(true);
+    fmu.init();
+    for k in 0..100 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3).0, OK);
+    }
+    for k in 100..200 {
+        let t = k as f64 * 1e-3;
+        assert_eq!(fmu.step(t, 1e-3).0, OK);
+        assert_eq!(other.step(t, 1e-3).0, OK);
+        let (a, b) = (
+            fmu.get(&[vr("knee_angle")]).1,
+            other.get(&[vr("knee_angle")]).1,
+        );
+        assert_eq!(a[0].to_bits(), b[0].to_bits(), "step {k}");
+    }
+}
