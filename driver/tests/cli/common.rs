@@ -6,10 +6,17 @@ use std::process::{Command, Output};
 /// The FMU packaged by `scripts/build-fmu` (run before `cargo test` by
 /// `scripts/test`).
 pub fn fmu() -> PathBuf {
-    let path = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../target/fmu/SwingKnee.fmu"
-    ));
+    packaged("SwingKnee.fmu")
+}
+
+/// The packaged FMI 3.0 SwingKnee (target/fmu/fmi3/SwingKnee.fmu).
+pub fn fmu3() -> PathBuf {
+    packaged("fmi3/SwingKnee.fmu")
+}
+
+/// `name` in target/fmu/, which must exist.
+fn packaged(name: &str) -> PathBuf {
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../target/fmu/")).join(name);
     assert!(
         path.exists(),
         "{} is missing: run `bash scripts/build-fmu` first",

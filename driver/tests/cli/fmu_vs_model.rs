@@ -1,5 +1,6 @@
 //! The FMU path adds no error: a fit through the FMU and the same fit (same
-//! seed) evaluating the model in-process agree to the integrator's tolerance.
+//! seed) evaluating the model in-process agree to the integrator's tolerance;
+//! through the FMI 3.0 FMU it is the FMI 2.0 FMU's fit to the last bit.
 
 use crate::common;
 
@@ -53,5 +54,43 @@ fn fits_through_the_fmu_and_through_the_model_agree() {
             .fold(0.0, f64::max);
         println!("{kind:?}: max knee-angle difference between the two best swings {worst:e} rad");
         assert!(worst < 1e-9);
+    }
+}
+
+#[test]
+fn a_fit_through_fmi3_is_the_fit_through_fmi2() {
+    let study = Study::new(None, DEFAULT_WINDOW).unwrap();
+    let (fmu2, fmu3) = (
+        FmuFile::open(&common::fmu()).unwrap(),
+        FmuFile::open(&common::fmu3()).unwrap(),
+    );
+    let (via2, via3) = (
+        Evaluator::new(&fmu2, 2).unwrap(),
+        Evaluator::new(&fmu3, 2).unwrap(),
+    );
+    for kind in [DamperKind::Mr, DamperKind::Hydraulic] {
+        let mut de = DeConfig::for_dim(3);
+        de.seed = 11;
+        de.generations = 8;
+        de.tolerance = None;
+        let options = FitOptions {
+            kind,
+            bounds: kind.table_1_bounds(),
+            convention: ForceConvention::Physical,
+            de,
+            polish: false,
+        };
+        let a = fit(&study, &via2, &options, |_, _| {}).unwrap();
+        let b = fit(&study, &via3, &options, |_, _| {}).unwrap();
+        let (pa, pb) = (a.best.case.damper.values(), b.best.case.damper.values());
+        println!(
+            "{kind:?}: FMI 2.0 {pa:?} R = {:e}; FMI 3.0 {pb:?} R = {:e}",
+            a.best.metrics.objective, b.best.metrics.objective
+        );
+        assert_eq!(pa, pb);
+        assert_eq!(
+            a.best.metrics.objective.to_bits(),
+            b.best.metrics.objective.to_bits()
+        );
     }
 }

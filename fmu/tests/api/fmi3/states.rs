@@ -58,6 +58,7 @@ fn a_state_serialized_through_fmi3_continues_bit_for_bit() {
             ERROR
         );
         last_error("fmi3SerializeFMUState");
+        assert_eq!(fmi3FreeFMUState(fmu.0, &mut again), OK);
     }
     let fmu = Fmu3::new(true);
     fmu.init();

@@ -1,16 +1,14 @@
-//! The SwingKnee FMU as the driver uses it: loaded once with the `fmi` crate,
-//! its interface checked against what the driver needs (read with
-//! `fmi-description`, which also sees units), and instances that run whole
-//! swings, reused between candidates by restoring a saved FMU state.
+//! The SwingKnee FMU as the driver uses it, FMI 2.0 or 3.0: loaded once with
+//! the `fmi` crate, its interface checked against what the driver needs (names,
+//! causalities, units), and instances that run whole swings. The standards'
+//! calls differ in name and shape only ([`v2`], [`v3`]); what a swing is, here.
+//! FMI 2.0 instances are reused between candidates by restoring a saved FMU
+//! state; FMI 3.0 ones are reset and initialised again, since the `fmi` crate
+//! (0.8) does not offer FMI 3.0's FMU states.
 
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
-use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
-use fmi::fmi2::Fmi2Error;
-use fmi::traits::FmiImport;
-use fmi_description::schema::FmiModelDescription;
 use swingknee_model::{ThighMotion, Trajectory};
 
 use crate::simulation::case::{InstanceKey, SwingCase, ThighChoice};
@@ -59,9 +57,27 @@ impl Vrs {
     }
 }
 
+mod v2;
+mod v3;
+
+/// A variable as the FMU's model description declares it.
+struct Declared {
+    name: String,
+    causality: &'static str,
+    /// The unit of a Real (Float64), through its declared type in FMI 3.0.
+    unit: Option<String>,
+    value_reference: u32,
+}
+
+/// The import of either standard.
+enum Import {
+    V2(fmi::fmi2::import::Fmi2Import),
+    V3(fmi::fmi3::import::Fmi3Import),
+}
+
 /// A loaded FMU file.
 pub struct FmuFile {
-    import: Fmi2Import,
+    import: Import,
     vrs: Vrs,
     path: PathBuf,
 }
@@ -77,12 +93,21 @@ impl FmuFile {
             path: path.into(),
             reason,
         };
-        let import: Fmi2Import =
-            fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
-        let xml_path = import.archive_path().join("modelDescription.xml");
-        let text = std::fs::read_to_string(&xml_path).map_err(|e| invalid(e.to_string()))?;
-        let description = fmi_description::from_xml(&text).map_err(|e| invalid(e.to_string()))?;
-        let vrs = check_interface(&description).map_err(|reason| DriverError::Interface {
+        let version = fmi::import::peek_descr_path(path)
+            .map_err(|e| invalid(e.to_string()))?
+            .fmi_version;
+        let (import, declared) = if version.starts_with("3.") {
+            let import: fmi::fmi3::import::Fmi3Import =
+                fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
+            let declared = v3::declared(&import);
+            (Import::V3(import), declared)
+        } else {
+            let import: fmi::fmi2::import::Fmi2Import =
+                fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
+            let declared = v2::declared(&import).map_err(invalid)?;
+            (Import::V2(import), declared)
+        };
+        let vrs = check_interface(&declared).map_err(|reason| DriverError::Interface {
             path: path.into(),
             reason,
         })?;
@@ -96,13 +121,18 @@ impl FmuFile {
     /// A new instance.
     pub fn instance(&self) -> Result<FmuInstance, DriverError> {
         install_logger();
-        let inner = self
-            .import
-            .instantiate_cs("swingknee-driver", false, false)
-            .map_err(|e| DriverError::FmuInvalid {
-                path: self.path.clone(),
-                reason: format!("fmi2Instantiate failed: {e}{}", last_message_suffix()),
-            })?;
+        let failed = |call: &str, e: String| DriverError::FmuInvalid {
+            path: self.path.clone(),
+            reason: format!("{call} failed: {e}{}", last_message_suffix()),
+        };
+        let inner = match &self.import {
+            Import::V2(import) => Inner::V2(Box::new(
+                v2::Instance::new(import).map_err(|e| failed("fmi2Instantiate", e))?,
+            )),
+            Import::V3(import) => Inner::V3(Box::new(
+                v3::Instance::new(import).map_err(|e| failed("fmi3InstantiateCoSimulation", e))?,
+            )),
+        };
         Ok(FmuInstance {
             inner,
             vrs: self.vrs,
@@ -111,25 +141,22 @@ impl FmuFile {
     }
 }
 
-fn check_interface(d: &FmiModelDescription) -> Result<Vrs, String> {
+fn check_interface(declared: &[Declared]) -> Result<Vrs, String> {
     let mut vrs = [0; 26];
     for (slot, (name, causality, unit)) in vrs.iter_mut().zip(REQUIRED) {
-        let v = d
-            .model_variables
-            .variables
+        let v = declared
             .iter()
             .find(|v| v.name == name)
             .ok_or_else(|| format!("it has no variable {name:?}"))?;
-        let theirs = v.causality.map(|c| c.as_str()).unwrap_or("local");
-        if theirs != causality {
+        if v.causality != causality {
             return Err(format!(
-                "{name} has causality {theirs}, expected {causality}"
+                "{name} has causality {}, expected {causality}",
+                v.causality
             ));
         }
         if let Some(unit) = unit {
-            let found = v.real.as_ref().and_then(|r| r.unit.as_deref());
-            if found != Some(unit) {
-                return Err(format!("{name} has unit {found:?}, expected {unit:?}"));
+            if v.unit.as_deref() != Some(unit) {
+                return Err(format!("{name} has unit {:?}, expected {unit:?}", v.unit));
             }
         }
         *slot = v.value_reference;
@@ -137,16 +164,81 @@ fn check_interface(d: &FmiModelDescription) -> Result<Vrs, String> {
     Ok(Vrs(vrs))
 }
 
-/// One FMU instance, freed on drop (by the `fmi` crate's instance).
-pub struct FmuInstance {
-    inner: InstanceCS,
-    vrs: Vrs,
-    configured: Option<(InstanceKey, FmuState)>,
+/// An instance of either standard.
+/// Boxed: the `fmi` crate's instances hold their whole bindings (kilobytes).
+enum Inner {
+    V2(Box<v2::Instance>),
+    V3(Box<v3::Instance>),
 }
 
-// SAFETY: FMI 2.0 lets a master call an instance from any thread as long as
-// calls to one instance never overlap; `FmuInstance` is only reached through
-// `&mut` (the evaluator keeps each in its own Mutex), so they cannot.
+/// What a swing asks of an instance, whichever the standard: each call's
+/// error names the FMI function that failed.
+impl Inner {
+    fn reset(&mut self) -> Result<(), DriverError> {
+        match self {
+            Inner::V2(i) => i.reset(),
+            Inner::V3(i) => i.reset(),
+        }
+    }
+    fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), DriverError> {
+        match self {
+            Inner::V2(i) => i.set_reals(refs, values),
+            Inner::V3(i) => i.set_reals(refs, values),
+        }
+    }
+    fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Result<(), DriverError> {
+        match self {
+            Inner::V2(i) => i.set_integers(refs, values),
+            Inner::V3(i) => i.set_integers(refs, values),
+        }
+    }
+    fn initialize(&mut self) -> Result<(), DriverError> {
+        match self {
+            Inner::V2(i) => i.initialize(),
+            Inner::V3(i) => i.initialize(),
+        }
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), DriverError> {
+        match self {
+            Inner::V2(i) => i.do_step(t, h),
+            Inner::V3(i) => i.do_step(t, h),
+        }
+    }
+    fn get_reals(&mut self, refs: &[u32], out: &mut [f64]) -> Result<(), DriverError> {
+        match self {
+            Inner::V2(i) => i.get_reals(refs, out),
+            Inner::V3(i) => i.get_reals(refs, out),
+        }
+    }
+    /// Saves the state after initialisation, where the standard's import
+    /// can (true).
+    fn save(&mut self) -> Result<bool, DriverError> {
+        match self {
+            Inner::V2(i) => i.save().map(|()| true),
+            Inner::V3(_) => Ok(false),
+        }
+    }
+    /// Restores what [`Inner::save`] saved.
+    fn restore(&mut self) -> Result<(), DriverError> {
+        match self {
+            Inner::V2(i) => i.restore(),
+            Inner::V3(_) => unreachable!("FMI 3.0 instances save no state"),
+        }
+    }
+}
+
+/// One FMU instance, freed on drop (by the `fmi` crate's instance).
+pub struct FmuInstance {
+    inner: Inner,
+    vrs: Vrs,
+    /// The configuration the instance was initialised for, and whether its
+    /// state then was saved (restored for the next case of that key).
+    configured: Option<(InstanceKey, bool)>,
+}
+
+// SAFETY: FMI 2.0 and 3.0 let an importer call an instance from any thread as
+// long as calls to one instance never overlap; `FmuInstance` is only reached
+// through `&mut` (the evaluator keeps each in its own Mutex), so they cannot.
 unsafe impl Send for FmuInstance {}
 
 const OUTPUTS: [&str; 7] = [
@@ -176,18 +268,12 @@ impl FmuInstance {
     pub fn run(&mut self, case: &SwingCase) -> Result<SwingTrajectory, DriverError> {
         let key = case.key();
         match &self.configured {
-            Some((k, state)) if *k == key => {
-                let status = self.inner.set_fmu_state(state);
-                check("fmi2SetFMUstate", fmi::traits::FmiStatus::ok(status))?;
-            }
+            Some((k, true)) if *k == key => self.inner.restore()?,
             _ => self.initialise(case)?,
         }
         let names = case.damper.kind().parameter_names();
         let refs = names.map(|n| self.vrs.of(n));
-        check(
-            "fmi2SetReal",
-            self.inner.set_real(&refs, &case.damper.values()),
-        )?;
+        self.inner.set_reals(&refs, &case.damper.values())?;
 
         let n = ((case.t_end / case.step) * (1.0 - 1e-12)).ceil() as usize;
         let mut samples = Vec::with_capacity(n + 1);
@@ -205,7 +291,7 @@ impl FmuInstance {
         samples.push(self.sample(&outputs, t)?);
         for i in 1..=n {
             let next = (i as f64 * case.step).min(case.t_end);
-            check("fmi2DoStep", self.inner.do_step(t, next - t, true))?;
+            self.inner.do_step(t, next - t)?;
             t = next;
             if let Some(thigh) = &table {
                 self.set_inputs(&inputs, thigh, t)?;
@@ -217,7 +303,7 @@ impl FmuInstance {
 
     fn initialise(&mut self, case: &SwingCase) -> Result<(), DriverError> {
         self.configured = None;
-        check("fmi2Reset", Common::reset(&mut self.inner))?;
+        self.inner.reset()?;
         let (amplitude, frequency) = match case.thigh {
             ThighChoice::Table(_) => (1.0, 1.0),
             ThighChoice::Winter {
@@ -236,17 +322,14 @@ impl FmuInstance {
             v.of("thigh_source"),
             v.of("thigh_derivatives"),
         ];
-        check(
-            "fmi2SetInteger",
-            self.inner.set_integer(
-                &ints,
-                &[
-                    selectors::damper(case.damper.kind()),
-                    selectors::convention(case.convention),
-                    selectors::thigh_source(&case.thigh),
-                    1,
-                ],
-            ),
+        self.inner.set_integers(
+            &ints,
+            &[
+                selectors::damper(case.damper.kind()),
+                selectors::convention(case.convention),
+                selectors::thigh_source(&case.thigh),
+                1,
+            ],
         )?;
         let reals = [
             v.of("amplitude_scale"),
@@ -254,35 +337,18 @@ impl FmuInstance {
             v.of("shank_angle_start"),
             v.of("shank_angular_velocity_start"),
         ];
-        check(
-            "fmi2SetReal",
-            self.inner.set_real(
-                &reals,
-                &[
-                    amplitude,
-                    frequency,
-                    case.initial.shank_angle,
-                    case.initial.shank_angular_velocity,
-                ],
-            ),
+        self.inner.set_reals(
+            &reals,
+            &[
+                amplitude,
+                frequency,
+                case.initial.shank_angle,
+                case.initial.shank_angular_velocity,
+            ],
         )?;
-        check(
-            "fmi2SetupExperiment",
-            self.inner.setup_experiment(None, 0.0, None),
-        )?;
-        check(
-            "fmi2EnterInitializationMode",
-            self.inner.enter_initialization_mode(),
-        )?;
-        check(
-            "fmi2ExitInitializationMode",
-            self.inner.exit_initialization_mode(),
-        )?;
-        let state = self
-            .inner
-            .get_fmu_state()
-            .map_err(|e| fmu_error("fmi2GetFMUstate", e))?;
-        self.configured = Some((case.key(), state));
+        self.inner.initialize()?;
+        let saved = self.inner.save()?;
+        self.configured = Some((case.key(), saved));
         Ok(())
     }
 
@@ -300,12 +366,12 @@ impl FmuInstance {
             u.hip_acceleration_x,
             u.hip_acceleration_y,
         ];
-        check("fmi2SetReal", self.inner.set_real(refs, &values))
+        self.inner.set_reals(refs, &values)
     }
 
     fn sample(&mut self, refs: &[u32; 7], t: f64) -> Result<SwingSample, DriverError> {
         let mut out = [0.0; 7];
-        check("fmi2GetReal", self.inner.get_real(refs, &mut out))?;
+        self.inner.get_reals(refs, &mut out)?;
         let [knee_angle, shank_angle, shank_angular_velocity, damper_length, damper_velocity, damper_force, stop_force] =
             out;
         Ok(SwingSample {
@@ -321,11 +387,9 @@ impl FmuInstance {
     }
 }
 
-fn check<T>(call: &'static str, result: Result<T, Fmi2Error>) -> Result<(), DriverError> {
-    result.map(|_| ()).map_err(|e| fmu_error(call, e))
-}
-
-fn fmu_error(call: &'static str, e: Fmi2Error) -> DriverError {
+/// The error of the FMI function `call` that failed with `e`, with the FMU's
+/// last message (both standards).
+fn fmu_error(call: &'static str, e: impl std::fmt::Display) -> DriverError {
     DriverError::Fmu {
         call,
         message: format!("{e}{}", last_message_suffix()),
