@@ -380,3 +380,7 @@ impl Swing {
 #[cfg(test)]
 #[path = "adaptive_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "adaptive_contact_tests.rs"]
+mod contact_tests;
