@@ -1,10 +1,14 @@
 //! Messages to the master through its logger callback, with the log
 //! categories of the model description.
 //!
-//! Messages that explain a Warning, Discard, Error or Fatal status are always
-//! sent (a master that gets fmi2Error with no reason is stuck); the debug
+//! FMI 2.0: messages that explain a Warning, Discard, Error or Fatal status are
+//! always sent (a master that gets fmi2Error with no reason is stuck); the debug
 //! categories (`logEvents`, `logCalls`) only when switched on by loggingOn at
-//! instantiation or by fmi2SetDebugLogging.
+//! instantiation or by fmi2SetDebugLogging. FMI 3.0 forbids any message while
+//! logging is off ("If loggingOn = fmi3False, ... the logMessage callback
+//! function is not called by the FMU"): its status messages go out only while a
+//! category is on, and a failed instantiation, which has no instance to switch
+//! logging on for, always says why.
 
 use std::ffi::CString;
 
@@ -31,6 +35,9 @@ pub struct Logger {
     sink: Sink,
     categories: &'static [(&'static str, &'static str)],
     enabled: Vec<bool>,
+    /// Whether status messages may be sent: always in FMI 2.0; in FMI 3.0
+    /// while logging is on.
+    may_log: bool,
 }
 
 // SAFETY: the callback and environment belong to the master, which the FMI
@@ -56,10 +63,13 @@ impl Logger {
             },
             categories,
             enabled: vec![debug; categories.len()],
+            may_log: true,
         }
     }
 
-    /// A logger to an FMI 3.0 importer's callback, as [`Logger::new`].
+    /// A logger to an FMI 3.0 importer's callback, as [`Logger::new`]; with
+    /// `debug` false it sends nothing until fmi3SetDebugLogging switches a
+    /// category on.
     pub fn fmi3(
         callback: LogMessageCallback,
         environment: fmi3InstanceEnvironment,
@@ -73,6 +83,7 @@ impl Logger {
             },
             categories,
             enabled: vec![debug; categories.len()],
+            may_log: debug,
         }
     }
 
@@ -91,6 +102,9 @@ impl Logger {
         } else {
             index.into_iter().for_each(|i| self.enabled[i] = on);
         }
+        if let Sink::Fmi3 { .. } = self.sink {
+            self.may_log = self.enabled.iter().any(|&e| e);
+        }
         Ok(())
     }
 
@@ -102,8 +116,17 @@ impl Logger {
             .is_some_and(|i| self.enabled[i])
     }
 
-    /// A message about a call's status (always sent unless OK).
+    /// A message about a call's status (sent unless OK, and in FMI 3.0 only
+    /// while logging is on).
     pub fn status(&self, status: fmi2Status, message: &str) {
+        if self.may_log {
+            self.refusal(status, message);
+        }
+    }
+
+    /// A message about a status sent whatever the logging settings: a failed
+    /// instantiation's reason.
+    pub fn refusal(&self, status: fmi2Status, message: &str) {
         let category = match status {
             ffi::OK => return,
             ffi::WARNING => "logStatusWarning",
@@ -296,20 +319,31 @@ mod tests {
     }
 
     #[test]
-    fn an_fmi3_logger_sends_the_message_as_it_is() {
+    fn an_fmi3_logger_is_silent_until_logging_is_on_and_sends_the_message_as_it_is() {
         SENT.with(|s| s.borrow_mut().clear());
         let mut l = Logger::fmi3(Some(record3), std::ptr::null_mut(), CATEGORIES, false);
-        l.status(ffi::ERROR, "100% wrong");
+        l.status(ffi::ERROR, "not while logging is off");
         l.debug("logEvents", "off");
+        assert!(sent().is_empty());
+        l.refusal(ffi::ERROR, "an instantiation's reason");
         l.set_categories(true, &names(&["logEvents"])).unwrap();
+        l.status(ffi::ERROR, "100% wrong");
         l.debug("logEvents", "on");
         assert_eq!(
             sent(),
             [
+                (
+                    ffi::ERROR,
+                    "logStatusError".into(),
+                    "an instantiation's reason".into()
+                ),
                 (ffi::ERROR, "logStatusError".into(), "100% wrong".into()),
                 (ffi::OK, "logEvents".into(), "on".into())
             ]
         );
+        l.set_categories(false, &[]).unwrap();
+        l.status(ffi::ERROR, "off again");
+        assert!(sent().is_empty());
         // No callback: nothing sent, nothing breaks.
         Logger::fmi3(None, std::ptr::null_mut(), CATEGORIES, true).status(ffi::ERROR, "x");
         assert!(sent().is_empty());

@@ -1,6 +1,7 @@
 //! The FMI 2.0 state machines of Co-Simulation (section 4.2.4) and Model
 //! Exchange (section 3.2.3), as bit flags of one set of states, and the set
-//! of states each function may be called in. The two machines share
+//! of states each function may be called in; FMI 3.0's where they differ (at
+//! the end). The two machines share
 //! `instantiated`, `initializationMode` and `terminated`; their other states
 //! are disjoint, so one mask per function serves both, and the functions of
 //! one interface check that an instance of the other does not call them in
@@ -141,3 +142,27 @@ pub const GET_STATES: Mask = mask(&[
 pub const GET_DERIVATIVES: Mask = mask(&[EventMode, ContinuousTimeMode, Terminated]);
 /// fmi2GetNominalsOfContinuousStates.
 pub const GET_NOMINALS: Mask = mask(&[Instantiated, EventMode, ContinuousTimeMode, Terminated]);
+
+// FMI 3.0, where its machines differ from FMI 2.0's (the other fmi3 functions
+// use the masks above: the states they are allowed in are the same).
+
+/// fmi3Get{Float64,Int32,Boolean,String}: also in Instantiated, where FMI 3.0
+/// lets an importer read start values.
+pub const GET3: Mask = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    EventMode,
+    ContinuousTimeMode,
+]);
+/// fmi3GetContinuousStateDerivatives and fmi3GetNominalsOfContinuousStates:
+/// from Initialization Mode on (FMI 2.0 allows the nominals in Instantiated
+/// and the derivatives not in Initialization Mode).
+pub const GET_STATE_VECTORS3: Mask = mask(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+]);

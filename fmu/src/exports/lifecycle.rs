@@ -52,7 +52,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             logging_on != 0,
         );
         let Some(interface) = Interface::from_code(fmu_type) else {
-            logger.status(ERROR, &format!(
+            logger.refusal(ERROR, &format!(
                 "fmi2Instantiate: fmuType = {fmu_type}: this FMU supports Model Exchange ({MODEL_EXCHANGE}) and Co-Simulation ({CO_SIMULATION})"
             ));
             return None;
@@ -103,7 +103,7 @@ pub(super) fn create(
     unknown_model: impl FnOnce() -> String,
 ) -> Option<Box<Instance>> {
     let refuse = |message: String| {
-        logger.status(ERROR, &format!("{function}: {message}"));
+        logger.refusal(ERROR, &format!("{function}: {message}"));
         None
     };
     if name.is_none_or(str::is_empty) {

@@ -34,6 +34,14 @@ pub fn model_description(spec: &ModelSpec) -> Result<Fmi3ModelDescription, SpecE
     if !has_independent && spec.by_name("time").is_some() {
         return Err(SpecError::DuplicateName("time"));
     }
+    let types = type_definitions(spec);
+    if let Some(clash) = types
+        .iter()
+        .flat_map(|t| &t.float64_types)
+        .find_map(|t| spec.variables.iter().find(|v| v.name == t.name))
+    {
+        return Err(SpecError::DuplicateName(clash.name));
+    }
     let mut variables: Vec<Variable> = Vec::with_capacity(spec.variables.len() + 1);
     if !has_independent {
         variables.push(time(spec));
@@ -60,7 +68,7 @@ pub fn model_description(spec: &ModelSpec) -> Result<Fmi3ModelDescription, SpecE
         }),
         co_simulation: Some(co_simulation(spec)),
         unit_definitions: unit_definitions(spec),
-        type_definitions: type_definitions(spec),
+        type_definitions: types,
         log_categories: log_categories(spec),
         default_experiment: default_experiment(&spec.default_experiment),
         model_variables: ModelVariables3 { variables },
@@ -73,8 +81,8 @@ pub fn to_xml(desc: &Fmi3ModelDescription) -> Result<String, XmlError> {
     crate::codec::document(desc)
 }
 
-/// A `<Float64Type>` per unit and display unit the Real variables use, named as the
-/// unit (`rad`) or the unit and the display unit (`rad.deg`). Variables refer to their unit through
+/// A `<Float64Type>` per unit and display unit the Real variables use
+/// ([`type_name`]). Variables refer to their unit through
 /// `declaredType` rather than a `unit` attribute: both are FMI 3.0, and rust-fmi's
 /// reader (fmi-schema 0.8, under fmi-sim) accepts only the first.
 fn type_definitions(spec: &ModelSpec) -> Option<TypeDefinitions3> {
@@ -96,9 +104,12 @@ fn type_definitions(spec: &ModelSpec) -> Option<TypeDefinitions3> {
             }
         }
     }
-    if !has_independent(spec) && spec.unit("s").is_some() && !types.iter().any(|t| t.name == "s") {
+    if !has_independent(spec)
+        && spec.unit("s").is_some()
+        && !types.iter().any(|t| t.name == type_name("s", None))
+    {
         types.push(Float64Type {
-            name: "s".to_owned(),
+            name: type_name("s", None),
             unit: "s".to_owned(),
             display_unit: None,
         });
@@ -108,11 +119,15 @@ fn type_definitions(spec: &ModelSpec) -> Option<TypeDefinitions3> {
     })
 }
 
-/// The name of the `<Float64Type>` of `unit` shown in `display_unit`.
+/// The name of the `<Float64Type>` of `unit` shown in `display_unit`:
+/// `unit.rad.deg`, `unit.s`. The prefix keeps it apart from the variables'
+/// names, as FMI 3.0 requires (a type's name "must be different to all name
+/// attributes of variables"; a parameter may well be called `s`), which
+/// [`model_description`] checks.
 fn type_name(unit: &str, display_unit: Option<&str>) -> String {
     match display_unit {
-        Some(display) => format!("{unit}.{display}"),
-        None => unit.to_owned(),
+        Some(display) => format!("unit.{unit}.{display}"),
+        None => format!("unit.{unit}"),
     }
 }
 
@@ -155,7 +170,7 @@ fn time(spec: &ModelSpec) -> Variable {
             variability: Some(Variability::Continuous),
             initial: None,
         },
-        declared_type: spec.unit("s").map(|u| u.name.to_owned()),
+        declared_type: spec.unit("s").map(|u| type_name(u.name, None)),
         min: None,
         max: None,
         start: None,
@@ -166,6 +181,15 @@ fn time(spec: &ModelSpec) -> Variable {
 /// The FMI 3.0 value reference of the table's variable `v`.
 fn reference(v: &VariableSpec) -> u32 {
     value_reference(v.kind.base_type(), v.value_reference)
+}
+
+/// The FMI 3.0 value reference of the independent variable (the table's, or
+/// [`TIME`]).
+fn independent_reference(spec: &ModelSpec) -> u32 {
+    spec.variables
+        .iter()
+        .find(|v| v.causality == Causality::Independent)
+        .map_or(TIME, reference)
 }
 
 /// The FMI 3.0 value reference of the variable called `name`, if it is one.
@@ -226,10 +250,29 @@ fn variable(spec: &ModelSpec, v: &VariableSpec) -> Variable {
 /// `<ModelStructure>`: outputs and initial unknowns in ModelVariables order, the
 /// state derivatives in state-vector order, the event indicators in the table's
 /// order; dependencies as the knowns' value references, ascending.
+///
+/// FMI 3.0's knowns are more than FMI 2.0's: besides the inputs and the
+/// continuous states, the tunable parameters and the independent variable
+/// ("Knowns are ... independent variable, ... tunable parameters"). The table
+/// lists FMI 2.0's; every tunable parameter and the independent variable are
+/// added to each list, which may claim a dependency that is not there (allowed)
+/// but never misses one.
 fn model_structure(spec: &ModelSpec) -> ModelStructure3 {
+    let fmi3_knowns: Vec<u32> = spec
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        .map(reference)
+        .chain(std::iter::once(independent_reference(spec)))
+        .collect();
     let dependencies = |names: &[&str]| {
-        let mut refs: Vec<u32> = names.iter().filter_map(|n| reference_of(spec, n)).collect();
+        let mut refs: Vec<u32> = names
+            .iter()
+            .filter_map(|n| reference_of(spec, n))
+            .chain(fmi3_knowns.iter().copied())
+            .collect();
         refs.sort_unstable();
+        refs.dedup();
         Some(refs)
     };
     ModelStructure3 {

@@ -19,7 +19,12 @@
 //!   not written (this project's tables have none; a table with one is refused).
 //! - **ModelStructure** lists unknowns by value reference: `Output`,
 //!   `ContinuousStateDerivative` (in state-vector order), `InitialUnknown` and
-//!   `EventIndicator` (the table's event indicator variables, in order).
+//!   `EventIndicator` (the table's event indicator variables, in order). FMI 3.0's
+//!   knowns include the tunable parameters and the independent variable, which
+//!   FMI 2.0's do not: each dependency list gets them all added (a claimed
+//!   dependency may be absent, a missing one would be wrong).
+//! - **Type names** are `unit.` and the unit (`unit.rad.deg` with a display unit),
+//!   never a variable's name, which FMI 3.0 forbids (a parameter may be called `s`).
 //! - **The instantiation token** is the interface hash of the table with its own tag
 //!   ([`crate::guid::instantiation_token`]): an FMI 2.0 GUID is never accepted as an
 //!   FMI 3.0 token, nor the reverse.

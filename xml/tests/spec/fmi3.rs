@@ -178,8 +178,14 @@ fn a_table_without_an_independent_variable_gets_time() {
     );
     assert_eq!(
         (time.declared_type.as_deref(), time.start),
-        (Some("s"), None)
+        (Some("unit.s"), None)
     );
+    // ... and the outputs depend on it.
+    assert!(desc.model_structure.outputs.iter().all(|u| u
+        .dependencies
+        .as_ref()
+        .unwrap()
+        .contains(&TIME)));
     // A variable of that name that is not the independent one is refused.
     let clash = ModelSpec {
         variables: Box::leak(
@@ -205,9 +211,30 @@ fn model_structure_lists_the_unknowns_by_fmi3_reference() {
     let spec = fmi3_table();
     let desc = generated(&spec);
     let s = &desc.model_structure;
+    // FMI 3.0's knowns add the tunable parameters and the independent
+    // variable (here the table's `time`) to FMI 2.0's.
+    let tunables: Vec<&str> = spec
+        .variables
+        .iter()
+        .filter(|v| {
+            v.causality == fmi_description::Causality::Parameter
+                && v.variability == fmi_description::Variability::Tunable
+        })
+        .map(|v| v.name)
+        .collect();
+    assert!(
+        !tunables.is_empty(),
+        "the test table has tunable parameters"
+    );
     let refs = |names: &[&str]| -> Vec<u32> {
-        let mut r: Vec<u32> = names.iter().map(|n| vr3(&spec, n)).collect();
+        let mut r: Vec<u32> = names
+            .iter()
+            .chain(&tunables)
+            .chain(&["time"])
+            .map(|n| vr3(&spec, n))
+            .collect();
         r.sort_unstable();
+        r.dedup();
         r
     };
     let outputs: Vec<u32> = s.outputs.iter().map(|u| u.value_reference).collect();
@@ -324,6 +351,51 @@ fn the_instantiation_token_is_not_the_guid_and_follows_the_event_indicators() {
     assert_ne!(instantiation_token(&renamed), instantiation_token(&spec));
     // FMI 2.0 counts the indicators only: its GUID does not change.
     assert_eq!(guid(&renamed), guid(&spec));
+}
+
+/// FMI 3.0: a type's name "must be different to all name attributes of
+/// variables", whatever the variables are called (here a parameter `s`, the
+/// name of the unit of seconds).
+#[test]
+fn no_type_is_named_as_a_variable() {
+    let spec = fmi3_table();
+    let renamed: Vec<_> = spec
+        .variables
+        .iter()
+        .map(|v| fmi_description::VariableSpec {
+            name: if v.name == "damping" { "s" } else { v.name },
+            ..*v
+        })
+        .collect();
+    let spec = ModelSpec {
+        variables: renamed.leak(),
+        ..spec
+    };
+    let desc = generated(&spec);
+    let types = &desc.type_definitions.as_ref().unwrap().float64_types;
+    assert!(types.iter().any(|t| t.unit == "s"));
+    for t in types {
+        assert!(
+            spec.by_name(&t.name).is_none(),
+            "type {} is a variable's name",
+            t.name
+        );
+    }
+    let clash: Vec<_> = spec
+        .variables
+        .iter()
+        .map(|v| fmi_description::VariableSpec {
+            name: if v.name == "s" { "unit.s" } else { v.name },
+            ..*v
+        })
+        .collect();
+    assert_eq!(
+        model_description(&ModelSpec {
+            variables: clash.leak(),
+            ..spec
+        }),
+        Err(SpecError::DuplicateName("unit.s"))
+    );
 }
 
 #[test]

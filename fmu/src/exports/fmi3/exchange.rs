@@ -50,7 +50,7 @@ fmi_function! {
     ///
     /// # Safety
     /// `c` live; `x` points to `nx` writable elements.
-    fn fmi3GetNominalsOfContinuousStates(c, x: *mut fmi3Float64, nx: usize) under state::GET_NOMINALS => |i| {
+    fn fmi3GetNominalsOfContinuousStates(c, x: *mut fmi3Float64, nx: usize) under state::GET_STATE_VECTORS3 => |i| {
         i.slave.get_nominals(slice_mut(x, nx, "nominals")?)?;
         Ok(OK)
     }
@@ -61,7 +61,7 @@ fmi_function! {
     ///
     /// # Safety
     /// `c` live; `dx` points to `nx` writable elements.
-    fn fmi3GetContinuousStateDerivatives(c, dx: *mut fmi3Float64, nx: usize) under state::GET_DERIVATIVES => |i| {
+    fn fmi3GetContinuousStateDerivatives(c, dx: *mut fmi3Float64, nx: usize) under state::GET_STATE_VECTORS3 => |i| {
         i.slave.get_derivatives(slice_mut(dx, nx, "derivatives")?)?;
         Ok(OK)
     }

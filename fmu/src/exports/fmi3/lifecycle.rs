@@ -155,7 +155,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     };
     if let Some(why) = refusal {
         let logger = Logger::fmi3(log_message, instance_environment, &[], false);
-        logger.status(ERROR, &format!("fmi3InstantiateCoSimulation: {why}"));
+        logger.refusal(ERROR, &format!("fmi3InstantiateCoSimulation: {why}"));
         return std::ptr::null_mut();
     }
     // SAFETY: the contract is `instantiate`'s.
@@ -194,7 +194,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _unlock_preemption: PreemptionCallback,
 ) -> fmi3Instance {
     let logger = Logger::fmi3(log_message, instance_environment, &[], false);
-    logger.status(
+    logger.refusal(
         ERROR,
         "fmi3InstantiateScheduledExecution: this FMU does not support Scheduled Execution (its clocks-free model has nothing to schedule)",
     );

@@ -15,7 +15,7 @@ fmi_function! {
         nvr: usize,
         value: *mut fmi3Float64,
         n_values: usize,
-    ) under state::GET => |i| {
+    ) under state::GET3 => |i| {
         scalars(nvr, n_values)?;
         let refs = slice(vr, nvr, "valueReferences")?;
         let out = slice_mut(value, nvr, "values")?;
@@ -42,7 +42,7 @@ fmi_function! {
         nvr: usize,
         value: *mut fmi3Int32,
         n_values: usize,
-    ) under state::GET => |i| {
+    ) under state::GET3 => |i| {
         scalars(nvr, n_values)?;
         let refs = table_refs(slice(vr, nvr, "valueReferences")?, BaseType::Integer, "Int32")?;
         i.slave.get_integers(&refs, slice_mut(value, nvr, "values")?)?;
@@ -59,16 +59,18 @@ fmi_function! {
         c,
         vr: *const fmi3ValueReference,
         nvr: usize,
-        value: *mut fmi3Boolean,
+        value: *mut u8,
         n_values: usize,
-    ) under state::GET => |i| {
+    ) under state::GET3 => |i| {
         scalars(nvr, n_values)?;
         let refs = table_refs(slice(vr, nvr, "valueReferences")?, BaseType::Boolean, "Boolean")?;
+        // Written as bytes 0 and 1: the importer's buffer need not hold valid
+        // `bool`s before the call.
         let out = slice_mut(value, nvr, "values")?;
         let mut read = vec![0; nvr];
         i.slave.get_booleans(&refs, &mut read)?;
         for (slot, v) in out.iter_mut().zip(read) {
-            *slot = v != 0;
+            *slot = u8::from(v != 0);
         }
         Ok(OK)
     }
@@ -86,7 +88,7 @@ fmi_function! {
         nvr: usize,
         value: *mut fmi3String,
         n_values: usize,
-    ) under state::GET => |i| {
+    ) under state::GET3 => |i| {
         scalars(nvr, n_values)?;
         let refs = table_refs(slice(vr, nvr, "valueReferences")?, BaseType::String, "String")?;
         super::super::values::hand_out_strings(i, &refs, slice_mut(value, nvr, "values")?)?;

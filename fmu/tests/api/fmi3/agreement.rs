@@ -143,7 +143,9 @@ fn every_type_s_values_round_trip_with_offset_references() {
     let fmu = Fmu3::new(true);
     // SAFETY: live instance, buffers of the lengths given.
     unsafe {
-        // Values are read from Initialization Mode on.
+        // FMI 3.0 reads start values in Instantiated already.
+        let (s, c_o) = fmu.get(&[vr("c_o")]);
+        assert_eq!((s, c_o[0]), (OK, swingknee_model::MrDamper::TABLE_2.c_o));
         assert_eq!(fmi3EnterInitializationMode(fmu.0, 0, 0.0, 0.0, 0, 0.0), OK);
         // Int32: integrator (table 4) is 1004.
         assert_eq!(fmu.set_int(1004, 2), OK);
@@ -152,12 +154,13 @@ fn every_type_s_values_round_trip_with_offset_references() {
         assert_eq!(i, 2);
         // Boolean: stop_enabled is 2000; any nonzero byte is true.
         assert_eq!(fmi3SetBoolean(fmu.0, &2000, 1, &7u8, 1), OK);
-        let mut b = false;
+        // Read back as the byte 1 or 0, whatever the buffer held.
+        let mut b = 0xAAu8;
         assert_eq!(fmi3GetBoolean(fmu.0, &2000, 1, &mut b, 1), OK);
-        assert!(b);
+        assert_eq!(b, 1);
         assert_eq!(fmi3SetBoolean(fmu.0, &2000, 1, &0u8, 1), OK);
         assert_eq!(fmi3GetBoolean(fmu.0, &2000, 1, &mut b, 1), OK);
-        assert!(!b);
+        assert_eq!(b, 0);
         // String: gait_file is 3000.
         let mut text: fmi3String = null();
         assert_eq!(fmi3GetString(fmu.0, &3000, 1, &mut text, 1), OK);

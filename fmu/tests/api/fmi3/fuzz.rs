@@ -49,9 +49,6 @@ struct Model {
     time: f64,
     /// The ME states the importer set (shank angle, velocity).
     x: [f64; 2],
-    /// fmi3ExitInitializationMode succeeded since instantiation or reset (the
-    /// outputs exist).
-    initialized: bool,
 }
 
 /// What the model expects of a call: the status, and the state after it.
@@ -94,13 +91,22 @@ use Call::*;
 /// and setters each state allows), the first ones the likelier.
 fn legal(s: S, co_simulation: bool) -> &'static [Call] {
     match (s, co_simulation) {
-        (Instantiated, _) => &[EnterInit, SetParameter, SetSelector, SetInput, Reset],
-        (Init, _) => &[
+        (Instantiated, _) => &[EnterInit, SetParameter, SetSelector, SetInput, Get, Reset],
+        (Init, true) => &[
             ExitInit,
             SetParameter,
             SetSelector,
             SetInput,
             Get,
+            SaveRestore,
+        ],
+        (Init, false) => &[
+            ExitInit,
+            SetParameter,
+            SetInput,
+            Get,
+            Derivatives,
+            Indicators,
             SaveRestore,
         ],
         (Step, true) => &[
@@ -145,8 +151,8 @@ fn legal(s: S, co_simulation: bool) -> &'static [Call] {
 /// A call the standard forbids in `s` (each is legal in some other state).
 fn forbidden(s: S, co_simulation: bool, pick: u32) -> Option<Call> {
     let candidates: &[Call] = match (s, co_simulation) {
-        (Instantiated, true) => &[ExitInit, DoStep, Terminate, Get],
-        (Instantiated, false) => &[ExitInit, SetTime, SetStates, CompletedStep, Get],
+        (Instantiated, true) => &[ExitInit, DoStep, Terminate],
+        (Instantiated, false) => &[ExitInit, SetTime, SetStates, CompletedStep, Derivatives],
         (Init, true) => &[EnterInit, DoStep, Terminate],
         (Init, false) => &[EnterInit, SetStates, CompletedStep, EnterContinuousTime],
         (Step, true) => &[EnterInit, ExitInit, SetSelector],
@@ -187,7 +193,9 @@ fn expected(m: &Model, call: Call) -> Expected {
         // c_o is tunable: settable in Step and Event Mode too.
         SetParameter if matches!(s, Step | Event) => ok(s),
         SetInput if matches!(s, Instantiated | Init | Step | Event | Continuous) => ok(s),
-        Get if s != Instantiated => ok(s),
+        // FMI 3.0 reads values in every state but Configuration Mode (start
+        // values in Instantiated; this FMU also after an error).
+        Get => ok(s),
         DoStep if s == Step && m.co_simulation => ok(Step),
         UpdateDiscreteStates | EnterContinuousTime if s == Event => {
             ok(if call == EnterContinuousTime {
@@ -199,7 +207,7 @@ fn expected(m: &Model, call: Call) -> Expected {
         EnterEventMode if s == Continuous => ok(Event),
         SetTime if matches!(s, Event | Continuous) => ok(s),
         SetStates | CompletedStep if s == Continuous => ok(s),
-        Derivatives | Indicators if matches!(s, Event | Continuous) => ok(s),
+        Derivatives | Indicators if matches!(s, Init | Event | Continuous) => ok(s),
         SaveRestore => ok(s),
         _ => error,
     }
@@ -227,7 +235,6 @@ impl Harness {
                 s: Instantiated,
                 time: 0.0,
                 x: [-0.876155, -2.41],
-                initialized: false,
             },
             calls: 0,
             in_main_mode: 0,
@@ -363,14 +370,10 @@ impl Harness {
                 read
             );
         }
-        if call == ExitInit && status == OK {
-            self.m.initialized = true;
-        }
         self.m.s = want.next;
         if want.next == Instantiated {
             self.m.time = 0.0;
             self.m.x = [-0.876155, -2.41];
-            self.m.initialized = false;
         }
         Ok(())
     }
@@ -417,9 +420,6 @@ fn fuzz(co_simulation: bool, default: u32) -> Coverage {
                     EnterInit
                 } else if k == 1 {
                     ExitInit
-                } else if h.m.s == Terminated && !h.m.initialized {
-                    // Nothing to read before the first initialisation.
-                    Reset
                 } else {
                     let calls = legal(h.m.s, co_simulation);
                     // The first calls of the list are likelier.

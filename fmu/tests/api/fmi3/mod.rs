@@ -137,7 +137,7 @@ pub fn instantiate(
                 token.as_ptr(),
                 null(),
                 0,
-                0,
+                1,
                 0,
                 0,
                 null(),
@@ -152,7 +152,7 @@ pub fn instantiate(
                 token.as_ptr(),
                 null(),
                 0,
-                0,
+                1,
                 null_mut(),
                 Some(record),
             )

@@ -103,18 +103,47 @@ fn bad_references_counts_and_pointers_are_refused_and_change_nothing() {
 }
 
 impl Fmu3 {
-    /// The bits of every Real parameter's value.
-    fn parameters(&self) -> Vec<u64> {
-        let refs: Vec<u32> = MODEL
+    /// Every parameter's value, of every type, as text (Reals by their bits).
+    fn parameters(&self) -> Vec<String> {
+        use fmi_description::fmi3::value_reference;
+        use fmi_description::{BaseType, Causality};
+        let mut out = Vec::new();
+        for v in MODEL
             .variables
             .iter()
-            .filter(|v| v.causality == fmi_description::Causality::Parameter)
-            .filter(|v| matches!(v.kind, fmi_description::VariableKind::Real { .. }))
-            .map(|v| v.value_reference)
-            .collect();
-        let (s, values) = self.get(&refs);
-        assert_eq!(s, OK, "{:?}", messages());
-        values.iter().map(|v| v.to_bits()).collect()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            let base = v.kind.base_type();
+            let r = value_reference(base, v.value_reference);
+            // SAFETY: a live instance; one reference, one value.
+            let (s, text) = unsafe {
+                match base {
+                    BaseType::Real => {
+                        let mut x = 0.0;
+                        (
+                            fmi3GetFloat64(self.0, &r, 1, &mut x, 1),
+                            x.to_bits().to_string(),
+                        )
+                    }
+                    BaseType::Integer => {
+                        let mut x = 0;
+                        (fmi3GetInt32(self.0, &r, 1, &mut x, 1), x.to_string())
+                    }
+                    BaseType::Boolean => {
+                        let mut x = 7u8;
+                        (fmi3GetBoolean(self.0, &r, 1, &mut x, 1), x.to_string())
+                    }
+                    BaseType::String => {
+                        let mut x: fmi3String = null();
+                        let s = fmi3GetString(self.0, &r, 1, &mut x, 1);
+                        (s, CStr::from_ptr(x).to_string_lossy().into_owned())
+                    }
+                }
+            };
+            assert_eq!(s, OK, "{}: {:?}", v.name, messages());
+            out.push(format!("{} = {text}", v.name));
+        }
+        out
     }
 }
 
@@ -153,20 +182,82 @@ fn calls_in_the_wrong_state_are_refused_by_name() {
 }
 
 #[test]
-fn a_discarded_step_reports_its_start_as_the_last_successful_time() {
+fn a_discarded_step_reports_its_start_and_leaves_the_instance_as_it_was() {
+    let fmu = Fmu3::new(true);
+    fmu.init();
+    let (s, flags, last) = fmu.step(0.0, 0.005);
+    assert_eq!((s, flags, last), (OK, [false; 3], 0.005));
+    let before = fmu.get(&[vr("knee_angle"), TIME]).1;
+    // A step over the substep limit (docs/reliability.md section 4): Discard,
+    // with the step's start as lastSuccessfulTime and nothing changed.
+    let (s, flags, last) = fmu.step(0.005, 1e6);
+    assert_eq!(
+        (s, flags, last),
+        (swingknee_fmu::ffi::DISCARD, [false; 3], 0.005)
+    );
+    let log = messages();
+    assert!(
+        log.iter()
+            .any(|(s, _, m)| *s == swingknee_fmu::ffi::DISCARD && m.starts_with("fmi3DoStep")),
+        "{log:?}"
+    );
+    assert_eq!(fmu.get(&[vr("knee_angle"), TIME]).1, before);
+    // No further step (the standard's Discard: the importer restores a state
+    // or terminates).
+    let (s, ..) = fmu.step(0.005, 1e-3);
+    assert_eq!(s, ERROR);
+    last_error("fmi3DoStep");
+    // A step past the stop time is an error, with the start reported too.
     let fmu = Fmu3::new(true);
     // SAFETY: a live instance.
     unsafe {
-        // A stop time, then a step past it: refused with fmi3Error.
         assert_eq!(fmi3EnterInitializationMode(fmu.0, 0, 0.0, 0.0, 1, 0.01), OK);
         assert_eq!(fmi3ExitInitializationMode(fmu.0), OK);
     }
-    let (s, flags, last) = fmu.step(0.0, 0.005);
-    assert_eq!((s, flags, last), (OK, [false; 3], 0.005));
-    let (s, _, last) = fmu.step(0.005, 1.0);
-    assert_eq!(s, ERROR);
-    assert_eq!(last, 0.005, "lastSuccessfulTime is the step's start");
+    let (s, _, last) = fmu.step(0.0, 1.0);
+    assert_eq!((s, last), (ERROR, 0.0));
     last_error("fmi3DoStep");
+}
+
+#[test]
+fn with_logging_off_nothing_is_sent_but_a_failed_instantiation_s_reason() {
+    let (name, token) = (CString::new("quiet").unwrap(), token(&MODEL));
+    // SAFETY: valid strings and callback; a live instance.
+    unsafe {
+        let c = fmi3InstantiateModelExchange(
+            name.as_ptr(),
+            token.as_ptr(),
+            null(),
+            0,
+            0,
+            null_mut(),
+            Some(record),
+        );
+        assert!(!c.is_null());
+        messages();
+        assert_eq!(fmi3ExitInitializationMode(c), ERROR);
+        assert_eq!(fmi3SetFloat64(c, &0, 1, &f64::NAN, 1), ERROR);
+        assert!(
+            messages().is_empty(),
+            "FMI 3.0: no message while logging is off"
+        );
+        // Switched on, the next error says why.
+        assert_eq!(fmi3SetDebugLogging(c, 1, 0, null()), OK);
+        assert_eq!(fmi3ExitInitializationMode(c), ERROR);
+        last_error("fmi3ExitInitializationMode");
+        fmi3FreeInstance(c);
+        let c = fmi3InstantiateModelExchange(
+            c"".as_ptr(),
+            token.as_ptr(),
+            null(),
+            0,
+            0,
+            null_mut(),
+            Some(record),
+        );
+        assert!(c.is_null());
+        assert!(last_error("fmi3InstantiateModelExchange").contains("instanceName"));
+    }
 }
 
 #[test]
@@ -258,7 +349,7 @@ fn instantiation_refuses_what_the_fmu_does_not_offer() {
         );
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateModelExchange").contains("cannot read"));
-        // Early return allowed: accepted (the steps never return early).
+        // Early return allowed: accepted (early_return.rs has its steps).
         let c = fmi3InstantiateCoSimulation(
             name.as_ptr(),
             knee.as_ptr(),
