@@ -15,6 +15,22 @@ use swingknee_driver::simulation::runner::ModelRunner;
 use swingknee_driver::simulation::study::Study;
 use swingknee_model::{ForceConvention, DEFAULT_WINDOW};
 
+/// A fit of `kind` under Table 1's bounds, from `seed`, for `generations`
+/// (no tolerance stop, no polish: the same work whatever runs the swings).
+fn options(kind: DamperKind, seed: u64, generations: usize) -> FitOptions {
+    let mut de = DeConfig::for_dim(3);
+    de.seed = seed;
+    de.generations = generations;
+    de.tolerance = None;
+    FitOptions {
+        kind,
+        bounds: kind.table_1_bounds(),
+        convention: ForceConvention::Physical,
+        de,
+        polish: false,
+    }
+}
+
 #[test]
 fn fits_through_the_fmu_and_through_the_model_agree() {
     let study = Study::new(None, DEFAULT_WINDOW).unwrap();
@@ -24,17 +40,7 @@ fn fits_through_the_fmu_and_through_the_model_agree() {
         gait: Arc::clone(&study.gait),
     };
     for kind in [DamperKind::Mr, DamperKind::Hydraulic] {
-        let mut de = DeConfig::for_dim(3);
-        de.seed = 7;
-        de.generations = 15;
-        de.tolerance = None;
-        let options = FitOptions {
-            kind,
-            bounds: kind.table_1_bounds(),
-            convention: ForceConvention::Physical,
-            de,
-            polish: false,
-        };
+        let options = options(kind, 7, 15);
         let a = fit(&study, &through_fmu, &options, |_, _| {}).unwrap();
         let b = fit(&study, &in_process, &options, |_, _| {}).unwrap();
         let (pa, pb) = (a.best.case.damper.values(), b.best.case.damper.values());
@@ -69,17 +75,7 @@ fn a_fit_through_fmi3_is_the_fit_through_fmi2() {
         Evaluator::new(&fmu3, 2).unwrap(),
     );
     for kind in [DamperKind::Mr, DamperKind::Hydraulic] {
-        let mut de = DeConfig::for_dim(3);
-        de.seed = 11;
-        de.generations = 8;
-        de.tolerance = None;
-        let options = FitOptions {
-            kind,
-            bounds: kind.table_1_bounds(),
-            convention: ForceConvention::Physical,
-            de,
-            polish: false,
-        };
+        let options = options(kind, 11, 8);
         let a = fit(&study, &via2, &options, |_, _| {}).unwrap();
         let b = fit(&study, &via3, &options, |_, _| {}).unwrap();
         let (pa, pb) = (a.best.case.damper.values(), b.best.case.damper.values());

@@ -57,13 +57,16 @@ pub fn model_description(spec: &ModelSpec) -> Result<Fmi3ModelDescription, SpecE
         generation_tool: text(spec.generation_tool),
         variable_naming_convention: Some(crate::schema::VariableNamingConvention::Flat),
         model_exchange: spec.model_exchange.as_ref().map(|me| ModelExchange3 {
-            model_identifier: spec.model_identifier.to_owned(),
-            needs_execution_tool: me.needs_execution_tool,
-            can_be_instantiated_only_once_per_process: me.can_be_instantiated_only_once_per_process,
-            can_get_and_set_fmu_state: me.can_get_and_set_fmu_state,
-            can_serialize_fmu_state: me.can_serialize_fmu_state,
-            provides_directional_derivatives: me.provides_directional_derivative,
-            provides_adjoint_derivatives: false,
+            interface: Interface3 {
+                model_identifier: spec.model_identifier.to_owned(),
+                needs_execution_tool: me.needs_execution_tool,
+                can_be_instantiated_only_once_per_process: me
+                    .can_be_instantiated_only_once_per_process,
+                can_get_and_set_fmu_state: me.can_get_and_set_fmu_state,
+                can_serialize_fmu_state: me.can_serialize_fmu_state,
+                provides_directional_derivatives: me.provides_directional_derivative,
+                provides_adjoint_derivatives: false,
+            },
             needs_completed_integrator_step: !me.completed_integrator_step_not_needed,
         }),
         co_simulation: Some(co_simulation(spec)),
@@ -141,13 +144,16 @@ fn has_independent(spec: &ModelSpec) -> bool {
 fn co_simulation(spec: &ModelSpec) -> CoSimulation3 {
     let caps = &spec.capabilities;
     CoSimulation3 {
-        model_identifier: spec.model_identifier.to_owned(),
-        needs_execution_tool: caps.needs_execution_tool,
-        can_be_instantiated_only_once_per_process: caps.can_be_instantiated_only_once_per_process,
-        can_get_and_set_fmu_state: caps.can_get_and_set_fmu_state,
-        can_serialize_fmu_state: caps.can_serialize_fmu_state,
-        provides_directional_derivatives: caps.provides_directional_derivative,
-        provides_adjoint_derivatives: false,
+        interface: Interface3 {
+            model_identifier: spec.model_identifier.to_owned(),
+            needs_execution_tool: caps.needs_execution_tool,
+            can_be_instantiated_only_once_per_process: caps
+                .can_be_instantiated_only_once_per_process,
+            can_get_and_set_fmu_state: caps.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: caps.can_serialize_fmu_state,
+            provides_directional_derivatives: caps.provides_directional_derivative,
+            provides_adjoint_derivatives: false,
+        },
         can_handle_variable_communication_step_size: caps
             .can_handle_variable_communication_step_size,
         max_output_derivative_order: caps.max_output_derivative_order,

@@ -133,10 +133,9 @@ pub struct Float64Type {
     pub display_unit: Option<String>,
 }
 
-/// `<ModelExchange>` (fmi3ModelDescription.xsd, `fmi3InterfaceType` and its own
-/// attributes).
+/// The attributes every FMI 3.0 interface element has (`fmi3InterfaceType`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ModelExchange3 {
+pub struct Interface3 {
     /// `modelIdentifier`: the name of the shared library.
     #[serde(rename = "@modelIdentifier")]
     pub model_identifier: String,
@@ -158,6 +157,14 @@ pub struct ModelExchange3 {
     /// `providesAdjointDerivatives`.
     #[serde(rename = "@providesAdjointDerivatives")]
     pub provides_adjoint_derivatives: bool,
+}
+
+/// `<ModelExchange>` of FMI 3.0.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelExchange3 {
+    /// The interface's common attributes.
+    #[serde(flatten)]
+    pub interface: Interface3,
     /// `needsCompletedIntegratorStep`.
     #[serde(rename = "@needsCompletedIntegratorStep")]
     pub needs_completed_integrator_step: bool,
@@ -166,27 +173,9 @@ pub struct ModelExchange3 {
 /// `<CoSimulation>` of FMI 3.0.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CoSimulation3 {
-    /// `modelIdentifier`.
-    #[serde(rename = "@modelIdentifier")]
-    pub model_identifier: String,
-    /// `needsExecutionTool`.
-    #[serde(rename = "@needsExecutionTool")]
-    pub needs_execution_tool: bool,
-    /// `canBeInstantiatedOnlyOncePerProcess`.
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    pub can_be_instantiated_only_once_per_process: bool,
-    /// `canGetAndSetFMUState`.
-    #[serde(rename = "@canGetAndSetFMUState")]
-    pub can_get_and_set_fmu_state: bool,
-    /// `canSerializeFMUState`.
-    #[serde(rename = "@canSerializeFMUState")]
-    pub can_serialize_fmu_state: bool,
-    /// `providesDirectionalDerivatives`.
-    #[serde(rename = "@providesDirectionalDerivatives")]
-    pub provides_directional_derivatives: bool,
-    /// `providesAdjointDerivatives`.
-    #[serde(rename = "@providesAdjointDerivatives")]
-    pub provides_adjoint_derivatives: bool,
+    /// The interface's common attributes.
+    #[serde(flatten)]
+    pub interface: Interface3,
     /// `canHandleVariableCommunicationStepSize`.
     #[serde(rename = "@canHandleVariableCommunicationStepSize")]
     pub can_handle_variable_communication_step_size: bool,

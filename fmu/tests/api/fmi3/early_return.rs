@@ -1,9 +1,7 @@
 //! FMI 3.0 Co-Simulation's early return at the knee's first full extension.
 
 use std::ffi::CString;
-use std::ptr::{null, null_mut};
 
-use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::OK;
 use swingknee_fmu::swingknee::variables::{vr, MODEL};
 
@@ -13,22 +11,7 @@ use super::*;
 fn early_returning() -> Fmu3 {
     let (name, token) = (CString::new("early").unwrap(), token(&MODEL));
     // SAFETY: valid strings and callback.
-    let c = unsafe {
-        fmi3InstantiateCoSimulation(
-            name.as_ptr(),
-            token.as_ptr(),
-            null(),
-            0,
-            1,
-            0,
-            1,
-            null(),
-            0,
-            null_mut(),
-            Some(record),
-            None,
-        )
-    };
+    let c = unsafe { cs(&name, &token, 1, 0, 1, &[]) };
     assert!(!c.is_null());
     messages();
     Fmu3(c)

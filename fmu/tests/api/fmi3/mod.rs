@@ -123,39 +123,79 @@ impl Fmu3 {
     }
 }
 
+/// An instance of `spec` with logging on (FMI 3.0 sends no message at all
+/// while it is off).
 pub fn instantiate(
     spec: &fmi_description::ModelSpec,
     co_simulation: bool,
     name: &str,
 ) -> fmi3Instance {
     let (name, token) = (CString::new(name).unwrap(), token(spec));
-    // SAFETY: valid strings and callback.
+    // SAFETY: valid strings.
     unsafe {
         if co_simulation {
-            fmi3InstantiateCoSimulation(
-                name.as_ptr(),
-                token.as_ptr(),
-                null(),
-                0,
-                1,
-                0,
-                0,
-                null(),
-                0,
-                null_mut(),
-                Some(record),
-                None,
-            )
+            cs(&name, &token, 1, 0, 0, &[])
         } else {
-            fmi3InstantiateModelExchange(
-                name.as_ptr(),
-                token.as_ptr(),
-                null(),
-                0,
-                1,
-                null_mut(),
-                Some(record),
-            )
+            me(&name, &token, None, 1)
         }
+    }
+}
+
+/// fmi3InstantiateModelExchange of `token` named `name`, with the resources
+/// at `resources` (None: none given) and `logging` as loggingOn.
+///
+/// # Safety
+/// None beyond the FMU's own contract (the strings are valid).
+pub unsafe fn me(name: &CStr, token: &CStr, resources: Option<&CStr>, logging: u8) -> fmi3Instance {
+    let resources = resources.map_or(null(), CStr::as_ptr);
+    // SAFETY: valid strings and callback.
+    unsafe {
+        fmi3InstantiateModelExchange(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources,
+            0,
+            logging,
+            null_mut(),
+            Some(record),
+        )
+    }
+}
+
+/// fmi3InstantiateCoSimulation of `token` named `name` (no resources), with
+/// `logging` as loggingOn, eventModeUsed `event_mode`, earlyReturnAllowed
+/// `early` and the `required` intermediate variables.
+///
+/// # Safety
+/// As [`me`].
+pub unsafe fn cs(
+    name: &CStr,
+    token: &CStr,
+    logging: u8,
+    event_mode: u8,
+    early: u8,
+    required: &[u32],
+) -> fmi3Instance {
+    let list = if required.is_empty() {
+        null()
+    } else {
+        required.as_ptr()
+    };
+    // SAFETY: valid strings, callback and list.
+    unsafe {
+        fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            null(),
+            0,
+            logging,
+            event_mode,
+            early,
+            list,
+            required.len(),
+            null_mut(),
+            Some(record),
+            None,
+        )
     }
 }

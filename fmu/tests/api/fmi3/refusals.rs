@@ -224,15 +224,7 @@ fn with_logging_off_nothing_is_sent_but_a_failed_instantiation_s_reason() {
     let (name, token) = (CString::new("quiet").unwrap(), token(&MODEL));
     // SAFETY: valid strings and callback; a live instance.
     unsafe {
-        let c = fmi3InstantiateModelExchange(
-            name.as_ptr(),
-            token.as_ptr(),
-            null(),
-            0,
-            0,
-            null_mut(),
-            Some(record),
-        );
+        let c = me(&name, &token, None, 0);
         assert!(!c.is_null());
         messages();
         assert_eq!(fmi3ExitInitializationMode(c), ERROR);
@@ -246,15 +238,7 @@ fn with_logging_off_nothing_is_sent_but_a_failed_instantiation_s_reason() {
         assert_eq!(fmi3ExitInitializationMode(c), ERROR);
         last_error("fmi3ExitInitializationMode");
         fmi3FreeInstance(c);
-        let c = fmi3InstantiateModelExchange(
-            c"".as_ptr(),
-            token.as_ptr(),
-            null(),
-            0,
-            0,
-            null_mut(),
-            Some(record),
-        );
+        let c = me(c"", &token, None, 0);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateModelExchange").contains("instanceName"));
     }
@@ -267,48 +251,14 @@ fn instantiation_refuses_what_the_fmu_does_not_offer() {
     // SAFETY: valid strings; null results are checked.
     unsafe {
         // An FMI 2.0 GUID is not an instantiation token.
-        let c = fmi3InstantiateModelExchange(
-            name.as_ptr(),
-            guid2.as_ptr(),
-            null(),
-            0,
-            0,
-            null_mut(),
-            Some(record),
-        );
+        let c = me(&name, &guid2, None, 0);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateModelExchange").contains("instantiationToken"));
         // Event mode in Co-Simulation, required intermediate variables.
-        let c = fmi3InstantiateCoSimulation(
-            name.as_ptr(),
-            knee.as_ptr(),
-            null(),
-            0,
-            0,
-            1,
-            0,
-            null(),
-            0,
-            null_mut(),
-            Some(record),
-            None,
-        );
+        let c = cs(&name, &knee, 0, 1, 0, &[]);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateCoSimulation").contains("hasEventMode"));
-        let c = fmi3InstantiateCoSimulation(
-            name.as_ptr(),
-            knee.as_ptr(),
-            null(),
-            0,
-            0,
-            0,
-            1,
-            &0,
-            1,
-            null_mut(),
-            Some(record),
-            None,
-        );
+        let c = cs(&name, &knee, 0, 0, 1, &[0]);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateCoSimulation").contains("intermediate"));
         // Scheduled Execution.
@@ -327,56 +277,19 @@ fn instantiation_refuses_what_the_fmu_does_not_offer() {
         assert!(c.is_null());
         last_error("fmi3InstantiateScheduledExecution");
         // An empty name; a resource path without the data.
-        let c = fmi3InstantiateModelExchange(
-            c"".as_ptr(),
-            knee.as_ptr(),
-            null(),
-            0,
-            0,
-            null_mut(),
-            Some(record),
-        );
+        let c = me(c"", &knee, None, 0);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateModelExchange").contains("instanceName"));
-        let c = fmi3InstantiateModelExchange(
-            name.as_ptr(),
-            knee.as_ptr(),
-            c"/nonexistent/".as_ptr(),
-            0,
-            0,
-            null_mut(),
-            Some(record),
-        );
+        let c = me(&name, &knee, Some(c"/nonexistent/"), 0);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateModelExchange").contains("cannot read"));
         // Early return allowed: accepted (early_return.rs has its steps).
-        let c = fmi3InstantiateCoSimulation(
-            name.as_ptr(),
-            knee.as_ptr(),
-            null(),
-            0,
-            0,
-            0,
-            1,
-            null(),
-            0,
-            null_mut(),
-            Some(record),
-            None,
-        );
+        let c = cs(&name, &knee, 0, 0, 1, &[]);
         assert!(!c.is_null());
         fmi3FreeInstance(c);
         // The resources folder of the model's data, as a path.
         let dir = CString::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../model/data/")).unwrap();
-        let c = fmi3InstantiateModelExchange(
-            name.as_ptr(),
-            knee.as_ptr(),
-            dir.as_ptr(),
-            0,
-            0,
-            null_mut(),
-            Some(record),
-        );
+        let c = me(&name, &knee, Some(&dir), 0);
         assert!(!c.is_null());
         fmi3FreeInstance(c);
         assert_eq!(
