@@ -91,26 +91,33 @@ def test_model_exchange_agrees_with_co_simulation():
     assert worst < 1e-5
 
 
-def test_fmpy_sees_the_early_return_at_full_extension():
+@pytest.mark.parametrize("event_mode", [False, True])
+def test_fmpy_sees_the_early_return_at_full_extension(event_mode):
     """With early return allowed and 10 ms steps, fmpy's master gets a row at the
     knee's first full extension (where the knee angle is 0), which it has not
     without: at the contact time of the FMI 2.0 FMU's swing (its knee angle at
-    0.1 ms, tolerance 1e-10, through 0, interpolated linearly: 1e-8 s)."""
+    0.1 ms, tolerance 1e-10, through 0, interpolated linearly: 1e-8 s). With
+    Event Mode fmpy records the event's instant before and after it (two rows
+    at one time), with the stop's force acting."""
     common = dict(fmi_type="CoSimulation", stop_time=0.344, output_interval=0.01,
-                  start_values={"thigh_source": 2}, output=["knee_angle"])
-    early = simulate_fmu(fmi3_fmu("SwingKnee"), early_return_allowed=True, **common)
+                  start_values={"thigh_source": 2}, output=["knee_angle", "stop_force"])
+    early = simulate_fmu(fmi3_fmu("SwingKnee"), early_return_allowed=True,
+                         use_event_mode=event_mode, **common)
     plain = simulate_fmu(fmi3_fmu("SwingKnee"), **common)
+
     def off_grid(run):
         """The rows neither on the 10 ms grid nor at the stop time."""
-        return [(t, k) for t, k in zip(run["time"], run["knee_angle"])
+        return [(t, k, f) for t, k, f in zip(run["time"], run["knee_angle"], run["stop_force"])
                 if abs(t - round(t / 0.01) * 0.01) > 1e-9 and abs(t - 0.344) > 1e-12]
 
     assert off_grid(plain) == []
-    off_grid = off_grid(early)
-    print(f"rows off the 10 ms grid with early return: {off_grid}")
-    assert len(off_grid) == 1
-    t_contact, knee = off_grid[0]
+    rows = off_grid(early)
+    print(f"rows off the 10 ms grid with early return (event mode {event_mode}): {rows}")
+    assert len({t for t, _, _ in rows}) == 1
+    assert len(rows) == (2 if event_mode else 1)
+    t_contact, knee, stop_force = rows[0]
     assert abs(knee) < 1e-6
+    assert stop_force > 0.0
     fine = simulate_fmu(fmi2_fmu("SwingKnee"), fmi_type="CoSimulation", stop_time=0.344,
                         output_interval=1e-4, start_values={"thigh_source": 2, "tolerance": 1e-10},
                         output=["knee_angle"])

@@ -173,9 +173,10 @@ impl Experiment {
                 "bad times in the FMU state: start {start_time}, time {time}, stop {stop_time:?}"
             ));
         }
-        let own = match interface {
-            Interface::CoSimulation => [State::StepComplete, State::StepFailed],
-            Interface::ModelExchange => [State::EventMode, State::ContinuousTimeMode],
+        let own: &[State] = match interface {
+            // (FMI 3.0 Co-Simulation with eventModeUsed has Event Mode too.)
+            Interface::CoSimulation => &[State::StepComplete, State::StepFailed, State::EventMode],
+            Interface::ModelExchange => &[State::EventMode, State::ContinuousTimeMode],
         };
         let shared = [
             State::Instantiated,

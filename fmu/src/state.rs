@@ -28,7 +28,8 @@ pub enum State {
     /// After fmi2Fatal: only fmi2FreeInstance is allowed.
     Fatal = 32,
     /// Model Exchange: at an event (after fmi2ExitInitializationMode or
-    /// fmi2EnterEventMode), where the discrete states are updated.
+    /// fmi2EnterEventMode), where the discrete states are updated; FMI 3.0
+    /// Co-Simulation with eventModeUsed too.
     EventMode = 64,
     /// Model Exchange: the importer's integrator moves time and the
     /// continuous states.
@@ -148,15 +149,7 @@ pub const GET_NOMINALS: Mask = mask(&[Instantiated, EventMode, ContinuousTimeMod
 
 /// fmi3Get{Float64,Int32,Boolean,String}: also in Instantiated, where FMI 3.0
 /// lets an importer read start values.
-pub const GET3: Mask = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    EventMode,
-    ContinuousTimeMode,
-]);
+pub const GET3: Mask = Mask(GET.0 | Instantiated as u8);
 /// fmi3GetContinuousStateDerivatives and fmi3GetNominalsOfContinuousStates:
 /// from Initialization Mode on (FMI 2.0 allows the nominals in Instantiated
 /// and the derivatives not in Initialization Mode).
@@ -166,3 +159,6 @@ pub const GET_STATE_VECTORS3: Mask = mask(&[
     ContinuousTimeMode,
     Terminated,
 ]);
+/// fmi3EnterEventMode: Model Exchange from Continuous-Time Mode, Co-Simulation
+/// (with eventModeUsed) from Step Mode.
+pub const ENTER_EVENT_MODE3: Mask = mask(&[ContinuousTimeMode, StepComplete]);

@@ -129,6 +129,7 @@ pub(super) fn create(
             slave,
             strings: Vec::new(),
             early_return: false,
+            event_mode: false,
         })),
         Err(e) => refuse(e),
     }

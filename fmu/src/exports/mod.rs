@@ -40,6 +40,8 @@ struct Instance {
     /// FMI 3.0 Co-Simulation: the importer allows fmi3DoStep to return early
     /// (earlyReturnAllowed at instantiation; false in FMI 2.0).
     early_return: bool,
+    /// FMI 3.0 Co-Simulation: the importer uses Event Mode (eventModeUsed).
+    event_mode: bool,
 }
 
 /// Runs `body` on the instance behind `c` if its state allows `function`.

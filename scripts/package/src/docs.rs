@@ -67,9 +67,10 @@ pub fn index_html_fmi3(spec: &ModelSpec) -> Result<String, PackageError> {
 FMI 3.0 numbers value references across all types, so the references in the tables below \
 (FMI 2.0's, unique per type) become: Float64 (Real) the same, Int32 (Integer) {INT32_OFFSET} + the \
 number shown, Boolean {BOOLEAN_OFFSET} +, String {STRING_OFFSET} +; the independent variable \
-<code>time</code> is {TIME}. instantiationToken: <code>{}</code>. Co-Simulation has no event mode \
-or intermediate update; where the model has events (SwingKnee's full extension), an importer \
-that allows early return gets fmi3DoStep back at the event, with lastSuccessfulTime its time. \
+<code>time</code> is {TIME}. instantiationToken: <code>{}</code>. Where the model has events \
+(SwingKnee's full extension), an importer that allows early return gets fmi3DoStep back at the \
+event, with lastSuccessfulTime its time, and with eventModeUsed it handles the event in Event Mode; \
+there is no intermediate update. \
 Model Exchange has the same states, event indicators and events as in FMI 2.0.</p></section>\n",
         escape(&fmi_description::instantiation_token(spec))
     );

@@ -160,7 +160,7 @@ fn co_simulation(spec: &ModelSpec) -> CoSimulation3 {
         provides_intermediate_update: false,
         might_return_early_from_do_step: !spec.event_indicators.is_empty(),
         can_return_early_after_intermediate_update: false,
-        has_event_mode: false,
+        has_event_mode: !spec.event_indicators.is_empty(),
     }
 }
 

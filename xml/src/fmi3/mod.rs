@@ -28,10 +28,10 @@
 //! - **The instantiation token** is the interface hash of the table with its own tag
 //!   ([`crate::guid::instantiation_token`]): an FMI 2.0 GUID is never accepted as an
 //!   FMI 3.0 token, nor the reverse.
-//! - **Capabilities**: FMI 3.0's flags from the table's; Co-Simulation has no event
-//!   mode or intermediate update, and a table with event indicators may return
-//!   early from fmi3DoStep (`mightReturnEarlyFromDoStep`: at its events, when the
-//!   importer allows it).
+//! - **Capabilities**: FMI 3.0's flags from the table's; Co-Simulation has no
+//!   intermediate update, and a table with event indicators may return early from
+//!   fmi3DoStep at its events (`mightReturnEarlyFromDoStep`) and has Event Mode
+//!   (`hasEventMode`).
 
 mod generate;
 mod schema;

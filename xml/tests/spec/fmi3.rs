@@ -319,7 +319,20 @@ fn the_xml_is_fmi3_with_every_variable_under_its_reference() {
         .unwrap()
         .completed_integrator_step_not_needed;
     assert!(text.contains(&format!(" needsCompletedIntegratorStep=\"{needed}\"")));
-    assert!(text.contains(" hasEventMode=\"false\""));
+    // A table with events has Event Mode and may return early; one without
+    // neither.
+    assert!(!spec.event_indicators.is_empty());
+    assert!(text.contains(" hasEventMode=\"true\""));
+    assert!(text.contains(" mightReturnEarlyFromDoStep=\"true\" "));
+    let quiet = fmi3::to_xml(&generated(&ModelSpec {
+        event_indicators: &[],
+        ..spec
+    }))
+    .unwrap();
+    assert!(
+        quiet.contains(" hasEventMode=\"false\"")
+            && quiet.contains(" mightReturnEarlyFromDoStep=\"false\" ")
+    );
     for v in spec.variables {
         let element = match v.kind.base_type() {
             BaseType::Real => "Float64",

@@ -127,7 +127,12 @@ fmi_function! {
         if next_event_time.is_null() {
             return Err(Failure::Error("nextEventTime is a null pointer".into()));
         }
-        let update = i.slave.new_discrete_states()?;
+        // Co-Simulation's Event Mode has no discrete states to update: the
+        // iteration settles at once.
+        let update = match i.slave.experiment().interface {
+            Interface::ModelExchange => i.slave.new_discrete_states()?,
+            Interface::CoSimulation => crate::model::EventUpdate::default(),
+        };
         for note in update.notes {
             log_note(i, "fmi3UpdateDiscreteStates", note);
         }

@@ -25,7 +25,11 @@ struct Request {
 ///
 /// # Safety
 /// The strings are null or NUL-terminated.
-unsafe fn instantiate(interface: Interface, request: Request, early_return: bool) -> fmi3Instance {
+unsafe fn instantiate(
+    interface: Interface,
+    request: Request,
+    (early_return, event_mode): (bool, bool),
+) -> fmi3Instance {
     let Request {
         instance_name,
         token,
@@ -43,6 +47,16 @@ unsafe fn instantiate(interface: Interface, request: Request, early_return: bool
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
         let model = token.as_deref().and_then(crate::registry::by_token);
+        if let Some(m) = model.filter(|m| event_mode && m.spec.event_indicators.is_empty()) {
+            Logger::fmi3(log_message, environment, &[], false).refusal(
+                ERROR,
+                &format!(
+                    "{function}: eventModeUsed is true, but {} has no events, so no Event Mode (hasEventMode is false)",
+                    m.spec.model_identifier
+                ),
+            );
+            return None;
+        }
         let logger = Logger::fmi3(
             log_message,
             environment,
@@ -85,6 +99,7 @@ unsafe fn instantiate(interface: Interface, request: Request, early_return: bool
     match result {
         Ok(Some(mut instance)) => {
             instance.early_return = early_return;
+            instance.event_mode = event_mode;
             Box::into_raw(instance) as fmi3Instance
         }
         _ => std::ptr::null_mut(),
@@ -117,16 +132,18 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
                 environment: instance_environment,
                 log_message,
             },
-            false,
+            (false, false),
         )
     }
 }
 
 /// Creates a Co-Simulation instance. With `earlyReturnAllowed`, fmi3DoStep
 /// returns early at the model's events (SwingKnee: the knee's first full
-/// extension; mightReturnEarlyFromDoStep says which models may). Event Mode is
-/// not offered (hasEventMode is false): an importer that asks for it is
-/// refused.
+/// extension; mightReturnEarlyFromDoStep says which models may). With
+/// `eventModeUsed` (models with events: hasEventMode), the instance leaves
+/// Initialization Mode into Event Mode and an early return asks for Event Mode
+/// (`eventHandlingNeeded`), where the importer reads the outputs at the event
+/// before fmi3EnterStepMode.
 ///
 /// # Safety
 /// Strings must be null or NUL-terminated; `required_intermediate` points to
@@ -146,9 +163,9 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     log_message: LogMessageCallback,
     _intermediate_update: IntermediateUpdateCallback,
 ) -> fmi3Instance {
-    let refusal = if boolean(event_mode_used) {
-        Some("eventModeUsed is true, but this FMU has no event mode in Co-Simulation (hasEventMode is false)".to_owned())
-    } else if n_required > 0 {
+    // (Whether the model has events, and so Event Mode, is known once the
+    // token names it: `instantiate` checks eventModeUsed against it.)
+    let refusal = if n_required > 0 {
         Some(format!("{n_required} required intermediate variables, but this FMU provides no intermediate update (providesIntermediateUpdate is false)"))
     } else {
         None
@@ -170,7 +187,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 environment: instance_environment,
                 log_message,
             },
-            boolean(early_return_allowed),
+            (boolean(early_return_allowed), boolean(event_mode_used)),
         )
     }
 }
@@ -251,24 +268,34 @@ fmi_function! {
 }
 
 fmi_function! {
-    /// Leaves Initialization Mode: Step Mode (Co-Simulation) or Event Mode
-    /// (Model Exchange).
+    /// Leaves Initialization Mode: Step Mode (Co-Simulation), Event Mode
+    /// (Model Exchange, and Co-Simulation with eventModeUsed).
     ///
     /// # Safety
     /// `c` live.
     fn fmi3ExitInitializationMode(c) under state::INITIALIZATION => |i| {
         i.slave.exit_initialization()?;
+        if i.event_mode {
+            i.slave.experiment().state = State::EventMode;
+        }
         Ok(OK)
     }
 }
 
 fmi_function! {
-    /// Model Exchange: from Continuous-Time Mode to Event Mode.
+    /// To Event Mode: Model Exchange from Continuous-Time Mode, Co-Simulation
+    /// (with eventModeUsed) from Step Mode.
     ///
     /// # Safety
     /// `c` live.
-    fn fmi3EnterEventMode(c) under state::CONTINUOUS_TIME => |i| {
-        i.slave.enter_event_mode()?;
+    fn fmi3EnterEventMode(c) under state::ENTER_EVENT_MODE3 => |i| {
+        match i.slave.experiment().interface {
+            Interface::ModelExchange => i.slave.enter_event_mode()?,
+            Interface::CoSimulation => {
+                event_mode_used(i)?;
+                i.slave.experiment().state = State::EventMode;
+            }
+        }
         Ok(OK)
     }
 }

@@ -6,7 +6,8 @@
 //! An FMI 3.0 instance is the FMI 2.0 [`Instance`] made by fmi3Instantiate*: the
 //! standards' state machines agree where this FMU uses them (Step Mode is
 //! stepComplete, a discarded step stepFailed; Model Exchange's modes are the
-//! same), so every function runs under [`guard`] with FMI 2.0's masks. What FMI
+//! same), so every function runs under [`guard`] with FMI 2.0's masks, or FMI
+//! 3.0's where its rules differ (`state::GET3` and friends). What FMI
 //! 3.0 adds is translated here: its value references ([`fmi_description::fmi3`]:
 //! the table's plus an offset per type, and `time`), one-byte Booleans, the
 //! `nValues` of every getter and setter (scalars only: it must equal the number of
@@ -16,10 +17,13 @@
 //! the model's next event inside the step ([`crate::model::Model::next_event`];
 //! SwingKnee: the knee's first full extension), with `earlyReturn` and
 //! `lastSuccessfulTime` there, so that the importer reads the outputs at the
-//! impact.
+//! impact. With `eventModeUsed` too (models with events: hasEventMode), the
+//! instance leaves Initialization Mode into Event Mode, an early return sets
+//! `eventHandlingNeeded`, and fmi3EnterEventMode, fmi3UpdateDiscreteStates
+//! (nothing discrete to update) and fmi3EnterStepMode move it between the modes.
 //!
-//! Refused with fmi3Error and a message, as the model description declares: Event
-//! Mode in Co-Simulation (hasEventMode false), intermediate update (its flag
+//! Refused with fmi3Error and a message, as the model description declares:
+//! Event Mode for a model without events, intermediate update (its flag
 //! false), Scheduled Execution (not declared), clocks, configuration mode (no
 //! structural parameters), adjoint derivatives, per-element dependencies,
 //! fmi3EvaluateDiscreteStates; and every getter and setter of a type the FMU has no
@@ -79,6 +83,18 @@ fn table_refs(refs: &[u32], base: BaseType, what: &str) -> Outcome<Vec<u32>> {
             ))),
         })
         .collect()
+}
+
+/// Refuses Co-Simulation's Event Mode functions on an instance made without
+/// eventModeUsed (or on a model without events, which cannot have it).
+fn event_mode_used(i: &mut Instance) -> Outcome {
+    if i.event_mode {
+        Ok(())
+    } else {
+        Err(Failure::Error(
+            "not in Event Mode: the instance was made with eventModeUsed false".into(),
+        ))
+    }
 }
 
 /// Writes `value` through an out-pointer of FMI 3.0, refusing a null one.

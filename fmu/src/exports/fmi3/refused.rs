@@ -191,14 +191,3 @@ fmi_function! {
         Err(Failure::Error("not supported: providesPerElementDependencies is false (ModelStructure lists the dependencies)".into()))
     }
 }
-
-fmi_function! {
-    /// Refused: Co-Simulation has no Event Mode here (hasEventMode is
-    /// false), so there is no Step Mode to enter from it.
-    ///
-    /// # Safety
-    /// `c` live.
-    fn fmi3EnterStepMode(c) under state::ANY_BUT_FATAL => |_| {
-        Err(Failure::Error("not supported: hasEventMode is false, so the instance is in Step Mode after fmi3ExitInitializationMode".into()))
-    }
-}

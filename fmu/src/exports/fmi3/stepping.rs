@@ -36,6 +36,8 @@ fmi_function! {
             log_note(i, "fmi3DoStep", note);
         }
         put(early_return, early, "earlyReturn")?;
+        // With Event Mode, an early return is at an event: handle it there.
+        put(event_handling_needed, early && i.event_mode, "eventHandlingNeeded")?;
         put(last_successful_time, i.slave.experiment().time, "lastSuccessfulTime")?;
         Ok(OK)
     }
@@ -91,6 +93,19 @@ fmi_function! {
         let seed = slice(seed, n_seed, "seed")?;
         let out = slice_mut(sensitivity, n_sensitivity, "sensitivity")?;
         i.slave.directional_derivative(&unknowns, &knowns, seed, out)?;
+        Ok(OK)
+    }
+}
+
+fmi_function! {
+    /// Co-Simulation with eventModeUsed: from Event Mode back to Step Mode.
+    ///
+    /// # Safety
+    /// `c` live.
+    fn fmi3EnterStepMode(c) under state::EVENT => |i| {
+        co_simulation_only(i)?;
+        event_mode_used(i)?;
+        i.slave.experiment().state = State::StepComplete;
         Ok(OK)
     }
 }

@@ -1,5 +1,6 @@
 //! FMI 3.0 Co-Simulation's early return at the knee's first full extension.
 
+use fmi_description::fmi3::TIME;
 use std::ffi::CString;
 
 use swingknee_fmu::ffi::OK;
@@ -76,5 +77,88 @@ fn with_early_return_the_step_ends_at_the_first_full_extension() {
         }
         let (s, flags, last) = fmu.step(t, h);
         assert_eq!((s, flags, last), (OK, [false; 3], t + h));
+    }
+}
+
+/// A Co-Simulation instance with Event Mode and early return, on Winter's
+/// thigh, initialised (so in Event Mode).
+fn with_event_mode() -> Fmu3 {
+    let (name, token) = (CString::new("events").unwrap(), token(&MODEL));
+    // SAFETY: valid strings.
+    let fmu = Fmu3(unsafe { cs(&name, &token, 1, 1, 1, &[]) });
+    assert!(!fmu.0.is_null());
+    assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
+    fmu.init();
+    fmu
+}
+
+/// fmi3UpdateDiscreteStates' status and its five flags.
+fn update(fmu: &Fmu3) -> (i32, [bool; 5]) {
+    let mut f = [true; 5];
+    let mut next = f64::NAN;
+    let [a, b, c, d, e] = &mut f;
+    // SAFETY: a live instance, valid out-pointers.
+    let s = unsafe { fmi3UpdateDiscreteStates(fmu.0, a, b, c, d, e, &mut next) };
+    (s, f)
+}
+
+#[test]
+fn with_event_mode_the_importer_reads_the_impact_in_event_mode_and_steps_on() {
+    // Event Mode after initialisation: no step before fmi3EnterStepMode.
+    let fmu = with_event_mode();
+    assert_eq!(fmu.step(0.0, 0.01).0, ERROR);
+    last_error("fmi3DoStep");
+    let fmu = with_event_mode();
+    assert_eq!(update(&fmu), (OK, [false; 5]));
+    // SAFETY: a live instance.
+    unsafe { assert_eq!(fmi3EnterStepMode(fmu.0), OK) };
+    let (mut t, mut events) = (0.0, Vec::new());
+    while t < 0.344 - 1e-12 {
+        let h = (0.01f64).min(0.344 - t);
+        let (s, [handling, terminate, early], last) = fmu.step(t, h);
+        assert_eq!((s, terminate), (OK, false));
+        assert_eq!(handling, early, "an early return asks for Event Mode");
+        if handling {
+            // SAFETY: a live instance.
+            unsafe { assert_eq!(fmi3EnterEventMode(fmu.0), OK) };
+            events.push(fmu.get(&[vr("knee_angle"), vr("stop_force"), TIME]).1);
+            assert_eq!(update(&fmu), (OK, [false; 5]));
+            // SAFETY: a live instance.
+            unsafe { assert_eq!(fmi3EnterStepMode(fmu.0), OK) };
+        }
+        t = last;
+    }
+    assert_eq!(events.len(), 1, "one event: the first full extension");
+    let model = crate::common::winter_model(&swingknee_model::SwingConfig::default(), 0.344, 1e-3);
+    let contact = model.events.full_extension.unwrap().t;
+    let [knee, stop_force, at] = events[0][..] else {
+        unreachable!("three values read")
+    };
+    println!("Event Mode at {at:.9} s: knee angle {knee:.2e} rad, stop force {stop_force:.3e} N");
+    assert_eq!(at, contact);
+    assert!(knee.abs() < 1e-6 && stop_force > 0.0);
+    // The swing goes on as without Event Mode: the knee at 0.344 s agrees
+    // with a plain run's on the 10 ms grid to the tolerance's scale.
+    let plain = Fmu3::new(true);
+    assert_eq!(plain.set_int(1000 + vr("thigh_source"), 2), OK);
+    plain.init();
+    for k in 0..34 {
+        assert_eq!(plain.step(k as f64 * 0.01, 0.01).0, OK);
+    }
+    assert_eq!(plain.step(0.34, 0.344 - 0.34).0, OK);
+    let (a, b) = (
+        fmu.get(&[vr("knee_angle")]).1[0],
+        plain.get(&[vr("knee_angle")]).1[0],
+    );
+    println!(
+        "knee angle at 0.344 s: {a} with Event Mode, {b} without ({:.1e} rad)",
+        (a - b).abs()
+    );
+    assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    // Event Mode functions on an instance without it are refused.
+    // SAFETY: a live instance.
+    unsafe {
+        assert_eq!(fmi3EnterEventMode(plain.0), ERROR);
+        assert!(last_error("fmi3EnterEventMode").contains("eventModeUsed"));
     }
 }

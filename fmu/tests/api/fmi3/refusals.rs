@@ -10,6 +10,7 @@ use fmi_description::fmi3::TIME;
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::{ERROR, OK};
 use swingknee_fmu::ffi3::*;
+use swingknee_fmu::gaitsource::variables as gait;
 use swingknee_fmu::swingknee::variables::{vr, MODEL};
 
 use super::*;
@@ -254,10 +255,11 @@ fn instantiation_refuses_what_the_fmu_does_not_offer() {
         let c = me(&name, &guid2, None, 0);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateModelExchange").contains("instantiationToken"));
-        // Event mode in Co-Simulation, required intermediate variables.
-        let c = cs(&name, &knee, 0, 1, 0, &[]);
+        // Event Mode for a model without events (GaitSource), required
+        // intermediate variables.
+        let c = cs(&name, &token(&gait::MODEL), 0, 1, 0, &[]);
         assert!(c.is_null());
-        assert!(last_error("fmi3InstantiateCoSimulation").contains("hasEventMode"));
+        assert!(last_error("fmi3InstantiateCoSimulation").contains("no events"));
         let c = cs(&name, &knee, 0, 0, 1, &[0]);
         assert!(c.is_null());
         assert!(last_error("fmi3InstantiateCoSimulation").contains("intermediate"));
