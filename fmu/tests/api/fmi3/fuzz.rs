@@ -15,6 +15,7 @@
 //! `PROPTEST_CASES=12000 cargo test --release -p swingknee-fmu --test api fmi3::fuzz -- --nocapture`
 //! makes about 10^6 calls; the default is a few hundred sequences.
 
+use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 use proptest::prelude::*;
@@ -22,7 +23,7 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRunner};
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::{ERROR, FATAL, OK};
 use swingknee_fmu::ffi3::*;
-use swingknee_fmu::swingknee::variables::vr;
+use swingknee_fmu::swingknee::variables::{vr, MODEL};
 
 use super::*;
 use crate::common::cases;
@@ -45,6 +46,8 @@ use S::*;
 #[derive(Debug, Clone, Copy)]
 struct Model {
     co_simulation: bool,
+    /// Co-Simulation with eventModeUsed (and early return allowed).
+    event_mode: bool,
     s: S,
     time: f64,
     /// The ME states the importer set (shank angle, velocity).
@@ -72,6 +75,7 @@ enum Call {
     UpdateDiscreteStates,
     EnterContinuousTime,
     EnterEventMode,
+    EnterStepMode,
     SetTime,
     SetStates,
     Derivatives,
@@ -89,8 +93,25 @@ use Call::*;
 
 /// The legal calls of state `s` (the standard's transitions and the getters
 /// and setters each state allows), the first ones the likelier.
-fn legal(s: S, co_simulation: bool) -> &'static [Call] {
+fn legal(s: S, co_simulation: bool, event_mode: bool) -> &'static [Call] {
     match (s, co_simulation) {
+        (Step, true) if event_mode => &[
+            DoStep,
+            DoStep,
+            DoStep,
+            EnterEventMode,
+            Get,
+            SetInput,
+            SaveRestore,
+            Terminate,
+        ],
+        (Event, true) => &[
+            EnterStepMode,
+            UpdateDiscreteStates,
+            Get,
+            SetInput,
+            SetParameter,
+        ],
         (Instantiated, _) => &[EnterInit, SetParameter, SetSelector, SetInput, Get, Reset],
         (Init, true) => &[
             ExitInit,
@@ -186,7 +207,15 @@ fn expected(m: &Model, call: Call) -> Expected {
     let s = m.s;
     match call {
         EnterInit if s == Instantiated => ok(Init),
-        ExitInit if s == Init => ok(if m.co_simulation { Step } else { Event }),
+        ExitInit if s == Init => ok(if m.co_simulation && !m.event_mode {
+            Step
+        } else {
+            Event
+        }),
+        // Co-Simulation's Event Mode (eventModeUsed).
+        EnterEventMode if s == Step && m.event_mode => ok(Event),
+        EnterStepMode if s == Event && m.event_mode => ok(Step),
+        UpdateDiscreteStates if s == Event && m.co_simulation && m.event_mode => ok(Event),
         Terminate if matches!(s, Step | Event | Continuous) => ok(Terminated),
         Reset => ok(Instantiated),
         SetParameter | SetSelector if matches!(s, Instantiated | Init) => ok(s),
@@ -224,14 +253,21 @@ struct Harness {
 }
 
 impl Harness {
-    fn new(co_simulation: bool) -> Self {
-        let fmu = Fmu3::new(co_simulation);
+    fn new(co_simulation: bool, event_mode: bool) -> Self {
+        let fmu = if event_mode {
+            let (name, token) = (CString::new("fuzz").unwrap(), token(&MODEL));
+            // SAFETY: valid strings.
+            Fmu3(unsafe { cs(&name, &token, 1, 1, 1, &[]) })
+        } else {
+            Fmu3::new(co_simulation)
+        };
         // Winter's thigh: the swing a master would step.
         assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
         Harness {
             fmu,
             m: Model {
                 co_simulation,
+                event_mode,
                 s: Instantiated,
                 time: 0.0,
                 x: [-0.876155, -2.41],
@@ -299,6 +335,7 @@ impl Harness {
                 }
                 EnterContinuousTime => fmi3EnterContinuousTimeMode(c),
                 EnterEventMode => fmi3EnterEventMode(c),
+                EnterStepMode => fmi3EnterStepMode(c),
                 SetTime => {
                     self.m.time += 1e-4 * f64::from(1 + seed % 10);
                     fmi3SetTime(c, self.m.time)
@@ -342,7 +379,7 @@ impl Harness {
                 WrongCount => fmi3SetFloat64(c, &vr("c_o"), 1, &1.0, 2),
                 NullValues => fmi3SetFloat64(c, &vr("c_o"), 1, null(), 1),
                 Refused => match seed % 4 {
-                    0 => fmi3EnterStepMode(c),
+                    0 => fmi3EvaluateDiscreteStates(c),
                     1 => fmi3EnterConfigurationMode(c),
                     2 => {
                         fmi3GetAdjointDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
@@ -389,7 +426,7 @@ struct Coverage {
     hostile: usize,
 }
 
-fn fuzz(co_simulation: bool, default: u32) -> Coverage {
+fn fuzz(co_simulation: bool, event_mode: bool, default: u32) -> Coverage {
     let mut runner = TestRunner::new(Config {
         cases: cases(default),
         failure_persistence: None,
@@ -400,7 +437,7 @@ fn fuzz(co_simulation: bool, default: u32) -> Coverage {
     runner
         .run(&prop::collection::vec(any::<u32>(), 20..120), |seeds| {
             messages();
-            let mut h = Harness::new(co_simulation);
+            let mut h = Harness::new(co_simulation, event_mode);
             for (k, &seed) in seeds.iter().enumerate() {
                 // A legal prefix (instantiated, initialised) for the first
                 // calls; then a tenth hostile.
@@ -421,7 +458,7 @@ fn fuzz(co_simulation: bool, default: u32) -> Coverage {
                 } else if k == 1 {
                     ExitInit
                 } else {
-                    let calls = legal(h.m.s, co_simulation);
+                    let calls = legal(h.m.s, co_simulation, event_mode);
                     // The first calls of the list are likelier.
                     let r = (seed / 10) as usize % (calls.len() * 2);
                     calls[if r < calls.len() { 0 } else { r - calls.len() }]
@@ -453,7 +490,7 @@ fn fuzz(co_simulation: bool, default: u32) -> Coverage {
 
 #[test]
 fn co_simulation_sequences_follow_the_fmi3_state_machine() {
-    let c = fuzz(true, 150);
+    let c = fuzz(true, false, 150);
     let share = c.in_main_mode as f64 / c.calls as f64;
     println!(
         "FMI 3.0 CS: {} sequences, {} calls, {:.1} % in Step Mode, {} successful fmi3DoStep, {} hostile calls",
@@ -469,7 +506,7 @@ fn co_simulation_sequences_follow_the_fmi3_state_machine() {
 
 #[test]
 fn model_exchange_sequences_follow_the_fmi3_state_machine() {
-    let c = fuzz(false, 150);
+    let c = fuzz(false, false, 150);
     let share = c.in_main_mode as f64 / c.calls as f64;
     println!(
         "FMI 3.0 ME: {} sequences, {} calls, {:.1} % in Continuous-Time Mode, {} successful fmi3CompletedIntegratorStep, {} hostile calls",
@@ -488,4 +525,20 @@ fn model_exchange_sequences_follow_the_fmi3_state_machine() {
         "too few integrator steps: {}",
         c.steps
     );
+}
+
+#[test]
+fn co_simulation_with_event_mode_sequences_follow_the_fmi3_state_machine() {
+    let c = fuzz(true, true, 150);
+    let share = c.in_main_mode as f64 / c.calls as f64;
+    println!(
+        "FMI 3.0 CS with Event Mode: {} sequences, {} calls, {:.1} % in Step Mode, {} successful fmi3DoStep, {} hostile calls",
+        c.sequences,
+        c.calls,
+        100.0 * share,
+        c.steps,
+        c.hostile
+    );
+    assert!(share > 0.3, "too few calls in Step Mode: {share}");
+    assert!(c.steps > 5 * c.sequences, "too few steps: {}", c.steps);
 }
