@@ -172,3 +172,27 @@ def test_fmi_sim_runs_the_fmi3_fmu(tmp_path, interface):
         print(f"fmi-sim FMI 3.0 ME (Euler 1e-5 s): max |knee_angle - FMI 2.0 CS| = {worst:.2e} deg")
         assert len(got) > 20000
         assert worst < 6e-3
+
+
+@pytest.mark.parametrize("interface", ["co-simulation", "model-exchange"])
+def test_fmi_sim_runs_the_fmi3_gait_source(tmp_path, interface):
+    """fmi-sim's FMI 3.0 importer on GaitSource, both interfaces: its thigh and
+    hip motion at 1 ms is the FMI 2.0 FMU's under fmpy (a function of time: the
+    importers' clocks may differ in the last bit, hence 1e-12)."""
+    out = tmp_path / "gait.csv"
+    done = subprocess.run(
+        [fmi_sim(), "--model", fmi3_fmu("GaitSource"), "-o", str(out), "-q", interface,
+         "--step", "0.001", "--output-interval", "0.001", "-n", "0", "-f", "0.344"],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    got = np.genfromtxt(out, delimiter=",", names=True)
+    outputs = ["thigh_angle", "thigh_angular_velocity", "hip_acceleration_y"]
+    ref = simulate_fmu(fmi2_fmu("GaitSource"), fmi_type="CoSimulation", stop_time=0.344,
+                       output_interval=1e-3, output=outputs)
+    assert len(got) == len(ref) == 345
+    assert np.allclose(got["time"], ref["time"], atol=1e-12)
+    for name in outputs:
+        worst = np.max(np.abs(got[name] - ref[name]))
+        print(f"fmi-sim FMI 3.0 GaitSource {interface}: max |{name} - FMI 2.0| = {worst:.1e}")
+        assert worst < 1e-12, name
