@@ -196,3 +196,35 @@ def test_fmi_sim_runs_the_fmi3_gait_source(tmp_path, interface):
         worst = np.max(np.abs(got[name] - ref[name]))
         print(f"fmi-sim FMI 3.0 GaitSource {interface}: max |{name} - FMI 2.0| = {worst:.1e}")
         assert worst < 1e-12, name
+
+
+def terminals(model):
+    """The terminals of `model`'s FMI 3.0 FMU: {name: [(variable, member)]}, after
+    validating the file against fmpy's copy of fmi3TerminalsAndIcons.xsd."""
+    import zipfile
+    from pathlib import Path
+
+    import fmpy
+    from lxml import etree
+
+    with zipfile.ZipFile(fmi3_fmu(model)) as z:
+        text = z.read("terminalsAndIcons/terminalsAndIcons.xml")
+    schema = etree.XMLSchema(etree.parse(str(Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3TerminalsAndIcons.xsd")))
+    root = etree.fromstring(text)
+    schema.assertValid(root)
+    return {t.get("name"): [(m.get("variableName"), m.get("memberName")) for m in t.iter("TerminalMemberVariable")]
+            for t in root.iter("Terminal")}
+
+
+def test_terminals_connect_the_gait_model_to_the_knee_by_meaning():
+    """Both FMUs' thighMotion terminals have the same members, GaitSource's
+    outputs and SwingKnee's inputs; SwingKnee's limbLoads are its outputs. Both
+    files are valid against the standard's schema."""
+    knee, gait = terminals("SwingKnee"), terminals("GaitSource")
+    assert set(knee) == {"thighMotion", "limbLoads"} and set(gait) == {"thighMotion"}
+    assert [m for _, m in knee["thighMotion"]] == [m for _, m in gait["thighMotion"]]
+    causality = lambda model: {v.name: v.causality for v in read_model_description(fmi3_fmu(model)).modelVariables}
+    k, g = causality("SwingKnee"), causality("GaitSource")
+    assert all(k[v] == "input" for v, _ in knee["thighMotion"])
+    assert all(g[v] == "output" for v, _ in gait["thighMotion"])
+    assert all(k[v] == "output" for v, _ in knee["limbLoads"])

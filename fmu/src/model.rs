@@ -9,6 +9,7 @@
 //! the function that failed. No FFI types here, so that a second interface
 //! (FMI 2.0 Model Exchange, FMI 3.0) serves the same models.
 
+use fmi_description::fmi3::TerminalSpec;
 use fmi_description::{ModelSpec, VariableSpec};
 use swingknee_model::GaitTable;
 
@@ -71,6 +72,9 @@ pub trait Model: Clone + Send + PartialEq + std::fmt::Debug + 'static {
 
     /// The variable table.
     const SPEC: &'static ModelSpec;
+    /// The FMI 3.0 terminals (terminalsAndIcons.xml), by meaning: the thigh
+    /// motion a gait model gives, the loads it takes back.
+    const TERMINALS: &'static [TerminalSpec] = &[];
     /// The template of the FMU's documentation/index.html, if the model has
     /// its own page (`scripts/package` fills in the parts generated from the
     /// table; without one it writes a page of those parts alone).

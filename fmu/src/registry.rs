@@ -32,6 +32,8 @@ pub struct Entry {
     pub instantiate: Instantiate,
     /// Its documentation page's template, if it has its own.
     pub documentation: Option<&'static str>,
+    /// Its FMI 3.0 terminals.
+    pub terminals: &'static [fmi_description::fmi3::TerminalSpec],
 }
 
 impl Entry {
@@ -42,6 +44,7 @@ impl Entry {
             guid: M::guid,
             instantiate: Instance::<M>::boxed,
             documentation: M::DOCUMENTATION,
+            terminals: M::TERMINALS,
         }
     }
 }

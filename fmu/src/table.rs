@@ -9,6 +9,7 @@
 //! instance keeps its values in columns indexed by value reference (tested
 //! for every model in `registry`).
 
+use fmi_description::fmi3::TerminalSpec;
 use fmi_description::{
     CoSimulationCapabilities, DefaultExperimentSpec, ModelExchangeCapabilities, ModelSpec,
     StateSpec, UnitSpec, VariableSpec,
@@ -122,3 +123,17 @@ const fn model_exchange(abilities: Abilities) -> ModelExchangeCapabilities {
         provides_directional_derivative: abilities.directional_derivatives,
     }
 }
+
+/// The thigh motion's terminal: GaitSource's outputs, SwingKnee's inputs, the
+/// same member names on both, so that a tool connects the two as one bus.
+pub const THIGH_MOTION: TerminalSpec = TerminalSpec {
+    name: "thighMotion",
+    description: "Thigh angle (rad, from the downward vertical, forward positive), its angular velocity and acceleration, and the hip's accelerations (m/s2, world frame, y up)",
+    members: &[
+        ("thigh_angle", "angle"),
+        ("thigh_angular_velocity", "angularVelocity"),
+        ("thigh_angular_acceleration", "angularAcceleration"),
+        ("hip_acceleration_x", "hipAccelerationX"),
+        ("hip_acceleration_y", "hipAccelerationY"),
+    ],
+};

@@ -25,6 +25,9 @@ pub enum XmlError {
     /// hidden).
     #[error("serialised XML is not UTF-8: {0}")]
     Utf8(#[from] std::string::FromUtf8Error),
+    /// A terminal breaks the rules of [`crate::fmi3::terminals_and_icons`].
+    #[error(transparent)]
+    Spec(#[from] crate::SpecError),
     /// The file is a model description of another FMI version.
     #[error("fmiVersion is {0:?}, not \"2.0\"")]
     UnsupportedFmiVersion(String),
@@ -39,9 +42,14 @@ pub fn to_xml(desc: &FmiModelDescription) -> Result<String, XmlError> {
 /// `root` as an `<fmiModelDescription>` document (either FMI version): the XML
 /// declaration, then the element indented by two spaces, then a newline.
 pub(crate) fn document(root: &impl serde::Serialize) -> Result<String, XmlError> {
+    document_named("fmiModelDescription", root)
+}
+
+/// `root` as a document whose root element is called `name`.
+pub(crate) fn document_named(name: &str, root: &impl serde::Serialize) -> Result<String, XmlError> {
     let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
     writer.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    writer.write_serializable("fmiModelDescription", root)?;
+    writer.write_serializable(name, root)?;
     let mut text = String::from_utf8(writer.into_inner())?;
     text.push('\n');
     Ok(text)

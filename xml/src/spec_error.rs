@@ -8,6 +8,10 @@ use crate::attributes::{BaseType, Causality, Initial, Variability};
 /// A way in which a [`ModelSpec`](crate::ModelSpec) breaks the FMI 2.0 rules.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SpecError {
+    /// A terminal without members, named twice, with a member that is no
+    /// variable of the table, or with a member name used twice.
+    #[error("terminal {0:?}: no members, a second terminal of that name, a member that is not a variable, or a member name used twice")]
+    BadTerminal(&'static str),
     /// FMI 3.0 value references are the table's plus an offset per base type
     /// ([`crate::fmi3::value_reference`]), which leaves each type 1000.
     #[error("variable {name:?}: value reference {value_reference} does not fit FMI 3.0's numbering (below 1000 per base type)")]

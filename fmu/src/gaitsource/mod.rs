@@ -88,6 +88,7 @@ impl Model for GaitSource {
 
     const SPEC: &'static ModelSpec = &MODEL;
     const DOCUMENTATION: Option<&'static str> = Some(include_str!("documentation.html"));
+    const TERMINALS: &'static [fmi_description::fmi3::TerminalSpec] = &[crate::table::THIGH_MOTION];
     fn guid() -> &'static str {
         guid()
     }

@@ -205,6 +205,8 @@ impl Model for SwingKnee {
 
     const SPEC: &'static ModelSpec = &MODEL;
     const DOCUMENTATION: Option<&'static str> = Some(include_str!("documentation.html"));
+    const TERMINALS: &'static [fmi_description::fmi3::TerminalSpec] =
+        &[crate::table::THIGH_MOTION, variables::LIMB_LOADS];
     fn guid() -> &'static str {
         guid()
     }

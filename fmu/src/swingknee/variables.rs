@@ -145,6 +145,18 @@ const STATES: &[StateSpec] = &[
     },
 ];
 
+/// The loads the knee puts on the thigh, for a gait model's thigh: an FMI 3.0
+/// terminal beside the thigh motion's ([`crate::table::THIGH_MOTION`]).
+pub const LIMB_LOADS: fmi_description::fmi3::TerminalSpec = fmi_description::fmi3::TerminalSpec {
+    name: "limbLoads",
+    description: "The knee joint's force on the thigh (N, world frame, forward and up positive) and the moment of the damper and the stop on the thigh about the knee (N.m, counter-clockwise seen from the right positive)",
+    members: &[
+        ("knee_force_x", "kneeForceX"),
+        ("knee_force_y", "kneeForceY"),
+        ("knee_moment_on_thigh", "kneeMomentOnThigh"),
+    ],
+};
+
 /// The event indicators, in the order of fmi2GetEventIndicators.
 pub const EVENT_INDICATORS: &[&str] = &["knee_angle"];
 

@@ -11,6 +11,7 @@
 //! | `binaries/linux64/<modelIdentifier>.so` (FMI 3.0: `binaries/x86_64-linux/`) | the FMU crate's cdylib, copied unchanged |
 //! | `resources/winter_swing.csv` | the Winter data the model crate embeds (`model/data/`) |
 //! | `resources/PROVENANCE.md` | `model/data/PROVENANCE.md` |
+//! | `terminalsAndIcons/terminalsAndIcons.xml` (FMI 3.0) | the model's terminals (`Model::TERMINALS`): the thigh motion, the limb loads |
 //! | `documentation/index.html` | the model's template (or `templates/model.html`) with the variables table generated from the same table (FMI 3.0: and a first section on what differs) |
 //!
 //! Every entry is deflate-compressed, named with forward slashes, and stamped with the
@@ -40,6 +41,8 @@ pub const MODEL_DESCRIPTION_ENTRY: &str = "modelDescription.xml";
 pub const WINTER_DATA_ENTRY: &str = "resources/winter_swing.csv";
 /// Name of the data provenance entry.
 pub const PROVENANCE_ENTRY: &str = "resources/PROVENANCE.md";
+/// Name of the FMI 3.0 terminals entry.
+pub const TERMINALS_ENTRY: &str = "terminalsAndIcons/terminalsAndIcons.xml";
 /// Name of the documentation entry (FMI 2.0: `documentation/index.html` is the entry point).
 pub const DOCUMENTATION_ENTRY: &str = "documentation/index.html";
 
@@ -163,7 +166,7 @@ pub fn entries(
         data: data.as_bytes().to_vec(),
         mode: FILE_MODE,
     };
-    Ok(vec![
+    let mut entries = vec![
         text(
             MODEL_DESCRIPTION_ENTRY,
             &model_description_xml(spec, standard)?,
@@ -182,7 +185,16 @@ pub fn entries(
                 Standard::Fmi3 => docs::index_html_fmi3(spec)?,
             },
         ),
-    ])
+    ];
+    let terminals = swingknee_fmu::registry::by_identifier(spec.model_identifier)
+        .map_or(&[][..], |m| m.terminals);
+    if standard == Standard::Fmi3 && !terminals.is_empty() {
+        entries.push(text(
+            TERMINALS_ENTRY,
+            &fmi_description::fmi3::terminals_and_icons(spec, terminals)?,
+        ));
+    }
+    Ok(entries)
 }
 
 /// Writes `entries` as a zip archive to `writer`, every entry deflate-compressed and
@@ -332,6 +344,37 @@ mod tests {
         }
         assert!(html.contains(&fmi_description::guid(&MODEL)));
         assert!(!html.contains("{{"), "an unfilled placeholder");
+    }
+
+    #[test]
+    fn the_fmi3_package_has_the_terminals_and_its_own_binaries_folder() {
+        let entries = entries(&MODEL, Standard::Fmi3, fake_library(), Path::new("lib.so")).unwrap();
+        let names: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
+        assert!(
+            names.contains(&"binaries/x86_64-linux/SwingKnee.so"),
+            "{names:?}"
+        );
+        assert!(names.contains(&TERMINALS_ENTRY), "{names:?}");
+        let terminals = &entries
+            .iter()
+            .find(|e| e.name == TERMINALS_ENTRY)
+            .unwrap()
+            .data;
+        let text = String::from_utf8(terminals.clone()).unwrap();
+        assert!(text.contains("name=\"thighMotion\"") && text.contains("name=\"limbLoads\""));
+        let md = &entries
+            .iter()
+            .find(|e| e.name == MODEL_DESCRIPTION_ENTRY)
+            .unwrap()
+            .data;
+        assert!(String::from_utf8_lossy(md).contains("fmiVersion=\"3.0\""));
+        // FMI 2.0 has no terminals file.
+        let fmi2 = entries_of(Standard::Fmi2);
+        assert!(!fmi2.iter().any(|e| e.name == TERMINALS_ENTRY));
+    }
+
+    fn entries_of(standard: Standard) -> Vec<Entry> {
+        entries(&MODEL, standard, fake_library(), Path::new("lib.so")).unwrap()
     }
 
     #[test]

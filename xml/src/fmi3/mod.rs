@@ -35,9 +35,11 @@
 
 mod generate;
 mod schema;
+mod terminals;
 
 pub use generate::{model_description, to_xml, FMI3_VERSION};
 pub use schema::*;
+pub use terminals::{terminals_and_icons, TerminalSpec};
 
 use crate::attributes::BaseType;
 

@@ -441,3 +441,41 @@ fn tables_that_do_not_fit_fmi3_are_refused() {
         })
     );
 }
+
+#[test]
+fn terminals_name_the_table_s_variables_as_bus_signals() {
+    use fmi_description::fmi3::{terminals_and_icons, TerminalSpec};
+    let spec = fmi3_table();
+    let motion = TerminalSpec {
+        name: "motion",
+        description: "knee motion & speed",
+        members: &[("knee_angle", "angle"), ("knee_velocity", "velocity")],
+    };
+    let text = terminals_and_icons(&spec, &[motion]).unwrap();
+    assert!(text.starts_with(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiTerminalsAndIcons fmiVersion=\"3.0\">"
+    ));
+    assert!(text.contains(
+        "<Terminal name=\"motion\" matchingRule=\"bus\" description=\"knee motion &amp; speed\">"
+    ));
+    assert!(text.contains("<TerminalMemberVariable variableName=\"knee_angle\" memberName=\"angle\" variableKind=\"signal\"/>"));
+    assert!(text.contains("<TerminalMemberVariable variableName=\"knee_velocity\" memberName=\"velocity\" variableKind=\"signal\"/>"));
+    // A member that is no variable, a member name twice, no members, a
+    // terminal name twice: each refused, naming the terminal.
+    let bad = |t: TerminalSpec, also: &[TerminalSpec]| {
+        let mut all = vec![t];
+        all.extend_from_slice(also);
+        match terminals_and_icons(&spec, &all) {
+            Err(fmi_description::XmlError::Spec(SpecError::BadTerminal(name))) => name,
+            other => panic!("{other:?}"),
+        }
+    };
+    let with = |members| TerminalSpec { members, ..motion };
+    assert_eq!(bad(with(&[("nope", "x")]), &[]), "motion");
+    assert_eq!(
+        bad(with(&[("knee_angle", "a"), ("knee_velocity", "a")]), &[]),
+        "motion"
+    );
+    assert_eq!(bad(with(&[]), &[]), "motion");
+    assert_eq!(bad(motion, &[motion]), "motion");
+}
