@@ -20,6 +20,26 @@ fn gait_source_answers_under_its_own_token() {
     let (s, v) = fmu.get(&[gait::vr("thigh_angle"), TIME]);
     assert_eq!((s, v[1]), (OK, 0.01));
     assert!(v[0].is_finite());
+    // Its output derivatives (maxOutputDerivativeOrder 2) are the values of
+    // the velocity and acceleration outputs, as through FMI 2.0.
+    let angle = gait::vr("thigh_angle");
+    let (refs, orders) = ([angle, angle], [1, 2]);
+    let mut d = [f64::NAN; 2];
+    // SAFETY: a live instance, arrays of the lengths given.
+    let s = unsafe {
+        fmi3GetOutputDerivatives(fmu.0, refs.as_ptr(), 2, orders.as_ptr(), d.as_mut_ptr(), 2)
+    };
+    assert_eq!(s, OK);
+    let (_, rates) = fmu.get(&[
+        gait::vr("thigh_angular_velocity"),
+        gait::vr("thigh_angular_acceleration"),
+    ]);
+    assert_eq!(d.to_vec(), rates);
+    // Order 3 is beyond maxOutputDerivativeOrder.
+    // SAFETY: as above.
+    let s = unsafe { fmi3GetOutputDerivatives(fmu.0, &angle, 1, &3, d.as_mut_ptr(), 1) };
+    assert_eq!(s, ERROR);
+    last_error("fmi3GetOutputDerivatives");
 }
 
 #[test]
