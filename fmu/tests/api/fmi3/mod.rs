@@ -7,6 +7,7 @@
 mod agreement;
 mod early_return;
 mod fuzz;
+mod fuzz_model;
 mod refusals;
 mod states;
 
