@@ -198,12 +198,11 @@ fn independent_reference(spec: &ModelSpec) -> u32 {
         .map_or(TIME, reference)
 }
 
-/// The FMI 3.0 value reference of the variable called `name`, if it is one.
+/// The FMI 3.0 value reference of the table's variable called `name`, if it is
+/// one (the validated table names only its own variables; the added `time`
+/// enters the dependencies as [`independent_reference`]).
 fn reference_of(spec: &ModelSpec, name: &str) -> Option<u32> {
-    match spec.by_name(name) {
-        Some(v) => Some(reference(v)),
-        None => (name == "time").then_some(TIME),
-    }
+    spec.by_name(name).map(reference)
 }
 
 fn variable(spec: &ModelSpec, v: &VariableSpec) -> Variable {

@@ -49,7 +49,36 @@ fn fmi3_table() -> ModelSpec {
 }
 
 fn generated(spec: &ModelSpec) -> Fmi3ModelDescription {
-    model_description(spec).expect("the table fits FMI 3.0")
+    let desc = model_description(spec).expect("the table fits FMI 3.0");
+    types_are_unique_and_used(&desc);
+    desc
+}
+
+/// Every `<Float64Type>` has its own name and is some Float64's declared type,
+/// and every declared type is one of them.
+fn types_are_unique_and_used(desc: &Fmi3ModelDescription) {
+    let types: Vec<&str> = desc
+        .type_definitions
+        .iter()
+        .flat_map(|t| &t.float64_types)
+        .map(|t| t.name.as_str())
+        .collect();
+    let declared: Vec<&str> = desc
+        .model_variables
+        .variables
+        .iter()
+        .filter_map(|v| match v {
+            Variable::Float64(f) => f.declared_type.as_deref(),
+            _ => None,
+        })
+        .collect();
+    for (k, t) in types.iter().enumerate() {
+        assert!(!types[..k].contains(t), "type {t} twice");
+        assert!(declared.contains(t), "type {t} declared by no variable");
+    }
+    for d in &declared {
+        assert!(types.contains(d), "declared type {d} is not defined");
+    }
 }
 
 /// The FMI 3.0 value reference of the table's variable called `name`.
@@ -478,4 +507,52 @@ fn terminals_name_the_table_s_variables_as_bus_signals() {
     );
     assert_eq!(bad(with(&[]), &[]), "motion");
     assert_eq!(bad(motion, &[motion]), "motion");
+}
+
+/// A table's own independent variable keeps its unit or its lack of one: no
+/// `unit.s` type is added for it (the added `time`'s type is for tables
+/// without one).
+#[test]
+fn a_table_s_own_independent_variable_gets_no_added_type() {
+    let spec = fmi3_table();
+    let unitless: Vec<_> = spec
+        .variables
+        .iter()
+        .map(|v| match v.kind {
+            VariableKind::Real {
+                start, min, max, ..
+            } if v.name == "time" => fmi_description::VariableSpec {
+                kind: VariableKind::Real {
+                    unit: None,
+                    display_unit: None,
+                    start,
+                    min,
+                    max,
+                },
+                ..*v
+            },
+            _ => *v,
+        })
+        .collect();
+    let spec = ModelSpec {
+        variables: unitless.leak(),
+        ..spec
+    };
+    assert!(spec.unit("s").is_some(), "the unit is defined");
+    let desc = generated(&spec);
+    let uses_s = spec.variables.iter().any(|v| {
+        matches!(
+            v.kind,
+            VariableKind::Real {
+                unit: Some("s"),
+                ..
+            }
+        )
+    });
+    let has_s_type = desc
+        .type_definitions
+        .iter()
+        .flat_map(|t| &t.float64_types)
+        .any(|t| t.unit == "s");
+    assert_eq!(has_s_type, uses_s);
 }
