@@ -35,19 +35,23 @@ pub type fmi3IntervalQualifier = c_int;
 pub type LogMessageCallback =
     Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
 
-/// `fmi3IntermediateUpdateCallback` (unused: providesIntermediateUpdate is false).
-pub type IntermediateUpdateCallback = Option<
-    unsafe extern "C" fn(
-        fmi3InstanceEnvironment,
-        fmi3Float64,
-        fmi3Boolean,
-        fmi3Boolean,
-        fmi3Boolean,
-        fmi3Boolean,
-        *mut fmi3Boolean,
-        *mut fmi3Float64,
-    ),
->;
+/// `fmi3IntermediateUpdateCallback`'s function: the environment, the
+/// intermediate update's time, whether the importer may set intermediate
+/// variables, may get them, whether an internal step finished there, whether
+/// the FMU can return early; out: whether the importer wants it to, and when.
+pub type IntermediateUpdate = unsafe extern "C" fn(
+    fmi3InstanceEnvironment,
+    fmi3Float64,
+    fmi3Boolean,
+    fmi3Boolean,
+    fmi3Boolean,
+    fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Float64,
+);
+
+/// `fmi3IntermediateUpdateCallback` (null: none given).
+pub type IntermediateUpdateCallback = Option<IntermediateUpdate>;
 
 /// `fmi3ClockUpdateCallback` (Scheduled Execution, unsupported).
 pub type ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvironment)>;

@@ -92,10 +92,11 @@ pub trait Slave: Send {
     fn get_output_derivatives(&self, refs: &[u32], orders: &[i32], out: &mut [f64]) -> Outcome;
     /// fmi2DoStep from `t` by `h`; what to log about it (usually nothing).
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>>;
-    /// fmi3DoStep with early return allowed: as [`Slave::do_step`], but ending
-    /// at the model's next event inside the step ([`crate::model::Model::next_event`])
-    /// when there is one; whether it did.
-    fn do_step_returning_early(&mut self, t: f64, h: f64) -> Outcome<(Vec<StepNote>, bool)>;
+    /// The model's next event strictly inside a step from `t` by `h`
+    /// ([`crate::model::Model::next_event`]; one within the communication
+    /// points' tolerance of either end is the step's own), where FMI 3.0's
+    /// fmi3DoStep may return early. Changes nothing.
+    fn event_within(&self, t: f64, h: f64) -> Outcome<Option<f64>>;
     /// fmi2GetFMUstate.
     fn save(&self) -> Saved;
     /// fmi2SetFMUstate.

@@ -130,6 +130,7 @@ pub(super) fn create(
             strings: Vec::new(),
             early_return: false,
             event_mode: false,
+            intermediate_update: None,
         })),
         Err(e) => refuse(e),
     }

@@ -42,6 +42,12 @@ struct Instance {
     early_return: bool,
     /// FMI 3.0 Co-Simulation: the importer uses Event Mode (eventModeUsed).
     event_mode: bool,
+    /// FMI 3.0 Co-Simulation: the importer's intermediateUpdate callback and
+    /// its instance environment, if it gave one.
+    intermediate_update: Option<(
+        crate::ffi3::IntermediateUpdate,
+        crate::ffi3::fmi3InstanceEnvironment,
+    )>,
 }
 
 /// Runs `body` on the instance behind `c` if its state allows `function`.

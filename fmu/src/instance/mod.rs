@@ -295,7 +295,7 @@ impl<M: Model> Slave for Instance<M> {
         d.experiment.time = t + h;
         Ok(notes)
     }
-    fn do_step_returning_early(&mut self, t: f64, h: f64) -> Outcome<(Vec<StepNote>, bool)> {
+    fn event_within(&self, t: f64, h: f64) -> Outcome<Option<f64>> {
         self.require(Interface::CoSimulation)?;
         let d = &self.data;
         d.experiment.check_step(t, h).map_err(Failure::Error)?;
@@ -307,13 +307,8 @@ impl<M: Model> Slave for Instance<M> {
             .model
             .next_event(&self.fixed, &d.values, &experiment, h)
             .map_err(|e| Failure::Discard(format!("the step from t = {t} by h = {h}: {e}")))?;
-        // An event within the communication points' tolerance of either end
-        // is the step's own: no early return for it.
         let margin = 1e-9 * t.abs().max(1.0);
-        match event.filter(|&te| te > t + margin && te < t + h - margin) {
-            Some(te) => Ok((self.do_step(t, te - t)?, true)),
-            None => Ok((self.do_step(t, h)?, false)),
-        }
+        Ok(event.filter(|&te| te > t + margin && te < t + h - margin))
     }
     fn save(&self) -> Saved {
         Saved::of(&self.data)

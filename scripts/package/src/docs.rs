@@ -70,7 +70,7 @@ number shown, Boolean {BOOLEAN_OFFSET} +, String {STRING_OFFSET} +; the independ
 <code>time</code> is {TIME}. instantiationToken: <code>{}</code>. Where the model has events \
 (SwingKnee's full extension), an importer that allows early return gets fmi3DoStep back at the \
 event, with lastSuccessfulTime its time, and with eventModeUsed it handles the event in Event Mode; \
-there is no intermediate update. \
+an intermediateUpdate callback is told of the event and decides. \
 Model Exchange has the same states, event indicators and events as in FMI 2.0.</p></section>\n",
         escape(&fmi_description::instantiation_token(spec))
     );

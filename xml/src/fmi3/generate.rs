@@ -157,9 +157,9 @@ fn co_simulation(spec: &ModelSpec) -> CoSimulation3 {
         can_handle_variable_communication_step_size: caps
             .can_handle_variable_communication_step_size,
         max_output_derivative_order: caps.max_output_derivative_order,
-        provides_intermediate_update: false,
+        provides_intermediate_update: !spec.event_indicators.is_empty(),
         might_return_early_from_do_step: !spec.event_indicators.is_empty(),
-        can_return_early_after_intermediate_update: false,
+        can_return_early_after_intermediate_update: !spec.event_indicators.is_empty(),
         has_event_mode: !spec.event_indicators.is_empty(),
     }
 }

@@ -353,6 +353,8 @@ fn the_xml_is_fmi3_with_every_variable_under_its_reference() {
     assert!(!spec.event_indicators.is_empty());
     assert!(text.contains(" hasEventMode=\"true\""));
     assert!(text.contains(" mightReturnEarlyFromDoStep=\"true\" "));
+    assert!(text.contains(" providesIntermediateUpdate=\"true\" "));
+    assert!(text.contains(" canReturnEarlyAfterIntermediateUpdate=\"true\" "));
     let quiet = fmi3::to_xml(&generated(&ModelSpec {
         event_indicators: &[],
         ..spec

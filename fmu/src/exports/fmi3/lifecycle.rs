@@ -29,6 +29,7 @@ unsafe fn instantiate(
     interface: Interface,
     request: Request,
     (early_return, event_mode): (bool, bool),
+    intermediate_update: IntermediateUpdateCallback,
 ) -> fmi3Instance {
     let Request {
         instance_name,
@@ -100,6 +101,7 @@ unsafe fn instantiate(
         Ok(Some(mut instance)) => {
             instance.early_return = early_return;
             instance.event_mode = event_mode;
+            instance.intermediate_update = intermediate_update.map(|f| (f, environment));
             Box::into_raw(instance) as fmi3Instance
         }
         _ => std::ptr::null_mut(),
@@ -133,6 +135,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
                 log_message,
             },
             (false, false),
+            None,
         )
     }
 }
@@ -161,12 +164,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     n_required: usize,
     instance_environment: fmi3InstanceEnvironment,
     log_message: LogMessageCallback,
-    _intermediate_update: IntermediateUpdateCallback,
+    intermediate_update: IntermediateUpdateCallback,
 ) -> fmi3Instance {
     // (Whether the model has events, and so Event Mode, is known once the
     // token names it: `instantiate` checks eventModeUsed against it.)
     let refusal = if n_required > 0 {
-        Some(format!("{n_required} required intermediate variables, but this FMU provides no intermediate update (providesIntermediateUpdate is false)"))
+        Some(format!("{n_required} required intermediate variables, but no variable of this FMU can be read or set in an intermediate update (none has intermediateUpdate)"))
     } else {
         None
     };
@@ -188,6 +191,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 log_message,
             },
             (boolean(early_return_allowed), boolean(event_mode_used)),
+            intermediate_update,
         )
     }
 }

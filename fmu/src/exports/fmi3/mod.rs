@@ -22,9 +22,14 @@
 //! `eventHandlingNeeded`, and fmi3EnterEventMode, fmi3UpdateDiscreteStates
 //! (nothing discrete to update) and fmi3EnterStepMode move it between the modes.
 //!
+//! Intermediate update: an importer that gives an intermediateUpdate callback
+//! is told of the event inside a step (its time; an internal step finished
+//! there) and returns early or not as it asks; no variable can be read or set
+//! during the callback (none has `intermediateUpdate`), so the importer cannot
+//! re-enter the instance from it.
+//!
 //! Refused with fmi3Error and a message, as the model description declares:
-//! Event Mode for a model without events, intermediate update (its flag
-//! false), Scheduled Execution (not declared), clocks, configuration mode (no
+//! Event Mode for a model without events, required intermediate variables, Scheduled Execution (not declared), clocks, configuration mode (no
 //! structural parameters), adjoint derivatives, per-element dependencies,
 //! fmi3EvaluateDiscreteStates; and every getter and setter of a type the FMU has no
 //! variable of (Float32, the 8-, 16- and 64-bit integers, UInt32, Binary, Clock),

@@ -7,7 +7,8 @@ fmi_function! {
     /// One communication step, which ends early at the model's next event when
     /// the importer allowed early return (`earlyReturn` true,
     /// `lastSuccessfulTime` the event's time; the importer continues from
-    /// there). It needs no event handling (no Event Mode) and never asks to
+    /// there). An importer that gave an intermediateUpdate callback is told of
+    /// the event (at its time, an internal step finished there) and decides. It needs no event handling (no Event Mode) and never asks to
     /// terminate; `lastSuccessfulTime` is the step's end, or its start when the
     /// step is discarded (the instance is then as before the call).
     ///
@@ -27,11 +28,28 @@ fmi_function! {
         put(terminate_simulation, false, "terminateSimulation")?;
         put(early_return, false, "earlyReturn")?;
         put(last_successful_time, i.slave.experiment().time, "lastSuccessfulTime")?;
-        let (notes, early) = if i.early_return {
-            i.slave.do_step_returning_early(t, h)?
+        // The model's event inside the step (SwingKnee: the first full
+        // extension), reported to the importer's intermediateUpdate callback
+        // if it gave one; the step ends there if early return is allowed and
+        // the importer asks for it (without a callback: always).
+        let event = if i.early_return || i.intermediate_update.is_some() {
+            i.slave.event_within(t, h)?
         } else {
-            (i.slave.do_step(t, h)?, false)
+            None
         };
+        let stop_at = event.filter(|&te| match i.intermediate_update {
+            Some((callback, environment)) => {
+                let (mut requested, mut when) = (false, te);
+                // The importer may neither get nor set variables during the
+                // callback (no variable has intermediateUpdate), so it cannot
+                // re-enter this instance.
+                callback(environment, te, false, false, true, i.early_return, &mut requested, &mut when);
+                i.early_return && requested
+            }
+            None => i.early_return,
+        });
+        let notes = i.slave.do_step(t, stop_at.map_or(h, |te| te - t))?;
+        let early = stop_at.is_some();
         for note in notes {
             log_note(i, "fmi3DoStep", note);
         }

@@ -162,3 +162,92 @@ fn with_event_mode_the_importer_reads_the_impact_in_event_mode_and_steps_on() {
         assert!(last_error("fmi3EnterEventMode").contains("eventModeUsed"));
     }
 }
+
+/// (time, canReturnEarly, intermediateStepFinished) of an intermediate update.
+type Update = (f64, bool, bool);
+
+thread_local! {
+    /// Every intermediate update on this thread, and whether to ask for an
+    /// early return.
+    static UPDATES: std::cell::RefCell<(Vec<Update>, bool)> =
+        const { std::cell::RefCell::new((Vec::new(), false)) };
+}
+
+unsafe extern "C" fn intermediate_update(
+    _env: fmi3InstanceEnvironment,
+    time: f64,
+    set_requested: bool,
+    get_allowed: bool,
+    step_finished: bool,
+    can_return_early: bool,
+    early_return_requested: *mut bool,
+    early_return_time: *mut f64,
+) {
+    assert!(!set_requested && !get_allowed, "no intermediate variables");
+    UPDATES.with(|u| {
+        let mut u = u.borrow_mut();
+        u.0.push((time, can_return_early, step_finished));
+        // SAFETY: the FMU passes valid out-pointers.
+        unsafe {
+            *early_return_requested = u.1;
+            *early_return_time = time;
+        }
+    });
+}
+
+/// Winter's swing at 10 ms with an intermediateUpdate callback that asks for
+/// an early return or not: the updates made, and the early returns' times.
+fn run_with_updates(early_return_allowed: u8, ask: bool) -> (Vec<Update>, Vec<f64>) {
+    UPDATES.with(|u| *u.borrow_mut() = (Vec::new(), ask));
+    let (name, token) = (CString::new("updates").unwrap(), token(&MODEL));
+    // SAFETY: valid strings and callbacks.
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            0,
+            1,
+            0,
+            early_return_allowed,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            Some(record),
+            Some(intermediate_update),
+        )
+    };
+    assert!(!c.is_null());
+    let fmu = Fmu3(c);
+    assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
+    fmu.init();
+    let (mut t, mut early) = (0.0, Vec::new());
+    while t < 0.344 - 1e-12 {
+        let h = (0.01f64).min(0.344 - t);
+        let (s, [_, _, returned], last) = fmu.step(t, h);
+        assert_eq!(s, OK);
+        if returned {
+            early.push(last);
+        }
+        t = last;
+    }
+    (UPDATES.with(|u| u.borrow().0.clone()), early)
+}
+
+#[test]
+fn the_intermediate_update_reports_the_contact_and_the_importer_decides() {
+    let model = crate::common::winter_model(&swingknee_model::SwingConfig::default(), 0.344, 1e-3);
+    let contact = model.events.full_extension.unwrap().t;
+    // Reported once, at the contact, an internal step finished there.
+    for (allowed, ask) in [(1, true), (1, false), (0, true)] {
+        let (updates, early) = run_with_updates(allowed, ask);
+        assert_eq!(
+            updates,
+            [(contact, allowed == 1, true)],
+            "allowed {allowed}, ask {ask}"
+        );
+        // The step ends there only when early return is allowed and asked for.
+        let expected: &[f64] = if allowed == 1 && ask { &[contact] } else { &[] };
+        assert_eq!(early, expected, "allowed {allowed}, ask {ask}");
+    }
+}
