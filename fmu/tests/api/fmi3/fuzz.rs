@@ -275,57 +275,50 @@ fn fuzz(co_simulation: bool, event_mode: bool, default: u32) -> Coverage {
     coverage.into_inner()
 }
 
-#[test]
-fn co_simulation_sequences_follow_the_fmi3_state_machine() {
-    let c = fuzz(true, false, 150);
+/// Prints a run's coverage and asserts its floors: more than 30 % of the
+/// calls in the main mode (`mode`), more than `steps_per_sequence` successful
+/// steps (`steps`) a sequence.
+fn report(c: &Coverage, what: &str, mode: &str, steps: &str, steps_per_sequence: usize) {
     let share = c.in_main_mode as f64 / c.calls as f64;
     println!(
-        "FMI 3.0 CS: {} sequences, {} calls, {:.1} % in Step Mode, {} successful fmi3DoStep, {} hostile calls",
+        "FMI 3.0 {what}: {} sequences, {} calls, {:.1} % in {mode}, {} successful {steps}, {} hostile calls",
         c.sequences,
         c.calls,
         100.0 * share,
         c.steps,
         c.hostile
     );
-    assert!(share > 0.3, "too few calls in Step Mode: {share}");
-    assert!(c.steps > 10 * c.sequences, "too few steps: {}", c.steps);
-}
-
-#[test]
-fn model_exchange_sequences_follow_the_fmi3_state_machine() {
-    let c = fuzz(false, false, 150);
-    let share = c.in_main_mode as f64 / c.calls as f64;
-    println!(
-        "FMI 3.0 ME: {} sequences, {} calls, {:.1} % in Continuous-Time Mode, {} successful fmi3CompletedIntegratorStep, {} hostile calls",
-        c.sequences,
-        c.calls,
-        100.0 * share,
-        c.steps,
-        c.hostile
-    );
+    assert!(share > 0.3, "too few calls in {mode}: {share}");
     assert!(
-        share > 0.3,
-        "too few calls in Continuous-Time Mode: {share}"
-    );
-    assert!(
-        c.steps > c.sequences,
-        "too few integrator steps: {}",
+        c.steps > steps_per_sequence * c.sequences,
+        "too few {steps}: {}",
         c.steps
     );
 }
 
 #[test]
-fn co_simulation_with_event_mode_sequences_follow_the_fmi3_state_machine() {
-    let c = fuzz(true, true, 150);
-    let share = c.in_main_mode as f64 / c.calls as f64;
-    println!(
-        "FMI 3.0 CS with Event Mode: {} sequences, {} calls, {:.1} % in Step Mode, {} successful fmi3DoStep, {} hostile calls",
-        c.sequences,
-        c.calls,
-        100.0 * share,
-        c.steps,
-        c.hostile
+fn co_simulation_sequences_follow_the_fmi3_state_machine() {
+    report(&fuzz(true, false, 150), "CS", "Step Mode", "fmi3DoStep", 10);
+}
+
+#[test]
+fn model_exchange_sequences_follow_the_fmi3_state_machine() {
+    report(
+        &fuzz(false, false, 150),
+        "ME",
+        "Continuous-Time Mode",
+        "fmi3CompletedIntegratorStep",
+        1,
     );
-    assert!(share > 0.3, "too few calls in Step Mode: {share}");
-    assert!(c.steps > 5 * c.sequences, "too few steps: {}", c.steps);
+}
+
+#[test]
+fn co_simulation_with_event_mode_sequences_follow_the_fmi3_state_machine() {
+    report(
+        &fuzz(true, true, 150),
+        "CS with Event Mode",
+        "Step Mode",
+        "fmi3DoStep",
+        5,
+    );
 }
