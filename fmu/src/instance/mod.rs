@@ -89,6 +89,16 @@ impl<M: Model> Instance<M> {
             .map_err(Failure::Error)
     }
 
+    /// The experiment a Co-Simulation step from `t` by `h` (checked) runs in:
+    /// the master's communication point agrees with the FMU's time to 1e-9,
+    /// and the step starts at the master's.
+    fn step_from(&self, t: f64, h: f64) -> Outcome<Experiment> {
+        self.require(Interface::CoSimulation)?;
+        let e = &self.data.experiment;
+        e.check_step(t, h).map_err(Failure::Error)?;
+        Ok(Experiment { time: t, ..*e })
+    }
+
     /// The saved-and-restored part (for tests of the models).
     pub fn data(&self) -> &Data<M> {
         &self.data
@@ -279,15 +289,8 @@ impl<M: Model> Slave for Instance<M> {
         })
     }
     fn do_step(&mut self, t: f64, h: f64) -> Outcome<Vec<StepNote>> {
-        self.require(Interface::CoSimulation)?;
+        let experiment = self.step_from(t, h)?;
         let d = &mut self.data;
-        d.experiment.check_step(t, h).map_err(Failure::Error)?;
-        // The master's communication point agrees with the FMU's time to
-        // 1e-9 (checked): the step starts at the master's.
-        let experiment = Experiment {
-            time: t,
-            ..d.experiment
-        };
         let notes = d
             .model
             .step(&self.fixed, &mut d.values, &experiment, h)
@@ -296,13 +299,8 @@ impl<M: Model> Slave for Instance<M> {
         Ok(notes)
     }
     fn event_within(&self, t: f64, h: f64) -> Outcome<Option<f64>> {
-        self.require(Interface::CoSimulation)?;
+        let experiment = self.step_from(t, h)?;
         let d = &self.data;
-        d.experiment.check_step(t, h).map_err(Failure::Error)?;
-        let experiment = Experiment {
-            time: t,
-            ..d.experiment
-        };
         let event = d
             .model
             .next_event(&self.fixed, &d.values, &experiment, h)

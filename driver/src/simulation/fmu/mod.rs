@@ -125,13 +125,13 @@ impl FmuFile {
             path: self.path.clone(),
             reason: format!("{call} failed: {e}{}", last_message_suffix()),
         };
-        let inner = match &self.import {
-            Import::V2(import) => Inner::V2(Box::new(
-                v2::Instance::new(import).map_err(|e| failed("fmi2Instantiate", e))?,
-            )),
-            Import::V3(import) => Inner::V3(Box::new(
+        let inner: Box<dyn Calls> = match &self.import {
+            Import::V2(import) => {
+                Box::new(v2::Instance::new(import).map_err(|e| failed("fmi2Instantiate", e))?)
+            }
+            Import::V3(import) => Box::new(
                 v3::Instance::new(import).map_err(|e| failed("fmi3InstantiateCoSimulation", e))?,
-            )),
+            ),
         };
         Ok(FmuInstance {
             inner,
@@ -165,71 +165,27 @@ fn check_interface(declared: &[Declared]) -> Result<Vrs, String> {
 }
 
 /// An instance of either standard.
-/// Boxed: the `fmi` crate's instances hold their whole bindings (kilobytes).
-enum Inner {
-    V2(Box<v2::Instance>),
-    V3(Box<v3::Instance>),
-}
-
-/// What a swing asks of an instance, whichever the standard: each call's
-/// error names the FMI function that failed.
-impl Inner {
-    fn reset(&mut self) -> Result<(), DriverError> {
-        match self {
-            Inner::V2(i) => i.reset(),
-            Inner::V3(i) => i.reset(),
-        }
-    }
-    fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), DriverError> {
-        match self {
-            Inner::V2(i) => i.set_reals(refs, values),
-            Inner::V3(i) => i.set_reals(refs, values),
-        }
-    }
-    fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Result<(), DriverError> {
-        match self {
-            Inner::V2(i) => i.set_integers(refs, values),
-            Inner::V3(i) => i.set_integers(refs, values),
-        }
-    }
-    fn initialize(&mut self) -> Result<(), DriverError> {
-        match self {
-            Inner::V2(i) => i.initialize(),
-            Inner::V3(i) => i.initialize(),
-        }
-    }
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), DriverError> {
-        match self {
-            Inner::V2(i) => i.do_step(t, h),
-            Inner::V3(i) => i.do_step(t, h),
-        }
-    }
-    fn get_reals(&mut self, refs: &[u32], out: &mut [f64]) -> Result<(), DriverError> {
-        match self {
-            Inner::V2(i) => i.get_reals(refs, out),
-            Inner::V3(i) => i.get_reals(refs, out),
-        }
-    }
+/// What a swing asks of an instance, whichever the standard ([`v2`], [`v3`]):
+/// each call's error names the FMI function that failed.
+trait Calls {
+    fn reset(&mut self) -> Result<(), DriverError>;
+    fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), DriverError>;
+    fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Result<(), DriverError>;
+    fn initialize(&mut self) -> Result<(), DriverError>;
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), DriverError>;
+    fn get_reals(&mut self, refs: &[u32], out: &mut [f64]) -> Result<(), DriverError>;
     /// Saves the state after initialisation, where the standard's import
     /// can (true).
-    fn save(&mut self) -> Result<bool, DriverError> {
-        match self {
-            Inner::V2(i) => i.save().map(|()| true),
-            Inner::V3(_) => Ok(false),
-        }
-    }
-    /// Restores what [`Inner::save`] saved.
-    fn restore(&mut self) -> Result<(), DriverError> {
-        match self {
-            Inner::V2(i) => i.restore(),
-            Inner::V3(_) => unreachable!("FMI 3.0 instances save no state"),
-        }
-    }
+    fn save(&mut self) -> Result<bool, DriverError>;
+    /// Restores what [`Calls::save`] saved.
+    fn restore(&mut self) -> Result<(), DriverError>;
 }
 
 /// One FMU instance, freed on drop (by the `fmi` crate's instance).
 pub struct FmuInstance {
-    inner: Inner,
+    /// Boxed: the `fmi` crate's instances hold their whole bindings
+    /// (kilobytes), and either standard's.
+    inner: Box<dyn Calls>,
     vrs: Vrs,
     /// The configuration the instance was initialised for, and whether its
     /// state then was saved (restored for the next case of that key).

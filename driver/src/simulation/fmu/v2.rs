@@ -6,7 +6,7 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use fmi::traits::FmiImport;
 
-use super::{fmu_error, Declared};
+use super::{fmu_error, Calls, Declared};
 use crate::DriverError;
 
 /// The variables of the FMU's FMI 2.0 model description.
@@ -41,24 +41,27 @@ impl Instance {
             .map_err(|e| e.to_string())?;
         Ok(Self { inner, saved: None })
     }
-    pub(super) fn reset(&mut self) -> Result<(), DriverError> {
+}
+
+impl Calls for Instance {
+    fn reset(&mut self) -> Result<(), DriverError> {
         self.saved = None;
         Common::reset(&mut self.inner).map_err(|e| fmu_error("fmi2Reset", e))?;
         Ok(())
     }
-    pub(super) fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), DriverError> {
+    fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), DriverError> {
         self.inner
             .set_real(refs, values)
             .map_err(|e| fmu_error("fmi2SetReal", e))?;
         Ok(())
     }
-    pub(super) fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Result<(), DriverError> {
+    fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Result<(), DriverError> {
         self.inner
             .set_integer(refs, values)
             .map_err(|e| fmu_error("fmi2SetInteger", e))?;
         Ok(())
     }
-    pub(super) fn initialize(&mut self) -> Result<(), DriverError> {
+    fn initialize(&mut self) -> Result<(), DriverError> {
         self.inner
             .setup_experiment(None, 0.0, None)
             .map_err(|e| fmu_error("fmi2SetupExperiment", e))?;
@@ -70,27 +73,27 @@ impl Instance {
             .map_err(|e| fmu_error("fmi2ExitInitializationMode", e))?;
         Ok(())
     }
-    pub(super) fn do_step(&mut self, t: f64, h: f64) -> Result<(), DriverError> {
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), DriverError> {
         self.inner
             .do_step(t, h, true)
             .map_err(|e| fmu_error("fmi2DoStep", e))?;
         Ok(())
     }
-    pub(super) fn get_reals(&mut self, refs: &[u32], out: &mut [f64]) -> Result<(), DriverError> {
+    fn get_reals(&mut self, refs: &[u32], out: &mut [f64]) -> Result<(), DriverError> {
         self.inner
             .get_real(refs, out)
             .map_err(|e| fmu_error("fmi2GetReal", e))?;
         Ok(())
     }
-    pub(super) fn save(&mut self) -> Result<(), DriverError> {
+    fn save(&mut self) -> Result<bool, DriverError> {
         let state = self
             .inner
             .get_fmu_state()
             .map_err(|e| fmu_error("fmi2GetFMUstate", e))?;
         self.saved = Some(state);
-        Ok(())
+        Ok(true)
     }
-    pub(super) fn restore(&mut self) -> Result<(), DriverError> {
+    fn restore(&mut self) -> Result<(), DriverError> {
         let state = self.saved.as_ref().expect("restore follows save");
         let status = self.inner.set_fmu_state(state);
         fmi::traits::FmiStatus::ok(status).map_err(|e| fmu_error("fmi2SetFMUstate", e))?;

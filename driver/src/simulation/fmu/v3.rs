@@ -6,12 +6,11 @@
 
 use fmi::fmi3::import::Fmi3Import;
 use fmi::fmi3::instance::InstanceCS;
-use fmi::fmi3::schema::AbstractVariableTrait;
 use fmi::fmi3::schema::{Causality, TypeDefinition, Variable};
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
 use fmi::traits::FmiImport;
 
-use super::{fmu_error, Declared};
+use super::{fmu_error, Calls, Declared};
 use crate::DriverError;
 
 /// The variables of the FMU's FMI 3.0 model description.
@@ -24,30 +23,15 @@ pub(super) fn declared(import: &Fmi3Import) -> Vec<Declared> {
             _ => None,
         })
     };
-    description
-        .model_variables
+    let variables = &description.model_variables;
+    variables
         .variables
         .iter()
-        .map(|v| {
+        .zip(variables.iter_abstract())
+        .map(|(v, a)| {
             let unit = match v {
                 Variable::Float64(f) => unit_of(f.declared_type.as_deref()),
                 _ => None,
-            };
-            let a: &dyn AbstractVariableTrait = match v {
-                Variable::Float64(f) => f,
-                Variable::Int32(i) => i,
-                Variable::Boolean(b) => b,
-                Variable::String(s) => s,
-                Variable::Float32(f) => f,
-                Variable::Int8(i) => i,
-                Variable::UInt8(i) => i,
-                Variable::Int16(i) => i,
-                Variable::UInt16(i) => i,
-                Variable::UInt32(i) => i,
-                Variable::Int64(i) => i,
-                Variable::UInt64(i) => i,
-                Variable::Binary(b) => b,
-                Variable::Clock(c) => c,
             };
             Declared {
                 name: a.name().to_owned(),
@@ -85,30 +69,33 @@ impl Instance {
             .map_err(|e| e.to_string())?;
         Ok(Self { inner })
     }
-    pub(super) fn reset(&mut self) -> Result<(), DriverError> {
+}
+
+impl Calls for Instance {
+    fn reset(&mut self) -> Result<(), DriverError> {
         Common::reset(&mut self.inner).map_err(|e| fmu_error("fmi3Reset", e))?;
         Ok(())
     }
-    pub(super) fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), DriverError> {
+    fn set_reals(&mut self, refs: &[u32], values: &[f64]) -> Result<(), DriverError> {
         self.inner
             .set_float64(refs, values)
             .map_err(|e| fmu_error("fmi3SetFloat64", e))?;
         Ok(())
     }
-    pub(super) fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Result<(), DriverError> {
+    fn set_integers(&mut self, refs: &[u32], values: &[i32]) -> Result<(), DriverError> {
         self.inner
             .set_int32(refs, values)
             .map_err(|e| fmu_error("fmi3SetInt32", e))?;
         Ok(())
     }
-    pub(super) fn initialize(&mut self) -> Result<(), DriverError> {
+    fn initialize(&mut self) -> Result<(), DriverError> {
         Common::enter_initialization_mode(&mut self.inner, None, 0.0, None)
             .map_err(|e| fmu_error("fmi3EnterInitializationMode", e))?;
         Common::exit_initialization_mode(&mut self.inner)
             .map_err(|e| fmu_error("fmi3ExitInitializationMode", e))?;
         Ok(())
     }
-    pub(super) fn do_step(&mut self, t: f64, h: f64) -> Result<(), DriverError> {
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), DriverError> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
         self.inner
             .do_step(
@@ -123,10 +110,16 @@ impl Instance {
             .map_err(|e| fmu_error("fmi3DoStep", e))?;
         Ok(())
     }
-    pub(super) fn get_reals(&mut self, refs: &[u32], out: &mut [f64]) -> Result<(), DriverError> {
+    fn get_reals(&mut self, refs: &[u32], out: &mut [f64]) -> Result<(), DriverError> {
         self.inner
             .get_float64(refs, out)
             .map_err(|e| fmu_error("fmi3GetFloat64", e))?;
         Ok(())
+    }
+    fn save(&mut self) -> Result<bool, DriverError> {
+        Ok(false)
+    }
+    fn restore(&mut self) -> Result<(), DriverError> {
+        unreachable!("FMI 3.0 instances save no state")
     }
 }

@@ -35,6 +35,8 @@
 //! variable of (Float32, the 8-, 16- and 64-bit integers, UInt32, Binary, Clock),
 //! which accept only an empty list.
 
+use std::borrow::Cow;
+
 use fmi_description::fmi3::{table_reference, TIME};
 use fmi_description::BaseType;
 
@@ -75,19 +77,29 @@ fn scalars(n_refs: usize, n_values: usize) -> Outcome {
 
 /// The table's value references of the FMI 3.0 value references `refs`, each of
 /// which must be a variable of base type `base` (`what` names the type in the
-/// message).
-fn table_refs(refs: &[u32], base: BaseType, what: &str) -> Outcome<Vec<u32>> {
-    refs.iter()
-        .map(|&r| match table_reference(r) {
-            Some((b, vr)) if b == base => Ok(vr),
-            _ if r == TIME && base == BaseType::Real => Err(Failure::Error(
-                "time (value reference 4000) is the independent variable: read it with fmi3GetFloat64, set it with fmi3SetTime (Model Exchange) or fmi3DoStep".into(),
-            )),
-            _ => Err(Failure::Error(format!(
-                "value reference {r} is not a {what} variable"
-            ))),
-        })
-        .collect()
+/// message). Float64 references are the table's own, so those are checked and
+/// lent back rather than copied (fmi3Get/SetFloat64 are on every step's path).
+fn table_refs<'a>(refs: &'a [u32], base: BaseType, what: &str) -> Outcome<Cow<'a, [u32]>> {
+    let table = |r: u32| {
+        match table_reference(r) {
+        Some((b, vr)) if b == base => Ok(vr),
+        _ if r == TIME && base == BaseType::Real => Err(Failure::Error(
+            "time (value reference 4000) is the independent variable: read it with fmi3GetFloat64, set it with fmi3SetTime (Model Exchange) or fmi3DoStep".into(),
+        )),
+        _ => Err(Failure::Error(format!(
+            "value reference {r} is not a {what} variable"
+        ))),
+    }
+    };
+    if base == BaseType::Real {
+        refs.iter().try_for_each(|&r| table(r).map(|_| ()))?;
+        Ok(Cow::Borrowed(refs))
+    } else {
+        refs.iter()
+            .map(|&r| table(r))
+            .collect::<Outcome<Vec<_>>>()
+            .map(Cow::Owned)
+    }
 }
 
 /// Refuses Co-Simulation's Event Mode functions on an instance made without
@@ -121,19 +133,14 @@ mod tests {
 
     #[test]
     fn value_references_are_translated_or_refused_by_type() {
+        let owned = |r: &[u32], base, what| table_refs(r, base, what).map(Cow::into_owned);
+        assert_eq!(owned(&[0, 44], BaseType::Real, "Float64"), Ok(vec![0, 44]));
         assert_eq!(
-            table_refs(&[0, 44], BaseType::Real, "Float64"),
-            Ok(vec![0, 44])
-        );
-        assert_eq!(
-            table_refs(&[1004, 1000], BaseType::Integer, "Int32"),
+            owned(&[1004, 1000], BaseType::Integer, "Int32"),
             Ok(vec![4, 0])
         );
-        assert_eq!(
-            table_refs(&[2000], BaseType::Boolean, "Boolean"),
-            Ok(vec![0])
-        );
-        assert_eq!(table_refs(&[3000], BaseType::String, "String"), Ok(vec![0]));
+        assert_eq!(owned(&[2000], BaseType::Boolean, "Boolean"), Ok(vec![0]));
+        assert_eq!(owned(&[3000], BaseType::String, "String"), Ok(vec![0]));
         let refused = |r| table_refs(&[r], BaseType::Real, "Float64").unwrap_err();
         assert!(matches!(refused(1000), Failure::Error(m) if m.contains("not a Float64")));
         assert!(matches!(refused(TIME), Failure::Error(m) if m.contains("independent")));

@@ -19,6 +19,11 @@ fmi_function! {
         scalars(nvr, n_values)?;
         let refs = slice(vr, nvr, "valueReferences")?;
         let out = slice_mut(value, nvr, "values")?;
+        if !refs.contains(&TIME) {
+            i.slave.get_reals(&table_refs(refs, BaseType::Real, "Float64")?, out)?;
+            return Ok(OK);
+        }
+        // `time` among them: the others read, then merged in order.
         let others: Vec<u32> = refs.iter().copied().filter(|&r| r != TIME).collect();
         let mut read = vec![0.0; others.len()];
         i.slave.get_reals(&table_refs(&others, BaseType::Real, "Float64")?, &mut read)?;
