@@ -174,8 +174,10 @@ impl Experiment {
             ));
         }
         let own: &[State] = match interface {
-            // (FMI 3.0 Co-Simulation with eventModeUsed has Event Mode too.)
-            Interface::CoSimulation => &[State::StepComplete, State::StepFailed, State::EventMode],
+            // (A serialized state does not say which standard made it, so an
+            // FMI 3.0 Co-Simulation state saved in Event Mode is not read
+            // back: FMI 2.0 has no such state.)
+            Interface::CoSimulation => &[State::StepComplete, State::StepFailed],
             Interface::ModelExchange => &[State::EventMode, State::ContinuousTimeMode],
         };
         let shared = [
