@@ -6,8 +6,18 @@
 //! error O(h) in the acceleration and O(h^2) in the velocity for a smooth
 //! signal sampled every h). With two samples the velocity is their slope and
 //! the acceleration 0; with one, both are 0.
+//!
+//! Samples closer in time than [`SAME_INSTANT`] count as one instant: a
+//! difference over so short a time is rounding and the master's timing, not
+//! the angle's rate (an angle change of 0.1 rad 1e-9 s apart would read as
+//! 1e8 rad/s and, with a sample 1 ms earlier, 2e11 rad/s2).
 
 use crate::thigh::ThighInputs;
+
+/// Samples whose times differ by at most this, relative to max(|t|, 1 s),
+/// are the same instant: ten times the 1e-9 to which the FMU matches a
+/// master's communication points to its own time.
+pub const SAME_INSTANT: f64 = 1e-8;
 
 /// The last three distinct samples, oldest first.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -17,12 +27,13 @@ pub struct AngleHistory {
 }
 
 impl AngleHistory {
-    /// Records `angle` (rad) at time `t` (s). A sample at the same time as the
-    /// newest replaces it; an older one is ignored.
+    /// Records `angle` (rad) at time `t` (s). A sample at the
+    /// [same instant](SAME_INSTANT) as the newest replaces its angle; an older
+    /// one is ignored.
     pub fn push(&mut self, t: f64, angle: f64) {
         if self.len > 0 {
             let newest = &mut self.samples[self.len - 1];
-            if t == newest.0 {
+            if (t - newest.0).abs() <= SAME_INSTANT * t.abs().max(1.0) {
                 newest.1 = angle;
                 return;
             }
@@ -128,5 +139,26 @@ mod tests {
         h.push(0.0, 2.0);
         h.push(-1.0, 5.0);
         assert_eq!(h.samples(), &[(0.0, 2.0)]);
+    }
+
+    #[test]
+    fn samples_closer_than_an_instant_are_one() {
+        // 1e-9 s after a sample at 0.002 s (the FMU's communication-point
+        // tolerance): the same instant; 1e-7 s after: a new sample.
+        let mut h = AngleHistory::default();
+        h.push(0.001, 0.0);
+        h.push(0.002, 0.1);
+        h.push(0.002 + 1e-9, 0.3);
+        assert_eq!(h.samples(), &[(0.001, 0.0), (0.002, 0.3)]);
+        let (_, v, a) = h.estimate().unwrap();
+        assert!((v - 300.0).abs() < 1e-9, "{v}");
+        assert_eq!(a, 0.0);
+        h.push(0.002 + 1e-7, 0.4);
+        assert_eq!(h.samples().len(), 3);
+        // At 1000 s the instant is 1e-5 s wide.
+        let mut late = AngleHistory::default();
+        late.push(1000.0, 0.0);
+        late.push(1000.0 + 5e-6, 1.0);
+        assert_eq!(late.samples(), &[(1000.0, 1.0)]);
     }
 }

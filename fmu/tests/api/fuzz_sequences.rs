@@ -95,6 +95,14 @@ struct Model {
     /// start value scaled by 0.5 .. 2, an input in its range of a swing): a
     /// plausible step must then succeed, and the outputs must be readable.
     sane: bool,
+    /// stop_enabled: without the extension stop nothing stiff bounds the
+    /// adaptive steps, and a step of 1e6 s is a long but legitimate run.
+    stop_enabled: bool,
+    /// The Integer selectors (damper, force_convention, thigh_source,
+    /// thigh_derivatives, integrator).
+    selectors: [i32; 5],
+    /// thigh_angle was set since fmi2Instantiate or fmi2Reset.
+    angle_set: bool,
 }
 
 impl Model {
@@ -105,14 +113,29 @@ impl Model {
             time: 0.0,
             stop: None,
             sane: true,
+            stop_enabled: true,
+            selectors: [1; 5],
+            angle_set: false,
         }
     }
 
     /// Whether the FMU owes plausible calls fmi2OK: sane values, and a time
     /// near a swing's (the built-in motions are extrapolated cubics outside
     /// Winter's 0.386 s, finite but growing as t^3).
+    ///
+    /// Not when the thigh's velocity and acceleration are estimated from
+    /// thigh_angle (thigh_source = 1, thigh_derivatives = 2) and the angle
+    /// was set: a plausible angle jumps by up to 1.5 rad between samples a
+    /// step apart, implying accelerations (1e9 rad/s2 and more a microsecond
+    /// apart) that the integrator may not cross within the steps a step may
+    /// take (the documented Discard).
     fn owes_ok(&self) -> bool {
-        self.sane && self.time.abs() <= 2.0
+        self.sane && self.time.abs() <= 2.0 && !(self.estimated() && self.angle_set)
+    }
+
+    /// thigh_source = 1 (the inputs) with thigh_derivatives = 2 (estimated).
+    fn estimated(&self) -> bool {
+        self.selectors[2] == 1 && self.selectors[3] == 2
     }
 }
 
@@ -497,7 +520,7 @@ impl Harness {
                             start: *start,
                             time: *start,
                             stop: *stop,
-                            sane: m.sane,
+                            ..m
                         };
                     }
                 }
@@ -570,6 +593,7 @@ impl Harness {
                         self.model.sane &= changes
                             .iter()
                             .all(|(_, v)| matches!(v, Value::Plausible(_)));
+                        self.model.angle_set |= changes.iter().any(|&(r, _)| r == 22);
                     }
                 }
                 Call::SetInteger { changes } => {
@@ -584,13 +608,12 @@ impl Harness {
                             && matches!(m.s, Instantiated | Init);
                         e = worst(e, Expect::Exactly(if fine { OK } else { ERROR }));
                     }
-                    self.check(
-                        F::Set,
-                        e,
-                        &what,
-                        fmi2SetInteger(i, refs.as_ptr(), refs.len(), vals.as_ptr()),
-                        from,
-                    )?;
+                    let st = fmi2SetInteger(i, refs.as_ptr(), refs.len(), vals.as_ptr());
+                    if self.check(F::Set, e, &what, st, from)? == OK {
+                        for &(r, v) in changes {
+                            self.model.selectors[r as usize] = v;
+                        }
+                    }
                 }
                 Call::SetBoolean { changes } => {
                     let refs: Vec<u32> = changes.iter().map(|c| c.0).collect();
@@ -598,13 +621,12 @@ impl Harness {
                     let fine = changes.iter().all(|&(r, _)| r == 0)
                         && (changes.is_empty() || matches!(m.s, Instantiated | Init));
                     let e = Expect::Exactly(if fine { OK } else { ERROR });
-                    self.check(
-                        F::Set,
-                        e,
-                        &what,
-                        fmi2SetBoolean(i, refs.as_ptr(), refs.len(), vals.as_ptr()),
-                        from,
-                    )?;
+                    let st = fmi2SetBoolean(i, refs.as_ptr(), refs.len(), vals.as_ptr());
+                    if self.check(F::Set, e, &what, st, from)? == OK {
+                        if let Some(&(_, v)) = changes.last() {
+                            self.model.stop_enabled = v != 0;
+                        }
+                    }
                 }
                 Call::SetString { n } => {
                     // gait_file naming a file that cannot exist: refused
@@ -706,9 +728,10 @@ impl Harness {
                         Expect::Exactly(ERROR)
                     } else if plausible {
                         Expect::Exactly(OK)
-                    } else if m.sane && *h >= 1e5 {
-                        // At least 1e8 substeps of at most 1 ms (a sane
-                        // max_substep): more than MAX_SUBSTEPS_PER_STEP.
+                    } else if m.sane && m.stop_enabled && *h >= 1e5 {
+                        // The stop's stiffness bounds the steps (to under
+                        // 0.1 s for sane values): more than
+                        // MAX_SUBSTEPS_PER_STEP of them, refused up front.
                         Expect::Exactly(DISCARD)
                     } else {
                         Expect::OkOrDiscard
@@ -948,8 +971,20 @@ impl Harness {
                     {
                         // d knee_angle = d thigh_angle - d shank_angle, exactly:
                         // 0.5 with the thigh from the inputs, -0.5 with a
-                        // built-in source (which ignores thigh_angle).
-                        prop_assert!(out[0] == 0.5 || out[0] == -0.5, "{} {:?}", what, out);
+                        // built-in source (which ignores thigh_angle); to
+                        // rounding with the estimator, whose change under a
+                        // unit change of the angle is (angle + 1) - angle.
+                        let slack = if m.estimated() {
+                            4.0 * f64::EPSILON
+                        } else {
+                            0.0
+                        };
+                        prop_assert!(
+                            (out[0] - 0.5).abs() <= slack || (out[0] + 0.5).abs() <= slack,
+                            "{} {:?}",
+                            what,
+                            out
+                        );
                         prop_assert!(out[1].is_finite(), "{}", what);
                     }
                 }
@@ -1131,6 +1166,10 @@ impl Harness {
             Call::DoStep { h, .. } => {
                 if m.s != StepComplete {
                     false
+                } else if *h >= 1e5 && !m.stop_enabled {
+                    // Not the documented Discard without the stop, but a
+                    // run of seconds: an ordinary step instead.
+                    return advance;
                 } else if let Some(stop) = m.stop {
                     let left = stop - m.time;
                     return if left >= 1e-6 {
