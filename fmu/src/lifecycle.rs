@@ -174,10 +174,9 @@ impl Experiment {
             ));
         }
         let own: &[State] = match interface {
-            // (A serialized state does not say which standard made it, so an
-            // FMI 3.0 Co-Simulation state saved in Event Mode is not read
-            // back: FMI 2.0 has no such state.)
-            Interface::CoSimulation => &[State::StepComplete, State::StepFailed],
+            // (FMI 3.0 Co-Simulation with eventModeUsed has Event Mode too;
+            // the C layer refuses such a state for an instance without it.)
+            Interface::CoSimulation => &[State::StepComplete, State::StepFailed, State::EventMode],
             Interface::ModelExchange => &[State::EventMode, State::ContinuousTimeMode],
         };
         let shared = [

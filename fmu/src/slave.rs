@@ -105,6 +105,8 @@ pub trait Slave: Send {
     fn serialize(&self, saved: &Saved) -> Outcome<Vec<u8>>;
     /// fmi2DeSerializeFMUstate.
     fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved>;
+    /// The interface, FMI state and times a saved state holds.
+    fn saved_experiment(&self, saved: &Saved) -> Outcome<Experiment>;
     /// fmi2GetDirectionalDerivative: `out = J seed` for the Real unknowns
     /// `unknowns` and knowns `knowns` (`seed` as long as `knowns`, `out` as
     /// `unknowns`).

@@ -101,8 +101,23 @@ pub(super) unsafe fn get_state(i: &mut Instance, state: *mut *mut c_void) -> Out
 /// `state` null or a [`Saved`] from this FMU.
 pub(super) unsafe fn set_state(i: &mut Instance, state: *mut c_void) -> Outcome<fmi2Status> {
     // SAFETY: per the contract.
-    i.slave.restore(unsafe { saved(state) }?)?;
+    let saved = unsafe { saved(state) }?;
+    fits(i, saved)?;
+    i.slave.restore(saved)?;
     Ok(OK)
+}
+
+/// Refuses a state saved in Co-Simulation's Event Mode for an instance that
+/// has no such mode: FMI 2.0, or FMI 3.0 made with eventModeUsed false (a
+/// serialized state does not say which standard made it).
+fn fits(i: &Instance, saved: &Saved) -> Outcome {
+    let e = i.slave.saved_experiment(saved)?;
+    if e.interface == Interface::CoSimulation && e.state == State::EventMode && !i.event_mode {
+        return Err(Failure::Error(
+            "the FMU state was saved in Co-Simulation's Event Mode, which this instance does not have (FMI 2.0, or FMI 3.0 instantiated with eventModeUsed false)".into(),
+        ));
+    }
+    Ok(())
 }
 
 /// fmi2FreeFMUstate, fmi3FreeFMUState.
@@ -175,6 +190,7 @@ pub(super) unsafe fn deserialize(
         return Err(Failure::Error("FMUstate is a null pointer".into()));
     }
     let data = i.slave.deserialize(blob)?;
+    fits(i, &data)?;
     // SAFETY: per the contract.
     unsafe { store(state, data) };
     Ok(OK)

@@ -372,6 +372,9 @@ impl<M: Model> Slave for Instance<M> {
     fn completed_integrator_step(&mut self) -> Outcome<StepEnd> {
         self.exchange_completed_step()
     }
+    fn saved_experiment(&self, saved: &Saved) -> Outcome<Experiment> {
+        Ok(saved.get::<Data<M>>()?.experiment)
+    }
     fn deserialize(&self, bytes: &[u8]) -> Outcome<Saved> {
         let data =
             crate::snapshot::unframe(bytes, M::guid(), Data::<M>::read).map_err(Failure::Error)?;
