@@ -60,4 +60,7 @@ pub enum ModelError {
         /// Which quantity went non-finite.
         what: &'static str,
     },
+    /// A combination of settings the model does not support.
+    #[error("{0}")]
+    Unsupported(&'static str),
 }

@@ -33,11 +33,13 @@
 //! ```
 #![forbid(unsafe_code)]
 
+mod commanded;
 pub mod damper;
 mod dopri;
 pub mod dynamics;
 mod error;
 mod estimator;
+pub mod field;
 pub mod gait_data;
 pub mod geometry;
 pub mod gradient;
@@ -52,10 +54,12 @@ pub mod stop;
 pub mod swing;
 pub mod thigh;
 
+pub use commanded::CommandedSwing;
 pub use damper::{Damper, DamperForce, ForceConvention, HydraulicDamper, MrDamper};
 pub use dynamics::{knee_loads, knee_loads_in, KneeLoads};
 pub use error::ModelError;
 pub use estimator::AngleHistory;
+pub use field::MrField;
 pub use gait_data::{GaitTable, NormalGait, WINTER_STRIDE_PERIOD};
 pub use gradient::{acceleration_gradient, acceleration_gradient_in, AccelerationGradient};
 pub use harmonic::HarmonicFit;

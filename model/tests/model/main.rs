@@ -7,6 +7,7 @@ mod common;
 
 mod convergence;
 mod energy;
+mod field;
 mod loads;
 mod physics;
 mod reference;
