@@ -11,8 +11,8 @@
 //!   `s(0) = 0`, `s(1) = 1`, rising and concave, since the fluid's yield
 //!   stress grows with the field and levels off as the particles' magnetisation
 //!   saturates. `k` ([`MrField::saturation`]) sets how early: `k -> 0` is
-//!   linear, `k = 2` ([`DEFAULT_SATURATION`]) gives three quarters of the gain
-//!   at half command. The offset `f_o` (the accumulator) does not depend on the
+//!   linear, `k = 2` ([`DEFAULT_SATURATION`]) gives 79 % of the gains at
+//!   half command. The offset `f_o` (the accumulator) does not depend on the
 //!   field. The shape is a smooth stand-in for a measured force-current curve;
 //!   the gains are the damper's, and default to 0 (no field effect).
 //! * **Within a communication step** the command is held (a sampled
