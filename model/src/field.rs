@@ -64,11 +64,6 @@ impl MrField {
         time_constant: DEFAULT_TIME_CONSTANT,
     };
 
-    /// Whether the command can change the damper (a gain is not 0).
-    pub fn acts(&self) -> bool {
-        self.c_o_gain != 0.0 || self.f_c_gain != 0.0
-    }
-
     /// `s(z) = tanh(k z) / tanh(k)`, the share of the gains at field level
     /// `z` (in [0, 1]).
     pub fn shape(&self, z: f64) -> f64 {

@@ -169,6 +169,31 @@ fn the_held_field_converges_at_second_order_to_the_continuous_field() {
 }
 
 #[test]
+fn the_level_follows_the_lag_and_the_damper_the_level() {
+    let gait = GaitTable::winter();
+    let thigh = gait.thigh().unwrap();
+    let mut s = CommandedSwing::new(config(1e-7), gait.toe_off_state(), FIELD, 0.0).unwrap();
+    assert_eq!((s.level(), s.damper_now()), (0.0, MrDamper::TABLE_2));
+    for k in 1..=30 {
+        s.step(1e-3, &thigh, 1.0).unwrap();
+        // The lag's solution from 0 under a unit step: 1 - exp(-t / tau).
+        let expected = 1.0 - (-(k as f64) * 1e-3 / FIELD.time_constant).exp();
+        assert!(
+            (s.level() - expected).abs() < 1e-14,
+            "step {k}: {}",
+            s.level()
+        );
+        assert_eq!(s.damper_now(), FIELD.damper(MrDamper::TABLE_2, s.level()));
+    }
+    // The damper in the swing's configuration is the one of the last step's
+    // mean level, between the levels at its ends.
+    let Damper::Mr(last) = s.swing().config().damper else {
+        panic!("an MR damper")
+    };
+    assert!(last.c_o < s.damper_now().c_o && last.c_o > MrDamper::TABLE_2.c_o);
+}
+
+#[test]
 fn more_field_flexes_the_knee_less() {
     let peak = |u: f64| {
         commanded(FIELD, u, 1e-3, 0.344, 1e-7, |_| u)
