@@ -282,6 +282,9 @@ def test_connectors_and_parameters_exist_in_the_fmus(component, request):
     connected = {c[1] if component == "gait" else c[3] for c in osp[2]}
     wanted = "output" if component == "gait" else "input"
     real = {n for n, v in variables.items() if v.causality == wanted and v.type == "Real"}
+    # The knee's damper_command is a controller's, not the gait model's: it
+    # stays at its start (0), inert while the field's gains are 0 (their start).
+    real -= {"damper_command"}
     assert connected == real, f"every Real {wanted} of {component} is connected"
 
 

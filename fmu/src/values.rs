@@ -45,12 +45,22 @@ impl Scalar for f64 {
     fn column_mut(values: &mut Values) -> &mut [Self] {
         &mut values.reals
     }
+    /// Finite; an input also within its declared min and max.
     fn check(&self, spec: &VariableSpec) -> Result<(), String> {
-        if self.is_finite() {
-            Ok(())
-        } else {
-            Err(format!("{} = {self} is not finite", spec.name))
+        if !self.is_finite() {
+            return Err(format!("{} = {self} is not finite", spec.name));
         }
+        if let (Causality::Input, VariableKind::Real { min, max, .. }) = (spec.causality, spec.kind)
+        {
+            let (lo, hi) = (min.unwrap_or(f64::MIN), max.unwrap_or(f64::MAX));
+            if !(lo..=hi).contains(self) {
+                return Err(format!(
+                    "{} = {self} is outside its range [{lo}, {hi}]",
+                    spec.name
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -73,6 +73,18 @@ impl CommandedSwing {
         thigh: &impl ThighMotion,
         command: f64,
     ) -> Result<StepReport, ModelError> {
+        self.step_from(self.swing.state().t, dt, thigh, command)
+    }
+
+    /// [`CommandedSwing::step`] from the caller's clock `t`, s
+    /// ([`Swing::step_from`]).
+    pub fn step_from(
+        &mut self,
+        t: f64,
+        dt: f64,
+        thigh: &impl ThighMotion,
+        command: f64,
+    ) -> Result<StepReport, ModelError> {
         validate_command("damper_command", command)?;
         let mean = self.field.mean_level(self.level, command, dt);
         let config = SwingConfig {
@@ -81,7 +93,7 @@ impl CommandedSwing {
         };
         let mut swing = self.swing.clone();
         swing.reconfigure(config)?;
-        let report = swing.step(dt, thigh)?;
+        let report = swing.step_from(t, dt, thigh)?;
         self.swing = swing;
         self.level = self.field.level_after(self.level, command, dt);
         Ok(report)

@@ -73,7 +73,7 @@ pub fn directional_derivative(
         question.knowns,
         question.seed,
     )?;
-    let config = &model.settings.config;
+    let config = &model.settings.config_at(model.field_level);
     let phase = model.phase(&thigh, &shank);
     let loads = |p: &Point| -> LimbLoads {
         limb_loads_in(

@@ -47,6 +47,8 @@ const KNEE_FORCE_X: usize = slot!("knee_force_x");
 const KNEE_FORCE_Y: usize = slot!("knee_force_y");
 const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
 const HIP_TORQUE: usize = slot!("hip_torque");
+const DAMPER_COMMAND: usize = slot!("damper_command");
+const FIELD_LEVEL: usize = slot!("field_level");
 pub(super) const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
 pub(super) const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
 pub(crate) const GAIT_FILE: usize = slot!("gait_file");
@@ -79,6 +81,9 @@ impl PartialEq for LoadsCache {
 pub struct SwingKnee {
     /// The values' checked meaning, kept in step with them.
     pub settings: Settings,
+    /// The commanded MR damper's field level now, in [0, 1]
+    /// ([`swingknee_model::field`]).
+    pub field_level: f64,
     /// Input derivatives of order 1 and 2 (fmi2SetRealInputDerivatives), per input.
     pub input_derivatives: [[f64; 2]; 5],
     /// Whether the master gave derivatives of thigh_angle for the next step.
@@ -153,11 +158,12 @@ impl SwingKnee {
         self.loads_with(&self.thigh_at(sources, v, t))
     }
 
-    /// The loads at the shank's state under the thigh motion `thigh`.
+    /// The loads at the shank's state under the thigh motion `thigh`, the
+    /// damper at the field's level now.
     fn loads_with(&self, thigh: &ThighInputs) -> LimbLoads {
         let state = self.shank();
         limb_loads_in(
-            &self.settings.config,
+            &self.settings.config_at(self.field_level),
             self.phase(thigh, &state),
             &self.settings.thigh,
             thigh,
@@ -194,6 +200,15 @@ impl SwingKnee {
             .map_or(self.settings.initial, |s| s.state())
     }
 
+    /// The configuration a step by `h` integrates with: the MR damper at the
+    /// field's mean level over the step, the command held
+    /// ([`swingknee_model::MrField::mean_level`]).
+    fn step_config(&self, values: &Values, h: f64) -> swingknee_model::SwingConfig {
+        let command = values.reals[DAMPER_COMMAND];
+        let mean = self.settings.field.mean_level(self.field_level, command, h);
+        self.settings.config_at(mean)
+    }
+
     /// Marks the loads as out of date.
     fn changed(&mut self) {
         self.loads = LoadsCache::default();
@@ -220,6 +235,7 @@ impl Model for SwingKnee {
         Self {
             settings: Settings::from_values(values, 0.0)
                 .expect("the table's start values are valid (tested)"),
+            field_level: values.reals[DAMPER_COMMAND],
             input_derivatives: [[0.0; 2]; 5],
             angle_derivatives_given: false,
             history: AngleHistory::default(),
@@ -232,9 +248,12 @@ impl Model for SwingKnee {
     fn parameters_changed(&mut self, values: &Values, e: &Experiment) -> Result<(), String> {
         let gait = user_gait::for_value(&self.gait, &values.strings[GAIT_FILE])?;
         let settings = Settings::from_values(values, e.start_time)?;
+        if self.exchange.is_some() {
+            exchange::check_settings(&settings)?;
+        }
         if let Some(swing) = self.swing.as_mut() {
             swing
-                .reconfigure(settings.config)
+                .reconfigure(settings.config_at(self.field_level))
                 .map_err(|e| e.to_string())?;
         }
         self.settings = settings;
@@ -248,7 +267,10 @@ impl Model for SwingKnee {
     fn start(&mut self, sources: &Sources, values: &Values, e: &Experiment) -> Result<(), String> {
         let sources = user_gait::sources(&self.gait, sources);
         let settings = Settings::from_values(values, e.start_time)?;
-        let swing = Swing::new(settings.config, settings.initial).map_err(|e| e.to_string())?;
+        // The field starts settled at the command of initialization.
+        let field_level = values.reals[DAMPER_COMMAND];
+        let swing = Swing::new(settings.config_at(field_level), settings.initial)
+            .map_err(|e| e.to_string())?;
         let exchange = match e.interface {
             Interface::CoSimulation => None,
             Interface::ModelExchange => {
@@ -258,6 +280,7 @@ impl Model for SwingKnee {
             }
         };
         self.settings = settings;
+        self.field_level = field_level;
         self.swing = Some(swing);
         self.exchange = exchange;
         self.changed();
@@ -277,6 +300,7 @@ impl Model for SwingKnee {
         Ok(match vr {
             SHANK_ANGLE => shank.shank_angle,
             SHANK_ANGULAR_VELOCITY | DER_SHANK_ANGLE => shank.shank_angular_velocity,
+            FIELD_LEVEL => self.field_level,
             _ => load_output(loads(), vr)
                 .ok_or_else(|| format!("output {} is not computed", spec.name))?,
         })
@@ -314,6 +338,9 @@ impl Model for SwingKnee {
         let history = self.history_at(t, v[0]);
         let motion = self.motion(sources, &v, &history, t);
         let mut ahead = swing.clone();
+        ahead
+            .reconfigure(self.step_config(values, h))
+            .map_err(|e| e.to_string())?;
         ahead.step_from(t, h, &motion).map_err(|e| e.to_string())?;
         Ok(ahead.events().full_extension.map(|f| f.t))
     }
@@ -332,6 +359,9 @@ impl Model for SwingKnee {
             .clone()
             .ok_or("the swing has not been initialized")?;
         let was_extended = swing.events().full_extension.is_some();
+        swing
+            .reconfigure(self.step_config(values, h))
+            .map_err(|e| e.to_string())?;
         // The motion at the end of the step is taken at the master's time
         // t + h (the swing's own clock, t plus the substeps, may differ from
         // it in the last bit); the step's report has it when they agree.
@@ -346,11 +376,14 @@ impl Model for SwingKnee {
         };
         // The step is made the instance's, the previous swing, history and
         // input derivatives kept to put back should its outputs not be finite.
+        let field = &self.settings.field;
+        let level = field.level_after(self.field_level, values.reals[DAMPER_COMMAND], h);
         let previous = (
             self.swing.replace(swing),
             std::mem::replace(&mut self.history, history),
             std::mem::take(&mut self.input_derivatives),
             std::mem::replace(&mut self.angle_derivatives_given, false),
+            std::mem::replace(&mut self.field_level, level),
         );
         // (The loads' field itself: `sources` borrows the gait.)
         self.loads = LoadsCache::default();
@@ -378,6 +411,7 @@ impl Model for SwingKnee {
                 self.history,
                 self.input_derivatives,
                 self.angle_derivatives_given,
+                self.field_level,
             ) = previous;
             return Err("the outputs are no longer finite".into());
         }

@@ -7,7 +7,7 @@ use crate::values::Values;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
     Damper, ExtensionStop, ForceConvention, HydraulicDamper, Integrator, LegParams, MrDamper,
-    ShankState, SwingConfig,
+    MrField, ShankState, SwingConfig,
 };
 
 /// Where the thigh motion comes from (`thigh_source`).
@@ -31,8 +31,10 @@ pub enum DerivativeMode {
 /// Everything the values mean, checked.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
-    /// The model's configuration.
+    /// The model's configuration, the MR damper's field off.
     pub config: SwingConfig,
+    /// The commanded MR damper's field (no effect while its gains are 0).
+    pub field: MrField,
     /// The thigh's mass properties (for the hip torque).
     pub thigh: ThighParams,
     /// The thigh source.
@@ -107,6 +109,13 @@ impl Settings {
             },
         };
         config.validate().map_err(|e| e.to_string())?;
+        let field = MrField {
+            c_o_gain: r!("field_c_o"),
+            f_c_gain: r!("field_f_c"),
+            saturation: r!("field_saturation"),
+            time_constant: r!("field_time_constant"),
+        };
+        field.validate().map_err(|e| e.to_string())?;
         let thigh = ThighParams {
             m1: r!("m1"),
             a1: r!("a1"),
@@ -144,6 +153,7 @@ impl Settings {
         };
         Ok(Settings {
             config,
+            field,
             thigh,
             source,
             derivatives,
@@ -155,6 +165,18 @@ impl Settings {
                 shank_angular_velocity: r!("shank_angular_velocity_start"),
             },
         })
+    }
+
+    /// The configuration with the MR damper at field level `level` (the
+    /// configuration itself for the hydraulic damper).
+    pub fn config_at(&self, level: f64) -> SwingConfig {
+        match self.config.damper {
+            Damper::Mr(base) => SwingConfig {
+                damper: Damper::Mr(self.field.damper(base, level)),
+                ..self.config
+            },
+            _ => self.config,
+        }
     }
 }
 

@@ -1,6 +1,6 @@
 //! SwingKnee's part of a serialized FMU state, after the lifecycle and the
 //! values the FMI layer writes (the frame, with its GUID and CRC, is
-//! [`crate::snapshot`]'s): the input derivatives, the estimator's history,
+//! [`crate::snapshot`]'s): the MR field's level, the input derivatives, the estimator's history,
 //! the swing (its integrator's continuation included), the gait file's CRC
 //! and Model Exchange's record.
 
@@ -18,6 +18,7 @@ use crate::values::Values;
 
 /// Appends SwingKnee's part.
 pub fn write(w: &mut Writer, data: &SwingKnee) {
+    w.f64(data.field_level);
     data.input_derivatives
         .iter()
         .flatten()
@@ -200,6 +201,9 @@ fn read_exchange(r: &mut Reader) -> Result<Option<Exchange>, String> {
 /// Reads what [`write`] wrote, checking every field; `values` and
 /// `experiment` were read before it.
 pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<SwingKnee, String> {
+    let field_level = r.f64()?;
+    swingknee_model::field::validate_command("field_level", field_level)
+        .map_err(|e| e.to_string())?;
     let mut input_derivatives = [[0.0; 2]; 5];
     for v in input_derivatives.iter_mut().flatten() {
         *v = r.f64()?;
@@ -240,8 +244,10 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
                 evaluations: r.u64()?,
                 events: r.u64()?,
             };
-            let mut swing =
-                swingknee_model::Swing::new(settings.config, state).map_err(|e| e.to_string())?;
+            // (The damper at the field's level now: the configuration the
+            // swing had if the level did not move in its last step.)
+            let mut swing = swingknee_model::Swing::new(settings.config_at(field_level), state)
+                .map_err(|e| e.to_string())?;
             swing.restore(
                 state,
                 SwingEvents {
@@ -262,6 +268,7 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
         return Err("the Model Exchange record does not match the interface and the swing".into());
     }
     Ok(SwingKnee {
+        field_level,
         exchange,
         gait,
         settings,

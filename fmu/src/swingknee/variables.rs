@@ -18,7 +18,8 @@ use fmi_description::units;
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
-    ExtensionStop, HydraulicDamper, LegParams, MrDamper, DEFAULT_MAX_SUBSTEP, DEFAULT_TOLERANCE,
+    ExtensionStop, HydraulicDamper, LegParams, MrDamper, MrField, DEFAULT_MAX_SUBSTEP,
+    DEFAULT_TOLERANCE,
 };
 
 use Causality::{Input, Local, Output, Parameter};
@@ -29,6 +30,7 @@ const STOP: ExtensionStop = ExtensionStop::DEFAULT;
 const THIGH: ThighParams = ThighParams::PAPER;
 const MR: MrDamper = MrDamper::TABLE_2;
 const HYDRAULIC: HydraulicDamper = HydraulicDamper::TABLE_2;
+const FIELD: MrField = MrField::OFF;
 
 /// Every variable, in modelDescription order.
 pub const VARIABLES: &[VariableSpec] = &[
@@ -77,6 +79,26 @@ pub const VARIABLES: &[VariableSpec] = &[
     real("der(shank_angle)", 42, Local, Continuous, Some("rad/s"), None, None, "Time derivative of the continuous state shank_angle (Model Exchange; equals shank_angular_velocity)"),
     real("der(shank_angular_velocity)", 43, Local, Continuous, Some("rad/s2"), None, None, "Shank angular acceleration: the time derivative of the continuous state shank_angular_velocity (Model Exchange)"),
     real("tolerance", 44, Parameter, Fixed, None, Some(DEFAULT_TOLERANCE), None, "With integrator = 1 (adaptive, Co-Simulation): the relative tolerance of each internal step (1e-12 to 1e-2); fmi2SetupExperiment's tolerance, when defined, is set here"),
+    VariableSpec {
+        name: "damper_command",
+        value_reference: 45,
+        description: "MR damper (damper = 1): the normalised coil command, 0 = off to 1 = full field, held over each step; it acts through the field (field_c_o, field_f_c, field_saturation, field_time_constant), and changes nothing while both gains are 0 (the default)",
+        causality: Input,
+        variability: Continuous,
+        initial: None,
+        kind: VariableKind::Real {
+            unit: None,
+            display_unit: None,
+            start: Some(0.0),
+            min: Some(0.0),
+            max: Some(1.0),
+        },
+    },
+    real("field_c_o", 46, Parameter, Tunable, Some("N.s/m"), Some(FIELD.c_o_gain), Some(0.0), "Commanded MR damper: viscous coefficient added to c_o at full field (0 to 1e8; 0: no field effect)"),
+    real("field_f_c", 47, Parameter, Tunable, Some("N"), Some(FIELD.f_c_gain), Some(0.0), "Commanded MR damper: yield force added to f_c at full field (0 to 1e6; 0: no field effect)"),
+    real("field_saturation", 48, Parameter, Tunable, None, Some(FIELD.saturation), None, "Commanded MR damper: saturation k of the field's effect, s(z) = tanh(k z) / tanh(k) of the gains at field level z (> 0, at most 50)"),
+    real("field_time_constant", 49, Parameter, Tunable, Some("s"), Some(FIELD.time_constant), Some(0.0), "Commanded MR damper: time constant of the field's first-order lag behind the command (>= 0; 0: the field follows at once)"),
+    real("field_level", 50, Output, Continuous, None, None, None, "Commanded MR damper: the field level z in [0, 1], the command lagged (tau z' = damper_command - z); it starts settled at the command of initialization"),
     selector("damper", 0, 1, 2, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
     selector("force_convention", 1, 1, 2, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
     selector("thigh_source", 2, 1, 3, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
@@ -179,6 +201,9 @@ pub static MODEL: ModelSpec = table::model(
         ("knee_force_y", EVERY_KNOWN),
         ("knee_moment_on_thigh", LOADS_DEPEND_ON),
         ("hip_torque", EVERY_KNOWN),
+        // The field level is a state of Co-Simulation's steps, not a
+        // function of any input or state at the instant.
+        ("field_level", &[]),
     ],
     table::Abilities {
         can_interpolate_inputs: true,

@@ -62,6 +62,11 @@ fn observed_dependencies(source: i32, derivatives: i32) -> Vec<Vec<bool>> {
     let fmu = Fmu::new(true);
     assert_eq!(fmu.set_int("thigh_source", source), OK);
     assert_eq!(fmu.set_int("thigh_derivatives", derivatives), OK);
+    // The commanded MR damper's field acts, so that damper_command, which
+    // changes the field only over the next steps, is seen to change no
+    // output at the instant (ModelStructure declares none).
+    assert_eq!(fmu.set_real("field_c_o", 300.0), OK);
+    assert_eq!(fmu.set_real("field_f_c", 20.0), OK);
     fmu.init(None);
     let mut seen = vec![vec![false; inputs.len()]; outputs.len()];
     for k in 0..STEPS {
@@ -92,6 +97,7 @@ fn observed_dependencies(source: i32, derivatives: i32) -> Vec<Vec<bool>> {
             u.angular_acceleration,
             u.hip_acceleration_x,
             u.hip_acceleration_y,
+            0.5 + 0.4 * (10.0 * t).sin(),
         ];
         for (name, v) in inputs.iter().zip(values) {
             assert_eq!(fmu.set_real(name, v), OK);

@@ -25,9 +25,9 @@ use swingknee_fmu::swingknee::guid;
 
 // ---------------------------------------------------------------- the reference model
 
-/// SwingKnee's number of Real variables (value references 0 to 43; 42 and 43
+/// SwingKnee's number of Real variables (value references 0 to 50; 42 and 43
 /// are the state derivatives, computed like outputs).
-const REALS: u32 = 45;
+const REALS: u32 = 51;
 
 /// The largest value of each Integer selector (all start at 1).
 const SELECTOR_MAX: [i32; 5] = [2, 2, 3, 2, 2];
@@ -1033,10 +1033,10 @@ impl Harness {
 fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
     use Expect::*;
     let settable = match r {
-        0..=5 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
-        6..=21 | 35..=37 | 44 => matches!(s, Instantiated | Init), // fixed parameters
-        22..=26 => matches!(s, Instantiated | Init | StepComplete), // inputs
-        _ => false,                                               // outputs, unknown
+        0..=5 | 46..=49 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
+        6..=21 | 35..=37 | 44 => matches!(s, Instantiated | Init),          // fixed parameters
+        22..=26 | 45 => matches!(s, Instantiated | Init | StepComplete),    // inputs
+        _ => false,                                                         // outputs, unknown
     };
     if !settable {
         return Exactly(ERROR);
@@ -1044,6 +1044,7 @@ fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
     match v {
         Value::NonFinite(_) => Exactly(ERROR),
         Value::Plausible(_) => Exactly(OK),
+        // (damper_command, 45, has a range: an odd value may be outside.)
         Value::Odd(_) if (22..=26).contains(&r) => Exactly(OK),
         Value::Odd(_) => OkOrError,
     }

@@ -5,6 +5,7 @@
 mod common;
 
 mod c_api;
+mod commanded;
 mod concurrency;
 mod dependencies;
 mod exchange;

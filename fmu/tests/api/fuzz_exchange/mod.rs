@@ -109,6 +109,9 @@ pub enum Kind {
     Tunable,
     Fixed,
     Input,
+    /// An input with a declared range (SwingKnee's damper_command, in
+    /// [0, 1]): a plausible value is its start value scaled.
+    BoundedInput,
     Other,
 }
 
@@ -133,9 +136,10 @@ pub struct Target {
 
 fn swingknee_kind(vr: u32) -> Kind {
     match vr {
-        0..=5 => Kind::Tunable,
+        0..=5 | 46..=49 => Kind::Tunable,
         6..=21 | 35..=37 | 44 => Kind::Fixed,
         22..=26 => Kind::Input,
+        45 => Kind::BoundedInput,
         _ => Kind::Other,
     }
 }
@@ -149,14 +153,14 @@ fn swingknee_start(vr: u32) -> f64 {
 
 pub static SWINGKNEE: Target = Target {
     guid: swingknee_fmu::swingknee::guid,
-    reals: 45,
+    reals: 51,
     kind: swingknee_kind,
     start: swingknee_start,
     selectors: &[2, 2, 3, 2, 2],
     booleans: 1,
     nx: 2,
     ni: 1,
-    outputs: &[27, 28, 29, 30, 31, 32, 33, 34, 38, 39, 40, 41, 42, 43],
+    outputs: &[27, 28, 29, 30, 31, 32, 33, 34, 38, 39, 40, 41, 42, 43, 50],
     // thigh_source = inputs with estimated thigh derivatives has no
     // meaning in ME (documented in swingknee/exchange.rs).
     refuses: |s| s[2] == 1 && s[3] == 2,
@@ -243,7 +247,7 @@ pub fn set_real_expect(t: &Target, s: S, r: u32, v: Value) -> Expect {
         && match (t.kind)(r) {
             Kind::Tunable => matches!(s, Instantiated | Init | Event),
             Kind::Fixed => matches!(s, Instantiated | Init),
-            Kind::Input => s != Terminated,
+            Kind::Input | Kind::BoundedInput => s != Terminated,
             Kind::Other => false,
         };
     match v {
