@@ -182,6 +182,10 @@ impl Value {
                 let scale = [1.0, 6.0, 60.0, 10.0, 10.0][vr as usize - 22];
                 (k - 1.25) * scale
             }
+            // damper_command spans [0, 1]; the field's gains, 0 by
+            // default, a commanded damper's (up to 400 N s/m and 40 N).
+            Value::Plausible(k) if vr == 45 => (k - 0.5) / 1.5,
+            Value::Plausible(k) if vr == 46 || vr == 47 => [200.0, 20.0][vr as usize - 46] * k,
             Value::Plausible(k) => start(vr) * k,
             Value::Odd(v) | Value::NonFinite(v) => v,
         }
@@ -1056,7 +1060,8 @@ fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
 /// calls that make a run reach and stay in stepComplete.
 fn legal_call() -> impl Strategy<Value = Call> {
     let plausible = (0.5f64..2.0).prop_map(Value::Plausible);
-    let settable = prop_oneof![3 => 22u32..27, 2 => 0u32..6, 1 => 6u32..22, 1 => 35u32..38];
+    let settable =
+        prop_oneof![3 => 22u32..27, 2 => 0u32..6, 1 => 6u32..22, 1 => 35u32..38, 1 => 45u32..50];
     let h = prop_oneof![6 => Just(1e-3), 2 => Just(5e-4), 2 => 1e-6f64..0.02];
     let selector =
         (0..SELECTOR_MAX.len() as u32).prop_flat_map(|r| (Just(r), 1..=SELECTOR_MAX[r as usize]));
@@ -1187,7 +1192,10 @@ impl Harness {
             }
             Call::SetReal { changes, .. } => {
                 allowed(F::Set, m.s)
-                    && (fixed_ok || changes.iter().all(|(r, _)| matches!(r, 0..=5 | 22..=26)))
+                    && (fixed_ok
+                        || changes
+                            .iter()
+                            .all(|(r, _)| matches!(r, 0..=5 | 22..=26 | 45..=49)))
             }
             Call::SetInteger { .. } | Call::SetBoolean { .. } => fixed_ok,
             Call::GetReal { .. } | Call::GetInteger { .. } => allowed(F::Get, m.s),
