@@ -12,8 +12,6 @@
 //! the angle's rate (an angle change of 0.1 rad 1e-9 s apart would read as
 //! 1e8 rad/s and, with a sample 1 ms earlier, 2e11 rad/s2).
 
-use crate::thigh::ThighInputs;
-
 /// Samples whose times differ by at most this, relative to max(|t|, 1 s),
 /// are the same instant: ten times the 1e-9 to which the FMU matches a
 /// master's communication points to its own time.
@@ -84,18 +82,6 @@ impl AngleHistory {
                 Some((*a2, d12 + 0.5 * curvature * (t2 - t1), curvature))
             }
             _ => None,
-        }
-    }
-
-    /// `inputs` with its velocity and acceleration replaced by the estimate.
-    pub fn apply(&self, inputs: ThighInputs) -> ThighInputs {
-        match self.estimate() {
-            Some((_, v, a)) => ThighInputs {
-                angular_velocity: v,
-                angular_acceleration: a,
-                ..inputs
-            },
-            None => inputs,
         }
     }
 }
