@@ -128,6 +128,23 @@ mod tests {
     }
 
     #[test]
+    fn one_or_two_samples_and_the_samples_round_trip() {
+        let mut h = AngleHistory::default();
+        assert_eq!(h.estimate(), None);
+        h.push(0.01, 0.5);
+        assert_eq!(h.estimate(), Some((0.5, 0.0, 0.0)));
+        h.push(0.012, 0.54);
+        let (a, v, acc) = h.estimate().unwrap();
+        assert_eq!((a, acc), (0.54, 0.0));
+        assert!((v - 20.0).abs() < 1e-9, "{v}");
+        h.push(0.015, 0.6);
+        let copy = AngleHistory::from_samples(h.samples());
+        assert_eq!(copy, h);
+        h.clear();
+        assert_eq!((h.samples().len(), h.estimate()), (0, None));
+    }
+
+    #[test]
     fn samples_closer_than_an_instant_are_one() {
         // 1e-9 s after a sample at 0.002 s (the FMU's communication-point
         // tolerance): the same instant; 1e-7 s after: a new sample.
