@@ -64,6 +64,12 @@ impl MrField {
         time_constant: DEFAULT_TIME_CONSTANT,
     };
 
+    /// Whether the field changes the damper at all (a gain is not 0): while
+    /// it does not, the command is inert and a caller may skip the field.
+    pub fn acts(&self) -> bool {
+        self.c_o_gain != 0.0 || self.f_c_gain != 0.0
+    }
+
     /// `s(z) = tanh(k z) / tanh(k)`, the share of the gains at field level
     /// `z` (in [0, 1]).
     pub fn shape(&self, z: f64) -> f64 {
@@ -170,6 +176,18 @@ mod tests {
             MrField::OFF.damper(MrDamper::TABLE_2, 0.7),
             MrDamper::TABLE_2
         );
+        assert!(!MrField::OFF.acts() && FIELD.acts());
+        let one_gain = [
+            MrField {
+                c_o_gain: 0.0,
+                ..FIELD
+            },
+            MrField {
+                f_c_gain: 0.0,
+                ..FIELD
+            },
+        ];
+        assert!(one_gain.iter().all(MrField::acts));
     }
 
     #[test]

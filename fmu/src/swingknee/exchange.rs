@@ -66,7 +66,7 @@ pub fn check_settings(settings: &Settings) -> Result<(), String> {
         return Err("thigh_derivatives = 2 (estimate the thigh's velocity and acceleration from past angles) has no meaning in Model Exchange, where thigh_angle is set at the integrator's trial points: set thigh_derivatives = 1 and give thigh_angular_velocity and thigh_angular_acceleration as inputs, or use a built-in source (thigh_source = 2 or 3)".into());
     }
     let f = &settings.field;
-    if f.c_o_gain != 0.0 || f.f_c_gain != 0.0 {
+    if f.acts() {
         return Err(format!("field_c_o = {} and field_f_c = {}: the commanded MR damper's field lags the command, and Model Exchange does not have that lag as a state yet: use Co-Simulation, or set both gains to 0", f.c_o_gain, f.f_c_gain));
     }
     Ok(())

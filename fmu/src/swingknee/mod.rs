@@ -200,13 +200,19 @@ impl SwingKnee {
             .map_or(self.settings.initial, |s| s.state())
     }
 
-    /// The configuration a step by `h` integrates with: the MR damper at the
-    /// field's mean level over the step, the command held
-    /// ([`swingknee_model::MrField::mean_level`]).
-    fn step_config(&self, values: &Values, h: f64) -> swingknee_model::SwingConfig {
-        let command = values.reals[DAMPER_COMMAND];
-        let mean = self.settings.field.mean_level(self.field_level, command, h);
-        self.settings.config_at(mean)
+    /// Gives `swing` the configuration a step by `h` integrates with: the MR
+    /// damper at the field's mean level over the step, the command held
+    /// ([`swingknee_model::MrField::mean_level`]). Nothing to do (and no
+    /// cost on every step) while the field does not act.
+    fn configure_step(&self, swing: &mut Swing, values: &Values, h: f64) -> Result<(), String> {
+        let field = &self.settings.field;
+        if !field.acts() {
+            return Ok(());
+        }
+        let mean = field.mean_level(self.field_level, values.reals[DAMPER_COMMAND], h);
+        swing
+            .reconfigure(self.settings.config_at(mean))
+            .map_err(|e| e.to_string())
     }
 
     /// Marks the loads as out of date.
@@ -338,9 +344,7 @@ impl Model for SwingKnee {
         let history = self.history_at(t, v[0]);
         let motion = self.motion(sources, &v, &history, t);
         let mut ahead = swing.clone();
-        ahead
-            .reconfigure(self.step_config(values, h))
-            .map_err(|e| e.to_string())?;
+        self.configure_step(&mut ahead, values, h)?;
         ahead.step_from(t, h, &motion).map_err(|e| e.to_string())?;
         Ok(ahead.events().full_extension.map(|f| f.t))
     }
@@ -359,9 +363,7 @@ impl Model for SwingKnee {
             .clone()
             .ok_or("the swing has not been initialized")?;
         let was_extended = swing.events().full_extension.is_some();
-        swing
-            .reconfigure(self.step_config(values, h))
-            .map_err(|e| e.to_string())?;
+        self.configure_step(&mut swing, values, h)?;
         // The motion at the end of the step is taken at the master's time
         // t + h (the swing's own clock, t plus the substeps, may differ from
         // it in the last bit); the step's report has it when they agree.
