@@ -91,7 +91,8 @@ impl MrField {
     /// The field level `h` s after it was `z0`, under the command `u` held:
     /// `u + (z0 - u) exp(-h / tau)`, the lag's exact solution.
     pub fn level_after(&self, z0: f64, u: f64, h: f64) -> f64 {
-        if self.time_constant == 0.0 {
+        // (Settled, or no lag: exactly u, without an exponential per step.)
+        if z0 == u || self.time_constant == 0.0 {
             return u;
         }
         u + (z0 - u) * (-h / self.time_constant).exp()
@@ -101,7 +102,7 @@ impl MrField {
     /// command `u` held: `u + (z0 - u) (1 - exp(-h / tau)) tau / h` (`z0` for
     /// `h = 0`, `u` for `tau = 0`).
     pub fn mean_level(&self, z0: f64, u: f64, h: f64) -> f64 {
-        if self.time_constant == 0.0 {
+        if z0 == u || self.time_constant == 0.0 {
             return u;
         }
         let x = h / self.time_constant;
