@@ -6,6 +6,7 @@
 mod exchange;
 mod jacobian;
 mod motion;
+mod outputs;
 pub mod settings;
 mod snapshot;
 pub mod variables;
@@ -26,6 +27,8 @@ use crate::sources::Sources;
 use crate::user_gait::{self, UserGait};
 use crate::values::Values;
 use exchange::Exchange;
+use outputs::load_output;
+pub use outputs::LoadsCache;
 use settings::{Settings, ThighSource};
 use variables::MODEL;
 
@@ -38,15 +41,15 @@ pub fn guid() -> &'static str {
 pub(super) const KNEE_ANGLE: usize = slot!("knee_angle");
 pub(super) const SHANK_ANGLE: usize = slot!("shank_angle");
 pub(super) const SHANK_ANGULAR_VELOCITY: usize = slot!("shank_angular_velocity");
-const DAMPER_LENGTH: usize = slot!("damper_length");
-const DAMPER_VELOCITY: usize = slot!("damper_velocity");
-const DAMPER_FORCE: usize = slot!("damper_force");
-const KNEE_TORQUE: usize = slot!("knee_torque");
-const STOP_FORCE: usize = slot!("stop_force");
-const KNEE_FORCE_X: usize = slot!("knee_force_x");
-const KNEE_FORCE_Y: usize = slot!("knee_force_y");
-const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
-const HIP_TORQUE: usize = slot!("hip_torque");
+pub(super) const DAMPER_LENGTH: usize = slot!("damper_length");
+pub(super) const DAMPER_VELOCITY: usize = slot!("damper_velocity");
+pub(super) const DAMPER_FORCE: usize = slot!("damper_force");
+pub(super) const KNEE_TORQUE: usize = slot!("knee_torque");
+pub(super) const STOP_FORCE: usize = slot!("stop_force");
+pub(super) const KNEE_FORCE_X: usize = slot!("knee_force_x");
+pub(super) const KNEE_FORCE_Y: usize = slot!("knee_force_y");
+pub(super) const KNEE_MOMENT_ON_THIGH: usize = slot!("knee_moment_on_thigh");
+pub(super) const HIP_TORQUE: usize = slot!("hip_torque");
 const DAMPER_COMMAND: usize = slot!("damper_command");
 const FIELD_LEVEL: usize = slot!("field_level");
 pub(super) const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
@@ -61,19 +64,6 @@ const INPUTS: [usize; 5] = [
     slot!("hip_acceleration_x"),
     slot!("hip_acceleration_y"),
 ];
-
-/// The loads at the current communication point once computed, None until
-/// then and again after anything they depend on changes: the one dirty flag
-/// between the values and the outputs. A cache, not a state: it compares
-/// equal whatever it holds, and is not serialized.
-#[derive(Debug, Clone, Default)]
-pub struct LoadsCache(OnceCell<LimbLoads>);
-
-impl PartialEq for LoadsCache {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
 
 /// SwingKnee's state besides its values: what the values mean, the input
 /// derivatives, the estimator's history and the swing.
@@ -121,25 +111,6 @@ pub fn extension_note(was_extended: bool, swing: &Swing) -> Option<StepNote> {
         "full extension at t = {:.6} s, shank angular velocity {:.4} rad/s",
         f.t, f.shank_angular_velocity
     )))
-}
-
-/// The output with value reference `vr` that the limb loads `l` carry, if
-/// it is one of them (every output but the shank's state).
-fn load_output(l: &LimbLoads, vr: usize) -> Option<f64> {
-    Some(match vr {
-        KNEE_ANGLE => l.knee.knee_angle,
-        DAMPER_LENGTH => l.knee.damper_length,
-        DAMPER_VELOCITY => l.knee.damper_velocity,
-        DAMPER_FORCE => l.knee.damper_force,
-        KNEE_TORQUE => l.knee.knee_torque,
-        STOP_FORCE => l.knee.stop_force,
-        KNEE_FORCE_X => l.knee_force_x,
-        KNEE_FORCE_Y => l.knee_force_y,
-        KNEE_MOMENT_ON_THIGH => l.knee_moment_on_thigh,
-        HIP_TORQUE => l.hip_torque,
-        DER_SHANK_ANGULAR_VELOCITY => l.knee.shank_angular_acceleration,
-        _ => return None,
-    })
 }
 
 /// The five thigh inputs' values.
