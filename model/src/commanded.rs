@@ -36,12 +36,8 @@ impl CommandedSwing {
         };
         field.validate()?;
         validate_command("field level", level)?;
-        let config = SwingConfig {
-            damper: Damper::Mr(field.damper(base, level)),
-            ..config
-        };
         Ok(Self {
-            swing: Swing::new(config, initial)?,
+            swing: Swing::new(field.config_at(&config, level), initial)?,
             base,
             field,
             level,
@@ -87,12 +83,12 @@ impl CommandedSwing {
     ) -> Result<StepReport, ModelError> {
         validate_command("damper_command", command)?;
         let mean = self.field.mean_level(self.level, command, dt);
-        let config = SwingConfig {
-            damper: Damper::Mr(self.field.damper(self.base, mean)),
+        let off = SwingConfig {
+            damper: Damper::Mr(self.base),
             ..*self.swing.config()
         };
         let mut swing = self.swing.clone();
-        swing.reconfigure(config)?;
+        swing.reconfigure(self.field.config_at(&off, mean))?;
         let report = swing.step_from(t, dt, thigh)?;
         self.swing = swing;
         self.level = self.field.level_after(self.level, command, dt);

@@ -27,6 +27,7 @@
 use crate::damper::MrDamper;
 use crate::params::{magnitude_up_to, non_negative, positive};
 use crate::ModelError;
+use crate::{Damper, SwingConfig};
 
 /// Default time constant of the field's lag, s: MR dampers' force follows a
 /// current step in about 10 ms.
@@ -85,6 +86,19 @@ impl MrField {
             c_o: base.c_o + self.c_o_gain * s,
             f_c: base.f_c + self.f_c_gain * s,
             f_o: base.f_o,
+        }
+    }
+
+    /// `config` (its MR damper the field-off one) with the MR damper at
+    /// field level `z`; `config` itself for another damper, or while the
+    /// field does not act (no tanh on every call then).
+    pub fn config_at(&self, config: &SwingConfig, z: f64) -> SwingConfig {
+        match config.damper {
+            Damper::Mr(base) if self.acts() => SwingConfig {
+                damper: Damper::Mr(self.damper(base, z)),
+                ..*config
+            },
+            _ => *config,
         }
     }
 
@@ -158,6 +172,10 @@ mod tests {
     fn the_map_rises_from_the_base_and_saturates() {
         assert_eq!(FIELD.shape(0.0), 0.0);
         assert!((FIELD.shape(1.0) - 1.0).abs() <= f64::EPSILON);
+        println!(
+            "s(0.5) = {:.3} of the gains at half command (k = 2)",
+            FIELD.shape(0.5)
+        );
         assert!((FIELD.shape(0.5) - 0.7616 / 0.9640).abs() < 1e-4);
         let s: Vec<f64> = (0..=20).map(|k| FIELD.shape(k as f64 / 20.0)).collect();
         for w in s.windows(3) {
@@ -189,6 +207,29 @@ mod tests {
             },
         ];
         assert!(one_gain.iter().all(MrField::acts));
+    }
+
+    #[test]
+    fn a_configuration_gets_the_damper_at_the_level() {
+        let config = crate::SwingConfig::default();
+        let raised = FIELD.config_at(&config, 1.0);
+        assert_eq!(
+            raised.damper,
+            Damper::Mr(FIELD.damper(MrDamper::TABLE_2, 1.0))
+        );
+        assert_eq!(
+            SwingConfig {
+                damper: config.damper,
+                ..raised
+            },
+            config
+        );
+        assert_eq!(MrField::OFF.config_at(&config, 1.0), config);
+        let hydraulic = SwingConfig {
+            damper: Damper::Hydraulic(crate::HydraulicDamper::TABLE_2),
+            ..config
+        };
+        assert_eq!(FIELD.config_at(&hydraulic, 1.0), hydraulic);
     }
 
     #[test]

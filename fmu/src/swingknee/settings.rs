@@ -170,13 +170,7 @@ impl Settings {
     /// The configuration with the MR damper at field level `level` (the
     /// configuration itself for the hydraulic damper).
     pub fn config_at(&self, level: f64) -> SwingConfig {
-        match self.config.damper {
-            Damper::Mr(base) => SwingConfig {
-                damper: Damper::Mr(self.field.damper(base, level)),
-                ..self.config
-            },
-            _ => self.config,
-        }
+        self.field.config_at(&self.config, level)
     }
 }
 

@@ -163,38 +163,6 @@ fn with_event_mode_the_importer_reads_the_impact_in_event_mode_and_steps_on() {
     }
 }
 
-/// A state of `fmu` saved and serialized through FMI 3.0.
-fn serialized(fmu: &Fmu3) -> (fmi3FMUState, Vec<u8>) {
-    // SAFETY: a live instance; a buffer of the size asked for.
-    unsafe {
-        let mut state: fmi3FMUState = std::ptr::null_mut();
-        assert_eq!(fmi3GetFMUState(fmu.0, &mut state), OK);
-        let mut size = 0;
-        assert_eq!(fmi3SerializedFMUStateSize(fmu.0, state, &mut size), OK);
-        let mut bytes = vec![0u8; size];
-        assert_eq!(
-            fmi3SerializeFMUState(fmu.0, state, bytes.as_mut_ptr(), size),
-            OK
-        );
-        (state, bytes)
-    }
-}
-
-/// Deserializes `bytes` into `fmu` and sets the state: both statuses.
-fn deserialize_and_set(fmu: &Fmu3, bytes: &[u8]) -> (i32, i32) {
-    // SAFETY: a live instance; `bytes` readable; the state freed by `fmu`.
-    unsafe {
-        let mut state: fmi3FMUState = std::ptr::null_mut();
-        let d = fmi3DeserializeFMUState(fmu.0, bytes.as_ptr(), bytes.len(), &mut state);
-        if d != OK {
-            return (d, ERROR);
-        }
-        let s = fmi3SetFMUState(fmu.0, state);
-        assert_eq!(fmi3FreeFMUState(fmu.0, &mut state), OK);
-        (d, s)
-    }
-}
-
 #[test]
 fn a_state_saved_in_event_mode_restores_only_where_event_mode_is_used() {
     // To the first full extension, then into Event Mode.
@@ -213,11 +181,11 @@ fn a_state_saved_in_event_mode_restores_only_where_event_mode_is_used() {
     }
     // SAFETY: a live instance.
     unsafe { assert_eq!(fmi3EnterEventMode(fmu.0), OK) };
-    let (mut state, bytes) = serialized(&fmu);
+    let (mut state, bytes) = fmu.saved_and_serialized();
     // Into another instance with Event Mode: it is at the impact, in Event
     // Mode, and goes on as the original, bit for bit.
     let copy = with_event_mode();
-    assert_eq!(deserialize_and_set(&copy, &bytes), (OK, OK));
+    assert_eq!(copy.deserialize_and_set(&bytes), (OK, OK));
     for f in [&fmu, &copy] {
         assert_eq!(update(f), (OK, [false; 5]));
         // SAFETY: a live instance.
@@ -236,7 +204,7 @@ fn a_state_saved_in_event_mode_restores_only_where_event_mode_is_used() {
     // An FMI 3.0 instance without Event Mode refuses it, serialized or not.
     let plain = Fmu3::new(true);
     plain.init();
-    assert_eq!(deserialize_and_set(&plain, &bytes).0, ERROR);
+    assert_eq!(plain.deserialize_and_set(&bytes).0, ERROR);
     assert!(last_error("fmi3DeserializeFMUState").contains("eventModeUsed false"));
     // SAFETY: a live instance; `state` is `fmu`'s, freed by it.
     unsafe {

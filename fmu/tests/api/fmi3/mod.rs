@@ -87,6 +87,39 @@ impl Fmu3 {
         Self(c)
     }
 
+    /// A state of this instance saved (the handle is the caller's to free)
+    /// and serialized through FMI 3.0.
+    pub fn saved_and_serialized(&self) -> (fmi3FMUState, Vec<u8>) {
+        // SAFETY: a live instance; a buffer of the size asked for.
+        unsafe {
+            let mut state: fmi3FMUState = std::ptr::null_mut();
+            assert_eq!(fmi3GetFMUState(self.0, &mut state), OK);
+            let mut size = 0;
+            assert_eq!(fmi3SerializedFMUStateSize(self.0, state, &mut size), OK);
+            let mut bytes = vec![0u8; size];
+            assert_eq!(
+                fmi3SerializeFMUState(self.0, state, bytes.as_mut_ptr(), size),
+                OK
+            );
+            (state, bytes)
+        }
+    }
+
+    /// Deserializes `bytes` into this instance and sets the state: both statuses.
+    pub fn deserialize_and_set(&self, bytes: &[u8]) -> (i32, i32) {
+        // SAFETY: a live instance; `bytes` readable; the state freed by this instance.
+        unsafe {
+            let mut state: fmi3FMUState = std::ptr::null_mut();
+            let d = fmi3DeserializeFMUState(self.0, bytes.as_ptr(), bytes.len(), &mut state);
+            if d != OK {
+                return (d, ERROR);
+            }
+            let s = fmi3SetFMUState(self.0, state);
+            assert_eq!(fmi3FreeFMUState(self.0, &mut state), OK);
+            (d, s)
+        }
+    }
+
     pub fn init(&self) {
         // SAFETY: a live instance.
         unsafe {

@@ -50,26 +50,13 @@ fn a_state_serialized_through_fmi3_continues_bit_for_bit() {
         assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3).0, OK);
     }
     let other = Fmu3::new(true);
-    // SAFETY: live instances; buffers of the sizes given; each state freed by
+    let (mut state, mut bytes) = fmu.saved_and_serialized();
+    let size = bytes.len();
+    assert_eq!(other.deserialize_and_set(&bytes), (OK, OK));
+    // SAFETY: a live instance; a buffer of `size` bytes; each state freed by
     // the instance that made it.
     unsafe {
-        let mut state: fmi3FMUState = null_mut();
-        assert_eq!(fmi3GetFMUState(fmu.0, &mut state), OK);
-        let mut size = 0;
-        assert_eq!(fmi3SerializedFMUStateSize(fmu.0, state, &mut size), OK);
-        let mut bytes = vec![0u8; size];
-        assert_eq!(
-            fmi3SerializeFMUState(fmu.0, state, bytes.as_mut_ptr(), size),
-            OK
-        );
         assert_eq!(fmi3FreeFMUState(fmu.0, &mut state), OK);
-        let mut restored: fmi3FMUState = null_mut();
-        assert_eq!(
-            fmi3DeserializeFMUState(other.0, bytes.as_ptr(), size, &mut restored),
-            OK
-        );
-        assert_eq!(fmi3SetFMUState(other.0, restored), OK);
-        assert_eq!(fmi3FreeFMUState(other.0, &mut restored), OK);
         // A buffer of the wrong size is refused.
         let mut again: fmi3FMUState = null_mut();
         assert_eq!(fmi3GetFMUState(fmu.0, &mut again), OK);
