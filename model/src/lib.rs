@@ -34,6 +34,7 @@
 #![forbid(unsafe_code)]
 
 mod commanded;
+pub mod controller;
 pub mod damper;
 mod dopri;
 pub mod dynamics;
@@ -55,6 +56,9 @@ pub mod swing;
 pub mod thigh;
 
 pub use commanded::CommandedSwing;
+pub use controller::{
+    closed_loop, CadenceSchedule, ControlledSwing, Controller, ControllerState, PhaseGains,
+};
 pub use damper::{Damper, DamperForce, ForceConvention, HydraulicDamper, MrDamper};
 pub use dynamics::{knee_loads, knee_loads_in, KneeLoads};
 pub use error::ModelError;

@@ -5,6 +5,7 @@
 
 mod common;
 
+mod controller;
 mod convergence;
 mod energy;
 mod field;
