@@ -179,6 +179,6 @@ fn a_fast_shallow_gait_the_passive_fit_fails_extends_in_time() {
         "passive: extension {:?} s; phase law: {:?} s, impact {:?} rad/s (heel contact {heel_contact:.4} s)",
         passive.swing_duration, controlled.swing_duration, controlled.shank_velocity_at_extension
     );
-    assert!(passive.swing_duration.map_or(true, |t| t > heel_contact));
+    assert!(passive.swing_duration.is_none_or(|t| t > heel_contact));
     assert!(controlled.swing_duration.unwrap() < heel_contact);
 }
