@@ -44,6 +44,7 @@ pub mod slave;
 mod snapshot;
 mod sources;
 mod state;
+pub mod swingcontroller;
 pub mod swingknee;
 pub mod table;
 mod user_gait;

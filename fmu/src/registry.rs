@@ -16,6 +16,7 @@ use crate::instance::Instance;
 use crate::lifecycle::Interface;
 use crate::model::Model;
 use crate::slave::Slave;
+use crate::swingcontroller::SwingController;
 use crate::swingknee::SwingKnee;
 
 /// Makes an instance for an interface with the built-in motions of a gait
@@ -50,7 +51,11 @@ impl Entry {
 }
 
 /// Every model, SwingKnee first.
-pub static MODELS: [Entry; 2] = [Entry::of::<SwingKnee>(), Entry::of::<GaitSource>()];
+pub static MODELS: [Entry; 3] = [
+    Entry::of::<SwingKnee>(),
+    Entry::of::<GaitSource>(),
+    Entry::of::<SwingController>(),
+];
 
 /// The model whose GUID is `guid`.
 pub fn by_guid(guid: &str) -> Option<&'static Entry> {
@@ -83,16 +88,20 @@ pub fn by_identifier(identifier: &str) -> Option<&'static Entry> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{gaitsource::variables as gait, swingknee::variables as knee};
+    use crate::{
+        gaitsource::variables as gait, swingcontroller::variables as control,
+        swingknee::variables as knee,
+    };
     use fmi_description::{BaseType, VariableSpec};
 
     type RealLookup = fn(u32) -> Option<&'static VariableSpec>;
 
     #[test]
     fn every_table_is_valid_fmi_with_contiguous_references() {
-        let tables: [(&ModelSpec, RealLookup, usize); 2] = [
+        let tables: [(&ModelSpec, RealLookup, usize); 3] = [
             (&knee::MODEL, knee::real_variable, knee::N_REAL),
             (&gait::MODEL, gait::real_variable, gait::N_REAL),
+            (&control::MODEL, control::real_variable, control::N_REAL),
         ];
         for (spec, real_variable, n_real) in tables {
             spec.validate().unwrap();
@@ -112,6 +121,7 @@ mod tests {
     #[test]
     fn guids_and_identifiers_are_distinct() {
         assert_ne!((MODELS[0].guid)(), (MODELS[1].guid)());
+        assert_ne!((MODELS[1].guid)(), (MODELS[2].guid)());
         assert_eq!(
             by_identifier("GaitSource").unwrap().spec.model_name,
             "GaitSource"

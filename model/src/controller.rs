@@ -57,12 +57,24 @@ impl CadenceSchedule {
     /// Refuses cadences that are not positive and increasing, and commands
     /// outside [0, 1].
     pub fn validate(&self) -> Result<(), ModelError> {
+        const CADENCES: [&str; SCHEDULE_KNOTS] = [
+            "schedule_cadence_1",
+            "schedule_cadence_2",
+            "schedule_cadence_3",
+            "schedule_cadence_4",
+        ];
+        const COMMANDS: [&str; SCHEDULE_KNOTS] = [
+            "schedule_command_1",
+            "schedule_command_2",
+            "schedule_command_3",
+            "schedule_command_4",
+        ];
         for (i, (&c, &u)) in self.cadences.iter().zip(&self.commands).enumerate() {
-            positive("schedule cadence", c)?;
-            validate_command("schedule command", u)?;
+            positive(CADENCES[i], c)?;
+            validate_command(COMMANDS[i], u)?;
             if i > 0 && c <= self.cadences[i - 1] {
                 return Err(ModelError::InvalidParameter {
-                    name: "schedule cadence",
+                    name: CADENCES[i],
                     value: c,
                     reason: "the schedule's cadences must increase strictly",
                 });
@@ -103,11 +115,11 @@ impl PhaseGains {
 
     /// Refuses a base outside [0, 1], negative gains and non-finite onsets.
     pub fn validate(&self) -> Result<(), ModelError> {
-        validate_command("base command", self.base)?;
-        finite("flexion onset", self.flexion_onset)?;
-        non_negative("flexion gain", self.flexion_gain)?;
-        finite("extension onset", self.extension_onset)?;
-        non_negative("extension gain", self.extension_gain)
+        validate_command("base_command", self.base)?;
+        finite("flexion_onset", self.flexion_onset)?;
+        non_negative("flexion_gain", self.flexion_gain)?;
+        finite("extension_onset", self.extension_onset)?;
+        non_negative("extension_gain", self.extension_gain)
     }
 
     /// The command at knee angle `angle` (rad), extending or not.
@@ -138,10 +150,11 @@ pub enum Controller {
 }
 
 impl Controller {
-    /// Refuses constants out of range (named as the FMU names them).
+    /// Refuses constants out of range, named as SwingController.fmu names
+    /// them.
     pub fn validate(&self) -> Result<(), ModelError> {
         match self {
-            Self::Passive(u) => validate_command("passive command", *u),
+            Self::Passive(u) => validate_command("passive_command", *u),
             Self::Scheduled { schedule, cadence } => {
                 positive("cadence", *cadence)?;
                 schedule.validate()
@@ -329,11 +342,11 @@ mod tests {
     #[test]
     fn bad_constants_are_refused_by_name() {
         let e = Controller::Passive(1.2).validate().unwrap_err();
-        assert!(e.to_string().contains("passive command"), "{e}");
+        assert!(e.to_string().contains("passive_command"), "{e}");
         let mut gains = PhaseGains::OFF;
         gains.flexion_gain = -1.0;
         let e = Controller::Phase(gains).validate().unwrap_err();
-        assert!(e.to_string().contains("flexion gain"), "{e}");
+        assert!(e.to_string().contains("flexion_gain"), "{e}");
         gains.flexion_gain = 0.0;
         gains.extension_onset = f64::NAN;
         assert!(Controller::Phase(gains).validate().is_err());

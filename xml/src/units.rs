@@ -72,6 +72,17 @@ pub const N_PER_M: UnitSpec = unit("N/m", si(1, 0, -2));
 /// N.s/m.
 pub const N_S_PER_M: UnitSpec = unit("N.s/m", si(1, 0, -1));
 
+/// 1/rad (a gain per radian).
+pub const PER_RAD: UnitSpec = unit_of_angle("1/rad");
+
+const fn unit_of_angle(name: &'static str) -> UnitSpec {
+    UnitSpec {
+        name,
+        base: rad_base(-1, 0),
+        display_units: &[],
+    }
+}
+
 /// The display unit of an angle unit, if `unit` is one.
 pub const fn display_unit(unit: &str) -> Option<&'static str> {
     let units = [RAD, RAD_PER_S, RAD_PER_S2];
