@@ -333,13 +333,14 @@ def osp_copy(directory, step=None, initial=None):
     return path
 
 
-def libcosim_run(execution, h):
+def libcosim_run(execution, h, observed=None):
     """Steps `execution` to T_END on h; returns the times t_1..t_n (s) and the
-    observed values {(instance, variable): array at t_1..t_n}."""
+    observed values {(instance, variable): array at t_1..t_n}, of `observed`
+    {instance: [variable]} (default: GaitSource's outputs and KNEE_OBSERVED)."""
     n = steps_in(h)
     observer = CosimObserver.create_time_series()
     assert execution.add_observer(observer=observer)
-    observed = {"gait": CONNECTED, "knee": KNEE_OBSERVED}
+    observed = observed or {"gait": CONNECTED, "knee": KNEE_OBSERVED}
     refs = {}
     for instance, names in observed.items():
         index = execution.slave_index_from_instance_name(instance)

@@ -17,14 +17,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
-from fmpy.fmi3 import FMU3Slave
 from fmpy.ssp.simulation import simulate_ssp
-from fmpy.ssp.ssd import find_components, get_connections, read_ssd
 from libcosimpy.CosimExecution import CosimExecution
 
 from conftest import ROOT
+from ssp_master import ssd_master
 from test_coupling import KNEE_OBSERVED, SSD_PATH, SSP_PATH, libcosim_run, steps_in
 
 SSP3_PATH = ROOT / "target" / "fmu" / "fmi3" / "GaitCoupling.ssp"
@@ -73,103 +70,14 @@ def test_fmpys_simulate_ssp_does_not_run_fmi3_fmus():
         simulate_ssp(str(ssp3()), stop_time=0.01, step_size=H)
 
 
-class Unit:
-    """One component of the SSD as an fmpy Co-Simulation slave of its FMI version."""
-
-    def __init__(self, component, unzipped, tmp):
-        path = str(Path(unzipped) / component.source)
-        md = read_model_description(path)
-        self.version = md.fmiVersion
-        self.vars = {v.name: v for v in md.modelVariables}
-        self.dir = extract(path, unzipdir=str(tmp / component.name))
-        kwargs = dict(
-            guid=md.guid,
-            unzipDirectory=self.dir,
-            modelIdentifier=md.coSimulation.modelIdentifier,
-            instanceName=component.name,
-        )
-        self.fmu = (FMU3Slave if self.version.startswith("3") else FMU2Slave)(**kwargs)
-        self.fmu.instantiate()
-        if not self.version.startswith("3"):
-            self.fmu.setupExperiment(startTime=0.0)
-
-    def set(self, name, value):
-        v = self.vars[name]
-        if v.type in ("Real", "Float64"):
-            (self.fmu.setFloat64 if v.type == "Float64" else self.fmu.setReal)([v.valueReference], [float(value)])
-        elif v.type in ("Integer", "Int32"):
-            (self.fmu.setInt32 if v.type == "Int32" else self.fmu.setInteger)([v.valueReference], [int(value)])
-        else:
-            raise AssertionError(f"{name}: the SSD sets a {v.type}, which this master does not")
-
-    def get(self, name):
-        v = self.vars[name]
-        read = self.fmu.getFloat64 if v.type == "Float64" else self.fmu.getReal
-        return read([v.valueReference])[0]
-
-    def enter_initialization(self):
-        if self.version.startswith("3"):
-            self.fmu.enterInitializationMode(startTime=0.0)
-        else:
-            self.fmu.enterInitializationMode()
-
-    def step(self, t, h):
-        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-
-    def close(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-
-
-def ssd_master(ssp, h, tmp):
-    """Runs the package `ssp` from its SSD: each component instantiated at the
-    FMI version its modelDescription declares, the SSD's parameter set applied
-    before initialization, each connection's output copied to its input in
-    initialization mode and after every step (both components step from the
-    same point, as libcosim's fixed-step algorithm does). Returns the knee's
-    KNEE_OBSERVED at t_1..t_n, (n, 2)."""
-    ssd = read_ssd(str(ssp))
-    unzipped = extract(str(ssp), unzipdir=str(tmp / "ssp"))
-    units = {}
-    try:
-        for c in find_components(ssd.system):
-            units[c.name] = Unit(c, unzipped, tmp)
-            for binding in c.parameterBindings:
-                for values in binding.parameterValues:
-                    for p in values.parameters:
-                        units[c.name].set(p.name, p.value)
-        links = [(a.parent.name, a.name, b.parent.name, b.name) for a, b in get_connections(ssd.system)]
-        assert len(links) == 5, links
-
-        def transfer():
-            for source, output, sink, input_ in links:
-                units[sink].set(input_, units[source].get(output))
-
-        for u in units.values():
-            u.enter_initialization()
-        transfer()
-        for u in units.values():
-            u.fmu.exitInitializationMode()
-        rows = []
-        for k in range(steps_in(h)):
-            for u in units.values():
-                u.step(k * h, h)
-            rows.append([units["knee"].get(name) for name in KNEE_OBSERVED])
-            transfer()
-    finally:
-        for u in units.values():
-            u.close()
-        shutil.rmtree(unzipped, ignore_errors=True)
-    return np.array(rows)
-
-
 def test_the_fmi3_system_runs_like_libcosims_fmi2_system(tmp_path):
     """The FMI 3.0 package under the SSD-driven master, against libcosim's run of
     the FMI 2.0 package (GaitCoupling.ssp) and the same master on it."""
     if not SSP_PATH.is_file():
         pytest.fail(f"{SSP_PATH} does not exist: {BUILD}", pytrace=False)
-    fmi3 = ssd_master(ssp3(), H, tmp_path / "fmi3")
-    fmi2 = ssd_master(SSP_PATH, H, tmp_path / "fmi2")
+    observe = [("knee", name) for name in KNEE_OBSERVED]
+    fmi3 = ssd_master(ssp3(), H, steps_in(H), observe, tmp_path / "fmi3")
+    fmi2 = ssd_master(SSP_PATH, H, steps_in(H), observe, tmp_path / "fmi2")
     _, cosim = libcosim_run(CosimExecution.from_ssp_file(str(SSP_PATH)), H)
     for i, name in enumerate(KNEE_OBSERVED):
         d_cosim = np.abs(fmi3[:, i] - cosim[("knee", name)]).max()
