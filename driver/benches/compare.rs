@@ -152,6 +152,7 @@ fn main() {
             initial: gait.toe_off_state(),
             t_end: SWING_END,
             step,
+            control: None,
         };
         let (via_fmu, runs) = time_per(repeats, n, || {
             for _ in 0..n {
@@ -206,6 +207,7 @@ fn main() {
             initial: gait.toe_off_state(),
             t_end,
             step: 1e-3,
+            control: None,
         };
         let (via_fmu, runs) = time_per(repeats, batch, || {
             for _ in 0..batch {

@@ -60,6 +60,16 @@ impl CommandedSwing {
         self.field.damper(self.base, self.level)
     }
 
+    /// The configuration with the damper at the field level now: the loads
+    /// at this instant are this configuration's (the swing's own holds the
+    /// last step's mean level).
+    pub fn config_now(&self) -> SwingConfig {
+        SwingConfig {
+            damper: Damper::Mr(self.damper_now()),
+            ..*self.swing.config()
+        }
+    }
+
     /// Advances by `dt` s with the command `command` (in [0, 1]) held: the
     /// damper at the field's mean level over the step, then the level at the
     /// step's end. On error nothing changes.

@@ -222,7 +222,8 @@ pub struct ControlledSwing {
 /// angle every `output_step` (s): the command computed from the sample at
 /// `t_k` acts over the step from `t_{k+1}`; the first step takes the
 /// initial command, and the field starts settled at it. The knee angle
-/// sampled is the model's at `t_k`.
+/// sampled is the model's at `t_k`; the loads at a sample are those of the
+/// damper at the field level there.
 pub fn closed_loop(
     config: &SwingConfig,
     field: MrField,
@@ -259,7 +260,7 @@ pub fn closed_loop(
         let next = state.sample(law, now.state.t, now.loads.knee_angle);
         let target = (initial.t + i as f64 * output_step).min(t_end);
         let end = swing.step(target - now.state.t, thigh, applied)?;
-        let loads = end.loads(swing.swing().config());
+        let loads = end.loads(&swing.config_now());
         samples.push(Sample {
             state: end.state,
             thigh_angle: loads.knee_angle + end.state.shank_angle,

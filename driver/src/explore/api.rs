@@ -210,6 +210,7 @@ impl<'a> Explorer<'a> {
                 initial: study.gait.toe_off_state(),
                 t_end: heel_contact.max(study.window.end),
                 step: STEP,
+                control: None,
             }
         };
         let started = Instant::now();

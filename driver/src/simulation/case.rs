@@ -3,7 +3,9 @@
 
 use std::sync::Arc;
 
-use swingknee_model::{ForceConvention, GaitTable, HydraulicDamper, MrDamper, ShankState};
+use swingknee_model::{
+    Controller, ForceConvention, GaitTable, HydraulicDamper, MrDamper, MrField, ShankState,
+};
 
 /// Which damper, with its three parameters (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -175,6 +177,19 @@ pub struct SwingCase {
     pub t_end: f64,
     /// Communication step, s.
     pub step: f64,
+    /// A controller commanding the MR damper, if any (then `damper` is its
+    /// field-off damper).
+    pub control: Option<Control>,
+}
+
+/// A commanded MR damper: how its field changes it, and the controller
+/// (SwingController.fmu's law) that commands it every communication step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Control {
+    /// The field's gains, shape and lag (SwingKnee's field_* parameters).
+    pub field: MrField,
+    /// The law.
+    pub law: Controller,
 }
 
 /// What must match for an FMU instance initialised for one case to be reused

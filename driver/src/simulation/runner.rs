@@ -4,7 +4,9 @@
 use std::sync::Arc;
 
 use rayon::prelude::*;
-use swingknee_model::{simulate, winter_harmonic, GaitTable, Scaled, SwingConfig, ThighMotion};
+use swingknee_model::{
+    closed_loop, simulate, winter_harmonic, GaitTable, Scaled, SwingConfig, ThighMotion,
+};
 
 use crate::simulation::case::{SwingCase, ThighChoice};
 use crate::simulation::evaluator::Evaluator;
@@ -36,9 +38,19 @@ impl ModelRunner {
             convention: case.convention,
             ..SwingConfig::default()
         };
-        let go = |thigh: &dyn ThighMotion| {
-            simulate(&config, &thigh, case.initial, case.t_end, case.step)
-                .map(|t| SwingSample::trajectory(&t))
+        let go = |thigh: &dyn ThighMotion| match &case.control {
+            None => simulate(&config, &thigh, case.initial, case.t_end, case.step)
+                .map(|t| SwingSample::trajectory(&t)),
+            Some(c) => closed_loop(
+                &config,
+                c.field,
+                &c.law,
+                &thigh,
+                case.initial,
+                case.t_end,
+                case.step,
+            )
+            .map(|r| SwingSample::trajectory(&r.trajectory)),
         };
         Ok(match &case.thigh {
             ThighChoice::Winter {

@@ -119,6 +119,7 @@ impl Study {
             initial: self.gait.toe_off_state(),
             t_end: self.heel_contact(),
             step: STEP,
+            control: None,
         }
     }
 

@@ -14,6 +14,16 @@ pub fn fmu3() -> PathBuf {
     packaged("fmi3/SwingKnee.fmu")
 }
 
+/// The packaged SwingController (target/fmu/SwingController.fmu, or its
+/// FMI 3.0 twin with `fmi3`).
+pub fn controller(fmi3: bool) -> PathBuf {
+    packaged(if fmi3 {
+        "fmi3/SwingController.fmu"
+    } else {
+        "SwingController.fmu"
+    })
+}
+
 /// `name` in target/fmu/, which must exist.
 fn packaged(name: &str) -> PathBuf {
     let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../target/fmu/")).join(name);

@@ -6,6 +6,7 @@
 mod common;
 
 mod bad_input;
+mod controlled;
 mod data_path;
 mod end_to_end;
 mod explore;

@@ -214,6 +214,7 @@ pub fn grid(
                 initial: study.gait.toe_off_state(),
                 t_end: (study.heel_contact() / f).max(study.window.end),
                 step: STEP,
+                control: None,
             });
         }
     }

@@ -4,7 +4,9 @@
 //! calls differ in name and shape only ([`v2`], [`v3`]); what a swing is, here.
 //! FMI 2.0 instances are reused between candidates by restoring a saved FMU
 //! state; FMI 3.0 ones are reset and initialised again, since the `fmi` crate
-//! (0.8) does not offer FMI 3.0's FMU states.
+//! (0.8) does not offer FMI 3.0's FMU states. A controlled swing couples the
+//! instance with a SwingController.fmu instance ([`controller`]), the two
+//! stepped side by side as a co-simulation master would.
 
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -15,9 +17,13 @@ use crate::simulation::case::{InstanceKey, SwingCase, ThighChoice};
 use crate::simulation::sample::{SwingSample, SwingTrajectory};
 use crate::simulation::selectors;
 use crate::DriverError;
+use controller::ControllerInstance;
 
-/// (name, causality, unit) of every variable the driver reads or writes.
-const REQUIRED: [(&str, &str, Option<&str>); 26] = [
+/// A variable the driver needs: (name, causality, unit).
+type Required = (&'static str, &'static str, Option<&'static str>);
+
+/// Every variable the driver reads or writes.
+const REQUIRED: [Required; 31] = [
     ("c_o", "parameter", Some("N.s/m")),
     ("f_c", "parameter", Some("N")),
     ("f_o", "parameter", Some("N")),
@@ -44,11 +50,16 @@ const REQUIRED: [(&str, &str, Option<&str>); 26] = [
     ("damper_velocity", "output", Some("m/s")),
     ("damper_force", "output", Some("N")),
     ("stop_force", "output", Some("N")),
+    ("damper_command", "input", None),
+    ("field_c_o", "parameter", Some("N.s/m")),
+    ("field_f_c", "parameter", Some("N")),
+    ("field_saturation", "parameter", None),
+    ("field_time_constant", "parameter", Some("s")),
 ];
 
 /// Value references of the variables in [`REQUIRED`], in that order.
 #[derive(Debug, Clone, Copy)]
-struct Vrs([u32; 26]);
+struct Vrs([u32; 31]);
 
 impl Vrs {
     fn of(&self, name: &str) -> u32 {
@@ -57,6 +68,7 @@ impl Vrs {
     }
 }
 
+pub mod controller;
 mod v2;
 mod v3;
 
@@ -85,65 +97,82 @@ pub struct FmuFile {
 impl FmuFile {
     /// Unpacks and checks the FMU at `path`.
     pub fn open(path: &Path) -> Result<Self, DriverError> {
-        std::fs::metadata(path).map_err(|e| DriverError::FmuMissing {
-            path: path.into(),
-            reason: e.to_string(),
-        })?;
-        let invalid = |reason: String| DriverError::FmuInvalid {
-            path: path.into(),
-            reason,
-        };
-        let version = fmi::import::peek_descr_path(path)
-            .map_err(|e| invalid(e.to_string()))?
-            .fmi_version;
-        let (import, declared) = if version.starts_with("3.") {
-            let import: fmi::fmi3::import::Fmi3Import =
-                fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
-            let declared = v3::declared(&import);
-            (Import::V3(import), declared)
-        } else {
-            let import: fmi::fmi2::import::Fmi2Import =
-                fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
-            let declared = v2::declared(&import).map_err(invalid)?;
-            (Import::V2(import), declared)
-        };
-        let vrs = check_interface(&declared).map_err(|reason| DriverError::Interface {
-            path: path.into(),
-            reason,
-        })?;
+        let (import, vrs) = open_checked(path, &REQUIRED)?;
         Ok(Self {
             import,
-            vrs,
+            vrs: Vrs(vrs),
             path: path.into(),
         })
     }
 
     /// A new instance.
     pub fn instance(&self) -> Result<FmuInstance, DriverError> {
-        install_logger();
-        let failed = |call: &str, e: String| DriverError::FmuInvalid {
-            path: self.path.clone(),
-            reason: format!("{call} failed: {e}{}", last_message_suffix()),
-        };
-        let inner: Box<dyn Calls> = match &self.import {
-            Import::V2(import) => {
-                Box::new(v2::Instance::new(import).map_err(|e| failed("fmi2Instantiate", e))?)
-            }
-            Import::V3(import) => Box::new(
-                v3::Instance::new(import).map_err(|e| failed("fmi3InstantiateCoSimulation", e))?,
-            ),
-        };
         Ok(FmuInstance {
-            inner,
+            inner: instantiate(&self.import, &self.path)?,
             vrs: self.vrs,
             configured: None,
         })
     }
 }
 
-fn check_interface(declared: &[Declared]) -> Result<Vrs, String> {
-    let mut vrs = [0; 26];
-    for (slot, (name, causality, unit)) in vrs.iter_mut().zip(REQUIRED) {
+/// Unpacks the FMU at `path` (either standard) and finds the value
+/// references of `required`, checking their causalities and units.
+fn open_checked<const N: usize>(
+    path: &Path,
+    required: &[Required; N],
+) -> Result<(Import, [u32; N]), DriverError> {
+    std::fs::metadata(path).map_err(|e| DriverError::FmuMissing {
+        path: path.into(),
+        reason: e.to_string(),
+    })?;
+    let invalid = |reason: String| DriverError::FmuInvalid {
+        path: path.into(),
+        reason,
+    };
+    let version = fmi::import::peek_descr_path(path)
+        .map_err(|e| invalid(e.to_string()))?
+        .fmi_version;
+    let (import, declared) = if version.starts_with("3.") {
+        let import: fmi::fmi3::import::Fmi3Import =
+            fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
+        let declared = v3::declared(&import);
+        (Import::V3(import), declared)
+    } else {
+        let import: fmi::fmi2::import::Fmi2Import =
+            fmi::import::from_path(path).map_err(|e| invalid(e.to_string()))?;
+        let declared = v2::declared(&import).map_err(invalid)?;
+        (Import::V2(import), declared)
+    };
+    let vrs = check_interface(&declared, required).map_err(|reason| DriverError::Interface {
+        path: path.into(),
+        reason,
+    })?;
+    Ok((import, vrs))
+}
+
+/// A Co-Simulation instance of `import` (the FMU at `path`).
+fn instantiate(import: &Import, path: &Path) -> Result<Box<dyn Calls>, DriverError> {
+    install_logger();
+    let failed = |call: &str, e: String| DriverError::FmuInvalid {
+        path: path.into(),
+        reason: format!("{call} failed: {e}{}", last_message_suffix()),
+    };
+    Ok(match import {
+        Import::V2(import) => {
+            Box::new(v2::Instance::new(import).map_err(|e| failed("fmi2Instantiate", e))?)
+        }
+        Import::V3(import) => Box::new(
+            v3::Instance::new(import).map_err(|e| failed("fmi3InstantiateCoSimulation", e))?,
+        ),
+    })
+}
+
+fn check_interface<const N: usize>(
+    declared: &[Declared],
+    required: &[Required; N],
+) -> Result<[u32; N], String> {
+    let mut vrs = [0; N];
+    for (slot, &(name, causality, unit)) in vrs.iter_mut().zip(required) {
         let v = declared
             .iter()
             .find(|v| v.name == name)
@@ -161,7 +190,7 @@ fn check_interface(declared: &[Declared]) -> Result<Vrs, String> {
         }
         *slot = v.value_reference;
     }
-    Ok(Vrs(vrs))
+    Ok(vrs)
 }
 
 /// An instance of either standard.
@@ -220,12 +249,44 @@ impl FmuInstance {
     /// Simulates `case` and returns its samples (one per communication
     /// point). The first case of a configuration initialises the instance and
     /// saves its state at t = 0; later cases with the same configuration
-    /// restore that state and set only the damper's tunable parameters.
+    /// restore that state and set only the damper's tunable parameters. A
+    /// controlled case needs [`FmuInstance::run_controlled`].
     pub fn run(&mut self, case: &SwingCase) -> Result<SwingTrajectory, DriverError> {
+        self.run_with(case, None)
+    }
+
+    /// Simulates the controlled `case`, its controller on `controller`
+    /// (reset and initialised for the case's law), the two coupled as a
+    /// fixed-step Jacobi master couples them (libcosim's): at each
+    /// communication point the controller samples the knee angle and the knee
+    /// takes the command the controller put out there, one sample late.
+    pub fn run_controlled(
+        &mut self,
+        case: &SwingCase,
+        controller: &mut ControllerInstance,
+    ) -> Result<SwingTrajectory, DriverError> {
+        self.run_with(case, Some(controller))
+    }
+
+    /// Simulates `case`, and its controller on `controller` when it has one.
+    fn run_with(
+        &mut self,
+        case: &SwingCase,
+        mut controller: Option<&mut ControllerInstance>,
+    ) -> Result<SwingTrajectory, DriverError> {
+        let start_command = match (&case.control, controller.as_deref_mut()) {
+            (None, _) => None,
+            (Some(control), Some(c)) => Some(c.start(&control.law)?),
+            (Some(_), None) => {
+                return Err(DriverError::Usage(
+                    "a controlled swing needs SwingController.fmu (--controller-fmu)".into(),
+                ))
+            }
+        };
         let key = case.key();
         match &self.configured {
-            Some((k, true)) if *k == key => self.inner.restore()?,
-            _ => self.initialise(case)?,
+            Some((k, true)) if *k == key && start_command.is_none() => self.inner.restore()?,
+            _ => self.initialise(case, start_command)?,
         }
         let names = case.damper.kind().parameter_names();
         let refs = names.map(|n| self.vrs.of(n));
@@ -240,6 +301,7 @@ impl FmuInstance {
         // Value references looked up once per swing, not once per step.
         let outputs = OUTPUTS.map(|n| self.vrs.of(n));
         let inputs = INPUTS.map(|n| self.vrs.of(n));
+        let command = self.vrs.of("damper_command");
         let mut t = 0.0;
         if let Some(thigh) = &table {
             self.set_inputs(&inputs, thigh, t)?;
@@ -247,6 +309,15 @@ impl FmuInstance {
         samples.push(self.sample(&outputs, t)?);
         for i in 1..=n {
             let next = (i as f64 * case.step).min(case.t_end);
+            if let Some(c) = controller.as_deref_mut() {
+                // A Jacobi master's transfer: the controller samples the
+                // knee angle at t, the knee takes the command the controller
+                // put out at t; then both step from t.
+                let u = c.command()?;
+                let angle = samples[samples.len() - 1].knee_angle;
+                c.step(t, next - t, angle)?;
+                self.inner.set_reals(&[command], &[u])?;
+            }
             self.inner.do_step(t, next - t)?;
             t = next;
             if let Some(thigh) = &table {
@@ -257,9 +328,29 @@ impl FmuInstance {
         Ok(Trajectory::from_samples(samples))
     }
 
-    fn initialise(&mut self, case: &SwingCase) -> Result<(), DriverError> {
+    /// Resets and initialises the instance for `case`; with a controller,
+    /// its field and `start_command`, the command the field starts settled
+    /// at (then no state is saved: the field's start level is in it).
+    fn initialise(
+        &mut self,
+        case: &SwingCase,
+        start_command: Option<f64>,
+    ) -> Result<(), DriverError> {
         self.configured = None;
         self.inner.reset()?;
+        if let (Some(control), Some(u)) = (&case.control, start_command) {
+            let f = control.field;
+            let names = [
+                "field_c_o",
+                "field_f_c",
+                "field_saturation",
+                "field_time_constant",
+                "damper_command",
+            ];
+            let values = [f.c_o_gain, f.f_c_gain, f.saturation, f.time_constant, u];
+            self.inner
+                .set_reals(&names.map(|n| self.vrs.of(n)), &values)?;
+        }
         let (amplitude, frequency) = match case.thigh {
             ThighChoice::Table(_) => (1.0, 1.0),
             ThighChoice::Winter {
@@ -303,8 +394,10 @@ impl FmuInstance {
             ],
         )?;
         self.inner.initialize()?;
-        let saved = self.inner.save()?;
-        self.configured = Some((case.key(), saved));
+        if start_command.is_none() {
+            let saved = self.inner.save()?;
+            self.configured = Some((case.key(), saved));
+        }
         Ok(())
     }
 
