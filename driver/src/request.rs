@@ -24,6 +24,8 @@ pub struct Request {
 pub struct Setting {
     /// The SwingKnee FMU to load.
     pub fmu: PathBuf,
+    /// The SwingController FMU, for controlled swings.
+    pub controller_fmu: PathBuf,
     /// Machine-readable output (JSON) on stdout instead of tables.
     pub json: bool,
     /// Output folder for CSV files, plots and reports.
@@ -60,11 +62,22 @@ pub enum CommandRequest {
     Robustness(RobustnessRequest),
     /// The whole study and its report.
     Study(StudyRequest),
+    /// Swing-phase control over the robustness grid.
+    Control(ControlRequest),
     /// The local web page.
     Explore(ExploreRequest),
     /// A motion-capture trial's report and swings.
     Gait(GaitRequest),
 }
+
+/// Default `--tolerance`. Stopped there, the study's seeds agree in R to a
+/// few parts in 1e7 before the polish (out/fit.json), far inside the 1 %
+/// agreement test, at 64 to 175 generations instead of the 200 of every
+/// run without it; the polish takes the best point the rest of the way.
+/// Looser is coarser: at 1e-3 (scipy's default is 1e-2) a fit to Winter's
+/// swing stopped with R still 4e-5 (MR) to 3e-4 (hydraulic) above its
+/// minimum, relatively (`swingknee fit --seed 2 --tolerance 1e-3`).
+pub const DEFAULT_FIT_TOLERANCE: f64 = 1e-6;
 
 /// Parameter bounds of one damper, (low, high) per parameter.
 pub type Bounds = [(f64, f64); 3];
@@ -130,6 +143,18 @@ impl DamperOverrides {
     }
 }
 
+/// The control study: the passive MR fit's parameters given (the rest: the
+/// last fit in --out, else a fit now), the grid, the fits' budget.
+#[derive(Debug, Clone)]
+pub struct ControlRequest {
+    /// The MR parameters given.
+    pub mr: DamperOverrides,
+    /// The grid.
+    pub grid: GridRequest,
+    /// The fits' budget.
+    pub budget: ControlBudget,
+}
+
 /// The dampers to evaluate.
 #[derive(Debug, Clone)]
 pub struct EvaluateRequest {
@@ -169,6 +194,32 @@ pub struct StudyRequest {
     pub seeds: usize,
     /// Points of each identifiability profile (and per side of its RMS map).
     pub profile_points: usize,
+    /// The controllers' fits.
+    pub control: ControlBudget,
+}
+
+/// How much work the controllers' fits may do: the phase law's
+/// differential evolution, run from each seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlBudget {
+    /// Population.
+    pub population: usize,
+    /// Largest number of generations.
+    pub generations: usize,
+    /// Seeds, one fit each.
+    pub seeds: Vec<u64>,
+}
+
+impl Default for ControlBudget {
+    /// 6 members per dimension of the phase law's five (30), up to 50
+    /// generations; seeds 1, 2, 3.
+    fn default() -> Self {
+        Self {
+            population: 30,
+            generations: 50,
+            seeds: vec![1, 2, 3],
+        }
+    }
 }
 
 /// The explorer's server.

@@ -3,14 +3,18 @@
 
 use crate::evidence::robustness::scales;
 use crate::request::{
-    CommandRequest, DamperOverrides, EvaluateRequest, ExploreRequest, FitRequest, GaitRequest,
-    GridRequest, Request, RobustnessRequest, Setting, StudyRequest, TrialRequest,
+    CommandRequest, ControlBudget, ControlRequest, DamperOverrides, EvaluateRequest,
+    ExploreRequest, FitRequest, GaitRequest, GridRequest, Request, RobustnessRequest, Setting,
+    StudyRequest, TrialRequest,
 };
 use crate::simulation::case::DamperKind;
 use crate::DriverError;
 
 use super::parse::{parse_bounds, parse_overrides, parse_range, parse_window};
-use super::{Cli, Command, DamperArgs, FitArgs, GaitFlags, GridArgs};
+use super::{
+    Cli, Command, ControlArgs, ControlBudgetArgs, DamperArgs, FitArgs, GaitFlags, GridArgs,
+};
+use crate::fitting::de::MIN_POPULATION;
 
 impl Cli {
     /// The request the command line makes; the error is the one line to
@@ -32,15 +36,24 @@ impl Cli {
                 grid: args.grid.request()?,
                 seeds: args.seeds as usize,
                 profile_points: args.profile_points as usize,
+                control: args.control.budget()?,
             }),
+            Command::Control(args) => CommandRequest::Control(args.request()?),
             Command::Explore(args) => CommandRequest::Explore(ExploreRequest { port: args.port }),
             Command::Gait(args) => CommandRequest::Gait(GaitRequest {
                 file: args.file.clone(),
             }),
         };
+        let controller_fmu = self.controller_fmu.clone().unwrap_or_else(|| {
+            self.fmu
+                .parent()
+                .unwrap_or(std::path::Path::new("."))
+                .join("SwingController.fmu")
+        });
         let setting = Setting {
             trial: self.gait.request()?,
             window: self.window.as_deref().map(parse_window).transpose()?,
+            controller_fmu,
             fmu: self.fmu,
             json: self.json,
             out: self.out,
@@ -94,6 +107,47 @@ impl DamperArgs {
                 parse_overrides(kind, text.unwrap_or(""))
             })
             .collect()
+    }
+}
+
+impl ControlArgs {
+    /// The control study asked for.
+    fn request(&self) -> Result<ControlRequest, DriverError> {
+        Ok(ControlRequest {
+            mr: parse_overrides(DamperKind::Mr, self.mr.as_deref().unwrap_or(""))?,
+            grid: self.grid.request()?,
+            budget: self.budget.budget()?,
+        })
+    }
+}
+
+impl ControlBudgetArgs {
+    /// The budget of --control-seeds, --control-population and
+    /// --control-generations.
+    fn budget(&self) -> Result<ControlBudget, DriverError> {
+        let seeds = self
+            .control_seeds
+            .split(',')
+            .map(|t| {
+                t.trim().parse::<u64>().map_err(|_| {
+                    DriverError::Usage(format!(
+                        "--control-seeds {:?}: give seeds as whole numbers separated by commas, e.g. 1,2,3",
+                        self.control_seeds
+                    ))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        if self.control_population < MIN_POPULATION {
+            return Err(DriverError::Usage(format!(
+                "--control-population {} is too small: at least {MIN_POPULATION}",
+                self.control_population
+            )));
+        }
+        Ok(ControlBudget {
+            population: self.control_population,
+            generations: self.control_generations,
+            seeds,
+        })
     }
 }
 

@@ -27,6 +27,10 @@ pub struct Cli {
     /// The SwingKnee FMU to load.
     #[arg(long, global = true, default_value = "target/fmu/SwingKnee.fmu")]
     pub fmu: PathBuf,
+    /// The SwingController FMU, for controlled swings (control, study;
+    /// default: SwingController.fmu beside --fmu).
+    #[arg(long, global = true)]
+    pub controller_fmu: Option<PathBuf>,
     /// Machine-readable output (JSON) on stdout instead of tables.
     #[arg(long, global = true)]
     pub json: bool,
@@ -112,6 +116,10 @@ pub enum Command {
     /// The whole study: fit both dampers, evaluate Table 2, robustness; writes
     /// the tables and plots to --out and the report to --report.
     Study(StudyArgs),
+    /// Swing-phase control: the passive MR fit's damper commanded by
+    /// SwingController.fmu (passive, cadence-scheduled, phase-based), each
+    /// law fitted over the robustness grid and judged on it.
+    Control(ControlArgs),
     /// A local web page (127.0.0.1) to move a damper's parameters and see
     /// the swing, its metrics and the verdict, simulated through the FMU.
     Explore(ExploreArgs),
@@ -218,14 +226,7 @@ impl GaitFlags {
     }
 }
 
-/// Default `--tolerance`. Stopped there, the study's seeds agree in R to a
-/// few parts in 1e7 before the polish (out/fit.json), far inside the 1 %
-/// agreement test, at 64 to 175 generations instead of the 200 of every
-/// run without it; the polish takes the best point the rest of the way.
-/// Looser is coarser: at 1e-3 (scipy's default is 1e-2) a fit to Winter's
-/// swing stopped with R still 4e-5 (MR) to 3e-4 (hydraulic) above its
-/// minimum, relatively (`swingknee fit --seed 2 --tolerance 1e-3`).
-pub const DEFAULT_FIT_TOLERANCE: f64 = 1e-6;
+pub use crate::request::DEFAULT_FIT_TOLERANCE;
 
 /// Options of the fit.
 #[derive(Debug, Clone, Args)]
@@ -321,6 +322,39 @@ pub struct StudyArgs {
     /// Points of each identifiability profile (and per side of its RMS map).
     #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u64).range(3..))]
     pub profile_points: u64,
+    /// The controllers' fits (section 8).
+    #[command(flatten)]
+    pub control: ControlBudgetArgs,
+}
+
+/// Options of control.
+#[derive(Debug, Clone, Args)]
+pub struct ControlArgs {
+    /// The passive MR fit the commanded damper is built on,
+    /// "c_o=...,f_c=...,f_o=..." (default: the MR fit in --out/fit.json, else
+    /// a fit under Table 1's bounds, made now).
+    #[arg(long)]
+    pub mr: Option<String>,
+    /// The grid the laws are fitted over and judged on.
+    #[command(flatten)]
+    pub grid: GridArgs,
+    /// The fits' budget.
+    #[command(flatten)]
+    pub budget: ControlBudgetArgs,
+}
+
+/// How much work the controllers' fits may do (control, study).
+#[derive(Debug, Clone, Args)]
+pub struct ControlBudgetArgs {
+    /// Seeds of the phase law's fits, comma-separated.
+    #[arg(long, default_value = "1,2,3")]
+    pub control_seeds: String,
+    /// Population of the phase law's differential evolution.
+    #[arg(long, default_value_t = 30)]
+    pub control_population: usize,
+    /// Largest number of its generations.
+    #[arg(long, default_value_t = 50)]
+    pub control_generations: usize,
 }
 
 /// Options of explore.

@@ -6,6 +6,7 @@
 //! The top layer: it may import every layer below (simulation, fitting,
 //! analysis, report, explore) and is imported by nothing but `main`.
 
+mod control;
 mod evaluate;
 mod explore;
 mod fit;
@@ -18,6 +19,7 @@ use std::path::PathBuf;
 use crate::context::Context;
 use crate::request::{CommandRequest, Request, Setting, SwingChoice};
 use crate::simulation::evaluator::Evaluator;
+use crate::simulation::fmu::controller::ControllerFile;
 use crate::simulation::fmu::FmuFile;
 use crate::simulation::gait::Selected;
 use crate::simulation::study::Study;
@@ -42,7 +44,15 @@ pub fn run(request: Request) -> Result<(), DriverError> {
         ));
     }
     let fmu = FmuFile::open(&setting.fmu)?;
-    let evaluator = Evaluator::new(&fmu, setting.threads)?;
+    let evaluator = if matches!(
+        command,
+        CommandRequest::Control(_) | CommandRequest::Study(_)
+    ) {
+        let controller = ControllerFile::open(&setting.controller_fmu)?;
+        Evaluator::with_controller(&fmu, &controller, setting.threads)?
+    } else {
+        Evaluator::new(&fmu, setting.threads)?
+    };
     if all {
         let CommandRequest::Fit(args) = &command else {
             unreachable!("checked above")
@@ -56,6 +66,7 @@ pub fn run(request: Request) -> Result<(), DriverError> {
         CommandRequest::Evaluate(args) => evaluate::run(&context, &setting, args),
         CommandRequest::Robustness(args) => robustness::run(&context, &setting, args),
         CommandRequest::Study(args) => study::run(&context, &setting, args),
+        CommandRequest::Control(args) => control::run(&context, &setting, args),
         CommandRequest::Explore(args) => explore::run(&context, &setting, args),
         CommandRequest::Gait(_) => unreachable!("handled before the FMU is loaded"),
     }

@@ -13,6 +13,7 @@ use swingknee_model::ForceConvention;
 
 use crate::context::Context;
 use crate::evidence::analysis::{self, Optimum};
+use crate::evidence::control;
 use crate::evidence::robustness::Acceptance;
 use crate::evidence::verdict::{self, Verdict};
 use crate::output::Output;
@@ -20,7 +21,7 @@ use crate::report::files::write_fit_file;
 use crate::request::{Setting, StudyRequest};
 use crate::simulation::case::{DamperKind, DamperParams};
 use crate::simulation::study::Scored;
-use crate::{report::figures, report::markdown, report::tables, DriverError};
+use crate::{report, report::figures, report::markdown, report::tables, DriverError};
 
 use super::print_written;
 
@@ -153,11 +154,23 @@ fn study(
         verdict::verdict(&analysis.table_1, &analysis.thresholds, (0, 1)),
         verdict::verdict(&analysis.widened, &analysis.thresholds, (2, 3)),
     );
+    let mr_fit = analysis.table_1[0].fit().best.case.damper;
+    let control = control::run(context, mr_fit, &args.grid, &args.control)?;
+    out.write(
+        "control.json",
+        format!("{:#}\n", report::control::json(&control)).as_bytes(),
+    )?;
+    for (key, g) in ["passive", "scheduled", "phase"].iter().zip(&control.grids) {
+        figures::robustness(out, &format!("control_{key}"), study, g)?;
+        for k in ["flexion", "impact"] {
+            figures_written.push(format!("robustness_control_{key}_{k}.png"));
+        }
+    }
     let seconds = started.elapsed().as_secs_f64();
 
     let mut docs = Output::create(&report_dir.join("study"))?;
     let md = markdown::markdown(
-        context, &analysis, &verdicts, &records, &physical, &literal, seconds,
+        context, &analysis, &verdicts, &records, &physical, &literal, &control, seconds,
     );
     for name in figures_written {
         let from = out.staged(&name);
@@ -192,6 +205,7 @@ fn study(
             "fits": records,
             "grids": analysis.distinct().iter().map(|o| tables::grid_json(&o.grid)).collect::<Vec<_>>(),
             "verdicts": [verdict_json(&verdicts.0), verdict_json(&verdicts.1)],
+            "control": report::control::json(&control),
             "seconds": seconds,
         }),
         figures: docs,

@@ -9,6 +9,7 @@
 
 pub mod analysis;
 pub mod budget;
+pub mod control;
 pub mod identifiability;
 pub mod robustness;
 pub mod thresholds;

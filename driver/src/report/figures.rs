@@ -130,7 +130,7 @@ pub fn robustness(
                 })
                 .collect()
         };
-    let label = grid.damper.kind().label();
+    let label = grid.label();
     let maps = [
         (
             "rms",
@@ -149,6 +149,12 @@ pub fn robustness(
             format!("{label} damper: toe-off to full extension"),
             "swing duration (s)",
             metric(&|m| m.swing_duration),
+        ),
+        (
+            "impact",
+            format!("{label} damper: shank speed at full extension"),
+            "impact velocity (rad/s)",
+            metric(&|m| m.shank_velocity_at_extension.map(f64::abs)),
         ),
     ];
     for (key, title, value_label, values) in &maps {

@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 
 use crate::context::Context;
 use crate::evidence::analysis::{Analysis, Optimum};
-use crate::evidence::robustness::Acceptance;
+use crate::evidence::control::ControlStudy;
+use crate::evidence::robustness::{Acceptance, Grid};
 use crate::evidence::verdict::Verdict;
 use crate::fitting::record::FitRecord;
 use crate::report::files::table_3_beside_paper;
@@ -77,6 +78,7 @@ pub fn markdown(
     records: &[FitRecord],
     physical: &[Scored],
     literal: &[Scored],
+    control: &ControlStudy,
     seconds: f64,
 ) -> String {
     let study = context.study;
@@ -161,5 +163,10 @@ pub fn markdown(
     let total = optima[0].grid.cells.iter().flatten().count();
     let _ = writeln!(md, "### How the verdict depends on the thresholds\n\nEach threshold moved on its own, the others at their defaults (no new simulation: the grids above re-judged).\n\n{}", sections::thresholds(&analysis.thresholds, &labels, total));
     let _ = writeln!(md, "The paper reports MR acceptable from 70 % amplitude and 85 % frequency, hydraulic from 80 % and 85 %; where the figures above differ, this model and definition disagree with it.\n");
+    let passive: Vec<(String, &Grid)> = distinct_optima
+        .iter()
+        .map(|o| (format!("{} (passive)", sections::title(o)), &o.grid))
+        .collect();
+    md.push_str(&crate::report::control::section(control, &passive, "study"));
     md
 }

@@ -7,6 +7,7 @@
 //! Imports the layers it renders (`simulation`, `fitting`, `evidence`) and
 //! `output`; never `explore` or `commands`.
 
+pub mod control;
 pub mod figures;
 pub mod files;
 pub mod markdown;

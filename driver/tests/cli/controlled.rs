@@ -127,3 +127,64 @@ fn a_controlled_case_without_a_controller_fmu_is_refused() {
         .unwrap_err();
     assert!(e.to_string().contains("SwingController.fmu"), "{e}");
 }
+
+/// `swingknee control` on the whole default grid with a small budget: the
+/// passive command is the passive fit (the same verdict on every grid point),
+/// and the fitted phase law is acceptable on at least as many points as the
+/// passive fit, the best passive damper of the study (docs/study.md,
+/// section 8, has the figures of the full budget).
+#[test]
+fn the_control_command_fits_a_phase_law_at_least_as_robust_as_the_passive_fit() {
+    let out = common::scratch("control");
+    let run = common::swingknee(
+        &out,
+        &[
+            "--json",
+            "control",
+            "--control-population",
+            "10",
+            "--control-generations",
+            "3",
+            "--control-seeds",
+            "1",
+        ],
+    );
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("control.json")).unwrap()).unwrap();
+    assert_eq!(summary, written, "stdout and control.json agree");
+    let grids = summary["grids"].as_array().unwrap();
+    let count = |i: usize| grids[i]["acceptable"].as_u64().unwrap();
+    assert_eq!(grids[0]["cells"].as_u64().unwrap(), 225);
+    // The passive fit's own grid: the passive command's verdicts.
+    let passive = &summary["passive_fit"];
+    assert_eq!(passive["acceptable"], grids[0]["acceptable"]);
+    assert_eq!(
+        passive["mean_rms_error_deg"],
+        grids[0]["mean_rms_error_deg"]
+    );
+    let fit = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .any(|e| {
+            e.file_name()
+                .to_string_lossy()
+                .starts_with("robustness_control_phase_impact")
+        });
+    assert!(fit, "the phase law's impact map is written");
+    println!(
+        "acceptable: passive fit {}, passive command {}, schedule {}, phase law {}",
+        passive["acceptable"],
+        count(0),
+        count(1),
+        count(2)
+    );
+    assert!(count(2) >= count(0), "the phase law is at least as robust");
+    let runs = summary["phase_runs"].as_array().unwrap();
+    assert_eq!(runs[0]["acceptable_on_grid"].as_u64().unwrap(), count(2));
+}

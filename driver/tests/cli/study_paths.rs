@@ -35,6 +35,8 @@ fn study(cwd: &Path, out: &str, report: &str) -> std::process::Output {
         .args(["study", "--report", report])
         .args(["--population", "8", "--generations", "2"])
         .args(["--seeds", "1", "--profile-points", "3"])
+        .args(["--control-population", "5", "--control-generations", "1"])
+        .args(["--control-seeds", "1"])
         .args([
             "--amplitudes",
             "0.9:1.0:0.1",

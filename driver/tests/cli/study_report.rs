@@ -34,6 +34,12 @@ fn the_report_says_what_the_json_holds() {
             "0.8:1.0:0.1",
             "--frequencies",
             "0.9:1.0:0.1",
+            "--control-population",
+            "6",
+            "--control-generations",
+            "2",
+            "--control-seeds",
+            "4,5",
         ],
     );
     assert!(
@@ -112,6 +118,33 @@ fn the_report_says_what_the_json_holds() {
             "RMS {rms:.3} not in the report"
         );
     }
+    // Section 8: each law's acceptable count is the JSON's, and so are the
+    // phase law's runs (one per seed).
+    let control = &summary["control"];
+    assert!(md.contains("## 8. Swing-phase control"));
+    for g in control["grids"].as_array().unwrap() {
+        let row = format!(
+            "| {} (commanded) | {} of 6 |",
+            g["law"].as_str().unwrap(),
+            g["acceptable"]
+        );
+        assert!(md.contains(&row), "lacks {row:?}");
+    }
+    let runs = control["phase_runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    for r in runs {
+        let row = format!("| {} | ", r["seed"]);
+        assert!(md.contains(&row), "lacks the run of seed {}", r["seed"]);
+        assert!(
+            r["mean_shortfall"].as_f64().unwrap()
+                <= r["mean_shortfall_before_polish"].as_f64().unwrap(),
+            "the polish never worsens"
+        );
+    }
+    // The passive command is the passive fit: the same acceptable count.
+    let passive = &control["grids"][0];
+    let fit_count = summary["table_1"][0]["acceptable"].as_u64().unwrap();
+    assert_eq!(passive["acceptable"].as_u64().unwrap(), fit_count);
     // Each optimum's summary matches its fit.json record.
     for o in summary["table_1"].as_array().unwrap() {
         let kind = o["damper"].as_str().unwrap();

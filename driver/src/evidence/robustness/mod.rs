@@ -2,11 +2,11 @@
 //! scaled in amplitude and frequency, and one definition of an acceptable
 //! swing applied to both dampers.
 
-use swingknee_model::{ForceConvention, SwingMetrics};
+use swingknee_model::{Controller, ForceConvention, SwingMetrics};
 
 use crate::context::Context;
 use crate::request::GridRequest;
-use crate::simulation::case::{DamperParams, SwingCase, ThighChoice};
+use crate::simulation::case::{Control, DamperParams, SwingCase, ThighChoice};
 use crate::simulation::runner::Runner;
 use crate::simulation::study::{Scored, Study, STEP};
 use crate::DriverError;
@@ -105,8 +105,11 @@ pub struct Cell {
 /// A robustness grid for one damper.
 #[derive(Debug, Clone)]
 pub struct Grid {
-    /// The damper, held fixed.
+    /// The damper, held fixed (a controlled damper's field-off damper).
     pub damper: DamperParams,
+    /// The controller of a commanded MR damper, at unit cadence (a
+    /// scheduled law takes each column's frequency scale as its cadence).
+    pub control: Option<Control>,
     /// Amplitude scales (rows).
     pub amplitudes: Vec<f64>,
     /// Frequency scales (columns).
@@ -116,6 +119,25 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// "MR" or "hydraulic", or the controller's law with "MR".
+    pub fn label(&self) -> &'static str {
+        match self.control.map(|c| c.law) {
+            None => self.damper.kind().label(),
+            Some(Controller::Passive(_)) => "MR, passive command",
+            Some(Controller::Scheduled { .. }) => "MR, cadence-scheduled",
+            Some(Controller::Phase(_)) => "MR, phase-controlled",
+        }
+    }
+
+    /// How many cells are acceptable.
+    pub fn acceptable(&self) -> usize {
+        self.cells
+            .iter()
+            .flatten()
+            .filter(|c| c.verdict.is_ok())
+            .count()
+    }
+
     /// The cell at the given scales, if on the grid.
     pub fn at(&self, amplitude: f64, frequency: f64) -> Option<&Cell> {
         let r = self
@@ -201,6 +223,46 @@ pub fn grid(
     frequencies: &[f64],
     acceptance: &Acceptance,
 ) -> Grid {
+    let scales = Scales {
+        amplitudes,
+        frequencies,
+    };
+    grid_of(study, runner, damper, None, convention, scales, acceptance)
+}
+
+/// The scales of a grid: its rows and its columns.
+#[derive(Debug, Clone, Copy)]
+pub struct Scales<'a> {
+    /// Amplitude scales (rows).
+    pub amplitudes: &'a [f64],
+    /// Frequency scales (columns).
+    pub frequencies: &'a [f64],
+}
+
+/// [`grid`] for a damper under `control`, if any: a scheduled law gets each
+/// column's frequency scale as its cadence (the cadence the knee measured
+/// over the last stride).
+pub fn grid_of(
+    study: &Study,
+    runner: &dyn Runner,
+    damper: DamperParams,
+    control: Option<Control>,
+    convention: ForceConvention,
+    scales: Scales,
+    acceptance: &Acceptance,
+) -> Grid {
+    let Scales {
+        amplitudes,
+        frequencies,
+    } = scales;
+    let at_cadence = |f: f64| {
+        control.map(|mut c| {
+            if let Controller::Scheduled { cadence, .. } = &mut c.law {
+                *cadence = f;
+            }
+            c
+        })
+    };
     let mut cases = Vec::new();
     for &a in amplitudes {
         for &f in frequencies {
@@ -214,7 +276,7 @@ pub fn grid(
                 initial: study.gait.toe_off_state(),
                 t_end: (study.heel_contact() / f).max(study.window.end),
                 step: STEP,
-                control: None,
+                control: at_cadence(f),
             });
         }
     }
@@ -255,6 +317,7 @@ pub fn grid(
         .collect();
     Grid {
         damper,
+        control,
         amplitudes: amplitudes.to_vec(),
         frequencies: frequencies.to_vec(),
         cells,
