@@ -64,43 +64,50 @@ pub struct SwingController {
     next_sample: u64,
 }
 
-/// The law and the sample period the values give, checked.
+/// The law and the sample period the values give, checked: every law's
+/// constants, not only the chosen law's, so that a constant out of range is
+/// refused when it is set.
 fn law_of(values: &Values) -> Result<(Controller, f64), String> {
     let r = &values.reals;
-    let law = match values.integers[LAW] {
-        1 => Controller::Passive(r[PASSIVE]),
-        2 => {
-            let mut schedule = CadenceSchedule {
-                cadences: [0.0; SCHEDULE_KNOTS],
-                commands: [0.0; SCHEDULE_KNOTS],
-            };
-            schedule
-                .cadences
-                .copy_from_slice(&r[KNOT_CADENCES..KNOT_CADENCES + SCHEDULE_KNOTS]);
-            schedule
-                .commands
-                .copy_from_slice(&r[KNOT_COMMANDS..KNOT_COMMANDS + SCHEDULE_KNOTS]);
-            Controller::Scheduled {
-                schedule,
-                cadence: r[CADENCE],
-            }
-        }
-        _ => Controller::Phase(PhaseGains {
+    let mut schedule = CadenceSchedule {
+        cadences: [0.0; SCHEDULE_KNOTS],
+        commands: [0.0; SCHEDULE_KNOTS],
+    };
+    schedule
+        .cadences
+        .copy_from_slice(&r[KNOT_CADENCES..KNOT_CADENCES + SCHEDULE_KNOTS]);
+    schedule
+        .commands
+        .copy_from_slice(&r[KNOT_COMMANDS..KNOT_COMMANDS + SCHEDULE_KNOTS]);
+    let laws = [
+        Controller::Passive(r[PASSIVE]),
+        Controller::Scheduled {
+            schedule,
+            cadence: r[CADENCE],
+        },
+        Controller::Phase(PhaseGains {
             base: r[BASE],
             flexion_onset: r[FLEXION_ONSET],
             flexion_gain: r[FLEXION_GAIN],
             extension_onset: r[EXTENSION_ONSET],
             extension_gain: r[EXTENSION_GAIN],
         }),
-    };
-    law.validate().map_err(|e| e.to_string())?;
+    ];
+    for law in &laws {
+        law.validate().map_err(|e| e.to_string())?;
+    }
     let period = r[PERIOD];
     if !(period.is_finite() && period > 0.0) {
         return Err(format!(
             "sample_period = {period} is invalid: it must be positive"
         ));
     }
-    Ok((law, period))
+    let selector = values.integers[LAW];
+    let law = usize::try_from(selector - 1)
+        .ok()
+        .and_then(|i| laws.get(i))
+        .ok_or_else(|| format!("controller = {selector} is invalid: 1, 2 or 3"))?;
+    Ok((*law, period))
 }
 
 impl SwingController {

@@ -18,3 +18,4 @@ mod golden_state;
 mod integrator;
 mod numerical_faults;
 mod parameters;
+mod swing_controller;
