@@ -16,7 +16,7 @@ from test_fmi_sim import fmi_sim
 from test_model_exchange import STOP, before_extension
 
 FMI3 = ROOT / "target" / "fmu" / "fmi3"
-MODELS = ["SwingKnee", "GaitSource"]
+MODELS = ["SwingKnee", "GaitSource", "SwingController"]
 
 
 def fmi3_fmu(model):
@@ -228,3 +228,22 @@ def test_terminals_connect_the_gait_model_to_the_knee_by_meaning():
     assert all(k[v] == "input" for v, _ in knee["thighMotion"])
     assert all(g[v] == "output" for v, _ in gait["thighMotion"])
     assert all(k[v] == "output" for v, _ in knee["limbLoads"])
+
+
+@pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
+def test_swing_controller_is_the_fmi2_fmus(fmi_type):
+    """The phase law on a knee-angle ramp up and down: FMI 3.0 = FMI 2.0."""
+    t = np.arange(0, 0.2001, 1e-3)
+    angle = 0.75 + 0.3 * np.sin(np.pi * t / 0.1)
+    signal = np.array(list(zip(t, angle)), dtype=[("time", float), ("knee_angle", float)])
+    start = {"controller": 3, "base_command": 0.05, "flexion_onset": 0.85,
+             "flexion_gain": 6.0, "extension_onset": 0.6, "extension_gain": 3.0}
+    runs = [
+        simulate_fmu(path, fmi_type=fmi_type, start_values=start, input=signal, stop_time=0.2,
+                     output_interval=1e-3, output=["damper_command"])
+        for path in (fmi2_fmu("SwingController"), fmi3_fmu("SwingController"))
+    ]
+    assert len(runs[0]) == len(runs[1])
+    worst = np.max(np.abs(runs[0]["damper_command"] - runs[1]["damper_command"]))
+    print(f"SwingController {fmi_type}: max |FMI 3.0 - FMI 2.0| = {worst:.1e}")
+    assert worst == 0.0 and runs[0]["damper_command"].max() == 1.0
