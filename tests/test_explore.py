@@ -255,6 +255,56 @@ def test_page_text_is_the_api_answer(explorer, browser):
     assert rows[1][1] == "none" and rows[6][1] == "none"
 
 
+CHANGE = """
+const [id, value] = arguments;
+const el = document.getElementById(id);
+el.value = value;
+el.dispatchEvent(new Event('change', {bubbles: true}));
+return window.explore.inputSeq;
+"""
+
+
+def _change(driver, element, value):
+    """Sets a select or a number field, fires its change event, waits for the
+    swing to be painted."""
+    seq = driver.execute_script(CHANGE, element, str(value))
+    _wait(driver, f"return window.explore.paintedSeq >= {seq} || (window.explore.lastError && window.explore.lastError.seq >= {seq})")
+
+
+def test_the_controller_switch_commands_the_mr_damper(explorer, browser):
+    """Switched on, the phase law (SwingController.fmu, coupled by the server)
+    commands the MR damper: the page asks for it, shows the API's answer for
+    that query (a swing that differs from the uncommanded one), says so in the
+    plot's title, and a gain typed in goes along."""
+    url, _ = explorer
+    driver = browser
+    driver.get(url)
+    _wait(driver, "return window.explore && window.explore.paintedSeq >= 1")
+    off = driver.execute_script("return window.explore.lastResult")
+    assert off["controller"] == "off"
+    assert driver.find_element("id", "gains").is_displayed() is False
+    _change(driver, "controller", "phase")
+    state = driver.execute_script("return window.explore")
+    query = dict(urllib.parse.parse_qsl(state["lastQuery"]))
+    assert query["controller"] == "phase" and query["flexion_gain"] == "5"
+    status, direct = _get(url + "api/simulate?" + state["lastQuery"])
+    assert status == 200 and direct["controller"] == "phase"
+    assert state["lastResult"]["knee_deg"] == direct["knee_deg"]
+    assert direct["knee_deg"] != off["knee_deg"]
+    rows, _, error_shown = _page_text(driver)
+    assert not error_shown
+    assert rows[0][1] == _shown(direct["metrics"]["max_flexion_deg"], 2)
+    _change(driver, "gain-flexion_gain", "40")
+    query = dict(urllib.parse.parse_qsl(driver.execute_script("return window.explore.lastQuery")))
+    assert query["flexion_gain"] == "40"
+    stiffer = driver.execute_script("return window.explore.lastResult")
+    assert max(stiffer["knee_deg"]) < max(direct["knee_deg"]), "more flexion damping, less flexion"
+    # The hydraulic damper has no field: the switch is off and disabled.
+    _change(driver, "damper", "hydraulic")
+    assert driver.execute_script("return document.getElementById('controller').disabled")
+    assert driver.execute_script("return window.explore.lastResult")["controller"] == "off"
+
+
 def test_explorer_in_chromium(explorer, browser, capsys):
     url, _ = explorer
     driver = browser

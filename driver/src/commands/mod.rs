@@ -46,7 +46,7 @@ pub fn run(request: Request) -> Result<(), DriverError> {
     let fmu = FmuFile::open(&setting.fmu)?;
     let evaluator = if matches!(
         command,
-        CommandRequest::Control(_) | CommandRequest::Study(_)
+        CommandRequest::Control(_) | CommandRequest::Study(_) | CommandRequest::Explore(_)
     ) {
         let controller = ControllerFile::open(&setting.controller_fmu)?;
         Evaluator::with_controller(&fmu, &controller, setting.threads)?

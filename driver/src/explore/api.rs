@@ -11,15 +11,19 @@ use std::time::Instant;
 use serde_json::{json, Value};
 
 use super::limits::{limits, SCALE_LIMITS, WIDEN_LIMIT};
-use super::request::{bad, convention_name, parse_query, ApiError, SimulateRequest, Source};
+use super::request::{
+    bad, convention_name, parse_query, ApiError, SimulateRequest, Source, GAIN_KEYS,
+    PAGE_FIELD_C_O, PAGE_GAINS,
+};
 use crate::context::Context;
 use crate::evidence::robustness::Acceptance;
 use crate::fitting::record::previous_fits;
 use crate::report::tables;
-use crate::simulation::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use crate::simulation::case::{Control, DamperKind, DamperParams, SwingCase, ThighChoice};
 use crate::simulation::selectors;
 use crate::simulation::study::STEP;
 use crate::DriverError;
+use swingknee_model::{Controller, MrField};
 
 const PAGE: &str = include_str!("page.html");
 const SCRIPT: &str = include_str!("page.js");
@@ -157,6 +161,12 @@ impl<'a> Explorer<'a> {
                 "shank_velocity_at_0_3_s_rad_s": n.shank_velocity_at_0_3_s,
             },
             "fit_json": self.fit_json.display().to_string(),
+            "controller": {
+                "keys": GAIN_KEYS,
+                "labels": ["base command", "flexion onset (rad)", "flexion gain (1/rad)", "extension onset (rad)", "extension gain (1/rad)"],
+                "defaults": [PAGE_GAINS.base, PAGE_GAINS.flexion_onset, PAGE_GAINS.flexion_gain, PAGE_GAINS.extension_onset, PAGE_GAINS.extension_gain],
+                "field_c_o": PAGE_FIELD_C_O,
+            },
         })
     }
 
@@ -199,7 +209,7 @@ impl<'a> Explorer<'a> {
             },
         };
         let heel_contact = study.heel_contact() / f;
-        let case = if matches!(request.source, Source::Winter) && a == 1.0 && f == 1.0 {
+        let mut case = if matches!(request.source, Source::Winter) && a == 1.0 && f == 1.0 {
             // Exactly the swing of `swingknee evaluate`.
             study.case(request.damper, request.convention)
         } else {
@@ -213,6 +223,14 @@ impl<'a> Explorer<'a> {
                 control: None,
             }
         };
+        case.control = request.control.map(|(gains, c_o_gain)| Control {
+            field: MrField {
+                c_o_gain,
+                f_c_gain: 0.0,
+                ..MrField::OFF
+            },
+            law: Controller::Phase(gains),
+        });
         let started = Instant::now();
         let scored = study
             .score(self.context.evaluator, vec![case])
@@ -231,6 +249,7 @@ impl<'a> Explorer<'a> {
             "parameters": tables::parameters_json(&request.damper),
             "convention": convention_name(request.convention),
             "source": request.source.name(),
+            "controller": if request.control.is_some() { "phase" } else { "off" },
             "amplitude": a,
             "frequency": f,
             "heel_contact_s": heel_contact,

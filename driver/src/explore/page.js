@@ -179,7 +179,43 @@ function query() {
   p.set("convention", $("convention").value);
   p.set("source", $("source").value);
   for (const s of SCALES) p.set(s.key, $(`${s.key}-value`).value);
+  if (kind === "mr" && $("controller").value === "phase") {
+    p.set("controller", "phase");
+    config.controller.keys.forEach((k) => p.set(k, $(`gain-${k}`).value));
+    p.set("field_c_o", $("gain-field_c_o").value);
+  }
   return p.toString();
+}
+
+// The phase law's gains and the field's c_o gain: number fields, shown
+// with the law on (the MR damper only).
+function buildGains() {
+  const box = $("gains");
+  box.textContent = "";
+  const c = config.controller;
+  const rows = c.keys.map((k, i) => [k, c.labels[i], c.defaults[i]]);
+  rows.push(["field_c_o", "field c_o (N s/m)", c.field_c_o]);
+  for (const [key, label, value] of rows) {
+    const row = document.createElement("label");
+    row.className = "row";
+    row.textContent = label + " ";
+    const input = document.createElement("input");
+    input.type = "number";
+    input.id = `gain-${key}`;
+    input.value = String(value);
+    input.step = "any";
+    input.addEventListener("change", changed);
+    row.appendChild(input);
+    box.appendChild(row);
+  }
+  showGains();
+}
+
+function showGains() {
+  const on = kind === "mr";
+  $("controller").disabled = !on;
+  if (!on) $("controller").value = "off";
+  $("gains").hidden = $("controller").value !== "phase";
 }
 
 function showNote(text) {
@@ -246,7 +282,7 @@ function draw(r, job) {
     { x: r.window[1], color: "#b0b4ba", dash: [4, 3], label: "error window end" },
   ];
   plot($("knee-plot"), {
-    title: `Knee flexion: ${d.label} damper, ${r.convention} convention, ${r.source === "winter" ? "Winter's thigh" : "Eq. (7) thigh"} (A_s ${r.amplitude}, F_s ${r.frequency})`,
+    title: `Knee flexion: ${d.label} damper${r.controller === "phase" ? " under the phase law" : ""}, ${r.convention} convention, ${r.source === "winter" ? "Winter's thigh" : "Eq. (7) thigh"} (A_s ${r.amplitude}, F_s ${r.frequency})`,
     xlabel: "Time from toe-off (s)",
     ylabel: "Knee flexion (deg)",
     xmax: tEnd,
@@ -420,9 +456,15 @@ async function start() {
   $("convention").value = config.convention;
   buildParams();
   buildScales();
+  buildGains();
   $("damper").addEventListener("change", () => {
     kind = $("damper").value;
     buildParams();
+    showGains();
+    changed();
+  });
+  $("controller").addEventListener("change", () => {
+    showGains();
     changed();
   });
   $("convention").addEventListener("change", changed);

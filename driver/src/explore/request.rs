@@ -2,10 +2,32 @@
 //! into a [`SimulateRequest`], or refused with a 400 and a message that names
 //! the parameter and the values it accepts.
 
-use swingknee_model::ForceConvention;
+use swingknee_model::{ForceConvention, PhaseGains};
 
 use super::limits::{limits, SCALE_LIMITS, WIDEN_LIMIT};
 use crate::simulation::case::{DamperKind, DamperParams};
+
+/// The phase law's query keys, in [`PhaseGains`]' order.
+pub const GAIN_KEYS: [&str; 5] = [
+    "base_command",
+    "flexion_onset",
+    "flexion_gain",
+    "extension_onset",
+    "extension_gain",
+];
+
+/// The phase law the page starts from: the illustrative gains of
+/// systems/control/ (docs/study.md, section 8, fits its own).
+pub const PAGE_GAINS: PhaseGains = PhaseGains {
+    base: 0.05,
+    flexion_onset: 0.7,
+    flexion_gain: 5.0,
+    extension_onset: 0.5,
+    extension_gain: 2.0,
+};
+
+/// The field's default c_o gain on the page, N s/m: Table 1's c_o range.
+pub const PAGE_FIELD_C_O: f64 = 1000.0;
 
 /// A request that cannot be answered, with its status and message.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +86,10 @@ pub struct SimulateRequest {
     pub amplitude: f64,
     /// F_s.
     pub frequency: f64,
+    /// The phase law commanding the MR damper, and the field's c_o gain
+    /// (N s/m), when `controller=phase`: the damper's parameters are then
+    /// its field-off ones.
+    pub control: Option<(PhaseGains, f64)>,
 }
 
 fn number(name: &str, text: &str) -> Result<f64, ApiError> {
@@ -103,8 +129,17 @@ impl SimulateRequest {
         };
         let names = kind.parameter_names();
         for (key, _) in query {
-            let known = ["damper", "convention", "source", "amplitude", "frequency"];
-            if !known.contains(&key.as_str()) && !names.contains(&key.as_str()) {
+            let known = [
+                "damper",
+                "convention",
+                "source",
+                "amplitude",
+                "frequency",
+                "controller",
+                "field_c_o",
+            ];
+            let key = key.as_str();
+            if !known.contains(&key) && !names.contains(&key) && !GAIN_KEYS.contains(&key) {
                 return Err(bad(format!(
                     "unknown parameter {key:?} for the {} damper (its parameters: {})",
                     kind.label(),
@@ -157,14 +192,64 @@ impl SimulateRequest {
             }
             Ok(value)
         };
+        let control =
+            match get("controller").map(str::trim) {
+                None | Some("off") => None,
+                Some("phase") if kind == DamperKind::Mr => Some(phase_law(&get)?),
+                Some("phase") => return Err(bad(
+                    "the controller commands the MR damper: use damper=mr with controller=phase",
+                )),
+                Some(other) => {
+                    return Err(bad(format!(
+                        "unknown controller {other:?}: use off or phase"
+                    )))
+                }
+            };
         Ok(Self {
             damper: DamperParams::new(kind, values),
             convention,
             source,
             amplitude: scale("amplitude")?,
             frequency: scale("frequency")?,
+            control,
         })
     }
+}
+
+/// The phase law's gains and the field's c_o gain of a query (missing ones:
+/// the page's defaults), checked as SwingController.fmu checks them.
+fn phase_law<'a>(get: &impl Fn(&str) -> Option<&'a str>) -> Result<(PhaseGains, f64), ApiError> {
+    let d = PAGE_GAINS;
+    let mut x = [
+        d.base,
+        d.flexion_onset,
+        d.flexion_gain,
+        d.extension_onset,
+        d.extension_gain,
+    ];
+    for (v, key) in x.iter_mut().zip(GAIN_KEYS) {
+        if let Some(text) = get(key) {
+            *v = number(key, text)?;
+        }
+    }
+    let gains = PhaseGains {
+        base: x[0],
+        flexion_onset: x[1],
+        flexion_gain: x[2],
+        extension_onset: x[3],
+        extension_gain: x[4],
+    };
+    swingknee_model::Controller::Phase(gains)
+        .validate()
+        .map_err(|e| bad(e.to_string()))?;
+    let field = get("field_c_o").map_or(Ok(PAGE_FIELD_C_O), |t| number("field_c_o", t))?;
+    let (lo, hi) = limits(DamperKind::Mr)[0];
+    if !(lo..=hi).contains(&field) {
+        return Err(bad(format!(
+            "field_c_o = {field} N s/m is out of range: the explorer accepts {lo} to {hi} N s/m"
+        )));
+    }
+    Ok((gains, field))
 }
 
 /// `a=1&b=%20x` decoded into pairs (`+` is a space). A `%` not followed by
@@ -219,6 +304,34 @@ mod tests {
         assert!(err("damper=hydraulic&amplitude=9")
             .message
             .contains("out of range"));
+        let c = SimulateRequest::parse(
+            &q("damper=mr&controller=phase&flexion_gain=7&field_c_o=500"),
+            ForceConvention::Physical,
+        )
+        .unwrap();
+        let (gains, field) = c.control.unwrap();
+        assert_eq!(
+            (gains.flexion_gain, gains.base, field),
+            (7.0, PAGE_GAINS.base, 500.0)
+        );
+        assert!(err("damper=hydraulic&controller=phase")
+            .message
+            .contains("MR damper"));
+        assert!(err("damper=mr&controller=pid")
+            .message
+            .contains("unknown controller"));
+        assert!(err("damper=mr&controller=phase&base_command=2")
+            .message
+            .contains("base_command"));
+        assert!(err("damper=mr&controller=phase&field_c_o=-1")
+            .message
+            .contains("out of range"));
+        assert!(
+            SimulateRequest::parse(&q("damper=mr&controller=off"), ForceConvention::Physical)
+                .unwrap()
+                .control
+                .is_none()
+        );
         assert_eq!(q("a=%20b+c")[0].1, " b c");
         assert!(parse_query("a=%zz").is_err());
         assert!(parse_query("a=%2").is_err());

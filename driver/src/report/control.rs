@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use serde_json::{json, Value};
 
-use crate::evidence::control::fit::PhaseRun;
+use crate::evidence::control::fit::{PhaseRun, PHASE_BOUNDS};
 use crate::evidence::control::{ControlStudy, FIELD_C_O};
 use crate::evidence::robustness::Grid;
 use crate::report::sections::sig;
@@ -204,6 +204,24 @@ pub fn section(c: &ControlStudy, passive: &[(String, &Grid)], figure_dir: &str) 
         c.phase.len()
     );
     let _ = writeln!(s, "### The phase law\n\nWhile the knee flexes: base + flexion gain x (angle - flexion onset), once past the onset; once it extends (the first sample lower than the one before): base + extension gain x (extension onset - angle), once below the onset; clamped to [0, 1]. Fitted by differential evolution over {} training points (every other amplitude and frequency scale of the grid; the other points of the grid are held out) from each seed, then polished by a compass search; the table gives each run's shortfall before and after the polish, its gains, and its acceptable count on the whole grid. The spread between seeds is the fit's uncertainty.\n\n{}", c.training.len(), phase_runs(&c.phase, &c.phase_acceptable, cells));
+    let ceiling: Vec<String> = c
+        .phase
+        .iter()
+        .filter(|r| r.on_bounds.iter().any(|&i| i == 2 || i == 4))
+        .map(|r| r.seed.to_string())
+        .collect();
+    if !ceiling.is_empty() {
+        let same = c.phase_acceptable.windows(2).all(|w| w[0] == w[1]);
+        let counts = if same {
+            "the runs whose gains stay below it reach the same acceptable count, so the ceiling does not decide the result".to_string()
+        } else {
+            format!(
+                "the runs' acceptable counts differ ({:?}), so the ceiling may bind",
+                c.phase_acceptable
+            )
+        };
+        let _ = writeln!(s, "A gain at the search box's ceiling (seed {}: {:.0} per rad, which takes the command from 0 to 1 within {:.1} deg) is a law that wants a switch at its onset; {counts}.\n", ceiling.join(", "), PHASE_BOUNDS[2].1, (1.0 / PHASE_BOUNDS[2].1).to_degrees());
+    }
     let _ = writeln!(s, "### The cadence schedule\n\nAt each knot's cadence, the constant command that serves every amplitude at that frequency scale best (a scan of the command by 0.01, then by 0.001 around the best: the minimum is global on that grid); between knots the command is interpolated, beyond them held. The last columns are the shortfall at the scan's ends.\n\n{}", schedule(c));
     for (key, g) in ["passive", "scheduled", "phase"].iter().zip(&c.grids) {
         let name = g.label();

@@ -6,10 +6,10 @@
 //! communication point, from the input the master set for the step; in Model
 //! Exchange at time events every `sample_period` from the start time. Either
 //! way a master sees the same commands for a sample period equal to the
-//! communication step, and since no output depends on the input at the same
-//! instant, Jacobi and Gauss-Seidel masters that set inputs before stepping
-//! agree, and a loop through SwingKnee (whose outputs do not depend on
-//! damper_command either) has no algebraic loop.
+//! communication step. No output depends on the input at the same instant,
+//! so a loop through SwingKnee (whose outputs do not depend on
+//! damper_command either) has no algebraic loop, and every Jacobi master
+//! (libcosim's) gives the same swing.
 
 pub mod variables;
 
