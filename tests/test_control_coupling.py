@@ -198,3 +198,46 @@ def test_the_controller_acts_on_the_swing(tmp_path):
     print(f"peak flexion {peak_passive:.2f} -> {peak_phase:.2f} deg; shank at extension {impact_passive:.2f} -> {impact_phase:.2f} rad/s")
     assert peak_phase < peak_passive - 1.0
     assert impact_phase < impact_passive - 0.5
+
+
+def test_on_the_knees_own_thigh_the_system_is_the_models_closed_loop(tmp_path):
+    """With knee.thigh_source = 2 (SwingKnee's built-in Winter thigh; GaitSource's
+    outputs then drive nothing) the system under libcosim is the model's closed
+    loop (`--controlled` of the model's trajectory example), which the driver's
+    in-process coupling of the two FMUs equals to the last bit
+    (driver/tests/cli/controlled.rs): libcosim, the model and the driver give
+    one swing. With GaitSource's thigh the difference is the coupling error of
+    the thigh's transfer (section "The coupling error" of systems/README.md)."""
+    import subprocess
+    import io
+
+    tree = parse(SSD_PATH)
+    root = tree.getroot()
+    root.find(".//ssd:Component[@name='knee']//ssv:Parameter[@name='thigh_source']/ssv:Integer", NS).set("value", "2")
+    folder = tmp_path / "own-thigh"
+    (folder / "resources").mkdir(parents=True)
+    tree.write(str(folder / "SystemStructure.ssd"), xml_declaration=True, encoding="UTF-8")
+    for name in FMUS.values():
+        shutil.copy(FMU_DIR / name, folder / "resources" / name)
+    _, own = libcosim_run(CosimExecution.from_ssp_file(str(folder / "SystemStructure.ssd")), H,
+                          {"knee": ["knee_angle"]})
+    value = lambda component, name: float(
+        root.find(f".//ssd:Component[@name='{component}']//ssv:Parameter[@name='{name}']/ssv:Real", NS).get("value"))
+    numbers = [value("knee", n) for n in ("c_o", "f_c", "f_o", "field_c_o")] + [
+        value("controller", n)
+        for n in ("base_command", "flexion_onset", "flexion_gain", "extension_onset", "extension_gain")
+    ]
+    command = ["cargo", "run", "--release", "-q", "-p", "swingknee-model", "--example", "trajectory", "--",
+               "mr", "physical", "winter", "0.344", "0.001",
+               "--controlled=" + ",".join(repr(x) for x in numbers)]
+    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    model = np.genfromtxt(io.StringIO(done.stdout), delimiter=",", names=True)
+    n = steps_in(H)
+    worst = np.abs(own[("knee", "knee_angle")] - model["knee_angle"][1 : n + 1]).max()
+    _, coupled = libcosim_run(CosimExecution.from_ssp_file(str(package())), H, {"knee": ["knee_angle"]})
+    thigh_error = np.abs(coupled[("knee", "knee_angle")] - model["knee_angle"][1 : n + 1]).max()
+    print(f"libcosim on the knee's own thigh - the model's closed loop: {worst:.1e} rad; "
+          f"with GaitSource's thigh: {thigh_error:.2e} rad")
+    assert worst <= 1e-12
+    assert 1e-4 < thigh_error < 2e-2

@@ -4,6 +4,7 @@
 //! ```text
 //! cargo run --release -p swingknee-model --example trajectory -- \
 //!     <mr|hydraulic> <physical|literal> <winter|harmonic> <t_end> <output_step> [--with-inputs] [--rk4]
+//!     [--controlled=C_O,F_C,F_O,FIELD_C_O,BASE,ONSET,GAIN,EXT_ONSET,EXT_GAIN]
 //! ```
 //!
 //! The damper has its Table 2 parameters, everything else the defaults of
@@ -15,15 +16,22 @@
 //! `thigh_angle,thigh_angular_velocity,thigh_angular_acceleration,
 //! hip_acceleration_x,hip_acceleration_y` (named as the FMU's inputs). With
 //! `--rk4` the integrator is the fixed-step RK4 instead of the default
-//! adaptive one (what a fixed-step reimplementation compares with). Floats
-//! are printed with `{:?}`, which parses back to the same bits.
+//! adaptive one (what a fixed-step reimplementation compares with). With
+//! `--controlled=...` the MR damper (c_o, f_c, f_o: its field-off
+//! parameters; field_c_o: the field's c_o gain, no yield-force gain) is
+//! commanded by the phase law (base command, flexion onset rad, flexion gain
+//! 1/rad, extension onset rad, extension gain 1/rad) sampling every
+//! output_step ([`closed_loop`]): what SwingKnee and SwingController coupled
+//! by a Jacobi master give. Floats are printed with `{:?}`, which parses back
+//! to the same bits.
 
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
 use swingknee_model::{
-    simulate, winter_harmonic, Damper, ForceConvention, GaitTable, HydraulicDamper, Integrator,
-    MrDamper, SwingConfig, ThighMotion,
+    closed_loop, simulate, winter_harmonic, Controller, Damper, ForceConvention, GaitTable,
+    HydraulicDamper, Integrator, MrDamper, MrField, PhaseGains, SwingConfig, ThighMotion,
+    Trajectory,
 };
 
 /// The command line, for the usage message.
@@ -34,7 +42,9 @@ const USAGE: &str = "usage: trajectory <mr|hydraulic> <physical|literal> <winter
   t_end       end time, s from toe-off (> 0)
   output_step output interval, s (> 0)
   --with-inputs  also print the thigh inputs at each output time
-  --rk4          integrate with fixed-step RK4 (0.5 ms) instead of the adaptive default";
+  --rk4          integrate with fixed-step RK4 (0.5 ms) instead of the adaptive default
+  --controlled=C_O,F_C,F_O,FIELD_C_O,BASE,ONSET,GAIN,EXT_ONSET,EXT_GAIN
+                 the MR damper (field off) commanded by the phase law";
 
 /// The trajectory's columns.
 const HEADER: &str = "time,knee_angle,shank_angle,shank_angular_velocity,damper_length,damper_velocity,damper_force,knee_torque,stop_force";
@@ -64,6 +74,8 @@ struct Args {
     output_step: f64,
     /// Whether to print the thigh inputs too.
     with_inputs: bool,
+    /// The field and the phase law commanding the MR damper, if any.
+    control: Option<(MrField, PhaseGains)>,
 }
 
 fn main() -> ExitCode {
@@ -93,17 +105,22 @@ fn parse(argv: &[String]) -> Result<Args, String> {
         argv.iter().partition(|a| !a.starts_with("--"));
     let mut with_inputs = false;
     let mut integrator = Integrator::default();
+    let mut controlled = None;
     for flag in flags {
         match flag.as_str() {
             "--with-inputs" => with_inputs = true,
             "--rk4" => integrator = Integrator::FixedRk4,
-            other => return Err(format!("unknown option '{other}'")),
+            other => match other.strip_prefix("--controlled=") {
+                Some(list) => controlled = Some(controlled_of(list)?),
+                None => return Err(format!("unknown option '{other}'")),
+            },
         }
     }
     let [damper, convention, source, t_end, output_step] = positional.as_slice() else {
         return Err(format!("expected 5 arguments, got {}", positional.len()));
     };
     let damper = match damper.as_str() {
+        "mr" if controlled.is_some() => Damper::Mr(controlled.expect("checked").0),
         "mr" => Damper::Mr(MrDamper::TABLE_2),
         "hydraulic" => Damper::Hydraulic(HydraulicDamper::TABLE_2),
         other => return Err(format!("damper must be mr or hydraulic, not '{other}'")),
@@ -139,7 +156,43 @@ fn parse(argv: &[String]) -> Result<Args, String> {
         t_end: number("t_end", t_end)?,
         output_step: number("output_step", output_step)?,
         with_inputs,
+        control: controlled.map(|(_, field, gains)| (field, gains)),
     })
+}
+
+/// The nine numbers of `--controlled=`: the field-off damper, the field's
+/// c_o gain and the phase law.
+fn controlled_of(list: &str) -> Result<(MrDamper, MrField, PhaseGains), String> {
+    let x: Vec<f64> = list
+        .split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("--controlled: '{t}' is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    let [c_o, f_c, f_o, field_c_o, base, onset, gain, ext_onset, ext_gain] = x.as_slice() else {
+        return Err(format!("--controlled takes 9 numbers, not {}", x.len()));
+    };
+    Ok((
+        MrDamper {
+            c_o: *c_o,
+            f_c: *f_c,
+            f_o: *f_o,
+        },
+        MrField {
+            c_o_gain: *field_c_o,
+            f_c_gain: 0.0,
+            ..MrField::OFF
+        },
+        PhaseGains {
+            base: *base,
+            flexion_onset: *onset,
+            flexion_gain: *gain,
+            extension_onset: *ext_onset,
+            extension_gain: *ext_gain,
+        },
+    ))
 }
 
 /// Simulates and formats the CSV.
@@ -157,13 +210,23 @@ fn csv(
     gait: &GaitTable,
     thigh: &impl ThighMotion,
 ) -> Result<String, Box<dyn std::error::Error>> {
-    let trajectory = simulate(
-        &args.config,
-        thigh,
-        gait.toe_off_state(),
-        args.t_end,
-        args.output_step,
-    )?;
+    let start = gait.toe_off_state();
+    let trajectory: Trajectory = match args.control {
+        None => simulate(&args.config, thigh, start, args.t_end, args.output_step)?,
+        Some((field, gains)) => {
+            let law = Controller::Phase(gains);
+            closed_loop(
+                &args.config,
+                field,
+                &law,
+                thigh,
+                start,
+                args.t_end,
+                args.output_step,
+            )?
+            .trajectory
+        }
+    };
     let mut out = String::from(HEADER);
     if args.with_inputs {
         write!(out, ",{INPUT_HEADER}")?;
