@@ -341,6 +341,64 @@ mod tests {
     }
 
     #[test]
+    fn each_law_starts_from_its_own_command() {
+        assert_eq!(Controller::Passive(0.3).initial_command(), 0.3);
+        let scheduled = Controller::Scheduled {
+            schedule: SCHEDULE,
+            cadence: 0.9,
+        };
+        assert!((scheduled.initial_command() - 0.25).abs() < 1e-15);
+        let mut s = ControllerState::default();
+        assert!(
+            (s.sample(&scheduled, 0.0, 1.2) - 0.25).abs() < 1e-15,
+            "no feedback"
+        );
+        let gains = PhaseGains {
+            base: 0.2,
+            ..PhaseGains::OFF
+        };
+        assert_eq!(Controller::Phase(gains).initial_command(), 0.2);
+    }
+
+    #[test]
+    fn a_knee_at_rest_has_not_started_to_extend() {
+        let law = Controller::Phase(PhaseGains::OFF);
+        let mut s = ControllerState::default();
+        s.sample(&law, 0.0, 0.5);
+        s.sample(&law, 0.001, 0.5);
+        assert_eq!(s.knee_rate, 0.0);
+        assert!(!s.extending);
+    }
+
+    #[test]
+    fn a_closed_loop_refuses_a_bad_step_end_or_law() {
+        let gait = crate::GaitTable::winter();
+        let thigh = gait.thigh().unwrap();
+        let start = gait.toe_off_state();
+        let config = SwingConfig::default();
+        let run = |law: &Controller, t_end: f64, h: f64| {
+            closed_loop(&config, MrField::OFF, law, &thigh, start, t_end, h)
+        };
+        let passive = Controller::Passive(0.0);
+        assert!(matches!(
+            run(&passive, 0.1, 0.0),
+            Err(ModelError::InvalidStep(_))
+        ));
+        assert!(matches!(
+            run(&passive, 0.1, f64::NAN),
+            Err(ModelError::InvalidStep(_))
+        ));
+        assert!(run(&passive, start.t, 1e-3).is_err());
+        assert!(run(&passive, f64::INFINITY, 1e-3).is_err());
+        assert!(run(&Controller::Passive(2.0), 0.1, 1e-3).is_err());
+        let ok = run(&passive, 0.0105, 1e-3).unwrap();
+        // Ten full steps and the last, shorter one to the end time.
+        assert_eq!(ok.trajectory.samples.len(), 12);
+        assert_eq!(ok.commands.len(), 11);
+        assert_eq!(ok.trajectory.samples[11].state.t, 0.0105);
+    }
+
+    #[test]
     fn bad_constants_are_refused_by_name() {
         let e = Controller::Passive(1.2).validate().unwrap_err();
         assert!(e.to_string().contains("passive_command"), "{e}");
