@@ -185,7 +185,18 @@ def build(rust, python, smoke):
                          f"{r['evaluations']:,} | {r['steps']:,} ({r['rejected']:,}) | {us(r['median_s'])} | "
                          f"{r['median_s'] / of_kind[0]['median_s']:,.1f}x |")
     stiffness = "\n".join(lines)
-    return main, steps, budgets, split, durations, stiffness
+
+    controlled_direct, controlled_fmu = one("controlled_direct"), one("controlled_fmu")
+    passive_fmu = one("passive_fmu")
+    lines = ["| Swing (Winter's thigh, 1 ms) | Time | Against model/'s closed loop |",
+             "|---|---|---|",
+             f"| model/ closed loop (`closed_loop`, the phase law) | {us(controlled_direct['median_s'])} | 1.00x |",
+             f"| SwingKnee + SwingController through the `fmi` crate (`run_controlled`) | "
+             f"{us(controlled_fmu['median_s'])} | {controlled_fmu['median_s'] / controlled_direct['median_s']:.2f}x |",
+             f"| SwingKnee alone, the same damper held passive (c_o = 923.4 N s/m) | "
+             f"{us(passive_fmu['median_s'])} | {passive_fmu['median_s'] / controlled_direct['median_s']:.2f}x |"]
+    controlled = "\n".join(lines)
+    return main, steps, budgets, split, durations, stiffness, controlled
 
 
 WORK_PRECISION_INTRO = """\
@@ -217,13 +228,13 @@ def main():
     ap.add_argument("--smoke", action="store_true")
     ap.add_argument("--work-precision", help="the markdown table of work_precision.py")
     a = ap.parse_args()
-    main_table, steps, budgets, split, durations, stiffness = build(
+    main_table, steps, budgets, split, durations, stiffness, controlled = build(
         load(a.rust), load(a.python), a.smoke)
     work_precision = WORK_PRECISION_INTRO
     if a.work_precision:
         work_precision += "\n" + Path(a.work_precision).read_text(encoding="utf-8")
     print(("SMOKE RUN (tiny budgets, single runs: not measurements)\n\n" if a.smoke else "")
-          + "\n\n".join([main_table, split, steps, durations, stiffness, budgets]))
+          + "\n\n".join([main_table, split, steps, durations, stiffness, controlled, budgets]))
     if not a.out:
         return
     import numpy
@@ -317,6 +328,18 @@ grow with c_o and K (the stable step bounds a step's cost, never its
 answer: the stiff cases stay stable, docs/reliability.md).
 
 {stiffness}
+
+## The controlled swing
+
+The commanded MR damper (field off c_o = 0, the field adding up to 1000 N s/m)
+under the phase law (base 0.05, flexion onset 0.7 rad at 5 per rad, extension
+onset 0.5 rad at 2 per rad), sampling every 1 ms: the model's closed loop, the
+two FMUs coupled by the driver (both reset and initialised per swing: a
+controlled case restores no saved state, since the field's start level is in
+it), and SwingKnee alone with the passive fit's damper (a saved state
+restored per swing).
+
+{controlled}
 
 ## Fit time against the budget
 

@@ -12,13 +12,17 @@ use std::time::Instant;
 
 use swingknee_driver::fitting::de::DeConfig;
 use swingknee_driver::fitting::fit::{fit, FitOptions};
-use swingknee_driver::simulation::case::{DamperKind, DamperParams, SwingCase, ThighChoice};
+use swingknee_driver::simulation::case::{
+    Control, DamperKind, DamperParams, SwingCase, ThighChoice,
+};
 use swingknee_driver::simulation::evaluator::Evaluator;
+use swingknee_driver::simulation::fmu::controller::ControllerFile;
 use swingknee_driver::simulation::fmu::FmuFile;
 use swingknee_driver::simulation::study::Study;
 use swingknee_model::{
-    knee_loads, simulate, simulate_with_work, Damper, ForceConvention, GaitTable, HydraulicDamper,
-    MrDamper, Scaled, SwingConfig, ThighMotion, DEFAULT_WINDOW,
+    closed_loop, knee_loads, simulate, simulate_with_work, Controller, Damper, ForceConvention,
+    GaitTable, HydraulicDamper, MrDamper, MrField, PhaseGains, Scaled, SwingConfig, ThighMotion,
+    DEFAULT_WINDOW,
 };
 
 /// One swing of the issue: toe-off to the end of the metric window.
@@ -272,6 +276,95 @@ fn main() {
         );
         emit("stiffness_direct", direct, &runs, &extra);
     }
+
+    // 1d. The controlled swing: the commanded MR damper under the phase law,
+    // the model's closed loop against SwingKnee and SwingController coupled
+    // through the `fmi` crate, beside the same damper held passive through
+    // the FMU, at 1 ms.
+    let controller_path = fmu_path.with_file_name("SwingController.fmu");
+    let controller = ControllerFile::open(&controller_path).unwrap_or_else(|e| {
+        eprintln!("compare: {e}");
+        std::process::exit(1)
+    });
+    let mut pair = controller.instance().expect("a controller instance");
+    let field = MrField {
+        c_o_gain: 1000.0,
+        f_c_gain: 0.0,
+        ..MrField::OFF
+    };
+    let gains = PhaseGains {
+        base: 0.05,
+        flexion_onset: 0.7,
+        flexion_gain: 5.0,
+        extension_onset: 0.5,
+        extension_gain: 2.0,
+    };
+    let off = MrDamper {
+        c_o: 0.0,
+        f_c: 0.0,
+        f_o: -97.04,
+    };
+    let commanded = SwingConfig {
+        damper: Damper::Mr(off),
+        ..config
+    };
+    let law = Controller::Phase(gains);
+    let (direct, runs) = time_per(repeats, batch, || {
+        for _ in 0..batch {
+            let r = closed_loop(
+                &commanded,
+                field,
+                &law,
+                &thigh,
+                gait.toe_off_state(),
+                SWING_END,
+                1e-3,
+            )
+            .expect("the swing runs");
+            std::hint::black_box(r);
+        }
+    });
+    emit("controlled_direct", direct, &runs, "");
+    let case = SwingCase {
+        damper: DamperParams::Mr {
+            c_o: off.c_o,
+            f_c: off.f_c,
+            f_o: off.f_o,
+        },
+        convention: ForceConvention::Physical,
+        thigh: ThighChoice::Winter {
+            amplitude: 1.0,
+            frequency: 1.0,
+        },
+        initial: gait.toe_off_state(),
+        t_end: SWING_END,
+        step: 1e-3,
+        control: Some(Control { field, law }),
+    };
+    let (via_fmus, runs) = time_per(repeats, batch, || {
+        for _ in 0..batch {
+            let r = instance
+                .run_controlled(&case, &mut pair)
+                .expect("the FMU swing runs");
+            std::hint::black_box(r);
+        }
+    });
+    emit("controlled_fmu", via_fmus, &runs, "");
+    let passive = SwingCase {
+        control: None,
+        damper: DamperParams::Mr {
+            c_o: 923.4,
+            f_c: 0.0,
+            f_o: -97.04,
+        },
+        ..case
+    };
+    let (held, runs) = time_per(repeats, batch, || {
+        for _ in 0..batch {
+            std::hint::black_box(instance.run(&passive).expect("the FMU swing runs"));
+        }
+    });
+    emit("passive_fmu", held, &runs, "");
 
     // 2. The fixed-budget MR fit through the FMU, on 1 and 2 threads, and
     // 4. its time against the budget.
