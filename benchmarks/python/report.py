@@ -195,6 +195,12 @@ def build(rust, python, smoke):
              f"{us(controlled_fmu['median_s'])} | {controlled_fmu['median_s'] / controlled_direct['median_s']:.2f}x |",
              f"| SwingKnee alone, the same damper held passive (c_o = 923.4 N s/m) | "
              f"{us(passive_fmu['median_s'])} | {passive_fmu['median_s'] / controlled_direct['median_s']:.2f}x |"]
+    lines.append("")
+    lines.append(
+        f"The closed loop costs {controlled_direct['median_s'] / direct['median_s']:.1f}x the passive swing "
+        f"in model/ ({us(direct['median_s'])} above): the damper changes at every communication step, "
+        "so the adaptive integrator restarts there and integrates each 1 ms step afresh, where the "
+        "passive swing takes longer steps and answers the communication points from its dense output.")
     controlled = "\n".join(lines)
     return main, steps, budgets, split, durations, stiffness, controlled
 
