@@ -398,6 +398,37 @@ mod tests {
         assert_eq!(ok.trajectory.samples[11].state.t, 0.0105);
     }
 
+    /// From a start after 0: as many samples as the span needs, each with
+    /// the thigh's angle at its time.
+    #[test]
+    fn a_closed_loop_from_a_later_start_samples_the_thigh_it_ran_on() {
+        let gait = crate::GaitTable::winter();
+        let thigh = gait.thigh().unwrap();
+        let start = crate::ShankState {
+            t: 0.05,
+            ..gait.toe_off_state()
+        };
+        let law = Controller::Phase(PhaseGains {
+            base: 0.1,
+            ..PhaseGains::OFF
+        });
+        let run = closed_loop(
+            &SwingConfig::default(),
+            MrField::OFF,
+            &law,
+            &thigh,
+            start,
+            0.1,
+            1e-3,
+        )
+        .unwrap();
+        assert_eq!(run.trajectory.samples.len(), 51);
+        for s in &run.trajectory.samples {
+            let want = thigh.at(s.state.t).angle;
+            assert!((s.thigh_angle - want).abs() < 1e-12, "t = {}", s.state.t);
+        }
+    }
+
     #[test]
     fn bad_constants_are_refused_by_name() {
         let e = Controller::Passive(1.2).validate().unwrap_err();
