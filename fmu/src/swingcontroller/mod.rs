@@ -157,8 +157,9 @@ impl Model for SwingController {
         }
         Ok(())
     }
+    /// Nothing to do: until the start the law, the command and the (empty)
+    /// memory follow the parameters ([`Model::parameters_changed`]).
     fn start(&mut self, _: &(), _: &Values, _: &Experiment) -> Result<(), String> {
-        *self = Self::with(self.law, self.period);
         Ok(())
     }
     fn output(

@@ -208,13 +208,11 @@ fn a_serialized_state_continues_bit_for_bit() {
         }
         assert_eq!(command(&c), command(&other));
     }
+    // A flipped bit: the frame's CRC refuses it.
     let mut broken = bytes.clone();
     let n = broken.len();
-    broken[n - 9 - 8 - 8] = 0xff; // the pending command's top byte: NaN
-    assert!(other
-        .deserialize(&broken)
-        .and_then(|s| other.restore(&s))
-        .is_err());
+    broken[n - 20] ^= 1;
+    assert!(other.deserialize(&broken).is_err());
 }
 
 /// SwingKnee and SwingController, coupled here as a master would (the
@@ -281,4 +279,78 @@ fn the_two_fmus_coupled_are_the_models_closed_loop() {
         .map(|s| s.loads.knee_angle)
         .collect();
     assert_eq!(knee_angles, model);
+}
+
+/// Model Exchange from a start time after 0: the samples are at start + k
+/// period, a call just before one (0.1 us, far outside the 1e-9 period
+/// tolerance) takes no sample, and the call at it does.
+#[test]
+fn model_exchange_samples_from_its_start_time() {
+    let mut me = instance(Interface::ModelExchange);
+    set_phase_dyn(&mut me, GAINS);
+    {
+        let e = me.experiment();
+        (e.start_time, e.time) = (0.1, 0.1);
+    }
+    me.exit_initialization().unwrap();
+    me.experiment().state = State::EventMode;
+    me.set_reals(&[V("knee_angle")], &[0.75]).unwrap();
+    let first = me.new_discrete_states().unwrap();
+    assert_eq!(first.next_event_time, Some(0.1 + 1e-3));
+    me.enter_continuous_time_mode().unwrap();
+    me.set_time(0.1 + 1e-3 - 1e-7).unwrap();
+    me.set_reals(&[V("knee_angle")], &[0.9]).unwrap();
+    me.enter_event_mode().unwrap();
+    let early = me.new_discrete_states().unwrap();
+    assert_eq!(
+        early.next_event_time,
+        Some(0.1 + 1e-3),
+        "not yet the sample"
+    );
+    assert_eq!(command(&me), GAINS.base, "the initial command still");
+    me.enter_continuous_time_mode().unwrap();
+    me.set_time(0.1 + 1e-3).unwrap();
+    me.enter_event_mode().unwrap();
+    let due = me.new_discrete_states().unwrap();
+    assert_eq!(due.next_event_time, Some(0.1 + 2.0 * 1e-3));
+    // The command of the first sample (0.75 rad, past the 0.7 rad onset).
+    let want = GAINS.base + GAINS.flexion_gain * (0.75 - GAINS.flexion_onset);
+    assert!((command(&me) - want).abs() < 1e-15);
+}
+
+/// A serialized state with a non-finite sample or knee rate is refused.
+#[test]
+fn a_state_with_a_non_finite_memory_is_refused() {
+    let mut c = instance(Interface::CoSimulation);
+    set_phase(&mut c, GAINS);
+    c.exit_initialization().unwrap();
+    c.experiment().state = State::StepComplete;
+    for k in 0..3 {
+        c.set_reals(&[V("knee_angle")], &[0.8 + 0.01 * k as f64])
+            .unwrap();
+        c.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    let bytes = c.serialize(&c.save()).unwrap();
+    let other = instance(Interface::CoSimulation);
+    assert!(other.deserialize(&bytes).is_ok(), "the state as saved");
+    let n = bytes.len();
+    // The model's tail, before the frame's CRC-32 (4 bytes): flag, t, angle,
+    // rate, extending, command, pending, next sample.
+    let start = n - 4 - (1 + 8 + 8 + 8 + 1 + 8 + 8 + 8);
+    for (what, at, says) in [
+        ("the sample's time", start + 1, "not finite"),
+        ("its angle", start + 9, "not finite"),
+        ("the rate", start + 17, "not finite"),
+        ("the command", start + 26, "damper_command"),
+        ("the pending command", start + 34, "pending command"),
+    ] {
+        let mut broken = bytes.clone();
+        broken[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
+        let crc = crc32fast::hash(&broken[..n - 4]);
+        broken[n - 4..].copy_from_slice(&crc.to_le_bytes());
+        let Err(e) = other.deserialize(&broken) else {
+            panic!("{what}: a NaN was taken");
+        };
+        assert!(format!("{e:?}").contains(says), "{what}: {e:?}");
+    }
 }
