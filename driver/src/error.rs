@@ -9,10 +9,12 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum DriverError {
     /// The FMU file is missing or unreadable.
-    #[error("cannot read the FMU {path}: {reason} (build it with `bash scripts/build-fmu`, or pass --fmu PATH)")]
+    #[error("cannot read the FMU {path}: {reason} (build it with `bash scripts/build-fmu`, or pass {flag} PATH)")]
     FmuMissing {
         /// The path given.
         path: PathBuf,
+        /// The flag that names it (--fmu, --controller-fmu).
+        flag: &'static str,
         /// What the OS said.
         reason: String,
     },
@@ -26,11 +28,14 @@ pub enum DriverError {
         /// What is wrong.
         reason: String,
     },
-    /// The FMU loads but does not have the SwingKnee interface.
-    #[error("{path} is not a SwingKnee FMU: {reason} (pass the SwingKnee.fmu built by `bash scripts/build-fmu`)")]
+    /// The FMU loads but does not have the interface of the model it
+    /// should be (SwingKnee, SwingController).
+    #[error("{path} is not a {model} FMU: {reason} (pass the {model}.fmu built by `bash scripts/build-fmu`)")]
     Interface {
         /// The path given.
         path: PathBuf,
+        /// The model it should be.
+        model: &'static str,
         /// The first mismatch.
         reason: String,
     },

@@ -117,6 +117,27 @@ fn bad_fmus_are_refused() {
         "is not a SwingKnee FMU",
         &out,
     );
+    // The controller's FMU: missing, or another model's.
+    let knee = fmu();
+    let knee = knee.to_str().unwrap();
+    assert_one_line_failure(
+        &[
+            "--fmu",
+            knee,
+            "--controller-fmu",
+            "/nonexistent/SwingController.fmu",
+            "--out",
+            o,
+            "control",
+        ],
+        "or pass --controller-fmu PATH",
+        &out,
+    );
+    assert_one_line_failure(
+        &["--fmu", knee, "--controller-fmu", knee, "--out", o, "control"],
+        "is not a SwingController FMU: it has no variable \"controller\" (pass the SwingController.fmu",
+        &out,
+    );
 }
 
 #[test]

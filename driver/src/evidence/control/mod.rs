@@ -21,7 +21,7 @@
 pub mod fit;
 pub mod objective;
 
-use swingknee_model::{CadenceSchedule, Controller, MrField, PhaseGains};
+use swingknee_model::{CadenceSchedule, Controller, MrField};
 
 use crate::context::Context;
 use crate::evidence::robustness::{grid_of, Acceptance, Grid, Scales};
@@ -99,13 +99,6 @@ pub struct ControlStudy {
     pub training: Vec<(f64, f64)>,
     /// The grids: passive command, schedule, phase law.
     pub grids: Vec<Grid>,
-}
-
-impl ControlStudy {
-    /// The phase law's best gains.
-    pub fn phase_gains(&self) -> PhaseGains {
-        self.phase[0].gains
-    }
 }
 
 /// Every other scale of `scales`, and the last.

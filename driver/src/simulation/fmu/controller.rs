@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use swingknee_model::Controller;
 
-use super::{instantiate, open_checked, Calls, Import, Required};
+use super::{instantiate, open_checked, Calls, Expected, Import, Required};
 use crate::DriverError;
 
 /// Every variable the driver reads or writes.
@@ -48,7 +48,11 @@ pub struct ControllerFile {
 impl ControllerFile {
     /// Unpacks and checks the FMU at `path`.
     pub fn open(path: &Path) -> Result<Self, DriverError> {
-        let (import, vrs) = open_checked(path, &REQUIRED)?;
+        let expected = Expected {
+            model: "SwingController",
+            flag: "--controller-fmu",
+        };
+        let (import, vrs) = open_checked(path, expected, &REQUIRED)?;
         // The schedule's knots 2 and 3 sit between 1 and 4 (the table's
         // contiguous references, checked by the FMU's own tests).
         Ok(Self {

@@ -97,7 +97,11 @@ pub struct FmuFile {
 impl FmuFile {
     /// Unpacks and checks the FMU at `path`.
     pub fn open(path: &Path) -> Result<Self, DriverError> {
-        let (import, vrs) = open_checked(path, &REQUIRED)?;
+        let expected = Expected {
+            model: "SwingKnee",
+            flag: "--fmu",
+        };
+        let (import, vrs) = open_checked(path, expected, &REQUIRED)?;
         Ok(Self {
             import,
             vrs: Vrs(vrs),
@@ -115,14 +119,24 @@ impl FmuFile {
     }
 }
 
+/// What an FMU file should be: its model's name and the flag that names
+/// the file, for the messages.
+#[derive(Debug, Clone, Copy)]
+struct Expected {
+    model: &'static str,
+    flag: &'static str,
+}
+
 /// Unpacks the FMU at `path` (either standard) and finds the value
 /// references of `required`, checking their causalities and units.
 fn open_checked<const N: usize>(
     path: &Path,
+    expected: Expected,
     required: &[Required; N],
 ) -> Result<(Import, [u32; N]), DriverError> {
     std::fs::metadata(path).map_err(|e| DriverError::FmuMissing {
         path: path.into(),
+        flag: expected.flag,
         reason: e.to_string(),
     })?;
     let invalid = |reason: String| DriverError::FmuInvalid {
@@ -145,6 +159,7 @@ fn open_checked<const N: usize>(
     };
     let vrs = check_interface(&declared, required).map_err(|reason| DriverError::Interface {
         path: path.into(),
+        model: expected.model,
         reason,
     })?;
     Ok((import, vrs))
