@@ -37,6 +37,11 @@ struct Harness {
     in_main_mode: usize,
     steps: usize,
     hostile: usize,
+    /// What acts on the next step: the field's gain set, a command above 0,
+    /// the MR damper chosen (the FMU's start values: none, none, MR).
+    field: (bool, bool, bool),
+    /// Successful steps with the commanded damper acting.
+    commanded_steps: usize,
 }
 
 impl Harness {
@@ -63,6 +68,8 @@ impl Harness {
             in_main_mode: 0,
             steps: 0,
             hostile: 0,
+            field: (false, false, true),
+            commanded_steps: 0,
         }
     }
 
@@ -83,16 +90,38 @@ impl Harness {
                 ExitInit => fmi3ExitInitializationMode(c),
                 Terminate => fmi3Terminate(c),
                 Reset => fmi3Reset(c),
+                // In Co-Simulation half the parameters set are the field's
+                // c_o gain, so that the commanded damper acts (Model
+                // Exchange refuses an acting field, docs/model.md).
                 SetParameter => {
                     let value = 100.0 + f64::from(seed % 400);
-                    fmi3SetFloat64(c, &vr("c_o"), 1, &value, 1)
+                    let field = m.co_simulation && (seed / 7) % 2 == 0;
+                    let name = if field { "field_c_o" } else { "c_o" };
+                    let s = fmi3SetFloat64(c, &vr(name), 1, &value, 1);
+                    self.field.0 |= field && s == OK;
+                    s
                 }
+                // Half the inputs set are the damper's command.
                 SetInput => {
-                    let value = f64::from(seed % 100) / 100.0 - 0.5;
-                    fmi3SetFloat64(c, &vr("thigh_angle"), 1, &value, 1)
+                    let command = (seed / 7) % 2 == 1;
+                    let (name, value) = if command {
+                        ("damper_command", f64::from(seed % 101) / 100.0)
+                    } else {
+                        ("thigh_angle", f64::from(seed % 100) / 100.0 - 0.5)
+                    };
+                    let s = fmi3SetFloat64(c, &vr(name), 1, &value, 1);
+                    if command && s == OK {
+                        self.field.1 = value > 0.0;
+                    }
+                    s
                 }
                 SetSelector => {
-                    fmi3SetInt32(c, &(1000 + vr("damper")), 1, &(1 + (seed % 2) as i32), 1)
+                    let damper = 1 + (seed % 2) as i32;
+                    let s = fmi3SetInt32(c, &(1000 + vr("damper")), 1, &damper, 1);
+                    if s == OK {
+                        self.field.2 = damper == 1;
+                    }
+                    s
                 }
                 Get => {
                     let refs = [
@@ -111,6 +140,7 @@ impl Harness {
                     if s == OK {
                         self.steps += 1;
                         self.m.time = last;
+                        self.commanded_steps += (self.field == (true, true, true)) as usize;
                     }
                     s
                 }
@@ -198,6 +228,7 @@ impl Harness {
         if want.next == Instantiated {
             self.m.time = 0.0;
             self.m.x = [-0.876155, -2.41];
+            self.field = (false, false, true);
         }
         Ok(())
     }
@@ -211,6 +242,7 @@ struct Coverage {
     in_main_mode: usize,
     steps: usize,
     hostile: usize,
+    commanded_steps: usize,
 }
 
 fn fuzz(co_simulation: bool, event_mode: bool, default: u32) -> Coverage {
@@ -269,6 +301,7 @@ fn fuzz(co_simulation: bool, event_mode: bool, default: u32) -> Coverage {
             c.in_main_mode += h.in_main_mode;
             c.steps += h.steps;
             c.hostile += h.hostile;
+            c.commanded_steps += h.commanded_steps;
             Ok(())
         })
         .unwrap();
@@ -281,11 +314,12 @@ fn fuzz(co_simulation: bool, event_mode: bool, default: u32) -> Coverage {
 fn report(c: &Coverage, what: &str, mode: &str, steps: &str, steps_per_sequence: usize) {
     let share = c.in_main_mode as f64 / c.calls as f64;
     println!(
-        "FMI 3.0 {what}: {} sequences, {} calls, {:.1} % in {mode}, {} successful {steps}, {} hostile calls",
+        "FMI 3.0 {what}: {} sequences, {} calls, {:.1} % in {mode}, {} successful {steps} ({} with the commanded damper acting), {} hostile calls",
         c.sequences,
         c.calls,
         100.0 * share,
         c.steps,
+        c.commanded_steps,
         c.hostile
     );
     assert!(share > 0.3, "too few calls in {mode}: {share}");
@@ -298,7 +332,13 @@ fn report(c: &Coverage, what: &str, mode: &str, steps: &str, steps_per_sequence:
 
 #[test]
 fn co_simulation_sequences_follow_the_fmi3_state_machine() {
-    report(&fuzz(true, false, 150), "CS", "Step Mode", "fmi3DoStep", 10);
+    let c = fuzz(true, false, 150);
+    report(&c, "CS", "Step Mode", "fmi3DoStep", 10);
+    assert!(
+        c.commanded_steps >= 20,
+        "too few steps with the commanded damper acting: {}",
+        c.commanded_steps
+    );
 }
 
 #[test]
@@ -314,11 +354,11 @@ fn model_exchange_sequences_follow_the_fmi3_state_machine() {
 
 #[test]
 fn co_simulation_with_event_mode_sequences_follow_the_fmi3_state_machine() {
-    report(
-        &fuzz(true, true, 150),
-        "CS with Event Mode",
-        "Step Mode",
-        "fmi3DoStep",
-        5,
+    let c = fuzz(true, true, 150);
+    report(&c, "CS with Event Mode", "Step Mode", "fmi3DoStep", 5);
+    assert!(
+        c.commanded_steps >= 20,
+        "too few steps with the commanded damper acting: {}",
+        c.commanded_steps
     );
 }
