@@ -57,9 +57,9 @@ impl Commanded {
         };
         Ok(Self {
             off: DamperParams::Mr { c_o: 0.0, f_c, f_o },
+            // No yield-force gain (OFF's 0), the default shape and lag.
             field: MrField {
                 c_o_gain: FIELD_C_O,
-                f_c_gain: 0.0,
                 ..MrField::OFF
             },
         })
