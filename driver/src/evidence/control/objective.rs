@@ -98,9 +98,31 @@ mod tests {
             shortfall(&metrics(None, 60.0, 0.0), hc, &rules),
             NO_EXTENSION
         );
-        let mut bad = metrics(Some(0.3), 60.0, 4.0);
-        bad.max_flexion = f64::NAN;
-        assert!(shortfall(&bad, hc, &rules).is_finite());
+        // A NaN in any metric the rules read counts as no extension.
+        for spoil in [
+            |m: &mut SwingMetrics| m.max_flexion = f64::NAN,
+            |m: &mut SwingMetrics| m.swing_duration = Some(f64::NAN),
+            |m: &mut SwingMetrics| m.shank_velocity_at_extension = Some(f64::NAN),
+        ] {
+            let mut bad = metrics(Some(0.3), 60.0, 4.0);
+            spoil(&mut bad);
+            assert_eq!(shortfall(&bad, hc, &rules), NO_EXTENSION);
+        }
+        // The tracking term comes on top of no extension too.
+        let mut lost = metrics(None, 60.0, 0.0);
+        lost.rms_error = 2f64.to_radians();
+        let cost = shortfall(&lost, hc, &rules);
+        assert!((cost - (NO_EXTENSION + 2e-3)).abs() < 1e-12, "{cost}");
+        // The rules' own margin before heel contact moves the deadline.
+        let early = Acceptance {
+            heel_contact_margin: 0.01,
+            ..rules
+        };
+        let cost = shortfall(&metrics(Some(hc - 0.010), 60.0, 4.0), hc, &early);
+        assert!(
+            (cost - 0.5).abs() < 1e-9,
+            "5 ms past a deadline 15 ms before: {cost}"
+        );
     }
 
     #[test]
