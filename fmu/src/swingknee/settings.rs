@@ -202,6 +202,25 @@ mod tests {
             Settings::from_values(&v, 0.0).unwrap_err(),
             "m2 = -1 is invalid: must be finite and > 0"
         );
+        // The bounds themselves: 0 is refused where a value must be > 0,
+        // taken where it may be 0 (a1).
+        for (name, zero_ok) in [
+            ("m1", false),
+            ("I1", false),
+            ("a1", true),
+            ("amplitude_scale", false),
+            ("frequency_scale", false),
+        ] {
+            let mut v = Values::start(&MODEL);
+            v.reals[MODEL.by_name(name).unwrap().value_reference as usize] = 0.0;
+            let got = Settings::from_values(&v, 0.0);
+            assert_eq!(got.is_ok(), zero_ok, "{name} = 0");
+            if !zero_ok {
+                assert!(got
+                    .unwrap_err()
+                    .starts_with(&format!("{name} = 0 is invalid")));
+            }
+        }
         let damper = MODEL.by_name("damper").unwrap();
         assert!(crate::values::check_integer(damper, 3)
             .unwrap_err()
