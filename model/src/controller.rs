@@ -21,8 +21,9 @@
 
 use crate::field::validate_command;
 use crate::params::{finite, non_negative, positive};
+use crate::simulate::{output_intervals, sample};
 use crate::{
-    CommandedSwing, ModelError, MrField, Sample, ShankState, SwingConfig, ThighMotion, Trajectory,
+    CommandedSwing, ModelError, MrField, ShankState, SwingConfig, ThighMotion, Trajectory,
 };
 
 /// The most knots a cadence schedule has (the FMU's table has this many).
@@ -163,6 +164,15 @@ impl Controller {
         }
     }
 
+    /// The law at the walking cadence `cadence` (relative to normal): a
+    /// scheduled law takes it, the others do not read it.
+    pub fn at_cadence(self, cadence: f64) -> Self {
+        match self {
+            Self::Scheduled { schedule, .. } => Self::Scheduled { schedule, cadence },
+            other => other,
+        }
+    }
+
     /// The command before the first sample: the passive and scheduled
     /// laws' only one, the phase law's base.
     pub fn initial_command(&self) -> f64 {
@@ -234,38 +244,18 @@ pub fn closed_loop(
     output_step: f64,
 ) -> Result<ControlledSwing, ModelError> {
     law.validate()?;
-    if !(output_step.is_finite() && output_step > 0.0) {
-        return Err(ModelError::InvalidStep(output_step));
-    }
-    if !(t_end.is_finite() && t_end > initial.t) {
-        return Err(ModelError::InvalidParameter {
-            name: "stop time",
-            value: t_end,
-            reason: "must be finite and after the start time",
-        });
-    }
+    let intervals = output_intervals(initial.t, t_end, output_step)?;
     let mut applied = law.initial_command();
     let mut swing = CommandedSwing::new(*config, initial, field, applied)?;
     let mut state = ControllerState::default();
-    let intervals = ((t_end - initial.t) / output_step * (1.0 - 1e-12)).ceil() as usize;
-    let first = swing.swing().loads(thigh);
-    let mut samples = vec![Sample {
-        state: initial,
-        thigh_angle: first.knee_angle + initial.shank_angle,
-        loads: first,
-    }];
+    let mut samples = vec![sample(initial, swing.swing().loads(thigh))];
     let mut commands = Vec::with_capacity(intervals);
     for i in 1..=intervals {
         let now = samples[i - 1];
         let next = state.sample(law, now.state.t, now.loads.knee_angle);
         let target = (initial.t + i as f64 * output_step).min(t_end);
         let end = swing.step(target - now.state.t, thigh, applied)?;
-        let loads = end.loads(&swing.config_now());
-        samples.push(Sample {
-            state: end.state,
-            thigh_angle: loads.knee_angle + end.state.shank_angle,
-            loads,
-        });
+        samples.push(sample(end.state, end.loads(&swing.config_now())));
         commands.push(applied);
         applied = next;
     }
@@ -348,6 +338,11 @@ mod tests {
             cadence: 0.9,
         };
         assert!((scheduled.initial_command() - 0.25).abs() < 1e-15);
+        assert!((scheduled.at_cadence(1.1).initial_command() - 0.55).abs() < 1e-15);
+        assert_eq!(
+            Controller::Passive(0.3).at_cadence(2.0),
+            Controller::Passive(0.3)
+        );
         let mut s = ControllerState::default();
         assert!(
             (s.sample(&scheduled, 0.0, 1.2) - 0.25).abs() < 1e-15,

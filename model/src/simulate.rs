@@ -125,18 +125,8 @@ pub fn simulate_with_work(
     t_end: f64,
     output_step: f64,
 ) -> Result<(Trajectory, Work), ModelError> {
-    if !(output_step.is_finite() && output_step > 0.0) {
-        return Err(ModelError::InvalidStep(output_step));
-    }
-    if !(t_end.is_finite() && t_end > initial.t) {
-        return Err(ModelError::InvalidParameter {
-            name: "stop time",
-            value: t_end,
-            reason: "must be finite and after the start time",
-        });
-    }
+    let intervals = output_intervals(initial.t, t_end, output_step)?;
     let mut swing = Swing::new(*config, initial)?;
-    let intervals = ((t_end - initial.t) / output_step * (1.0 - 1e-12)).ceil() as usize;
     let mut samples = Vec::with_capacity(intervals + 1);
     samples.push(sample(swing.state(), swing.loads(thigh)));
     for i in 1..=intervals {
@@ -156,7 +146,25 @@ pub fn simulate_with_work(
     ))
 }
 
-fn sample(state: ShankState, loads: KneeLoads) -> Sample {
+/// How many output intervals a run from `t0` to `t_end` (s) every
+/// `output_step` (s) has (the last one shorter, if need be), or the reason
+/// the span or the step is refused.
+pub(crate) fn output_intervals(t0: f64, t_end: f64, output_step: f64) -> Result<usize, ModelError> {
+    if !(output_step.is_finite() && output_step > 0.0) {
+        return Err(ModelError::InvalidStep(output_step));
+    }
+    if !(t_end.is_finite() && t_end > t0) {
+        return Err(ModelError::InvalidParameter {
+            name: "stop time",
+            value: t_end,
+            reason: "must be finite and after the start time",
+        });
+    }
+    Ok(((t_end - t0) / output_step * (1.0 - 1e-12)).ceil() as usize)
+}
+
+/// The output point of `state` with its `loads`.
+pub(crate) fn sample(state: ShankState, loads: KneeLoads) -> Sample {
     Sample {
         state,
         thigh_angle: loads.knee_angle + state.shank_angle,

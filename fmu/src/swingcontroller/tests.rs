@@ -19,7 +19,7 @@ const GAINS: PhaseGains = PhaseGains {
     extension_gain: 2.0,
 };
 
-fn set_phase(c: &mut impl Slave, gains: PhaseGains) {
+fn set_phase(c: &mut dyn Slave, gains: PhaseGains) {
     c.set_integers(&[V("controller")], &[3]).unwrap();
     let refs = [
         "base_command",
@@ -80,7 +80,7 @@ fn model_exchange_samples_at_its_time_events_as_co_simulation_does() {
     let mut cs = instance(Interface::CoSimulation);
     let mut me = instance(Interface::ModelExchange);
     for c in [&mut cs as &mut dyn Slave, &mut me] {
-        set_phase_dyn(c, GAINS);
+        set_phase(c, GAINS);
         c.exit_initialization().unwrap();
     }
     cs.experiment().state = State::StepComplete;
@@ -105,26 +105,6 @@ fn model_exchange_samples_at_its_time_events_as_co_simulation_does() {
         cs.set_reals(&[V("knee_angle")], &[a]).unwrap();
         cs.do_step(t, period).unwrap();
     }
-}
-
-fn set_phase_dyn(c: &mut dyn Slave, gains: PhaseGains) {
-    c.set_integers(&[V("controller")], &[3]).unwrap();
-    let refs = [
-        "base_command",
-        "flexion_onset",
-        "flexion_gain",
-        "extension_onset",
-        "extension_gain",
-    ]
-    .map(V);
-    let values = [
-        gains.base,
-        gains.flexion_onset,
-        gains.flexion_gain,
-        gains.extension_onset,
-        gains.extension_gain,
-    ];
-    c.set_reals(&refs, &values).unwrap();
 }
 
 #[test]
@@ -287,7 +267,7 @@ fn the_two_fmus_coupled_are_the_models_closed_loop() {
 #[test]
 fn model_exchange_samples_from_its_start_time() {
     let mut me = instance(Interface::ModelExchange);
-    set_phase_dyn(&mut me, GAINS);
+    set_phase(&mut me, GAINS);
     {
         let e = me.experiment();
         (e.start_time, e.time) = (0.1, 0.1);

@@ -18,10 +18,9 @@ use swingknee_model::{CadenceSchedule, Controller, PhaseGains};
 use super::objective::shortfall;
 use super::Commanded;
 use crate::context::Context;
-use crate::evidence::robustness::Acceptance;
+use crate::evidence::robustness::{grid_case, Acceptance};
 use crate::fitting::de::{minimize, polish, Bounds, DeConfig};
-use crate::simulation::case::{SwingCase, ThighChoice};
-use crate::simulation::study::STEP;
+use crate::simulation::case::SwingCase;
 use crate::DriverError;
 
 /// The phase law's search box: base command, flexion onset (rad), flexion
@@ -65,17 +64,9 @@ pub fn mean_shortfalls(
     let cases: Vec<SwingCase> = laws
         .iter()
         .flat_map(|law| {
-            points.iter().map(move |&(a, f)| SwingCase {
-                damper: commanded.off,
-                convention: context.convention,
-                thigh: ThighChoice::Harmonic {
-                    amplitude: a,
-                    frequency: f,
-                },
-                initial: study.gait.toe_off_state(),
-                t_end: (study.heel_contact() / f).max(study.window.end),
-                step: STEP,
-                control: Some(commanded.control(at_cadence(*law, f))),
+            points.iter().map(move |&(a, f)| {
+                let control = Some(commanded.control(*law));
+                grid_case(study, commanded.off, control, context.convention, a, f)
             })
         })
         .collect();
@@ -95,17 +86,6 @@ pub fn mean_shortfalls(
             total / points.len() as f64
         })
         .collect()
-}
-
-/// `law` with the cadence `f` if it is scheduled.
-fn at_cadence(law: Controller, f: f64) -> Controller {
-    match law {
-        Controller::Scheduled { schedule, .. } => Controller::Scheduled {
-            schedule,
-            cadence: f,
-        },
-        other => other,
-    }
 }
 
 /// One knot of the fitted schedule.

@@ -186,6 +186,34 @@ pub fn scales(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>, DriverError> {
         .collect())
 }
 
+/// The swing of grid point (`a`, `f`): Eq. (7) scaled, from Winter's
+/// toe-off to the scaled heel contact (at least the metric window's end),
+/// under `control` at cadence `f`.
+pub fn grid_case(
+    study: &Study,
+    damper: DamperParams,
+    control: Option<Control>,
+    convention: ForceConvention,
+    a: f64,
+    f: f64,
+) -> SwingCase {
+    SwingCase {
+        damper,
+        convention,
+        thigh: ThighChoice::Harmonic {
+            amplitude: a,
+            frequency: f,
+        },
+        initial: study.gait.toe_off_state(),
+        t_end: (study.heel_contact() / f).max(study.window.end),
+        step: STEP,
+        control: control.map(|c| Control {
+            law: c.law.at_cadence(f),
+            ..c
+        }),
+    }
+}
+
 /// Robustness grids of the given dampers, with a progress bar.
 pub fn grids(context: &Context, dampers: &[DamperParams], scales: &GridRequest) -> Vec<Grid> {
     let (amplitudes, frequencies) = (&scales.amplitudes, &scales.frequencies);
@@ -255,29 +283,10 @@ pub fn grid_of(
         amplitudes,
         frequencies,
     } = scales;
-    let at_cadence = |f: f64| {
-        control.map(|mut c| {
-            if let Controller::Scheduled { cadence, .. } = &mut c.law {
-                *cadence = f;
-            }
-            c
-        })
-    };
     let mut cases = Vec::new();
     for &a in amplitudes {
         for &f in frequencies {
-            cases.push(SwingCase {
-                damper,
-                convention,
-                thigh: ThighChoice::Harmonic {
-                    amplitude: a,
-                    frequency: f,
-                },
-                initial: study.gait.toe_off_state(),
-                t_end: (study.heel_contact() / f).max(study.window.end),
-                step: STEP,
-                control: at_cadence(f),
-            });
+            cases.push(grid_case(study, damper, control, convention, a, f));
         }
     }
     let mut results = study.score(runner, cases).into_iter();
