@@ -177,7 +177,13 @@ fn main() {
         for _ in 0..batch {
             for &t in &times {
                 let u = thigh.at(std::hint::black_box(t));
-                std::hint::black_box(knee_loads(&config, &u, 0.3 * t - 0.2, -1.0));
+                std::hint::black_box(knee_loads(
+                    &config,
+                    &u,
+                    0.3 * t - 0.2,
+                    -1.0,
+                    swingknee_model::DamperState::RELAXED,
+                ));
             }
         }
     });

@@ -12,7 +12,9 @@ const MAGIC: &[u8; 8] = b"SKNEE\0FS";
 /// (after a step its inputs hold the extrapolated motion themselves).
 /// 3: the interface (Model Exchange or Co-Simulation) before the state
 /// code, and SwingKnee's Model Exchange record after the swing.
-pub const VERSION: u32 = 5;
+/// 6: the Spencer damper's two states after each shank state, and four
+/// states (not two) in the integrator's step.
+pub const VERSION: u32 = 6;
 
 /// A blob for the FMU whose GUID is `guid`, with the payload `write` adds.
 pub fn frame(guid: &str, write: impl FnOnce(&mut Writer)) -> Vec<u8> {

@@ -87,6 +87,9 @@ fn main() -> ExitCode {
                     println!("{name},hydraulic,{:?},{:?},{:?}", h.k, h.l_o, h.c)
                 }
                 Damper::None => println!("{name},none,0.0,0.0,0.0"),
+                Damper::Spencer(d) => {
+                    println!("{name},spencer,{:?},{:?},{:?}", d.c0, d.alpha, d.x0)
+                }
             }
         }
         return ExitCode::SUCCESS;

@@ -23,6 +23,7 @@
 //! converges as `v_f -> 0` (tested in `tests/convergence.rs`).
 
 use crate::params::{magnitude_up_to, non_negative, positive};
+use crate::spencer::{DamperState, SpencerDamper};
 use crate::ModelError;
 
 /// Default friction velocity scale `v_f` of the smoothed `sgn`, m/s: 0.3 % of a
@@ -90,6 +91,9 @@ pub enum Damper {
     Mr(MrDamper),
     /// Hydraulic damper.
     Hydraulic(HydraulicDamper),
+    /// MR damper, Spencer et al.'s modified Bouc-Wen model
+    /// ([`crate::spencer`]): the one damper with an internal state.
+    Spencer(SpencerDamper),
 }
 
 /// The damper's axial force and the power its dissipative part absorbs.
@@ -98,23 +102,30 @@ pub struct DamperForce {
     /// Axial force on the pins, N, positive in tension (pulls them together).
     pub tension: f64,
     /// Power absorbed by the dissipative part (dashpot and friction), W.
-    /// Never negative in the physical convention.
+    /// Never negative in the physical convention (the Spencer damper's
+    /// hysteretic element gives a little back after a reversal).
     pub dissipated_power: f64,
+    /// The damper's internal state's time derivative (0 but for Spencer's).
+    pub state_rate: DamperState,
 }
 
 impl Damper {
-    /// Axial force at length `x` (m) and lengthening rate `x_dot` (m/s).
+    /// Axial force at length `x` (m), lengthening rate `x_dot` (m/s) and
+    /// internal state `state` (read by the Spencer damper only, which has
+    /// no paper-literal reading: it is always physical).
     pub fn force(
         &self,
         convention: ForceConvention,
         friction_velocity: f64,
         x: f64,
         x_dot: f64,
+        state: DamperState,
     ) -> DamperForce {
         match *self {
             Damper::None => DamperForce {
                 tension: 0.0,
                 dissipated_power: 0.0,
+                state_rate: DamperState::RELAXED,
             },
             Damper::Mr(MrDamper { c_o, f_c, f_o }) => {
                 let dissipative = f_c * (x_dot / friction_velocity).tanh() + c_o * x_dot;
@@ -125,17 +136,29 @@ impl Damper {
                 DamperForce {
                     tension: sign * (dissipative + f_o),
                     dissipated_power: sign * dissipative * x_dot,
+                    state_rate: DamperState::RELAXED,
                 }
             }
             Damper::Hydraulic(HydraulicDamper { k, l_o, c }) => DamperForce {
                 tension: k * (x - l_o) + c * x_dot,
                 dissipated_power: c * x_dot * x_dot,
+                state_rate: DamperState::RELAXED,
             },
+            Damper::Spencer(d) => {
+                let f = d.force(x, x_dot, state);
+                DamperForce {
+                    tension: f.tension,
+                    dissipated_power: f.dissipated_power,
+                    state_rate: f.rate,
+                }
+            }
         }
     }
 
     /// The partial derivatives of [`Damper::force`]'s tension with respect to
-    /// the length x (N/m) and to the lengthening rate x' (N s/m).
+    /// the length x (N/m) and to the lengthening rate x' (N s/m), the
+    /// internal state held ([`SpencerDamper::tension_gradient`] gives the
+    /// Spencer damper's partials in its state too).
     pub fn tension_gradient(
         &self,
         convention: ForceConvention,
@@ -156,7 +179,17 @@ impl Damper {
                 )
             }
             Damper::Hydraulic(HydraulicDamper { k, c, .. }) => (k, c),
+            Damper::Spencer(d) => {
+                let g = d.tension_gradient();
+                (g[0], g[1])
+            }
         }
+    }
+
+    /// Whether the damper has an internal state (the Spencer damper): the
+    /// swing's integrator then carries it.
+    pub fn has_state(&self) -> bool {
+        matches!(self, Damper::Spencer(_))
     }
 
     /// Rejects negative or non-finite coefficients (f_o may have either sign).
@@ -179,6 +212,7 @@ impl Damper {
                 magnitude_up_to("l_o", l_o, FREE_LENGTH, FREE_LENGTH_RULE)?;
                 magnitude_up_to("C", c, DAMPING, DAMPING_RULE)
             }
+            Damper::Spencer(d) => d.validate(),
         }
     }
 }
@@ -251,14 +285,32 @@ mod tests {
     fn physical_mr_dissipates_and_literal_mr_injects() {
         let d = Damper::Mr(MrDamper::TABLE_2);
         for v in [-0.3, -0.01, 0.0, 0.002, 0.25] {
-            let p = d.force(ForceConvention::Physical, 1e-3, 0.2, v);
-            let l = d.force(ForceConvention::PaperLiteral, 1e-3, 0.2, v);
+            let p = d.force(
+                ForceConvention::Physical,
+                1e-3,
+                0.2,
+                v,
+                DamperState::RELAXED,
+            );
+            let l = d.force(
+                ForceConvention::PaperLiteral,
+                1e-3,
+                0.2,
+                v,
+                DamperState::RELAXED,
+            );
             assert!(p.dissipated_power >= 0.0);
             assert!(l.dissipated_power <= 0.0);
             assert_eq!(p.tension, -l.tension);
         }
         // At rest only the offset acts: f_o < 0 is a compression (pins pushed apart).
-        let rest = d.force(ForceConvention::Physical, 1e-3, 0.2, 0.0);
+        let rest = d.force(
+            ForceConvention::Physical,
+            1e-3,
+            0.2,
+            0.0,
+            DamperState::RELAXED,
+        );
         assert_eq!(rest.tension, -153.120);
     }
 
@@ -270,10 +322,25 @@ mod tests {
             c: 10.0,
         });
         // Shorter than its free length: the spring pushes the pins apart.
-        let f = d.force(ForceConvention::Physical, 1e-3, 0.2, 0.1);
+        let f = d.force(
+            ForceConvention::Physical,
+            1e-3,
+            0.2,
+            0.1,
+            DamperState::RELAXED,
+        );
         assert!((f.tension - (1000.0 * -0.05 + 1.0)).abs() < 1e-12);
         assert!((f.dissipated_power - 0.1).abs() < 1e-12);
-        assert_eq!(f, d.force(ForceConvention::PaperLiteral, 1e-3, 0.2, 0.1));
+        assert_eq!(
+            f,
+            d.force(
+                ForceConvention::PaperLiteral,
+                1e-3,
+                0.2,
+                0.1,
+                DamperState::RELAXED
+            )
+        );
     }
 
     #[test]

@@ -1,11 +1,11 @@
 //! Dormand and Prince's embedded 5(4) Runge-Kutta pair (the method of
-//! MATLAB's ode45 and SciPy's RK45) for two states: one step with its stages,
+//! MATLAB's ode45 and SciPy's RK45) for the swing's four states: one step with its stages,
 //! the local error estimate, and Shampine's dense output. Numerics only; the
 //! swing's use of it (step-size control, the contact as an event, look-ahead
 //! across communication points) is [`crate::swing`]'s. Written here rather
 //! than taken from a crate because the swing needs the stages themselves
 //! (dense output, the event search, saving and restoring a step bit for bit
-//! in an FMU state), on a fixed two-element state without allocation.
+//! in an FMU state), on a fixed four-element state without allocation.
 
 /// Dormand-Prince 5(4): nodes, coefficients, the 5th-order weights (the
 /// last stage is the next step's first, FSAL) and the error weights
@@ -62,8 +62,12 @@ const D: [f64; 7] = [
     69997945.0 / 29380423.0,
 ];
 
-/// The shank's angle and velocity.
-pub(crate) type State = [f64; 2];
+/// The shank's angle and velocity, and the damper's deflection and
+/// hysteretic variable (0 and constant for a damper without a state).
+pub(crate) type State = [f64; 4];
+
+/// How many states there are.
+pub(crate) const STATES: usize = 4;
 
 /// One Dormand-Prince step of length `h` from `(t, y)` of `y' = f(t, y)`,
 /// `k1 = f(t, y)`: the 5th-order solution and the seven stages (the last
@@ -80,8 +84,9 @@ pub(crate) fn dp_step(
     for s in 0..6 {
         z = y;
         for (j, kj) in k.iter().enumerate().take(s + 1) {
-            z[0] += h * A[s][j] * kj[0];
-            z[1] += h * A[s][j] * kj[1];
+            for i in 0..STATES {
+                z[i] += h * A[s][j] * kj[i];
+            }
         }
         k[s + 1] = f(t + C[s] * h, z);
     }
@@ -91,8 +96,8 @@ pub(crate) fn dp_step(
 /// The state at `theta` in `[0, 1]` of the step from `y0` to `y1` of length
 /// `h` with stages `k` (4th order, exact at both ends).
 pub(crate) fn dense(y0: State, y1: State, k: &[State; 7], h: f64, theta: f64) -> State {
-    let mut out = [0.0; 2];
-    for i in 0..2 {
+    let mut out = [0.0; STATES];
+    for i in 0..STATES {
         let r2 = y1[i] - y0[i];
         let r3 = h * k[0][i] - r2;
         let r4 = r2 - h * k[6][i] - r3;
@@ -104,8 +109,9 @@ pub(crate) fn dense(y0: State, y1: State, k: &[State; 7], h: f64, theta: f64) ->
 }
 
 /// The root-mean-square error norm of a step from `y` to `z` with stages
-/// `k`: `|e_i| <= tolerance (nominal_i + max(|y_i|, |z_i|))` in the mean.
-/// Accept at `<= 1`.
+/// `k` over the first `active` states (2 for a damper without a state, whose
+/// other two are constant): `|e_i| <= tolerance (nominal_i + max(|y_i|,
+/// |z_i|))` in the mean. Accept at `<= 1`.
 pub(crate) fn error_norm(
     y: State,
     z: State,
@@ -113,14 +119,17 @@ pub(crate) fn error_norm(
     h: f64,
     tolerance: f64,
     nominal: State,
+    active: usize,
 ) -> f64 {
     let mut sum = 0.0;
-    for i in 0..2 {
+    for i in 0..active {
         let e: f64 = (0..7).map(|j| E[j] * k[j][i]).sum::<f64>() * h;
         let scale = tolerance * (nominal[i] + y[i].abs().max(z[i].abs()));
         sum += (e / scale).powi(2);
     }
-    (0.5 * sum).sqrt()
+    // (Divided, not multiplied by 1 / active: for 2 states the same bits as
+    // the halving of earlier versions.)
+    (sum / active as f64).sqrt()
 }
 
 /// The step-size factor after a step with error norm `err`: the usual

@@ -22,6 +22,7 @@
 
 use crate::damper::DamperForce;
 use crate::geometry::length_and_arm;
+use crate::spencer::DamperState;
 use crate::stop::StopPhase;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
@@ -48,19 +49,23 @@ pub struct KneeLoads {
     pub dissipated_power: f64,
     /// Shank angular acceleration theta_s'', rad/s^2.
     pub shank_angular_acceleration: f64,
+    /// The damper's internal state's rate (0 but for the Spencer damper).
+    pub damper_state_rate: DamperState,
 }
 
 /// Evaluates the loads and the shank's acceleration for a shank at
-/// `shank_angle` (rad) turning at `shank_velocity` (rad/s).
+/// `shank_angle` (rad) turning at `shank_velocity` (rad/s), the damper's
+/// internal state `damper` ([`DamperState::RELAXED`] for a damper without one).
 #[inline]
 pub fn knee_loads(
     config: &SwingConfig,
     thigh: &ThighInputs,
     shank_angle: f64,
     shank_velocity: f64,
+    damper: DamperState,
 ) -> KneeLoads {
     let phase = config.stop.phase(thigh.angle - shank_angle);
-    knee_loads_in(config, phase, thigh, shank_angle, shank_velocity)
+    knee_loads_in(config, phase, thigh, shank_angle, shank_velocity, damper)
 }
 
 /// [`knee_loads`] with the extension stop in the phase `phase` whatever the
@@ -72,9 +77,18 @@ pub fn knee_loads_in(
     thigh: &ThighInputs,
     shank_angle: f64,
     shank_velocity: f64,
+    damper: DamperState,
 ) -> KneeLoads {
     let trig = SegmentTrig::of(thigh.angle, shank_angle);
-    knee_loads_with(config, phase, thigh, &trig, shank_angle, shank_velocity)
+    knee_loads_with(
+        config,
+        phase,
+        thigh,
+        &trig,
+        shank_angle,
+        shank_velocity,
+        damper,
+    )
 }
 
 /// The sines and cosines of the thigh and shank angles, which the knee's
@@ -111,6 +125,7 @@ pub(crate) fn knee_loads_with(
     trig: &SegmentTrig,
     shank_angle: f64,
     shank_velocity: f64,
+    damper: DamperState,
 ) -> KneeLoads {
     let leg = &config.leg;
     let knee_angle = thigh.angle - shank_angle;
@@ -131,9 +146,14 @@ pub(crate) fn knee_loads_with(
     let DamperForce {
         tension,
         dissipated_power,
-    } = config
-        .damper
-        .force(config.convention, config.friction_velocity, x, x_dot);
+        state_rate,
+    } = config.damper.force(
+        config.convention,
+        config.friction_velocity,
+        x,
+        x_dot,
+        damper,
+    );
     let knee_torque = tension * arm;
     let stop_force = config.stop.force_in(phase, knee_angle, knee_rate);
     let flexion_torque = knee_torque + stop_force * config.stop.lever_arm;
@@ -153,5 +173,6 @@ pub(crate) fn knee_loads_with(
         stop_force,
         dissipated_power,
         shank_angular_acceleration: (gravity_and_knee - flexion_torque) / leg.inertia_about_knee(),
+        damper_state_rate: state_rate,
     }
 }

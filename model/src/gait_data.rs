@@ -116,12 +116,13 @@ impl GaitTable {
     }
 
     /// The shank's state at the first sample (toe-off), from the tabulated angle
-    /// and angular velocity.
+    /// and angular velocity, the damper at rest.
     pub fn toe_off_state(&self) -> ShankState {
         ShankState {
             t: self.time[0],
             shank_angle: self.shank_angle[0],
             shank_angular_velocity: self.shank_angular_velocity[0],
+            damper: crate::DamperState::RELAXED,
         }
     }
 

@@ -19,8 +19,9 @@
 //! per rad/s, per rad/s^2, per m/s^2). Where the stop or the friction has a
 //! kink the gradient is the one-sided one of the branch the point is on.
 
-use crate::damper::DamperForce;
+use crate::damper::{Damper, DamperForce};
 use crate::geometry::{arm_slope, length_and_arm};
+use crate::spencer::DamperState;
 use crate::stop::StopPhase;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
@@ -35,18 +36,22 @@ pub struct AccelerationGradient {
     /// d theta_s'' / d (each thigh input), field by field: per rad, per
     /// rad/s, per rad/s^2, and per m/s^2 for the hip's accelerations.
     pub thigh: ThighInputs,
+    /// d theta_s'' / d (the damper's deflection, its hysteretic variable),
+    /// 1/(m s^2): 0 but for the Spencer damper.
+    pub damper_state: [f64; 2],
 }
 
 /// The gradient of `knee_loads(config, thigh, shank_angle,
-/// shank_velocity).shank_angular_acceleration`.
+/// shank_velocity, damper).shank_angular_acceleration`.
 pub fn acceleration_gradient(
     config: &SwingConfig,
     thigh: &ThighInputs,
     shank_angle: f64,
     shank_velocity: f64,
+    damper: DamperState,
 ) -> AccelerationGradient {
     let phase = config.stop.phase(thigh.angle - shank_angle);
-    acceleration_gradient_in(config, phase, thigh, shank_angle, shank_velocity)
+    acceleration_gradient_in(config, phase, thigh, shank_angle, shank_velocity, damper)
 }
 
 /// The gradient of [`crate::knee_loads_in`]'s acceleration: the stop held in
@@ -58,6 +63,7 @@ pub fn acceleration_gradient_in(
     thigh: &ThighInputs,
     shank_angle: f64,
     shank_velocity: f64,
+    damper: DamperState,
 ) -> AccelerationGradient {
     let leg = &config.leg;
     let knee_angle = thigh.angle - shank_angle;
@@ -69,10 +75,13 @@ pub fn acceleration_gradient_in(
     let (x, arm) = length_and_arm(leg, sin_k, cos_k);
     let slope = arm_slope(leg, sin_k, x, arm);
     let x_dot = -arm * knee_rate;
-    let DamperForce { tension, .. } =
-        config
-            .damper
-            .force(config.convention, config.friction_velocity, x, x_dot);
+    let DamperForce { tension, .. } = config.damper.force(
+        config.convention,
+        config.friction_velocity,
+        x,
+        x_dot,
+        damper,
+    );
     let (dt_dx, dt_dxdot) =
         config
             .damper
@@ -99,7 +108,15 @@ pub fn acceleration_gradient_in(
     let dg_dalpha = dg_dkx * leg.l1 * cos_t + dg_dky * leg.l1 * sin_t;
 
     let inertia = leg.inertia_about_knee();
+    let damper_state = match config.damper {
+        Damper::Spencer(d) => {
+            let g = d.tension_gradient();
+            [-arm * g[2] / inertia, -arm * g[3] / inertia]
+        }
+        _ => [0.0, 0.0],
+    };
     AccelerationGradient {
+        damper_state,
         shank_angle: (dg_ds + dq_dk) / inertia,
         shank_angular_velocity: dq_drate / inertia,
         thigh: ThighInputs {
@@ -159,7 +176,7 @@ mod tests {
             hip_acceleration_x: p[5],
             hip_acceleration_y: p[6],
         };
-        knee_loads(config, &thigh, p[0], p[1]).shank_angular_acceleration
+        knee_loads(config, &thigh, p[0], p[1], DamperState::RELAXED).shank_angular_acceleration
     }
 
     /// Whether a central difference of width 2h about `p` crosses a kink of
@@ -201,7 +218,7 @@ mod tests {
                 hip_acceleration_x: p[5],
                 hip_acceleration_y: p[6],
             };
-            let g = acceleration_gradient(&c, &thigh, p[0], p[1]);
+            let g = acceleration_gradient(&c, &thigh, p[0], p[1], DamperState::RELAXED);
             let analytic = [
                 g.shank_angle,
                 g.shank_angular_velocity,
@@ -258,9 +275,9 @@ mod tests {
                 hip_acceleration_y: p[6],
             };
             let f = |p: &[f64; 7]| {
-                crate::knee_loads_in(&c, phase, &thigh(p), p[0], p[1]).shank_angular_acceleration
+                crate::knee_loads_in(&c, phase, &thigh(p), p[0], p[1], DamperState::RELAXED).shank_angular_acceleration
             };
-            let g = acceleration_gradient_in(&c, phase, &thigh(&p), p[0], p[1]);
+            let g = acceleration_gradient_in(&c, phase, &thigh(&p), p[0], p[1], DamperState::RELAXED);
             let analytic = [g.shank_angle, g.shank_angular_velocity, g.thigh.angle, g.thigh.angular_velocity];
             for i in 0..4 {
                 let step = h * p[i].abs().max(1.0);
@@ -303,8 +320,8 @@ mod tests {
         };
         // theta_k = -0.01 rad, the shank turning forward: the pad pushes.
         let (q, w) = (0.21, 1.0);
-        assert!(knee_loads(&c, &thigh, q, w).stop_force > 0.0);
-        let inside = acceleration_gradient(&c, &thigh, q, w);
+        assert!(knee_loads(&c, &thigh, q, w, DamperState::RELAXED).stop_force > 0.0);
+        let inside = acceleration_gradient(&c, &thigh, q, w, DamperState::RELAXED);
         let free = SwingConfig {
             stop: crate::ExtensionStop {
                 enabled: false,
@@ -312,7 +329,7 @@ mod tests {
             },
             ..c
         };
-        let outside = acceleration_gradient(&free, &thigh, q, w);
+        let outside = acceleration_gradient(&free, &thigh, q, w, DamperState::RELAXED);
         let inertia = c.leg.inertia_about_knee();
         let lever = c.stop.lever_arm;
         let expected = c.stop.stiffness * lever * lever / inertia;

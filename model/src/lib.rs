@@ -50,6 +50,7 @@ pub mod loads;
 pub mod metrics;
 mod params;
 pub mod simulate;
+pub mod spencer;
 pub mod spline;
 pub mod stop;
 pub mod swing;
@@ -73,6 +74,7 @@ pub use metrics::{
 };
 pub use params::LegParams;
 pub use simulate::{simulate, simulate_with_work, Observed, Sample, Trajectory};
+pub use spencer::{DamperState, SpencerDamper};
 pub use stop::{ExtensionStop, StopPhase};
 pub use swing::{
     AcceptedStep, Continuation, FullExtension, ShankState, StepReport, Swing, SwingEvents,
@@ -85,6 +87,10 @@ pub use thigh::{
 /// Default largest RK4 substep, s ([`Integrator::FixedRk4`]). Keeps the
 /// knee-angle error on Winter's swing far below 0.01 deg (tests/convergence.rs).
 pub const DEFAULT_MAX_SUBSTEP: f64 = 5e-4;
+
+/// The knee rate, rad/s, that bounds the Spencer damper's stroke rate in
+/// [`SwingConfig::stable_step`] (a swing's peak is some 8 rad/s).
+const SPENCER_KNEE_RATE_BOUND: f64 = 20.0;
 
 /// Default output (communication) interval, s.
 pub const DEFAULT_OUTPUT_STEP: f64 = 1e-3;
@@ -166,6 +172,13 @@ impl SwingConfig {
             Damper::None => (0.0, 0.0),
             Damper::Mr(m) => (m.c_o + m.f_c / self.friction_velocity, 0.0),
             Damper::Hydraulic(h) => (h.c, h.k),
+            Damper::Spencer(d) => {
+                // The internal modes add to the shank's: z's relaxation at
+                // stroke rates up to r times a 20 rad/s knee rate.
+                let internal = d.internal_rate(r * SPENCER_KNEE_RATE_BOUND);
+                let g = d.tension_gradient();
+                (g[1] + internal * leg.inertia_about_knee() / (r * r), 0.0)
+            }
         };
         let (stop_damping, stop_stiffness) = if self.stop.enabled {
             let r_b = self.stop.lever_arm;

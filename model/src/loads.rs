@@ -20,6 +20,7 @@
 //! shank), so it puts no net force on the joint.
 
 use crate::dynamics::{knee_loads_with, KneeLoads, SegmentTrig};
+use crate::spencer::DamperState;
 use crate::stop::StopPhase;
 use crate::thigh::ThighInputs;
 use crate::SwingConfig;
@@ -66,13 +67,15 @@ fn cross(a: (f64, f64), b: (f64, f64)) -> f64 {
 }
 
 /// The limb loads for a shank at `shank_angle` (rad) turning at
-/// `shank_velocity` (rad/s) under the thigh motion `thigh`.
+/// `shank_velocity` (rad/s) under the thigh motion `thigh`, the damper's
+/// internal state `damper`.
 pub fn limb_loads(
     config: &SwingConfig,
     thigh_params: &ThighParams,
     thigh: &ThighInputs,
     shank_angle: f64,
     shank_velocity: f64,
+    damper: DamperState,
 ) -> LimbLoads {
     let phase = config.stop.phase(thigh.angle - shank_angle);
     limb_loads_in(
@@ -82,6 +85,7 @@ pub fn limb_loads(
         thigh,
         shank_angle,
         shank_velocity,
+        damper,
     )
 }
 
@@ -94,10 +98,19 @@ pub fn limb_loads_in(
     thigh: &ThighInputs,
     shank_angle: f64,
     shank_velocity: f64,
+    damper: DamperState,
 ) -> LimbLoads {
     let leg = &config.leg;
     let trig = SegmentTrig::of(thigh.angle, shank_angle);
-    let knee = knee_loads_with(config, phase, thigh, &trig, shank_angle, shank_velocity);
+    let knee = knee_loads_with(
+        config,
+        phase,
+        thigh,
+        &trig,
+        shank_angle,
+        shank_velocity,
+        damper,
+    );
     let (st, ct, ss, cs) = (trig.sin_t, trig.cos_t, trig.sin_s, trig.cos_s);
     let (wt, at) = (thigh.angular_velocity, thigh.angular_acceleration);
     let (ws, as_) = (shank_velocity, knee.shank_angular_acceleration);

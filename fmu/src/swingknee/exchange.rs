@@ -1,5 +1,6 @@
 //! SwingKnee under Model Exchange: the importer's integrator moves the
-//! shank's angle and velocity (the continuous states); the FMU holds the
+//! shank's angle and velocity and the Spencer damper's two states (the
+//! continuous states, those two constant 0 for the other dampers); the FMU holds the
 //! extension stop's phase between events and keeps the swing's record of
 //! events from the points the importer accepts.
 //!
@@ -22,7 +23,7 @@
 //! The pad's release (its push falling to 0 while the knee is still past
 //! theta_k = 0) is a kink of the force, not a jump, and has no indicator.
 
-use swingknee_model::{ShankState, StopPhase, ThighInputs};
+use swingknee_model::{DamperState, ShankState, StopPhase, ThighInputs};
 
 use super::settings::{DerivativeMode, Settings, ThighSource};
 use super::{inputs, SwingKnee};
@@ -73,15 +74,20 @@ pub fn check_settings(settings: &Settings) -> Result<(), String> {
 }
 
 impl SwingKnee {
-    /// fmi2SetContinuousStates: the shank's angle and velocity.
-    pub(super) fn set_shank(&mut self, angle: f64, velocity: f64) -> Result<(), String> {
+    /// fmi2SetContinuousStates: the shank's angle and velocity, the damper's
+    /// deflection and hysteretic variable.
+    pub(super) fn set_states(&mut self, x: &[f64]) -> Result<(), String> {
         let swing = self
             .swing
             .as_mut()
             .ok_or("the swing has not been initialized")?;
         swing.set_state(ShankState {
-            shank_angle: angle,
-            shank_angular_velocity: velocity,
+            shank_angle: x[0],
+            shank_angular_velocity: x[1],
+            damper: DamperState {
+                deflection: x[2],
+                hysteresis: x[3],
+            },
             ..swing.state()
         });
         Ok(())

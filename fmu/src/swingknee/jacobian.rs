@@ -4,15 +4,18 @@
 //! loads take it: held in Model Exchange).
 //!
 //! The seed is first turned into one direction of the point's arguments
-//! (the shank's angle and velocity and the five fields of the thigh). The
+//! (the shank's angle and velocity, the five fields of the thigh and the
+//! damper's two states). The
 //! thigh at the point is the inputs themselves (their partials exactly 1),
 //! independent of them (a built-in source), or the estimator's linear fit of
 //! past angles, whose change under a unit change of each input is exact up
 //! to rounding. Then:
 //! - der(shank_angular_velocity) is the analytic gradient of the shank's
 //!   acceleration ([`acceleration_gradient_in`]) along the direction;
-//! - der(shank_angle), shank_angle, shank_angular_velocity and knee_angle
-//!   are linear in the arguments, so exact;
+//! - der(shank_angle), shank_angle, shank_angular_velocity, knee_angle and
+//!   the damper's states are linear in the arguments, so exact;
+//! - the damper's states' derivatives, like the loads, are central
+//!   differences (the Spencer damper's rates, 0 for the other dampers);
 //! - every other output (the loads) is a central difference of the limb
 //!   loads along the direction (relative accuracy about 1e-8; the phase is
 //!   held, so the difference never straddles the stop's jump).
@@ -27,16 +30,29 @@ use swingknee_model::{acceleration_gradient_in, ThighInputs};
 
 use super::settings::{DerivativeMode, ThighSource};
 use super::{
-    inputs, load_output, SwingKnee, DER_SHANK_ANGLE, DER_SHANK_ANGULAR_VELOCITY, INPUTS,
-    KNEE_ANGLE, SHANK_ANGLE, SHANK_ANGULAR_VELOCITY,
+    inputs, load_output, SwingKnee, DAMPER_DEFLECTION, DAMPER_HYSTERESIS, DER_SHANK_ANGLE,
+    DER_SHANK_ANGULAR_VELOCITY, INPUTS, KNEE_ANGLE, SHANK_ANGLE, SHANK_ANGULAR_VELOCITY,
 };
 use crate::model::Direction;
 use crate::sources::Sources;
 use crate::values::Values;
+use swingknee_model::DamperState;
 
-/// The arguments of the loads at one point: shank angle, shank velocity and
-/// the thigh's five fields, in input order.
-type Point = [f64; 7];
+/// The arguments of the loads at one point: shank angle, shank velocity,
+/// the thigh's five fields in input order, the damper's deflection and
+/// hysteretic variable.
+type Point = [f64; 9];
+
+/// The arguments' scales below which a difference step is not shrunk: 1
+/// (rad, rad/s, rad/s^2, m/s^2), and 1 cm for the damper's states.
+const SCALES: Point = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1e-2, 1e-2];
+
+fn damper_of(p: &Point) -> DamperState {
+    DamperState {
+        deflection: p[7],
+        hysteresis: p[8],
+    }
+}
 
 fn thigh_of(p: &Point) -> ThighInputs {
     ThighInputs {
@@ -60,10 +76,12 @@ pub fn directional_derivative(
     let v = inputs(values);
     let thigh = model.thigh_at(sources, &v, t);
     let shank = model.shank();
-    let mut point: Point = [0.0; 7];
+    let mut point: Point = [0.0; 9];
     point[0] = shank.shank_angle;
     point[1] = shank.shank_angular_velocity;
-    point[2..].copy_from_slice(&super::end_fields(&thigh));
+    point[2..7].copy_from_slice(&super::end_fields(&thigh));
+    point[7] = shank.damper.deflection;
+    point[8] = shank.damper.hysteresis;
     let direction = direction(
         model,
         sources,
@@ -83,6 +101,7 @@ pub fn directional_derivative(
             &thigh_of(p),
             p[0],
             p[1],
+            damper_of(p),
         )
     };
     let mut difference: Option<(LimbLoads, LimbLoads, f64)> = None;
@@ -92,8 +111,17 @@ pub fn directional_derivative(
             DER_SHANK_ANGLE | SHANK_ANGULAR_VELOCITY => d[1],
             SHANK_ANGLE => d[0],
             KNEE_ANGLE => d[2] - d[0],
+            DAMPER_DEFLECTION => d[7],
+            DAMPER_HYSTERESIS => d[8],
             DER_SHANK_ANGULAR_VELOCITY => {
-                let g = acceleration_gradient_in(config, phase, &thigh, point[0], point[1]);
+                let g = acceleration_gradient_in(
+                    config,
+                    phase,
+                    &thigh,
+                    point[0],
+                    point[1],
+                    damper_of(&point),
+                );
                 let partials = [
                     g.shank_angle,
                     g.shank_angular_velocity,
@@ -102,19 +130,22 @@ pub fn directional_derivative(
                     g.thigh.angular_acceleration,
                     g.thigh.hip_acceleration_x,
                     g.thigh.hip_acceleration_y,
+                    g.damper_state[0],
+                    g.damper_state[1],
                 ];
                 partials.iter().zip(d).map(|(a, b)| a * b).sum()
             }
             vr => {
                 let (up, down, width) = *difference.get_or_insert_with(|| {
                     // The largest step that moves no argument by more than
-                    // 1e-6 of its own scale (they mix rad, rad/s, rad/s^2
-                    // and m/s^2).
+                    // 1e-6 of its own scale (they mix rad, rad/s, rad/s^2,
+                    // m/s^2 and the damper's millimetres).
                     let eps = point
                         .iter()
                         .zip(d)
-                        .filter(|(_, dx)| **dx != 0.0)
-                        .map(|(x, dx)| 1e-6 * x.abs().max(1.0) / dx.abs())
+                        .zip(SCALES)
+                        .filter(|((_, dx), _)| **dx != 0.0)
+                        .map(|((x, dx), scale)| 1e-6 * x.abs().max(scale) / dx.abs())
                         .fold(f64::INFINITY, f64::min);
                     let eps = if eps.is_finite() { eps } else { 0.0 };
                     let shifted = |sign: f64| {
@@ -150,7 +181,7 @@ fn direction(
     knowns: &[&'static VariableSpec],
     seed: &[f64],
 ) -> Result<Point, String> {
-    let mut d: Point = [0.0; 7];
+    let mut d: Point = [0.0; 9];
     let base = super::end_fields(thigh);
     for (spec, &s) in knowns.iter().zip(seed) {
         if s == 0.0 {
@@ -159,6 +190,8 @@ fn direction(
         match spec.value_reference as usize {
             SHANK_ANGLE => d[0] += s,
             SHANK_ANGULAR_VELOCITY => d[1] += s,
+            DAMPER_DEFLECTION => d[7] += s,
+            DAMPER_HYSTERESIS => d[8] += s,
             vr => {
                 let k = INPUTS
                     .iter()

@@ -54,6 +54,10 @@ const DAMPER_COMMAND: usize = slot!("damper_command");
 const FIELD_LEVEL: usize = slot!("field_level");
 pub(super) const DER_SHANK_ANGLE: usize = slot!("der(shank_angle)");
 pub(super) const DER_SHANK_ANGULAR_VELOCITY: usize = slot!("der(shank_angular_velocity)");
+pub(super) const DAMPER_DEFLECTION: usize = slot!("damper_deflection");
+pub(super) const DAMPER_HYSTERESIS: usize = slot!("damper_hysteresis");
+pub(super) const DER_DAMPER_DEFLECTION: usize = slot!("der(damper_deflection)");
+pub(super) const DER_DAMPER_HYSTERESIS: usize = slot!("der(damper_hysteresis)");
 pub(crate) const GAIT_FILE: usize = slot!("gait_file");
 
 /// The five thigh inputs in value-reference order.
@@ -140,6 +144,7 @@ impl SwingKnee {
             thigh,
             state.shank_angle,
             state.shank_angular_velocity,
+            state.damper,
         )
     }
 
@@ -277,6 +282,8 @@ impl Model for SwingKnee {
         Ok(match vr {
             SHANK_ANGLE => shank.shank_angle,
             SHANK_ANGULAR_VELOCITY | DER_SHANK_ANGLE => shank.shank_angular_velocity,
+            DAMPER_DEFLECTION => shank.damper.deflection,
+            DAMPER_HYSTERESIS => shank.damper.hysteresis,
             FIELD_LEVEL => self.field_level,
             _ => load_output(loads(), vr)
                 .ok_or_else(|| format!("output {} is not computed", spec.name))?,
@@ -406,14 +413,21 @@ impl Model for SwingKnee {
     }
     fn continuous_states(&self, x: &mut [f64]) {
         let s = self.shank();
-        x.copy_from_slice(&[s.shank_angle, s.shank_angular_velocity]);
+        x.copy_from_slice(&[
+            s.shank_angle,
+            s.shank_angular_velocity,
+            s.damper.deflection,
+            s.damper.hysteresis,
+        ]);
     }
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        self.set_shank(x[0], x[1])
+        self.set_states(x)
     }
     fn nominals(x: &mut [f64]) {
-        // The swing's scales: about a radian, and several rad/s.
-        x.copy_from_slice(&[1.0, 5.0]);
+        // The swing's scales: about a radian, several rad/s, and the
+        // Spencer damper's millimetres (its hysteretic variable saturates
+        // at 6.4 mm with Spencer's shape).
+        x.copy_from_slice(&[1.0, 5.0, 1e-2, 1e-2]);
     }
     fn derivatives(
         &self,
@@ -427,6 +441,8 @@ impl Model for SwingKnee {
         dx.copy_from_slice(&[
             self.shank().shank_angular_velocity,
             l.knee.shank_angular_acceleration,
+            l.knee.damper_state_rate.deflection,
+            l.knee.damper_state_rate.hysteresis,
         ]);
         Ok(())
     }

@@ -7,8 +7,9 @@ use std::cell::OnceCell;
 use swingknee_model::loads::LimbLoads;
 
 use super::{
-    DAMPER_FORCE, DAMPER_LENGTH, DAMPER_VELOCITY, DER_SHANK_ANGULAR_VELOCITY, HIP_TORQUE,
-    KNEE_ANGLE, KNEE_FORCE_X, KNEE_FORCE_Y, KNEE_MOMENT_ON_THIGH, KNEE_TORQUE, STOP_FORCE,
+    DAMPER_FORCE, DAMPER_LENGTH, DAMPER_VELOCITY, DER_DAMPER_DEFLECTION, DER_DAMPER_HYSTERESIS,
+    DER_SHANK_ANGULAR_VELOCITY, HIP_TORQUE, KNEE_ANGLE, KNEE_FORCE_X, KNEE_FORCE_Y,
+    KNEE_MOMENT_ON_THIGH, KNEE_TORQUE, STOP_FORCE,
 };
 
 /// The loads at the current communication point once computed, None until
@@ -39,6 +40,8 @@ pub(super) fn load_output(l: &LimbLoads, vr: usize) -> Option<f64> {
         KNEE_MOMENT_ON_THIGH => l.knee_moment_on_thigh,
         HIP_TORQUE => l.hip_torque,
         DER_SHANK_ANGULAR_VELOCITY => l.knee.shank_angular_acceleration,
+        DER_DAMPER_DEFLECTION => l.knee.damper_state_rate.deflection,
+        DER_DAMPER_HYSTERESIS => l.knee.damper_state_rate.hysteresis,
         _ => return None,
     })
 }

@@ -6,8 +6,8 @@ use crate::sources::Builtin;
 use crate::values::Values;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
-    Damper, ExtensionStop, ForceConvention, HydraulicDamper, Integrator, LegParams, MrDamper,
-    MrField, ShankState, SwingConfig,
+    Damper, DamperState, ExtensionStop, ForceConvention, HydraulicDamper, Integrator, LegParams,
+    MrDamper, MrField, ShankState, SpencerDamper, SwingConfig,
 };
 
 /// Where the thigh motion comes from (`thigh_source`).
@@ -68,14 +68,31 @@ impl Settings {
             l_o: r!("l_o"),
             c: r!("C"),
         };
-        // Both dampers' parameters are checked, whichever acts, so that a bad
+        let spencer = SpencerDamper {
+            c0: r!("spencer_c0"),
+            k0: r!("spencer_k0"),
+            c1: r!("spencer_c1"),
+            k1: r!("spencer_k1"),
+            x0: r!("spencer_x0"),
+            alpha: r!("spencer_alpha"),
+            gamma: r!("spencer_gamma"),
+            beta: r!("spencer_beta"),
+            a: r!("spencer_A"),
+            n: r!("spencer_n"),
+        };
+        // Every damper's parameters are checked, whichever acts, so that a bad
         // value is reported when it is set rather than when the damper changes.
-        for d in [Damper::Mr(mr), Damper::Hydraulic(hydraulic)] {
+        for d in [
+            Damper::Mr(mr),
+            Damper::Hydraulic(hydraulic),
+            Damper::Spencer(spencer),
+        ] {
             d.validate().map_err(|e| e.to_string())?;
         }
         let damper = match values.integers[DAMPER] {
             1 => Damper::Mr(mr),
-            _ => Damper::Hydraulic(hydraulic),
+            2 => Damper::Hydraulic(hydraulic),
+            _ => Damper::Spencer(spencer),
         };
         let convention = match values.integers[CONVENTION] {
             1 => ForceConvention::Physical,
@@ -163,12 +180,14 @@ impl Settings {
                 t: start_time,
                 shank_angle: r!("shank_angle_start"),
                 shank_angular_velocity: r!("shank_angular_velocity_start"),
+                damper: DamperState::RELAXED,
             },
         })
     }
 
     /// The configuration with the MR damper at field level `level` (the
-    /// configuration itself for the hydraulic damper).
+    /// configuration itself for the hydraulic and the Spencer damper, which
+    /// the field does not command).
     pub fn config_at(&self, level: f64) -> SwingConfig {
         self.field.config_at(&self.config, level)
     }
@@ -222,8 +241,9 @@ mod tests {
             }
         }
         let damper = MODEL.by_name("damper").unwrap();
-        assert!(crate::values::check_integer(damper, 3)
+        assert!(crate::values::check_integer(damper, 3).is_ok());
+        assert!(crate::values::check_integer(damper, 4)
             .unwrap_err()
-            .contains("damper = 3 is invalid"));
+            .contains("damper = 4 is invalid"));
     }
 }

@@ -5,8 +5,8 @@
 //! and Model Exchange's record.
 
 use swingknee_model::{
-    AcceptedStep, AngleHistory, Continuation, FullExtension, ShankState, StopPhase, SwingEvents,
-    ThighInputs, Work,
+    AcceptedStep, AngleHistory, Continuation, DamperState, FullExtension, ShankState, StopPhase,
+    SwingEvents, ThighInputs, Work,
 };
 
 use super::exchange::Exchange;
@@ -35,9 +35,7 @@ pub fn write(w: &mut Writer, data: &SwingKnee) {
         Some(swing) => {
             w.u8(1);
             let (s, e) = (swing.state(), swing.events());
-            for v in [s.t, s.shank_angle, s.shank_angular_velocity] {
-                w.f64(v);
-            }
+            write_state(w, &s);
             w.f64(e.max_flexion.0);
             w.f64(e.max_flexion.1);
             w.f64(e.peak_stop_force);
@@ -64,14 +62,40 @@ pub fn write(w: &mut Writer, data: &SwingKnee) {
             w.u8(1);
             w.u8(phase_code(x.phase));
             let (a, u) = (x.accepted, x.accepted_thigh);
-            for v in [a.t, a.shank_angle, a.shank_angular_velocity] {
-                w.f64(v);
-            }
+            write_state(w, &a);
             for v in super::end_fields(&u) {
                 w.f64(v);
             }
         }
     }
+}
+
+/// Appends a shank state: time, angle, velocity, the damper's deflection
+/// and hysteretic variable.
+fn write_state(w: &mut Writer, s: &ShankState) {
+    let d = s.damper;
+    for v in [
+        s.t,
+        s.shank_angle,
+        s.shank_angular_velocity,
+        d.deflection,
+        d.hysteresis,
+    ] {
+        w.f64(v);
+    }
+}
+
+/// Reads what [`write_state`] wrote (the swing checks the values).
+fn read_state(r: &mut Reader) -> Result<ShankState, String> {
+    Ok(ShankState {
+        t: r.f64()?,
+        shank_angle: r.f64()?,
+        shank_angular_velocity: r.f64()?,
+        damper: DamperState {
+            deflection: r.f64()?,
+            hysteresis: r.f64()?,
+        },
+    })
 }
 
 /// The stop phase's code in a state.
@@ -128,11 +152,11 @@ fn read_continuation(r: &mut Reader) -> Result<Continuation, String> {
         0 => None,
         1 => {
             let (t0, t1, h) = (r.f64()?, r.f64()?, r.f64()?);
-            let mut y = [0.0; 4];
+            let mut y = [0.0; 8];
             for v in &mut y {
                 *v = r.f64()?;
             }
-            let mut k = [[0.0; 2]; 7];
+            let mut k = [[0.0; 4]; 7];
             for v in k.iter_mut().flatten() {
                 *v = r.f64()?;
             }
@@ -154,8 +178,8 @@ fn read_continuation(r: &mut Reader) -> Result<Continuation, String> {
                 t0,
                 t1,
                 h,
-                y0: [y[0], y[1]],
-                y1: [y[2], y[3]],
+                y0: [y[0], y[1], y[2], y[3]],
+                y1: [y[4], y[5], y[6], y[7]],
                 k,
                 phase,
                 ends_at_event,
@@ -176,11 +200,7 @@ fn read_exchange(r: &mut Reader) -> Result<Option<Exchange>, String> {
         0 => None,
         1 => {
             let phase = read_phase(r)?;
-            let accepted = ShankState {
-                t: r.f64()?,
-                shank_angle: r.f64()?,
-                shank_angular_velocity: r.f64()?,
-            };
+            let accepted = read_state(r)?;
             let accepted_thigh = ThighInputs {
                 angle: r.f64()?,
                 angular_velocity: r.f64()?,
@@ -221,11 +241,7 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
     let swing = match r.u8()? {
         0 => None,
         1 => {
-            let state = ShankState {
-                t: r.f64()?,
-                shank_angle: r.f64()?,
-                shank_angular_velocity: r.f64()?,
-            };
+            let state = read_state(r)?;
             let max_flexion = (r.f64()?, r.f64()?);
             let peak_stop_force = r.f64()?;
             let full_extension = match r.u8()? {

@@ -18,8 +18,8 @@ use fmi_description::units;
 use swingknee_model::damper::DEFAULT_FRICTION_VELOCITY;
 use swingknee_model::loads::ThighParams;
 use swingknee_model::{
-    ExtensionStop, HydraulicDamper, LegParams, MrDamper, MrField, DEFAULT_MAX_SUBSTEP,
-    DEFAULT_TOLERANCE,
+    ExtensionStop, HydraulicDamper, LegParams, MrDamper, MrField, SpencerDamper,
+    DEFAULT_MAX_SUBSTEP, DEFAULT_TOLERANCE,
 };
 
 use Causality::{Input, Local, Output, Parameter};
@@ -31,6 +31,7 @@ const THIGH: ThighParams = ThighParams::PAPER;
 const MR: MrDamper = MrDamper::TABLE_2;
 const HYDRAULIC: HydraulicDamper = HydraulicDamper::TABLE_2;
 const FIELD: MrField = MrField::OFF;
+const SPENCER: SpencerDamper = SpencerDamper::KNEE;
 
 /// Every variable, in modelDescription order.
 pub const VARIABLES: &[VariableSpec] = &[
@@ -99,7 +100,21 @@ pub const VARIABLES: &[VariableSpec] = &[
     real("field_saturation", 48, Parameter, Tunable, None, Some(FIELD.saturation), None, "Commanded MR damper: saturation k of the field's effect, s(z) = tanh(k z) / tanh(k) of the gains at field level z (> 0, at most 50)"),
     real("field_time_constant", 49, Parameter, Tunable, Some("s"), Some(FIELD.time_constant), Some(0.0), "Commanded MR damper: time constant of the field's first-order lag behind the command (>= 0; 0: the field follows at once)"),
     real("field_level", 50, Output, Continuous, None, None, None, "Commanded MR damper: the field level z in [0, 1], the command lagged (tau z' = damper_command - z); it starts settled at the command of initialization"),
-    selector("damper", 0, 1, 2, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C)"),
+    real("spencer_c0", 51, Parameter, Tunable, Some("N.s/m"), Some(SPENCER.c0), None, "Spencer MR damper (damper = 3, modified Bouc-Wen): dashpot c0 of the Bouc-Wen branch (> 0, at most 1e8); the defaults are Spencer et al. 1997's shape with the Table 2 MR damper's forces"),
+    real("spencer_k0", 52, Parameter, Tunable, Some("N/m"), Some(SPENCER.k0), Some(0.0), "Spencer damper: spring k0 of the Bouc-Wen branch (0 to 1e9)"),
+    real("spencer_c1", 53, Parameter, Tunable, Some("N.s/m"), Some(SPENCER.c1), None, "Spencer damper: series dashpot c1, the force's roll-off at low stroke rates (> 0, at most 1e8)"),
+    real("spencer_k1", 54, Parameter, Tunable, Some("N/m"), Some(SPENCER.k1), Some(0.0), "Spencer damper: accumulator stiffness k1; the accumulator's force is k1 (damper_length - spencer_x0) (0 to 1e9)"),
+    real("spencer_x0", 55, Parameter, Tunable, Some("m"), Some(SPENCER.x0), None, "Spencer damper: the accumulator's free length x0 (-100 to 100)"),
+    real("spencer_alpha", 56, Parameter, Tunable, Some("N/m"), Some(SPENCER.alpha), Some(0.0), "Spencer damper: hysteretic force per metre of the hysteretic variable, alpha (0 to 1e9)"),
+    real("spencer_gamma", 57, Parameter, Tunable, None, Some(SPENCER.gamma), Some(0.0), "Spencer damper: shape gamma, m^-n (0 to 1e12)"),
+    real("spencer_beta", 58, Parameter, Tunable, None, Some(SPENCER.beta), Some(0.0), "Spencer damper: shape beta, m^-n (0 to 1e12)"),
+    real("spencer_A", 59, Parameter, Tunable, None, Some(SPENCER.a), Some(0.0), "Spencer damper: shape A (0 to 1e12)"),
+    real("spencer_n", 60, Parameter, Tunable, None, Some(SPENCER.n), None, "Spencer damper: the hysteresis' sharpness exponent n (1 to 10)"),
+    real("damper_deflection", 61, Output, Continuous, Some("m"), None, None, "Spencer damper: the Bouc-Wen branch's deflection d = x - y, a continuous state (0 at rest; 0 throughout for the other dampers)"),
+    real("damper_hysteresis", 62, Output, Continuous, Some("m"), None, None, "Spencer damper: the hysteretic variable z, a continuous state (0 at rest; 0 throughout for the other dampers)"),
+    real("der(damper_deflection)", 63, Local, Continuous, Some("m/s"), None, None, "Time derivative of the continuous state damper_deflection (Model Exchange)"),
+    real("der(damper_hysteresis)", 64, Local, Continuous, Some("m/s"), None, None, "Time derivative of the continuous state damper_hysteresis (Model Exchange)"),
+    selector("damper", 0, 1, 3, "Which damper acts: 1 = MR (c_o, f_c, f_o), 2 = hydraulic (K, l_o, C), 3 = Spencer MR (the spencer_ parameters; two more continuous states)"),
     selector("force_convention", 1, 1, 2, "1 = physical (damping always dissipates), 2 = paper-literal (both formulas fed into the paper's Eq. 3 as printed)"),
     selector("thigh_source", 2, 1, 3, "Thigh motion: 1 = the inputs, 2 = built-in Winter data, 3 = built-in Eq. (7) fit"),
     selector("thigh_derivatives", 3, 1, 2, "With thigh_source = inputs: 1 = use the velocity and acceleration inputs, 2 = estimate them from thigh_angle alone"),
@@ -135,12 +150,15 @@ pub const UNITS: &[UnitSpec] = &[
     units::N_S_PER_M,
 ];
 
-/// What the loads at one instant depend on: the knee's angle and rate.
+/// What the loads at one instant depend on: the knee's angle and rate, and
+/// the Spencer damper's state.
 const LOADS_DEPEND_ON: &[&str] = &[
     "thigh_angle",
     "thigh_angular_velocity",
     "shank_angle",
     "shank_angular_velocity",
+    "damper_deflection",
+    "damper_hysteresis",
 ];
 /// What the shank's acceleration, and the loads that need it, depend on.
 const EVERY_KNOWN: &[&str] = &[
@@ -151,9 +169,13 @@ const EVERY_KNOWN: &[&str] = &[
     "hip_acceleration_y",
     "shank_angle",
     "shank_angular_velocity",
+    "damper_deflection",
+    "damper_hysteresis",
 ];
 
-/// The continuous states of Model Exchange: the shank's angle and velocity.
+/// The continuous states of Model Exchange: the shank's angle and velocity,
+/// the Spencer damper's deflection and hysteretic variable (constant 0 for
+/// the other dampers).
 const STATES: &[StateSpec] = &[
     StateSpec {
         state: "shank_angle",
@@ -164,6 +186,16 @@ const STATES: &[StateSpec] = &[
         state: "shank_angular_velocity",
         derivative: "der(shank_angular_velocity)",
         dependencies: EVERY_KNOWN,
+    },
+    StateSpec {
+        state: "damper_deflection",
+        derivative: "der(damper_deflection)",
+        dependencies: LOADS_DEPEND_ON,
+    },
+    StateSpec {
+        state: "damper_hysteresis",
+        derivative: "der(damper_hysteresis)",
+        dependencies: LOADS_DEPEND_ON,
     },
 ];
 
@@ -185,7 +217,7 @@ pub const EVENT_INDICATORS: &[&str] = &["knee_angle"];
 /// The SwingKnee FMU's model description table.
 pub static MODEL: ModelSpec = table::model(
     "SwingKnee",
-    "Swing phase of a single-axis prosthetic knee with an MR or hydraulic damper and an extension stop; thigh prescribed, shank free",
+    "Swing phase of a single-axis prosthetic knee with an MR (Bingham or Spencer) or hydraulic damper and an extension stop; thigh prescribed, shank free",
     UNITS,
     VARIABLES,
     &[
@@ -204,6 +236,8 @@ pub static MODEL: ModelSpec = table::model(
         // The field level is a state of Co-Simulation's steps, not a
         // function of any input or state at the instant.
         ("field_level", &[]),
+        ("damper_deflection", &["damper_deflection"]),
+        ("damper_hysteresis", &["damper_hysteresis"]),
     ],
     table::Abilities {
         can_interpolate_inputs: true,

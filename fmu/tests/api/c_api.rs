@@ -77,7 +77,11 @@ fn wrong_calls_are_refused_with_a_message_and_reset_recovers() {
     assert_eq!(fmu.set_real("m2", -1.0), ERROR);
     assert!(messages().iter().any(|m| m.contains("m2 = -1")));
     unsafe { fmi2Reset(fmu.0) };
-    assert_eq!(fmu.set_int("damper", 3), ERROR);
+    assert_eq!(fmu.set_int("damper", 4), ERROR);
+    assert!(messages().iter().any(|m| m.contains("damper = 4")));
+    unsafe { fmi2Reset(fmu.0) };
+    assert_eq!(fmu.set_real("spencer_n", 0.5), ERROR);
+    assert!(messages().iter().any(|m| m.contains("spencer_n = 0.5")));
     unsafe { fmi2Reset(fmu.0) };
     assert_eq!(fmu.set_real("knee_angle", 1.0), ERROR);
     unsafe { fmi2Reset(fmu.0) };
@@ -374,6 +378,7 @@ fn limb_load_outputs_are_the_models() {
         &thigh.at(t),
         shank,
         omega,
+        swingknee_model::DamperState::RELAXED,
     );
     for (name, value) in [
         ("knee_force_x", expected.knee_force_x),

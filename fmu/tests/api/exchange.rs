@@ -7,131 +7,13 @@
 
 use crate::common;
 
+use common::me::{Me, NX};
 use common::*;
 use proptest::prelude::*;
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
 use swingknee_fmu::swingknee::variables::vr;
 use swingknee_model::{simulate, GaitTable, SwingConfig};
-
-/// A Model Exchange instance in Continuous-Time Mode.
-struct Me(Fmu);
-
-impl Me {
-    /// Instantiated, `setup` applied (set values before initialization),
-    /// initialized, through the first event iteration, in CT mode.
-    fn start(setup: impl FnOnce(&Fmu)) -> Self {
-        let fmu = Fmu::exchange(true);
-        setup(&fmu);
-        fmu.init(None);
-        let me = Me(fmu);
-        me.event();
-        me
-    }
-    fn c(&self) -> fmi2Component {
-        self.0 .0
-    }
-    fn set_time(&self, t: f64) {
-        // SAFETY: live instance.
-        assert_eq!(unsafe { fmi2SetTime(self.c(), t) }, OK);
-    }
-    fn set_states(&self, x: [f64; 2]) {
-        // SAFETY: two states.
-        assert_eq!(
-            unsafe { fmi2SetContinuousStates(self.c(), x.as_ptr(), 2) },
-            OK
-        );
-    }
-    fn states(&self) -> [f64; 2] {
-        let mut x = [f64::NAN; 2];
-        // SAFETY: two states.
-        assert_eq!(
-            unsafe { fmi2GetContinuousStates(self.c(), x.as_mut_ptr(), 2) },
-            OK
-        );
-        x
-    }
-    fn derivatives(&self) -> [f64; 2] {
-        let mut dx = [f64::NAN; 2];
-        // SAFETY: two states.
-        assert_eq!(
-            unsafe { fmi2GetDerivatives(self.c(), dx.as_mut_ptr(), 2) },
-            OK
-        );
-        dx
-    }
-    fn indicator(&self) -> f64 {
-        let mut z = f64::NAN;
-        // SAFETY: one indicator.
-        assert_eq!(unsafe { fmi2GetEventIndicators(self.c(), &mut z, 1) }, OK);
-        z
-    }
-    /// An event: Event Mode, one fmi2NewDiscreteStates (which must end the
-    /// iteration and change no state), back to CT mode.
-    fn event(&self) {
-        let mut info = fmi2EventInfo::default();
-        // SAFETY: live instance, valid out-pointer.
-        unsafe {
-            let s = fmi2EnterEventMode(self.c());
-            assert!(s == OK, "fmi2EnterEventMode: {s}");
-            assert_eq!(fmi2NewDiscreteStates(self.c(), &mut info), OK);
-            assert_eq!(fmi2EnterContinuousTimeMode(self.c()), OK);
-        }
-        assert_eq!(info.newDiscreteStatesNeeded, 0);
-        assert_eq!(info.valuesOfContinuousStatesChanged, 0);
-        assert_eq!(info.terminateSimulation, 0);
-    }
-    /// fmi2CompletedIntegratorStep: whether it asks for a step event.
-    fn completed(&self) -> bool {
-        let (mut event, mut terminate) = (7, 1);
-        // SAFETY: valid out-pointers.
-        let s = unsafe { fmi2CompletedIntegratorStep(self.c(), 1, &mut event, &mut terminate) };
-        assert_eq!((s, terminate), (OK, 0));
-        assert!(event == 0 || event == 1, "{event}");
-        event == 1
-    }
-    /// `J seed` for the named unknowns and knowns.
-    fn jacobian_times(&self, unknowns: &[&str], knowns: &[&str], seed: &[f64]) -> Vec<f64> {
-        let u: Vec<u32> = unknowns.iter().map(|n| vr(n)).collect();
-        let k: Vec<u32> = knowns.iter().map(|n| vr(n)).collect();
-        let mut out = vec![f64::NAN; u.len()];
-        // SAFETY: arrays of the lengths given.
-        let s = unsafe {
-            fmi2GetDirectionalDerivative(
-                self.c(),
-                u.as_ptr(),
-                u.len(),
-                k.as_ptr(),
-                k.len(),
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        };
-        assert_eq!(s, OK, "{:?}", log_since(0));
-        out
-    }
-    /// One classical RK4 step of the importer from `t` by `h`, written in
-    /// vector form from the derivatives the FMU gives; whether the FMU asks
-    /// for a step event after it.
-    fn rk4(&self, t: f64, h: f64) -> bool {
-        let x = self.states();
-        let f = |t: f64, x: [f64; 2]| {
-            self.set_time(t);
-            self.set_states(x);
-            self.derivatives()
-        };
-        let add = |x: [f64; 2], k: [f64; 2], s: f64| [x[0] + s * k[0], x[1] + s * k[1]];
-        let k1 = f(t, x);
-        let k2 = f(t + 0.5 * h, add(x, k1, 0.5 * h));
-        let k3 = f(t + 0.5 * h, add(x, k2, 0.5 * h));
-        let k4 = f(t + h, add(x, k3, h));
-        let sum = |i: usize| k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i];
-        let next = [x[0] + h / 6.0 * sum(0), x[1] + h / 6.0 * sum(1)];
-        self.set_time(t + h);
-        self.set_states(next);
-        self.completed()
-    }
-}
 
 /// Before the first full extension an RK4 importer on the CS grid (the
 /// default 0.5 ms substep) reproduces the Co-Simulation swing under fixed
@@ -195,7 +77,7 @@ fn the_stop_acts_from_the_event_on() {
     assert!(me.indicator() > 0.0);
     let free = me.derivatives();
     // 1 mrad past full extension, still in the free phase.
-    me.set_states([0.101, 3.0]);
+    me.set_shank(0.101, 3.0);
     assert!(me.indicator() < 0.0);
     assert_eq!(me.0.get_real("stop_force").1, 0.0);
     let before = me.derivatives();
@@ -279,7 +161,7 @@ fn an_event_iteration_alone_logs_the_full_extension() {
     // Just past Winter's full extension, the knee 0.01 rad beyond it.
     me.set_time(0.29);
     let thigh = me.0.get_real("knee_angle").1 + me.0.get_real("shank_angle").1;
-    me.set_states([thigh + 0.01, -3.0]);
+    me.set_shank(thigh + 0.01, -3.0);
     let from = log_len();
     me.event();
     let notes: Vec<String> = log_since(from)
@@ -319,7 +201,7 @@ fn an_importer_that_ignores_the_indicator_gets_a_step_event() {
         let t = k as f64 * h;
         let (x, dx) = (me.states(), me.derivatives());
         me.set_time(t + h);
-        me.set_states([x[0] + h * dx[0], x[1] + h * dx[1]]);
+        me.set_states(std::array::from_fn(|i| x[i] + h * dx[i]));
         if me.completed() {
             events.push(t + h);
             me.event();
@@ -436,13 +318,13 @@ const UNKNOWNS: [&str; 14] = [
 
 /// The unknowns at the point `p` (the knowns' values), in the held phase.
 fn unknowns_at(me: &Me, p: &[f64; 7]) -> [f64; 14] {
-    me.set_states([p[0], p[1]]);
+    me.set_shank(p[0], p[1]);
     for (name, v) in KNOWNS[2..].iter().zip(&p[2..]) {
         assert_eq!(me.0.set_real(name, *v), OK);
     }
     let dx = me.derivatives();
     let mut out = [0.0; 14];
-    out[..2].copy_from_slice(&dx);
+    out[..2].copy_from_slice(&dx[..2]);
     for (slot, name) in out[2..].iter_mut().zip(&UNKNOWNS[2..]) {
         *slot = me.0.get_real(name).1;
     }
@@ -592,11 +474,11 @@ fn the_interfaces_do_not_mix() {
     let cs = Fmu::new(true);
     let me = Fmu::exchange(true);
     log_clear();
-    let mut x = [0.0; 2];
+    let mut x = [0.0; NX];
     // SAFETY: live instances, valid pointers.
     unsafe {
         assert_eq!(
-            fmi2GetNominalsOfContinuousStates(cs.0, x.as_mut_ptr(), 2),
+            fmi2GetNominalsOfContinuousStates(cs.0, x.as_mut_ptr(), NX),
             ERROR
         );
         let (k, order, v) = (vr("thigh_angle"), 1, 0.0);
@@ -632,15 +514,15 @@ fn bad_vectors_are_refused_and_change_nothing() {
     let (short, nan) = (Me::start(|_| {}), Me::start(|_| {}));
     let before = nan.states();
     log_clear();
-    let bad = [f64::NAN, 0.0];
+    let bad = [f64::NAN, 0.0, 0.0, 0.0];
     let mut three = [0.0; 3];
     // SAFETY: pointers valid for the lengths given.
     unsafe {
         assert_eq!(fmi2GetDerivatives(short.c(), three.as_mut_ptr(), 3), ERROR);
-        assert_eq!(fmi2SetContinuousStates(nan.c(), bad.as_ptr(), 2), ERROR);
+        assert_eq!(fmi2SetContinuousStates(nan.c(), bad.as_ptr(), NX), ERROR);
     }
     let log = log_since(0);
-    assert!(log[0].1.contains("nx = 3, but the model has 2"), "{log:?}");
+    assert!(log[0].1.contains("nx = 3, but the model has 4"), "{log:?}");
     assert!(
         log[1].1.contains("x[0] (shank_angle) = NaN is not finite"),
         "{log:?}"

@@ -25,12 +25,12 @@ use swingknee_fmu::swingknee::guid;
 
 // ---------------------------------------------------------------- the reference model
 
-/// SwingKnee's number of Real variables (value references 0 to 50; 42 and 43
-/// are the state derivatives, computed like outputs).
-const REALS: u32 = 51;
+/// SwingKnee's number of Real variables (value references 0 to 64; 42, 43,
+/// 63 and 64 are the state derivatives, computed like outputs).
+const REALS: u32 = 65;
 
 /// The largest value of each Integer selector (all start at 1).
-const SELECTOR_MAX: [i32; 5] = [2, 2, 3, 2, 2];
+const SELECTOR_MAX: [i32; 5] = [3, 2, 3, 2, 2];
 
 /// The FMI 2.0 Co-Simulation states an instance of this FMU can be in
 /// (stepInProgress and stepCanceled need asynchronous steps; the standard's
@@ -1037,10 +1037,10 @@ impl Harness {
 fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
     use Expect::*;
     let settable = match r {
-        0..=5 | 46..=49 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
-        6..=21 | 35..=37 | 44 => matches!(s, Instantiated | Init),          // fixed parameters
-        22..=26 | 45 => matches!(s, Instantiated | Init | StepComplete),    // inputs
-        _ => false,                                                         // outputs, unknown
+        0..=5 | 46..=49 | 51..=60 => matches!(s, Instantiated | Init | StepComplete), // tunable parameters
+        6..=21 | 35..=37 | 44 => matches!(s, Instantiated | Init), // fixed parameters
+        22..=26 | 45 => matches!(s, Instantiated | Init | StepComplete), // inputs
+        _ => false,                                                // outputs, unknown
     };
     if !settable {
         return Exactly(ERROR);
@@ -1060,8 +1060,7 @@ fn set_real_expect(s: S, r: u32, v: Value) -> Expect {
 /// calls that make a run reach and stay in stepComplete.
 fn legal_call() -> impl Strategy<Value = Call> {
     let plausible = (0.5f64..2.0).prop_map(Value::Plausible);
-    let settable =
-        prop_oneof![3 => 22u32..27, 2 => 0u32..6, 1 => 6u32..22, 1 => 35u32..38, 1 => 45u32..50];
+    let settable = prop_oneof![3 => 22u32..27, 2 => 0u32..6, 1 => 6u32..22, 1 => 35u32..38, 1 => 45u32..50, 1 => 51u32..61];
     let h = prop_oneof![6 => Just(1e-3), 2 => Just(5e-4), 2 => 1e-6f64..0.02];
     let selector =
         (0..SELECTOR_MAX.len() as u32).prop_flat_map(|r| (Just(r), 1..=SELECTOR_MAX[r as usize]));
@@ -1195,7 +1194,7 @@ impl Harness {
                     && (fixed_ok
                         || changes
                             .iter()
-                            .all(|(r, _)| matches!(r, 0..=5 | 22..=26 | 45..=49)))
+                            .all(|(r, _)| matches!(r, 0..=5 | 22..=26 | 45..=49 | 51..=60)))
             }
             Call::SetInteger { .. } | Call::SetBoolean { .. } => fixed_ok,
             Call::GetReal { .. } | Call::GetInteger { .. } => allowed(F::Get, m.s),

@@ -18,4 +18,5 @@ mod golden_state;
 mod integrator;
 mod numerical_faults;
 mod parameters;
+mod spencer;
 mod swing_controller;

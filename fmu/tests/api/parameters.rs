@@ -91,6 +91,7 @@ fn model_run(setup: &Setup, change: Option<(usize, SwingConfig)>) -> Vec<Outputs
             &motion.at(t + H),
             s.shank_angle,
             s.shank_angular_velocity,
+            s.damper,
         );
         let k = l.knee;
         out.push([

@@ -25,12 +25,15 @@ use super::{EventPoint, FullExtension, ShankState, StepReport, Swing, MAX_SUBSTE
 use crate::dopri::{self, State};
 use crate::dynamics::knee_loads_in;
 use crate::integrator::Work;
+use crate::spencer::DamperState;
 use crate::stop::StopPhase;
 use crate::thigh::ThighMotion;
 use crate::{ModelError, SwingConfig, SwingEvents};
 
-/// The nominal scales of the shank's angle (rad) and velocity (rad/s).
-const NOMINAL: State = [1.0, 5.0];
+/// The nominal scales of the shank's angle (rad) and velocity (rad/s), and
+/// of the Spencer damper's deflection and hysteretic variable (m: some
+/// millimetres, the hysteretic variable's saturation).
+const NOMINAL: State = [1.0, 5.0, 1e-2, 1e-2];
 
 /// The first step tried, s (the controller grows or shrinks it from there).
 const FIRST_STEP: f64 = 1e-3;
@@ -45,12 +48,14 @@ pub struct AcceptedStep {
     pub t1: f64,
     /// The step's length in the formulas, s (`t1 - t0` up to rounding).
     pub h: f64,
-    /// Shank angle (rad) and angular velocity (rad/s) at `t0`.
-    pub y0: [f64; 2],
+    /// Shank angle (rad), angular velocity (rad/s), the damper's
+    /// deflection and hysteretic variable (m) at `t0`.
+    pub y0: [f64; 4],
     /// The same at `t1`.
-    pub y1: [f64; 2],
-    /// The seven stages: the states' time derivatives (rad/s, rad/s^2).
-    pub k: [[f64; 2]; 7],
+    pub y1: [f64; 4],
+    /// The seven stages: the states' time derivatives (rad/s, rad/s^2,
+    /// m/s, m/s).
+    pub k: [[f64; 4]; 7],
     /// The stop's phase during the step.
     pub phase: StopPhase,
     /// Whether the phase changes at the step's end (a contact made or left).
@@ -58,8 +63,8 @@ pub struct AcceptedStep {
 }
 
 impl AcceptedStep {
-    /// The shank's angle and velocity at `t` in `[t0, t1]` (dense output).
-    pub fn at(&self, t: f64) -> [f64; 2] {
+    /// The states at `t` in `[t0, t1]` (dense output).
+    pub fn at(&self, t: f64) -> [f64; 4] {
         let theta = ((t - self.t0) / self.h).clamp(0.0, 1.0);
         dopri::dense(self.y0, self.y1, &self.k, self.h, theta)
     }
@@ -92,6 +97,8 @@ struct Run<'a, M> {
     config: &'a SwingConfig,
     thigh: &'a M,
     tolerance: f64,
+    /// The states the error is controlled on (2, or 4 with the damper's).
+    active: usize,
     continuation: Continuation,
     work: Work,
     /// Steps tried so far in this [`Swing::step`], and how many it may try.
@@ -104,8 +111,17 @@ impl<M: ThighMotion> Run<'_, M> {
     fn f(&mut self, phase: StopPhase, t: f64, y: State) -> State {
         self.work.evaluations += 1;
         let u = self.thigh.at(t);
-        let a = knee_loads_in(self.config, phase, &u, y[0], y[1]).shank_angular_acceleration;
-        [y[1], a]
+        let damper = DamperState {
+            deflection: y[2],
+            hysteresis: y[3],
+        };
+        let l = knee_loads_in(self.config, phase, &u, y[0], y[1], damper);
+        [
+            y[1],
+            l.shank_angular_acceleration,
+            l.damper_state_rate.deflection,
+            l.damper_state_rate.hysteresis,
+        ]
     }
 
     /// The knee angle at `t` with the shank at angle `q`, rad.
@@ -156,7 +172,7 @@ impl<M: ThighMotion> Run<'_, M> {
             let cut = stop - t <= 1.01 * h;
             let step = if cut { stop - t } else { h };
             let (z, k) = dopri::dp_step(|s, v| self.f(phase, s, v), t, y, k1v, step);
-            let err = dopri::error_norm(y, z, &k, step, self.tolerance, NOMINAL);
+            let err = dopri::error_norm(y, z, &k, step, self.tolerance, NOMINAL, self.active);
             if !(err <= 1.0 && z.iter().all(|v| v.is_finite())) {
                 // Too large an error, or a blow-up of too long a step.
                 self.work.rejected += 1;
@@ -246,11 +262,7 @@ fn locate<M: ThighMotion>(
     let point = |s: f64| {
         let t = step.t0 + s * step.h;
         let y = dopri::dense(step.y0, step.y1, &step.k, step.h, s);
-        let state = ShankState {
-            t,
-            shank_angle: y[0],
-            shank_angular_velocity: y[1],
-        };
+        let state = ShankState::from_vector(t, &y);
         EventPoint::at(config, &thigh.at(t), &state)
     };
     // Where a field of the event point falls through 0 between the two.
@@ -300,6 +312,7 @@ impl Swing {
             config,
             thigh,
             tolerance,
+            active: if config.damper.has_state() { 4 } else { 2 },
             continuation: self.continuation,
             work: self.work,
             attempts: 0,
@@ -317,7 +330,7 @@ impl Swing {
         }
         let limit = if ahead { f64::INFINITY } else { target };
         let mut events = self.events;
-        let (mut t, mut y) = (start.t, [start.shank_angle, start.shank_angular_velocity]);
+        let (mut t, mut y) = (start.t, start.vector());
         let mut before = EventPoint::at(&self.config, &thigh.at(t), &start);
         events.record(&before, None);
         let mut taken = 0;
@@ -338,12 +351,8 @@ impl Swing {
             } else {
                 (target, step.at(target), true)
             };
-            let state = ShankState {
-                t: end,
-                shank_angle: y_end[0],
-                shank_angular_velocity: y_end[1],
-            };
-            if !(y_end[0].is_finite() && y_end[1].is_finite()) {
+            let state = ShankState::from_vector(end, &y_end);
+            if !y_end.iter().all(|v| v.is_finite()) {
                 return Err(ModelError::NotFinite {
                     t,
                     what: "shank angle or velocity",

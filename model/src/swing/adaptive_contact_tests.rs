@@ -83,13 +83,14 @@ fn the_step_into_the_stop_ends_at_the_crossing() {
         config: &config,
         thigh: &thigh,
         tolerance: 1e-7,
+        active: 2,
         continuation: Continuation::default(),
         work: Work::default(),
         attempts: 0,
         max_attempts: 10_000,
     };
     let s = gait.toe_off_state();
-    let (mut t, mut y) = (s.t, [s.shank_angle, s.shank_angular_velocity]);
+    let (mut t, mut y) = (s.t, s.vector());
     let mut contacts = 0;
     while t < 0.344 {
         let step = *run.take(t, y, f64::INFINITY).unwrap();
@@ -124,7 +125,11 @@ fn a_graze_changes_the_phase_at_the_step_s_end() {
     // of the thigh.
     let u = motion.at(t);
     let step = *run
-        .take(t, [u.angle + 1e-9, u.angular_velocity + 9.0], t + 1e-4)
+        .take(
+            t,
+            [u.angle + 1e-9, u.angular_velocity + 9.0, 0.0, 0.0],
+            t + 1e-4,
+        )
         .unwrap();
     assert!(step.ends_at_event, "{step:?}");
     assert_eq!(step.phase_after(), crate::StopPhase::Contact);

@@ -278,6 +278,7 @@ fn a_new_configuration_or_state_restarts_the_integrator() {
         t: 2e-3,
         shank_angle: -0.5,
         shank_angular_velocity: 0.0,
+        damper: Default::default(),
     });
     assert!(swing.continuation().step.is_none());
 }
@@ -352,6 +353,7 @@ pub(super) fn run_on<'a>(
         config,
         thigh,
         tolerance: 1e-7,
+        active: 2,
         continuation: Continuation::default(),
         work: Work::default(),
         attempts: 0,
@@ -371,7 +373,7 @@ fn the_steps_a_call_may_try_are_bounded() {
     };
     let mut run = run_on(&config, &motion, 5);
     let s = gait.toe_off_state();
-    let (mut t, mut y) = (s.t, [s.shank_angle, s.shank_angular_velocity]);
+    let (mut t, mut y) = (s.t, s.vector());
     for _ in 0..5 {
         let step = run.take(t, y, f64::INFINITY).expect("within the bound");
         (t, y) = (step.t1, step.y1);
@@ -393,9 +395,7 @@ fn a_knot_at_the_start_is_passed() {
     };
     let mut run = run_on(&config, &motion, 10);
     let s = gait.toe_off_state();
-    let step = run
-        .take(s.t, [s.shank_angle, s.shank_angular_velocity], 0.01)
-        .expect("a step");
+    let step = run.take(s.t, s.vector(), 0.01).expect("a step");
     assert!(step.t1 > step.t0, "{} to {}", step.t0, step.t1);
 }
 

@@ -15,13 +15,16 @@ mod adaptive;
 
 pub use adaptive::{AcceptedStep, Continuation};
 
+use crate::dopri::State;
 use crate::dynamics::{knee_loads, KneeLoads};
 use crate::integrator::{Integrator, Work};
+use crate::spencer::DamperState;
 use crate::thigh::{ThighInputs, ThighMotion};
 use crate::{ExtensionStop, ModelError, SwingConfig};
 
 /// The shank's state: time from toe-off (s), angle (rad, from the downward
-/// vertical, positive forward), angular velocity (rad/s).
+/// vertical, positive forward), angular velocity (rad/s), and the damper's
+/// internal state (0 but for the Spencer damper).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ShankState {
     /// Time, s.
@@ -30,6 +33,34 @@ pub struct ShankState {
     pub shank_angle: f64,
     /// Shank angular velocity, rad/s.
     pub shank_angular_velocity: f64,
+    /// The damper's internal state.
+    pub damper: DamperState,
+}
+
+impl ShankState {
+    /// The integrated states: angle, velocity, the damper's deflection and
+    /// hysteretic variable.
+    pub(crate) fn vector(&self) -> State {
+        [
+            self.shank_angle,
+            self.shank_angular_velocity,
+            self.damper.deflection,
+            self.damper.hysteresis,
+        ]
+    }
+
+    /// The state at time `t` with the integrated states `y`.
+    pub(crate) fn from_vector(t: f64, y: &State) -> Self {
+        Self {
+            t,
+            shank_angle: y[0],
+            shank_angular_velocity: y[1],
+            damper: DamperState {
+                deflection: y[2],
+                hysteresis: y[3],
+            },
+        }
+    }
 }
 
 /// What happened so far in the swing: at substep resolution under fixed
@@ -86,6 +117,7 @@ impl StepReport {
             &self.thigh,
             self.state.shank_angle,
             self.state.shank_angular_velocity,
+            self.state.damper,
         )
     }
 }
@@ -115,6 +147,7 @@ impl Swing {
         ] {
             crate::params::finite(name, v)?;
         }
+        initial.damper.validate()?;
         Ok(Self {
             config,
             state: initial,
@@ -215,6 +248,7 @@ impl Swing {
             &thigh.at(s.t),
             s.shank_angle,
             s.shank_angular_velocity,
+            s.damper,
         )
     }
 
@@ -274,7 +308,7 @@ impl Swing {
             state = next;
             // Time from the start of the step, so that n substeps land on t0 + dt.
             state.t = t0 + (i + 1) as f64 * h;
-            if !(state.shank_angle.is_finite() && state.shank_angular_velocity.is_finite()) {
+            if !state.vector().iter().all(|v| v.is_finite()) {
                 return Err(ModelError::NotFinite {
                     t: previous.t,
                     what: "shank angle or velocity",
@@ -399,27 +433,33 @@ impl Swing {
         u0: &ThighInputs,
         thigh: &impl ThighMotion,
     ) -> (ShankState, ThighInputs) {
-        let f = |u: &ThighInputs, q: f64, w: f64| {
-            knee_loads(config, u, q, w).shank_angular_acceleration
+        // The states' rates: (angle, velocity, the damper's state).
+        let f = |u: &ThighInputs, y: &State| {
+            let damper = DamperState {
+                deflection: y[2],
+                hysteresis: y[3],
+            };
+            let l = knee_loads(config, u, y[0], y[1], damper);
+            [
+                y[1],
+                l.shank_angular_acceleration,
+                l.damper_state_rate.deflection,
+                l.damper_state_rate.hysteresis,
+            ]
         };
-        let (t, q, w) = (s.t, s.shank_angle, s.shank_angular_velocity);
+        let along =
+            |y: &State, k: &State, c: f64| -> State { std::array::from_fn(|i| y[i] + c * k[i]) };
+        let t = s.t;
+        let y = s.vector();
         let um = thigh.at(t + 0.5 * h);
         let u1 = thigh.at(t + h);
-        let a1 = f(u0, q, w);
-        let (q2, w2) = (q + 0.5 * h * w, w + 0.5 * h * a1);
-        let a2 = f(&um, q2, w2);
-        let (q3, w3) = (q + 0.5 * h * w2, w + 0.5 * h * a2);
-        let a3 = f(&um, q3, w3);
-        let (q4, w4) = (q + h * w3, w + h * a3);
-        let a4 = f(&u1, q4, w4);
-        (
-            ShankState {
-                t: t + h,
-                shank_angle: q + h / 6.0 * (w + 2.0 * w2 + 2.0 * w3 + w4),
-                shank_angular_velocity: w + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
-            },
-            u1,
-        )
+        let k1 = f(u0, &y);
+        let k2 = f(&um, &along(&y, &k1, 0.5 * h));
+        let k3 = f(&um, &along(&y, &k2, 0.5 * h));
+        let k4 = f(&u1, &along(&y, &k3, h));
+        let end: State =
+            std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        (ShankState::from_vector(t + h, &end), u1)
     }
 }
 

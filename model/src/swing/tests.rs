@@ -28,6 +28,7 @@ fn swing_with(integrator: Integrator) -> Swing {
         t: 0.0,
         shank_angle: -0.2,
         shank_angular_velocity: 1.0,
+        damper: Default::default(),
     };
     let config = SwingConfig {
         integrator,
@@ -84,6 +85,7 @@ fn a_blow_up_into_the_stop_is_an_error_not_a_panic() {
             t: 0.0,
             shank_angle: -0.25,
             shank_angular_velocity: 1e307,
+            damper: Default::default(),
         };
         let mut s = Swing::new(config, initial).unwrap();
         let result = std::panic::catch_unwind(move || s.step(1e-3, &Still).map(|_| s));

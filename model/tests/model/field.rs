@@ -97,7 +97,14 @@ fn continuous(h: f64, t_end: f64, every: usize, command: impl Fn(f64) -> f64) ->
             damper: Damper::Mr(FIELD.damper(MrDamper::TABLE_2, y[2])),
             ..base
         };
-        let a = knee_loads(&c, &thigh.at(t), y[0], y[1]).shank_angular_acceleration;
+        let a = knee_loads(
+            &c,
+            &thigh.at(t),
+            y[0],
+            y[1],
+            swingknee_model::DamperState::RELAXED,
+        )
+        .shank_angular_acceleration;
         [y[1], a, (u - y[2]) / FIELD.time_constant]
     };
     let mut y = [start.shank_angle, start.shank_angular_velocity, 0.0];

@@ -56,7 +56,14 @@ fn joint_force_and_shank_moment_balance_agree() {
         for (k, t) in [0.0, 0.07, 0.21].iter().enumerate() {
             let u = Analytic.at(*t);
             let (theta_s, omega_s) = (-0.6 + 0.2 * k as f64, -1.0 + 1.5 * k as f64);
-            let l = limb_loads(&config, &thigh_params, &u, theta_s, omega_s);
+            let l = limb_loads(
+                &config,
+                &thigh_params,
+                &u,
+                theta_s,
+                omega_s,
+                swingknee_model::DamperState::RELAXED,
+            );
             // Moments about the shank's centre of mass G: the joint force on
             // the shank (-knee_force) at K, the damper tension at P2 along
             // P2 -> P1, and the stop couple.
@@ -124,6 +131,7 @@ fn hip_torque_and_shank_dynamics_satisfy_euler_lagrange() {
             t: 0.0,
             shank_angle: -0.8,
             shank_angular_velocity: -2.0,
+            damper: Default::default(),
         };
         let traj = simulate(&fine, &Analytic, start, 0.25, dt).unwrap();
         for i in [500usize, 1200, 2000] {
@@ -157,11 +165,24 @@ fn hip_torque_and_shank_dynamics_satisfy_euler_lagrange() {
                 (dl_dqd(k, state(i + 1)) - dl_dqd(k, state(i - 1))) / (2.0 * dt) - dl_dq(k)
             };
             let u = Analytic.at(t);
-            let knee = knee_loads(&config, &u, q[1], qd[1]);
+            let knee = knee_loads(
+                &config,
+                &u,
+                q[1],
+                qd[1],
+                swingknee_model::DamperState::RELAXED,
+            );
             let flexion = knee.knee_torque + knee.stop_force * config.stop.lever_arm;
             // Generalised forces: the flexion torque acts +1 on theta_t and
             // -1 on theta_s (theta_k = theta_t - theta_s); the hip torque on theta_t.
-            let l = limb_loads(&config, &p, &u, q[1], qd[1]);
+            let l = limb_loads(
+                &config,
+                &p,
+                &u,
+                q[1],
+                qd[1],
+                swingknee_model::DamperState::RELAXED,
+            );
             let (thigh, shank) = (euler_lagrange(0), euler_lagrange(1));
             println!(
                 "t = {t:.3}: hip torque {:.6} vs Euler-Lagrange {:.6} N m; shank residual {:.2e}",

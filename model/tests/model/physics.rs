@@ -44,6 +44,7 @@ fn energy_is_conserved_without_damper_and_with_the_hip_fixed() {
         t: 0.0,
         shank_angle: -0.8,
         shank_angular_velocity: 2.0,
+        damper: Default::default(),
     };
     let mut swing = Swing::new(config, start).unwrap();
     let e0 = energy(&config.leg, &start);
@@ -68,6 +69,7 @@ fn small_swings_have_the_pendulum_period() {
             t: 0.0,
             shank_angle: amplitude,
             shank_angular_velocity: 0.0,
+            damper: Default::default(),
         },
     )
     .unwrap();

@@ -76,6 +76,7 @@ fn every_field_out_of_range_is_named() {
         t: 0.0,
         shank_angle: -0.8,
         shank_angular_velocity: 0.0,
+        damper: Default::default(),
     };
     for &(name, spoil, bad, edge) in FIELDS {
         let mut config = SwingConfig::default();

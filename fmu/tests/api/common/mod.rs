@@ -9,6 +9,8 @@ use swingknee_fmu::ffi::*;
 use swingknee_fmu::swingknee::guid;
 use swingknee_fmu::swingknee::variables::vr;
 
+pub mod me;
+
 thread_local! {
     /// (status, message) of every message logged on this thread.
     pub static LOG: RefCell<Vec<(i32, String)>> = const { RefCell::new(Vec::new()) };

@@ -79,15 +79,15 @@ fn model_exchange_gives_the_fmi2_functions_derivatives_and_indicators() {
         for t in [0.0, 0.05, 0.1] {
             assert_eq!(fmi3SetTime(fmu3.0, t), OK);
             assert_eq!(fmi2SetTime(fmu2.0, t), OK);
-            let x = [-0.8 + t, -2.0 + t];
-            assert_eq!(fmi3SetContinuousStates(fmu3.0, x.as_ptr(), 2), OK);
-            assert_eq!(fmi2SetContinuousStates(fmu2.0, x.as_ptr(), 2), OK);
-            let (mut d3, mut d2, mut z3, mut z2) = ([0.0; 2], [1.0; 2], [0.0], [1.0]);
+            let x = [-0.8 + t, -2.0 + t, 0.0, 0.0];
+            assert_eq!(fmi3SetContinuousStates(fmu3.0, x.as_ptr(), 4), OK);
+            assert_eq!(fmi2SetContinuousStates(fmu2.0, x.as_ptr(), 4), OK);
+            let (mut d3, mut d2, mut z3, mut z2) = ([0.0; 4], [1.0; 4], [0.0], [1.0]);
             assert_eq!(
-                fmi3GetContinuousStateDerivatives(fmu3.0, d3.as_mut_ptr(), 2),
+                fmi3GetContinuousStateDerivatives(fmu3.0, d3.as_mut_ptr(), 4),
                 OK
             );
-            assert_eq!(fmi2GetDerivatives(fmu2.0, d2.as_mut_ptr(), 2), OK);
+            assert_eq!(fmi2GetDerivatives(fmu2.0, d2.as_mut_ptr(), 4), OK);
             assert_eq!(fmi3GetEventIndicators(fmu3.0, z3.as_mut_ptr(), 1), OK);
             assert_eq!(fmi2GetEventIndicators(fmu2.0, z2.as_mut_ptr(), 1), OK);
             assert_eq!((d3, z3), (d2, z2));

@@ -62,7 +62,7 @@ impl Harness {
                 event_mode,
                 s: Instantiated,
                 time: 0.0,
-                x: [-0.876155, -2.41],
+                x: [-0.876155, -2.41, 0.0, 0.0],
             },
             calls: 0,
             in_main_mode: 0,
@@ -159,16 +159,17 @@ impl Harness {
                 }
                 SetStates => {
                     // An explicit Euler step of 0.1 ms from the model's states.
-                    let mut dx = [0.0; 2];
-                    let s = fmi3GetContinuousStateDerivatives(c, dx.as_mut_ptr(), 2);
+                    let mut dx = [0.0; 4];
+                    let s = fmi3GetContinuousStateDerivatives(c, dx.as_mut_ptr(), 4);
                     if s == OK {
-                        self.m.x = [self.m.x[0] + 1e-4 * dx[0], self.m.x[1] + 1e-4 * dx[1]];
+                        let x = self.m.x;
+                        self.m.x = std::array::from_fn(|i| x[i] + 1e-4 * dx[i]);
                     }
-                    fmi3SetContinuousStates(c, self.m.x.as_ptr(), 2)
+                    fmi3SetContinuousStates(c, self.m.x.as_ptr(), 4)
                 }
                 Derivatives => {
-                    read = vec![f64::NAN; 2];
-                    fmi3GetContinuousStateDerivatives(c, read.as_mut_ptr(), 2)
+                    read = vec![f64::NAN; 4];
+                    fmi3GetContinuousStateDerivatives(c, read.as_mut_ptr(), 4)
                 }
                 Indicators => {
                     read = vec![f64::NAN; 1];
@@ -227,7 +228,7 @@ impl Harness {
         self.m.s = want.next;
         if want.next == Instantiated {
             self.m.time = 0.0;
-            self.m.x = [-0.876155, -2.41];
+            self.m.x = [-0.876155, -2.41, 0.0, 0.0];
             self.field = (false, false, true);
         }
         Ok(())

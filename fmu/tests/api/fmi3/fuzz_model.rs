@@ -28,7 +28,7 @@ pub(super) struct Model {
     pub(super) s: S,
     pub(super) time: f64,
     /// The ME states the importer set (shank angle, velocity).
-    pub(super) x: [f64; 2],
+    pub(super) x: [f64; 4],
 }
 
 /// What the model expects of a call: the status, and the state after it.

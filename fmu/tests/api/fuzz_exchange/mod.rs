@@ -136,7 +136,7 @@ pub struct Target {
 
 fn swingknee_kind(vr: u32) -> Kind {
     match vr {
-        0..=5 | 46..=49 => Kind::Tunable,
+        0..=5 | 46..=49 | 51..=60 => Kind::Tunable,
         6..=21 | 35..=37 | 44 => Kind::Fixed,
         22..=26 => Kind::Input,
         45 => Kind::BoundedInput,
@@ -153,14 +153,16 @@ fn swingknee_start(vr: u32) -> f64 {
 
 pub static SWINGKNEE: Target = Target {
     guid: swingknee_fmu::swingknee::guid,
-    reals: 51,
+    reals: 65,
     kind: swingknee_kind,
     start: swingknee_start,
-    selectors: &[2, 2, 3, 2, 2],
+    selectors: &[3, 2, 3, 2, 2],
     booleans: 1,
-    nx: 2,
+    nx: 4,
     ni: 1,
-    outputs: &[27, 28, 29, 30, 31, 32, 33, 34, 38, 39, 40, 41, 42, 43, 50],
+    outputs: &[
+        27, 28, 29, 30, 31, 32, 33, 34, 38, 39, 40, 41, 42, 43, 50, 61, 62, 63, 64,
+    ],
     // thigh_source = inputs with estimated thigh derivatives has no
     // meaning in ME (documented in swingknee/exchange.rs).
     refuses: |s| s[2] == 1 && s[3] == 2,
@@ -201,8 +203,8 @@ pub struct Model {
     /// Event Mode was entered from Continuous-Time Mode, for a state event.
     pub from_ct: bool,
     pub by_indicator: bool,
-    /// The continuous states last set (nx <= 2), until an event may change them.
-    pub x: Option<[f64; 2]>,
+    /// The continuous states last set (nx <= 4), until an event may change them.
+    pub x: Option<[f64; 4]>,
 }
 
 impl Model {

@@ -90,7 +90,7 @@ impl Harness {
             self.model.sane &= plausible;
             self.coverage.states_set += 1;
             self.z_due = true;
-            let mut set = [0.0; 2];
+            let mut set = [0.0; 4];
             set[..nx].copy_from_slice(&values);
             self.model.x = Some(set);
         }
