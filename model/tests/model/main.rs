@@ -12,5 +12,6 @@ mod field;
 mod loads;
 mod physics;
 mod reference;
+mod spencer;
 mod tolerance;
 mod validation;
