@@ -28,6 +28,11 @@ CASES = {
     "paper hydraulic": {"damper": 2},
     "fitted MR": {"damper": 1, "c_o": 923.421615, "f_c": 0.0, "f_o": -97.043362},
     "fitted hydraulic": {"damper": 2, "K": 4630.532079, "l_o": 0.187992, "C": 773.162328},
+    # The Spencer damper (four continuous states): the FMU's defaults (Table
+    # 2's forces), and with a 40 N yield, whose hysteresis is stiff (CVode's
+    # BDF copes).
+    "Spencer": {"damper": 3},
+    "Spencer, 40 N yield": {"damper": 3, "spencer_alpha": 6673.170203704363},
 }
 STOP = 0.344  # s, the default experiment's stop time (Winter's heel contact)
 
@@ -95,9 +100,10 @@ def test_cvode_agrees_with_co_simulation(fmu_path, case):
                       output=["knee_angle", "shank_angular_velocity", "stop_force"])
     worst = before_extension(cs, me["time"], me["knee_angle"])
     print(f"CVode (rtol 1e-9), {case}: max |knee_angle - CS| before full extension = {worst:.2e} deg")
-    # 0.01 deg is what the issue asks; CVode at 1e-9 gets within 3e-6 (the
-    # documentation's table), asserted with a margin.
-    assert worst < 1e-5
+    # 0.01 deg is what the issue asks; CVode at 1e-9 gets within 1.2e-5 (the
+    # documentation's table: the Spencer damper's two states, constant for
+    # the other dampers, dilute CVode's error norm), asserted with a margin.
+    assert worst < 3e-5
     assert_metrics_agree(case, cs, (me["time"], me["knee_angle"], me["shank_angular_velocity"]))
 
 
@@ -151,6 +157,7 @@ class Model:
     def __init__(self, path, name, start):
         md = read_model_description(path)
         from fmpy import extract
+        self.md = md
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(path),
                              modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
@@ -186,10 +193,11 @@ def rk4_swing(knee, gait=None, h=5e-4):
             gait.fmu.setTime(t)
             knee.fmu.setReal([knee.vr[n] for n in THIGH], gait.get(THIGH))
         knee.fmu.setTime(t)
-        knee.vector(knee.fmu.setContinuousStates, 2, x)
-        return knee.vector(knee.fmu.getDerivatives, 2)
+        knee.vector(knee.fmu.setContinuousStates, nx, x)
+        return knee.vector(knee.fmu.getDerivatives, nx)
 
-    x = knee.vector(knee.fmu.getContinuousStates, 2)
+    nx = knee.md.numberOfContinuousStates
+    x = knee.vector(knee.fmu.getContinuousStates, nx)
     f(0.0, x)  # the inputs at the start
     angles = [knee.vector(knee.fmu.getEventIndicators, 1)[0]]
     for k in range(int(round(STOP / h))):

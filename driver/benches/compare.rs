@@ -157,6 +157,7 @@ fn main() {
             t_end: SWING_END,
             step,
             control: None,
+            spencer: None,
         };
         let (via_fmu, runs) = time_per(repeats, n, || {
             for _ in 0..n {
@@ -218,6 +219,7 @@ fn main() {
             t_end,
             step: 1e-3,
             control: None,
+            spencer: None,
         };
         let (via_fmu, runs) = time_per(repeats, batch, || {
             for _ in 0..batch {
@@ -346,6 +348,7 @@ fn main() {
         t_end: SWING_END,
         step: 1e-3,
         control: Some(Control { field, law }),
+        spencer: None,
     };
     let (via_fmus, runs) = time_per(repeats, batch, || {
         for _ in 0..batch {

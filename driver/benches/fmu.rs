@@ -38,6 +38,7 @@ fn swing_through_fmu(c: &mut Criterion) {
         t_end: 0.344,
         step: 1e-3,
         control: None,
+        spencer: None,
     };
     c.bench_function("swing_fmu_0.344s_1ms", |b| {
         b.iter(|| instance.run(&case).expect("the swing runs"))

@@ -13,9 +13,9 @@ use swingknee_model::ForceConvention;
 
 use crate::context::Context;
 use crate::evidence::analysis::{self, Optimum};
-use crate::evidence::control;
 use crate::evidence::robustness::Acceptance;
 use crate::evidence::verdict::{self, Verdict};
+use crate::evidence::{control, spencer};
 use crate::output::Output;
 use crate::report::files::write_fit_file;
 use crate::request::{Setting, StudyRequest};
@@ -166,12 +166,31 @@ fn study(
             figures_written.push(format!("robustness_control_{key}_{k}.png"));
         }
     }
+    // The largest yield force the data allow: the top of f_c's profile.
+    let yield_force = analysis.table_1[0]
+        .identifiability
+        .profiles
+        .iter()
+        .find(|p| p.index == 1)
+        .map_or(0.0, |p| p.range.1);
+    let spencer = spencer::run(context, mr_fit, yield_force, &args.grid)?;
+    out.write(
+        "spencer.json",
+        format!("{:#}\n", report::spencer::json(&spencer)).as_bytes(),
+    )?;
+    for (i, p) in spencer.pairs.iter().enumerate() {
+        let name = format!("spencer_{}", i + 1);
+        let title = format!("Bingham and Spencer models of {}", p.label);
+        figures::knee_and_force(out, &name, &title, study, &p.normal)?;
+        figures_written.push(format!("{name}_knee.png"));
+    }
     let seconds = started.elapsed().as_secs_f64();
 
     let mut docs = Output::create(&report_dir.join("study"))?;
-    let md = markdown::markdown(
+    let mut md = markdown::markdown(
         context, &analysis, &verdicts, &records, &physical, &literal, &control, seconds,
     );
+    md.push_str(&report::spencer::section(&spencer));
     for name in figures_written {
         let from = out.staged(&name);
         let bytes = std::fs::read(&from).map_err(|e| DriverError::Output {

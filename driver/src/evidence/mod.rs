@@ -12,5 +12,6 @@ pub mod budget;
 pub mod control;
 pub mod identifiability;
 pub mod robustness;
+pub mod spencer;
 pub mod thresholds;
 pub mod verdict;

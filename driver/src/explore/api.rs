@@ -221,6 +221,7 @@ impl<'a> Explorer<'a> {
                 t_end: heel_contact.max(study.window.end),
                 step: STEP,
                 control: None,
+                spencer: None,
             }
         };
         case.control = request.control.map(|(gains, c_o_gain)| Control {

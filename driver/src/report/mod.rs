@@ -12,5 +12,6 @@ pub mod figures;
 pub mod files;
 pub mod markdown;
 pub mod sections;
+pub mod spencer;
 pub mod strides;
 pub mod tables;

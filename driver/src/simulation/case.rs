@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use swingknee_model::{
     Controller, ForceConvention, GaitTable, HydraulicDamper, MrDamper, MrField, ShankState,
+    SpencerDamper,
 };
 
 /// Which damper, with its three parameters (SI units).
@@ -180,6 +181,33 @@ pub struct SwingCase {
     /// A controller commanding the MR damper, if any (then `damper` is its
     /// field-off damper).
     pub control: Option<Control>,
+    /// The Spencer MR damper that acts instead of `damper`, if any (then
+    /// `damper` is the MR damper it is compared with, not simulated).
+    pub spencer: Option<SpencerDamper>,
+}
+
+/// The knee a swing simulates: its damper, the controller commanding it (if
+/// any), and the Spencer damper acting instead of it (if any): what a grid
+/// of gaits varies nothing of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Knee {
+    /// The damper ([`SwingCase::damper`]).
+    pub damper: DamperParams,
+    /// Its controller ([`SwingCase::control`]).
+    pub control: Option<Control>,
+    /// The Spencer damper instead ([`SwingCase::spencer`]).
+    pub spencer: Option<SpencerDamper>,
+}
+
+impl Knee {
+    /// The passive `damper`.
+    pub fn passive(damper: DamperParams) -> Self {
+        Self {
+            damper,
+            control: None,
+            spencer: None,
+        }
+    }
 }
 
 /// A commanded MR damper: how its field changes it, and the controller
@@ -205,6 +233,8 @@ pub struct InstanceKey {
     pub thigh: ThighChoice,
     /// The initial state.
     pub initial: ShankState,
+    /// Whether the Spencer damper acts.
+    pub spencer: bool,
 }
 
 impl SwingCase {
@@ -215,6 +245,14 @@ impl SwingCase {
             convention: self.convention,
             thigh: self.thigh.clone(),
             initial: self.initial,
+            spencer: self.spencer.is_some(),
         }
+    }
+
+    /// The model's damper that acts: the Spencer damper if the case has
+    /// one, else `damper`'s.
+    pub fn acting_damper(&self) -> swingknee_model::Damper {
+        self.spencer
+            .map_or(self.damper.to_model(), swingknee_model::Damper::Spencer)
     }
 }

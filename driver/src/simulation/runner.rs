@@ -34,7 +34,7 @@ pub struct ModelRunner {
 impl ModelRunner {
     fn run(&self, case: &SwingCase) -> Result<SwingTrajectory, DriverError> {
         let config = SwingConfig {
-            damper: case.damper.to_model(),
+            damper: case.acting_damper(),
             convention: case.convention,
             ..SwingConfig::default()
         };

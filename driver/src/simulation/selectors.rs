@@ -11,6 +11,8 @@ use crate::simulation::case::{DamperKind, ThighChoice};
 pub const DAMPER_MR: i32 = 1;
 /// `damper`: the hydraulic damper.
 pub const DAMPER_HYDRAULIC: i32 = 2;
+/// `damper`: the Spencer (modified Bouc-Wen) MR damper.
+pub const DAMPER_SPENCER: i32 = 3;
 /// `force_convention`: damping always dissipates.
 pub const CONVENTION_PHYSICAL: i32 = 1;
 /// `force_convention`: the paper's Eq. (3)-(5) as printed.

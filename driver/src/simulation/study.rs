@@ -120,6 +120,7 @@ impl Study {
             t_end: self.heel_contact(),
             step: STEP,
             control: None,
+            spencer: None,
         }
     }
 

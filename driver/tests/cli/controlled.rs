@@ -71,6 +71,7 @@ fn cases(study: &Study) -> Vec<SwingCase> {
                 t_end: 0.36,
                 step: STEP,
                 control: Some(Control { field: FIELD, law }),
+                spencer: None,
             });
         }
     }

@@ -60,7 +60,10 @@ fn the_damper_alone_follows_the_reference_loop() {
     // differs by more than 100 N between the strokes out and back (a
     // Bingham damper's would not).
     let at = |t: f64| {
-        let i = reference["t"].iter().position(|&s| (s - t).abs() < 1e-9).unwrap();
+        let i = reference["t"]
+            .iter()
+            .position(|&s| (s - t).abs() < 1e-9)
+            .unwrap();
         reference["force_N"][i]
     };
     assert!((at(0.5) - at(0.7)).abs() > 100.0, "{} {}", at(0.5), at(0.7));

@@ -20,7 +20,7 @@ use super::Commanded;
 use crate::context::Context;
 use crate::evidence::robustness::{grid_case, Acceptance};
 use crate::fitting::de::{minimize, polish, Bounds, DeConfig};
-use crate::simulation::case::SwingCase;
+use crate::simulation::case::{Knee, SwingCase};
 use crate::DriverError;
 
 /// The phase law's search box: base command, flexion onset (rad), flexion
@@ -65,8 +65,11 @@ pub fn mean_shortfalls(
         .iter()
         .flat_map(|law| {
             points.iter().map(move |&(a, f)| {
-                let control = Some(commanded.control(*law));
-                grid_case(study, commanded.off, control, context.convention, a, f)
+                let knee = Knee {
+                    control: Some(commanded.control(*law)),
+                    ..Knee::passive(commanded.off)
+                };
+                grid_case(study, knee, context.convention, a, f)
             })
         })
         .collect();

@@ -27,7 +27,7 @@ use crate::context::Context;
 use crate::evidence::robustness::{grid_of, Acceptance, Grid, Scales};
 use crate::fitting::de::DeConfig;
 use crate::request::{ControlBudget, GridRequest};
-use crate::simulation::case::{Control, DamperParams};
+use crate::simulation::case::{Control, DamperParams, Knee};
 use crate::DriverError;
 use fit::{Knot, PhaseRun};
 
@@ -148,8 +148,10 @@ pub fn run(
         grid_of(
             context.study,
             context.evaluator,
-            commanded.off,
-            Some(commanded.control(law)),
+            Knee {
+                control: Some(commanded.control(law)),
+                ..Knee::passive(commanded.off)
+            },
             context.convention,
             Scales {
                 amplitudes: &scales.amplitudes,

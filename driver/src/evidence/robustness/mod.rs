@@ -2,11 +2,11 @@
 //! scaled in amplitude and frequency, and one definition of an acceptable
 //! swing applied to both dampers.
 
-use swingknee_model::{Controller, ForceConvention, SwingMetrics};
+use swingknee_model::{Controller, ForceConvention, SpencerDamper, SwingMetrics};
 
 use crate::context::Context;
 use crate::request::GridRequest;
-use crate::simulation::case::{Control, DamperParams, SwingCase, ThighChoice};
+use crate::simulation::case::{Control, DamperParams, Knee, SwingCase, ThighChoice};
 use crate::simulation::runner::Runner;
 use crate::simulation::study::{Scored, Study, STEP};
 use crate::DriverError;
@@ -110,6 +110,8 @@ pub struct Grid {
     /// The controller of a commanded MR damper, at unit cadence (a
     /// scheduled law takes each column's frequency scale as its cadence).
     pub control: Option<Control>,
+    /// The Spencer damper that acted instead of `damper`, if any.
+    pub spencer: Option<SpencerDamper>,
     /// Amplitude scales (rows).
     pub amplitudes: Vec<f64>,
     /// Frequency scales (columns).
@@ -119,9 +121,11 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// "MR" or "hydraulic", or the controller's law with "MR".
+    /// "MR" or "hydraulic", the Spencer model's, or the controller's law
+    /// with "MR".
     pub fn label(&self) -> &'static str {
         match self.control.map(|c| c.law) {
+            None if self.spencer.is_some() => "MR, Spencer model",
             None => self.damper.kind().label(),
             Some(Controller::Passive(_)) => "MR, passive command",
             Some(Controller::Scheduled { .. }) => "MR, cadence-scheduled",
@@ -188,17 +192,16 @@ pub fn scales(lo: f64, hi: f64, step: f64) -> Result<Vec<f64>, DriverError> {
 
 /// The swing of grid point (`a`, `f`): Eq. (7) scaled, from Winter's
 /// toe-off to the scaled heel contact (at least the metric window's end),
-/// under `control` at cadence `f`.
+/// the knee's controller, if any, at cadence `f`.
 pub fn grid_case(
     study: &Study,
-    damper: DamperParams,
-    control: Option<Control>,
+    knee: Knee,
     convention: ForceConvention,
     a: f64,
     f: f64,
 ) -> SwingCase {
     SwingCase {
-        damper,
+        damper: knee.damper,
         convention,
         thigh: ThighChoice::Harmonic {
             amplitude: a,
@@ -207,10 +210,11 @@ pub fn grid_case(
         initial: study.gait.toe_off_state(),
         t_end: (study.heel_contact() / f).max(study.window.end),
         step: STEP,
-        control: control.map(|c| Control {
+        control: knee.control.map(|c| Control {
             law: c.law.at_cadence(f),
             ..c
         }),
+        spencer: knee.spencer,
     }
 }
 
@@ -255,7 +259,14 @@ pub fn grid(
         amplitudes,
         frequencies,
     };
-    grid_of(study, runner, damper, None, convention, scales, acceptance)
+    grid_of(
+        study,
+        runner,
+        Knee::passive(damper),
+        convention,
+        scales,
+        acceptance,
+    )
 }
 
 /// The scales of a grid: its rows and its columns.
@@ -273,8 +284,7 @@ pub struct Scales<'a> {
 pub fn grid_of(
     study: &Study,
     runner: &dyn Runner,
-    damper: DamperParams,
-    control: Option<Control>,
+    knee: Knee,
     convention: ForceConvention,
     scales: Scales,
     acceptance: &Acceptance,
@@ -286,7 +296,7 @@ pub fn grid_of(
     let mut cases = Vec::new();
     for &a in amplitudes {
         for &f in frequencies {
-            cases.push(grid_case(study, damper, control, convention, a, f));
+            cases.push(grid_case(study, knee, convention, a, f));
         }
     }
     let mut results = study.score(runner, cases).into_iter();
@@ -325,8 +335,9 @@ pub fn grid_of(
         })
         .collect();
     Grid {
-        damper,
-        control,
+        damper: knee.damper,
+        control: knee.control,
+        spencer: knee.spencer,
         amplitudes: amplitudes.to_vec(),
         frequencies: frequencies.to_vec(),
         cells,

@@ -23,7 +23,7 @@ use controller::ControllerInstance;
 type Required = (&'static str, &'static str, Option<&'static str>);
 
 /// Every variable the driver reads or writes.
-const REQUIRED: [Required; 31] = [
+const REQUIRED: [Required; 41] = [
     ("c_o", "parameter", Some("N.s/m")),
     ("f_c", "parameter", Some("N")),
     ("f_o", "parameter", Some("N")),
@@ -55,11 +55,36 @@ const REQUIRED: [Required; 31] = [
     ("field_f_c", "parameter", Some("N")),
     ("field_saturation", "parameter", None),
     ("field_time_constant", "parameter", Some("s")),
+    ("spencer_c0", "parameter", Some("N.s/m")),
+    ("spencer_k0", "parameter", Some("N/m")),
+    ("spencer_c1", "parameter", Some("N.s/m")),
+    ("spencer_k1", "parameter", Some("N/m")),
+    ("spencer_x0", "parameter", Some("m")),
+    ("spencer_alpha", "parameter", Some("N/m")),
+    ("spencer_gamma", "parameter", None),
+    ("spencer_beta", "parameter", None),
+    ("spencer_A", "parameter", None),
+    ("spencer_n", "parameter", None),
+];
+
+/// The Spencer damper's parameters, in [`swingknee_model::SpencerDamper`]'s
+/// field order.
+const SPENCER_PARAMETERS: [&str; 10] = [
+    "spencer_c0",
+    "spencer_k0",
+    "spencer_c1",
+    "spencer_k1",
+    "spencer_x0",
+    "spencer_alpha",
+    "spencer_gamma",
+    "spencer_beta",
+    "spencer_A",
+    "spencer_n",
 ];
 
 /// Value references of the variables in [`REQUIRED`], in that order.
 #[derive(Debug, Clone, Copy)]
-struct Vrs([u32; 31]);
+struct Vrs([u32; REQUIRED.len()]);
 
 impl Vrs {
     fn of(&self, name: &str) -> u32 {
@@ -306,6 +331,13 @@ impl FmuInstance {
         let names = case.damper.kind().parameter_names();
         let refs = names.map(|n| self.vrs.of(n));
         self.inner.set_reals(&refs, &case.damper.values())?;
+        if let Some(d) = &case.spencer {
+            let refs = SPENCER_PARAMETERS.map(|n| self.vrs.of(n));
+            let values = [
+                d.c0, d.k0, d.c1, d.k1, d.x0, d.alpha, d.gamma, d.beta, d.a, d.n,
+            ];
+            self.inner.set_reals(&refs, &values)?;
+        }
 
         let n = ((case.t_end / case.step) * (1.0 - 1e-12)).ceil() as usize;
         let mut samples = Vec::with_capacity(n + 1);
@@ -387,7 +419,11 @@ impl FmuInstance {
         self.inner.set_integers(
             &ints,
             &[
-                selectors::damper(case.damper.kind()),
+                if case.spencer.is_some() {
+                    selectors::DAMPER_SPENCER
+                } else {
+                    selectors::damper(case.damper.kind())
+                },
                 selectors::convention(case.convention),
                 selectors::thigh_source(&case.thigh),
                 1,
