@@ -217,29 +217,49 @@ impl Damper {
     }
 }
 
-/// The damper parameters' physical ceilings: far beyond any damper that fits
-/// a prosthetic knee (the study's widened bounds reach c_o = 1000 and C =
-/// 1350 N s/m, K = 12,700 N/m and forces of 5 kN; the stiffest cases the
-/// tests integrate are 1e6 N s/m and 1e6 N/m), so that a value past one is a
-/// unit or typing mistake, refused when it is set instead of met as an
-/// overflow in the middle of a swing.
-pub mod ceilings {
-    /// c_o and C, N s/m.
-    pub const DAMPING: f64 = 1e8;
-    /// f_c and |f_o|, N.
-    pub const FORCE: f64 = 1e6;
-    /// K, N/m.
-    pub const STIFFNESS: f64 = 1e9;
-    /// l_o, m.
-    pub const FREE_LENGTH: f64 = 100.0;
-    pub(crate) const DAMPING_RULE: &str =
-        "must be finite and at most 1e8 N s/m (beyond any prosthetic damper: a unit mistake?)";
-    pub(crate) const FORCE_RULE: &str =
-        "must be finite and at most 1e6 N in magnitude (beyond any prosthetic damper: a unit mistake?)";
-    pub(crate) const STIFFNESS_RULE: &str =
-        "must be finite and at most 1e9 N/m (beyond any prosthetic damper: a unit mistake?)";
-    pub(crate) const FREE_LENGTH_RULE: &str =
-        "must be finite and at most 100 m (beyond any prosthetic damper: a unit mistake?)";
+pub use crate::params::ceilings;
+
+/// Spencer dampers and their Bingham asymptotes (here, beside the Bingham
+/// damper they translate to and from, so that [`crate::spencer`] needs no
+/// damper of this module).
+impl SpencerDamper {
+    /// The Bingham damper this one tends to at large stroke rates about the
+    /// length `x` (m): viscous `c0 c1 / (c0 + c1)`, yield `alpha z_max c1 /
+    /// (c0 + c1)`, offset `k1 (x - x0)`.
+    pub fn asymptote(&self, x: f64) -> MrDamper {
+        let share = self.c1 / (self.c0 + self.c1);
+        MrDamper {
+            c_o: self.c0 * share,
+            f_c: self.alpha * self.z_max() * share,
+            f_o: self.k1 * (x - self.x0),
+        }
+    }
+
+    /// The damper with `shape`'s gamma, beta, A, n and its ratios c1 / c0,
+    /// k0 / c0 and k1 / c0, whose Bingham asymptote about the length `x`
+    /// (m) is `bingham` ([`SpencerDamper::asymptote`]): a Bingham fit given
+    /// Spencer's low-velocity and hysteretic behaviour. `shape`'s c0, c1
+    /// and alpha must be > 0 and its `k1` > 0 when `bingham.f_o` is not 0.
+    pub fn matching(shape: &Self, bingham: &MrDamper, x: f64) -> Self {
+        let ratio = shape.c1 / shape.c0;
+        let c0 = bingham.c_o * (1.0 + ratio) / ratio;
+        let scale = c0 / shape.c0;
+        let k1 = shape.k1 * scale;
+        let z_max = shape.z_max();
+        Self {
+            c0,
+            k0: shape.k0 * scale,
+            c1: shape.c1 * scale,
+            k1,
+            x0: if bingham.f_o == 0.0 {
+                shape.x0
+            } else {
+                x - bingham.f_o / k1
+            },
+            alpha: bingham.f_c * (1.0 + ratio) / ratio / z_max,
+            ..*shape
+        }
+    }
 }
 
 /// Rejects a friction velocity scale that is not positive and finite.

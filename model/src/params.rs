@@ -70,6 +70,31 @@ impl LegParams {
     }
 }
 
+/// The damper parameters' physical ceilings: far beyond any damper that fits
+/// a prosthetic knee (the study's widened bounds reach c_o = 1000 and C =
+/// 1350 N s/m, K = 12,700 N/m and forces of 5 kN; the stiffest cases the
+/// tests integrate are 1e6 N s/m and 1e6 N/m), so that a value past one is a
+/// unit or typing mistake, refused when it is set instead of met as an
+/// overflow in the middle of a swing.
+pub mod ceilings {
+    /// c_o and C, N s/m.
+    pub const DAMPING: f64 = 1e8;
+    /// f_c and |f_o|, N.
+    pub const FORCE: f64 = 1e6;
+    /// K, N/m.
+    pub const STIFFNESS: f64 = 1e9;
+    /// l_o, m.
+    pub const FREE_LENGTH: f64 = 100.0;
+    pub(crate) const DAMPING_RULE: &str =
+        "must be finite and at most 1e8 N s/m (beyond any prosthetic damper: a unit mistake?)";
+    pub(crate) const FORCE_RULE: &str =
+        "must be finite and at most 1e6 N in magnitude (beyond any prosthetic damper: a unit mistake?)";
+    pub(crate) const STIFFNESS_RULE: &str =
+        "must be finite and at most 1e9 N/m (beyond any prosthetic damper: a unit mistake?)";
+    pub(crate) const FREE_LENGTH_RULE: &str =
+        "must be finite and at most 100 m (beyond any prosthetic damper: a unit mistake?)";
+}
+
 /// `Ok` when `value` is finite and > 0.
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), ModelError> {
     if value.is_finite() && value > 0.0 {

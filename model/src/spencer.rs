@@ -22,8 +22,8 @@
 //! is a Bingham damper: `z` saturates at `z_max = (A / (gamma + beta))^(1/n)`
 //! and the force tends to `c_inf x' + f_y sgn(x') + k1 (x - x0)` with
 //! `c_inf = c0 c1 / (c0 + c1)` and `f_y = alpha z_max c1 / (c0 + c1)`
-//! ([`SpencerDamper::matching`] builds the damper with a given Bingham
-//! asymptote). At small rates the large `c1` takes over: the roll-off of the
+//! ([`SpencerDamper::matching`], beside the Bingham damper in
+//! [`crate::damper`], builds the damper with a given Bingham asymptote). At small rates the large `c1` takes over: the roll-off of the
 //! force near zero velocity and the hysteresis loop the Bingham law lacks.
 //!
 //! The power the leg puts into the damper, `F x'`, is the rate of change of
@@ -136,44 +136,6 @@ impl SpencerDamper {
         (self.a / (self.gamma + self.beta)).powf(1.0 / self.n)
     }
 
-    /// The Bingham damper this one tends to at large stroke rates about the
-    /// length `x` (m): viscous `c0 c1 / (c0 + c1)`, yield `alpha z_max c1 /
-    /// (c0 + c1)`, offset `k1 (x - x0)`.
-    pub fn asymptote(&self, x: f64) -> crate::MrDamper {
-        let share = self.c1 / (self.c0 + self.c1);
-        crate::MrDamper {
-            c_o: self.c0 * share,
-            f_c: self.alpha * self.z_max() * share,
-            f_o: self.k1 * (x - self.x0),
-        }
-    }
-
-    /// The damper with `shape`'s gamma, beta, A, n and its ratios c1 / c0,
-    /// k0 / c0 and k1 / c0, whose Bingham asymptote about the length `x`
-    /// (m) is `bingham` ([`SpencerDamper::asymptote`]): a Bingham fit given
-    /// Spencer's low-velocity and hysteretic behaviour. `shape`'s c0, c1
-    /// and alpha must be > 0 and its `k1` > 0 when `bingham.f_o` is not 0.
-    pub fn matching(shape: &Self, bingham: &crate::MrDamper, x: f64) -> Self {
-        let ratio = shape.c1 / shape.c0;
-        let c0 = bingham.c_o * (1.0 + ratio) / ratio;
-        let scale = c0 / shape.c0;
-        let k1 = shape.k1 * scale;
-        let z_max = shape.z_max();
-        Self {
-            c0,
-            k0: shape.k0 * scale,
-            c1: shape.c1 * scale,
-            k1,
-            x0: if bingham.f_o == 0.0 {
-                shape.x0
-            } else {
-                x - bingham.f_o / k1
-            },
-            alpha: bingham.f_c * (1.0 + ratio) / ratio / z_max,
-            ..*shape
-        }
-    }
-
     /// The force at length `x` (m), stroke rate `x_dot` (m/s) and internal
     /// state `s`, with the power dissipated and the state's rate.
     #[inline]
@@ -246,7 +208,7 @@ impl SpencerDamper {
 
     /// Rejects coefficients out of their physical range, naming the first.
     pub fn validate(&self) -> Result<(), ModelError> {
-        use crate::damper::ceilings::*;
+        use crate::params::ceilings::*;
         positive("spencer_c0", self.c0)?;
         positive("spencer_c1", self.c1)?;
         magnitude_up_to("spencer_c0", self.c0, DAMPING, DAMPING_RULE)?;

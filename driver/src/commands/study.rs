@@ -173,15 +173,23 @@ fn study(
         .iter()
         .find(|p| p.index == 1)
         .map_or(0.0, |p| p.range.1);
-    let spencer = spencer::run(context, mr_fit, yield_force, &args.grid)?;
+    let spencer = spencer::run(context, mr_fit, yield_force, &args.grid, &args.control)?;
     out.write(
         "spencer.json",
         format!("{:#}\n", report::spencer::json(&spencer)).as_bytes(),
     )?;
-    for (i, p) in spencer.pairs.iter().enumerate() {
+    let mut labels: Vec<&str> = spencer.rows.iter().map(|r| r.label.as_str()).collect();
+    labels.dedup();
+    for (i, label) in labels.iter().enumerate() {
         let name = format!("spencer_{}", i + 1);
-        let title = format!("Bingham and Spencer models of {}", p.label);
-        figures::knee_and_force(out, &name, &title, study, &p.normal)?;
+        let title = format!("Bingham and Spencer models: {label}");
+        let scored: Vec<Scored> = spencer
+            .rows
+            .iter()
+            .filter(|r| r.label == *label)
+            .map(|r| r.normal.clone())
+            .collect();
+        figures::knee_and_force(out, &name, &title, study, &scored)?;
         figures_written.push(format!("{name}_knee.png"));
     }
     let seconds = started.elapsed().as_secs_f64();
@@ -190,7 +198,7 @@ fn study(
     let mut md = markdown::markdown(
         context, &analysis, &verdicts, &records, &physical, &literal, &control, seconds,
     );
-    md.push_str(&report::spencer::section(&spencer));
+    md.push_str(&report::spencer::section(&spencer, "study"));
     for name in figures_written {
         let from = out.staged(&name);
         let bytes = std::fs::read(&from).map_err(|e| DriverError::Output {

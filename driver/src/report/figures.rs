@@ -39,8 +39,8 @@ fn normal_series(study: &Study, t_end: f64) -> Series {
 fn label(s: &Scored) -> String {
     if let Some(d) = &s.case.spencer {
         return format!(
-            "MR, Spencer model (c0={:.4}, alpha={:.4}, x0={:.4})",
-            d.c0, d.alpha, d.x0
+            "MR, Spencer model (c0={:.1}, k0={:.1}, alpha={:.1}, x0={:.3})",
+            d.c0, d.k0, d.alpha, d.x0
         );
     }
     let kind = s.case.damper.kind();

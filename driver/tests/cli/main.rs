@@ -16,5 +16,6 @@ mod gait_fit;
 mod reference_solution;
 mod rescore;
 mod seed_agreement;
+mod spencer;
 mod study_paths;
 mod study_report;

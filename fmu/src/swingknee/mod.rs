@@ -14,10 +14,7 @@ pub mod variables;
 use fmi_description::{ModelSpec, VariableSpec};
 use std::cell::OnceCell;
 use std::sync::OnceLock;
-use swingknee_model::loads::{limb_loads_in, LimbLoads};
-use swingknee_model::{
-    AngleHistory, GaitTable, ShankState, StopPhase, Swing, ThighInputs, ThighMotion,
-};
+use swingknee_model::{AngleHistory, GaitTable, ShankState, Swing, ThighInputs, ThighMotion};
 
 use crate::lifecycle::{Experiment, Interface};
 use crate::model::{Direction, EventUpdate, Model, StepEnd, StepNote};
@@ -123,52 +120,6 @@ fn inputs(values: &Values) -> [f64; 5] {
 }
 
 impl SwingKnee {
-    /// The loads at the communication point `t` with the thigh inputs `v`:
-    /// a function of the shank's state, the inputs, the input derivatives
-    /// and the estimator's history only, so that every output is consistent
-    /// with the inputs read back (knee_angle = thigh_angle - shank_angle) and
-    /// depends on no input that ModelStructure does not declare.
-    fn loads_at(&self, sources: &Sources, v: &[f64; 5], t: f64) -> LimbLoads {
-        // (Only the angle and velocity matter: the loads do not depend on t.)
-        self.loads_with(&self.thigh_at(sources, v, t))
-    }
-
-    /// The loads at the shank's state under the thigh motion `thigh`, the
-    /// damper at the field's level now.
-    fn loads_with(&self, thigh: &ThighInputs) -> LimbLoads {
-        let state = self.shank();
-        limb_loads_in(
-            &self.settings.config_at(self.field_level),
-            self.phase(thigh, &state),
-            &self.settings.thigh,
-            thigh,
-            state.shank_angle,
-            state.shank_angular_velocity,
-            state.damper,
-        )
-    }
-
-    /// The stop's phase: held between events in Model Exchange, else the
-    /// knee angle's.
-    fn phase(&self, thigh: &ThighInputs, state: &ShankState) -> StopPhase {
-        match &self.exchange {
-            Some(x) => x.phase,
-            None => self
-                .settings
-                .config
-                .stop
-                .phase(thigh.angle - state.shank_angle),
-        }
-    }
-
-    /// The loads at the current communication point, from the cache when it
-    /// holds them.
-    fn loads(&self, sources: &Sources, values: &Values, t: f64) -> &LimbLoads {
-        self.loads
-            .0
-            .get_or_init(|| self.loads_at(sources, &inputs(values), t))
-    }
-
     /// The shank's state: the swing's, or the initial one before it starts.
     fn shank(&self) -> ShankState {
         self.swing
