@@ -5,7 +5,9 @@ and fmpy's own `simulate_ssp`. The controller closes a loop through the knee
 (knee_angle in, damper_command out); neither FMU's output depends on its input
 at the same instant, so there is no algebraic loop and the masters agree."""
 
+import io
 import shutil
+import subprocess
 import zipfile
 from pathlib import Path
 
@@ -18,7 +20,7 @@ from libcosimpy.CosimExecution import CosimExecution
 
 from ssp_master import ssd_master
 from test_coupling import (
-    CONNECTED, NS, libcosim_run, osp_schema, osp_system, parse, schema_errors,
+    CONNECTED, NS, T_END, libcosim_run, osp_schema, osp_system, parse, schema_errors,
     ssd_system, ssp_schema, steps_in, typed_child,
 )
 from test_coupling import quiet_libcosim  # noqa: F401 (an autouse fixture)
@@ -241,3 +243,21 @@ def test_on_the_knees_own_thigh_the_system_is_the_models_closed_loop(tmp_path):
           f"with GaitSource's thigh: {thigh_error:.2e} rad")
     assert worst <= 1e-12
     assert 1e-4 < thigh_error < 2e-2
+
+
+def test_the_driver_couples_the_three_fmus_as_libcosim_does(libcosim):
+    """The driver's in-process coupling of the three FMUs (through the `fmi`
+    crate: `FmuInstance::run_system`, run by `driver/examples/system.rs` with
+    the system files' parameters) is libcosim's run of the OSP system."""
+    proc = subprocess.run(
+        ["cargo", "run", "--release", "-q", "-p", "swingknee-driver", "--example", "system", "--",
+         str(FMU_DIR), str(T_END)],
+        cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    rows = np.loadtxt(io.StringIO(proc.stdout), delimiter=",", skiprows=1)
+    cosim = libcosim[0]
+    assert rows.shape == (cosim.shape[0], 3)
+    assert np.abs(rows[:, 0] - H * np.arange(1, cosim.shape[0] + 1)).max() < 1e-12
+    d = np.abs(rows[:, 1:] - cosim[:, :2]).max(axis=0)
+    print(f"driver - libcosim: knee_angle {d[0]:.2e} rad, shank_angle {d[1]:.2e} rad")
+    assert d.max() <= 1e-12

@@ -202,7 +202,26 @@ def build(rust, python, smoke):
         "so the adaptive integrator restarts there and integrates each 1 ms step afresh, where the "
         "passive swing takes longer steps and answers the communication points from its dense output.")
     controlled = "\n".join(lines)
-    return main, steps, budgets, split, durations, stiffness, controlled
+
+    spencer_rows = [r for r in rust if r["name"] in ("spencer_direct", "spencer_fmu")]
+    lines = ["| Damper (Winter's thigh, 1 ms) | Model | Evaluations | Steps (rejected) | model/ | Through the FMU | Against the Bingham damper in model/ |",
+             "|---|---|---|---|---|---|---|"]
+    names = {"table2": "Table 2's MR damper (the FMU's Spencer defaults)", "yield40": "c_o = 923.4 N s/m, f_c = 40 N, f_o = -97.04 N"}
+    for label in ("table2", "yield40"):
+        of = {(r["name"], r["model"]): r for r in spencer_rows if r["set"] == label}
+        if ("spencer_direct", "bingham") not in of:
+            continue
+        base = of[("spencer_direct", "bingham")]["median_s"]
+        for model in ("bingham", "spencer"):
+            d, f = of[("spencer_direct", model)], of[("spencer_fmu", model)]
+            lines.append(f"| {names[label]} | {'Bingham' if model == 'bingham' else 'Spencer'} | {d['evaluations']:,} | "
+                         f"{d['steps']:,} ({d['rejected']:,}) | {us(d['median_s'])} | {us(f['median_s'])} | {d['median_s'] / base:.1f}x |")
+    lines.append("")
+    lines.append("The Spencer damper is the Bingham damper at speed (its asymptote, docs/model.md), with Spencer et al.'s "
+                 "hysteresis and roll-off below: its hysteretic variable relaxes at some 10^4 /s, so the adaptive "
+                 "integrator's explicit steps are bounded by stability there rather than by accuracy.")
+    spencer = "\n".join(lines)
+    return main, steps, budgets, split, durations, stiffness, controlled, spencer
 
 
 WORK_PRECISION_INTRO = """\
@@ -234,13 +253,13 @@ def main():
     ap.add_argument("--smoke", action="store_true")
     ap.add_argument("--work-precision", help="the markdown table of work_precision.py")
     a = ap.parse_args()
-    main_table, steps, budgets, split, durations, stiffness, controlled = build(
+    main_table, steps, budgets, split, durations, stiffness, controlled, spencer = build(
         load(a.rust), load(a.python), a.smoke)
     work_precision = WORK_PRECISION_INTRO
     if a.work_precision:
         work_precision += "\n" + Path(a.work_precision).read_text(encoding="utf-8")
     print(("SMOKE RUN (tiny budgets, single runs: not measurements)\n\n" if a.smoke else "")
-          + "\n\n".join([main_table, split, steps, durations, stiffness, controlled, budgets]))
+          + "\n\n".join([main_table, split, steps, durations, stiffness, controlled, spencer, budgets]))
     if not a.out:
         return
     import numpy
@@ -346,6 +365,16 @@ it), and SwingKnee alone with the passive fit's damper (a saved state
 restored per swing).
 
 {controlled}
+
+## The Spencer damper's cost
+
+One swing on Winter's thigh at 1 ms, the default adaptive integrator: each
+Bingham damper beside the Spencer damper whose large-rate asymptote it is
+(Spencer et al.'s shape, docs/model.md "The Spencer damper"), in model/ and
+through SwingKnee.fmu (`damper = 3`, a saved state restored per swing), with
+the integrator's work in model/.
+
+{spencer}
 
 ## Fit time against the budget
 

@@ -375,6 +375,72 @@ fn main() {
     });
     emit("passive_fmu", held, &runs, "");
 
+    // 1e. The Spencer damper (damper = 3): its stiff hysteresis against the
+    // Bingham damper it tends to at speed, in model/ and through the FMU, at
+    // 1 ms on Winter's thigh (the FMU's defaults, and a 40 N yield).
+    let length = swingknee_model::geometry::damper_length(&config.leg, 0.0);
+    for (label, bingham) in [
+        ("table2", MrDamper::TABLE_2),
+        (
+            "yield40",
+            MrDamper {
+                c_o: 923.4,
+                f_c: 40.0,
+                f_o: -97.04,
+            },
+        ),
+    ] {
+        let spencer = swingknee_model::SpencerDamper::matching(
+            &swingknee_model::SpencerDamper::SPENCER_1997,
+            &bingham,
+            length,
+        );
+        for (model, damper) in [
+            ("bingham", Damper::Mr(bingham)),
+            ("spencer", Damper::Spencer(spencer)),
+        ] {
+            let c = SwingConfig { damper, ..config };
+            let (direct, runs) = time_per(repeats, batch, || {
+                for _ in 0..batch {
+                    let t = simulate(&c, &thigh, gait.toe_off_state(), SWING_END, 1e-3)
+                        .expect("the swing runs");
+                    std::hint::black_box(t);
+                }
+            });
+            let work = simulate_with_work(&c, &thigh, gait.toe_off_state(), SWING_END, 1e-3)
+                .expect("the swing runs")
+                .1;
+            let extra = format!(
+                ", \"set\": \"{label}\", \"model\": \"{model}\", \"evaluations\": {}, \"steps\": {}, \"rejected\": {}",
+                work.evaluations, work.steps, work.rejected
+            );
+            emit("spencer_direct", direct, &runs, &extra);
+            let case = SwingCase {
+                damper: DamperParams::Mr {
+                    c_o: bingham.c_o,
+                    f_c: bingham.f_c,
+                    f_o: bingham.f_o,
+                },
+                convention: ForceConvention::Physical,
+                thigh: ThighChoice::Winter {
+                    amplitude: 1.0,
+                    frequency: 1.0,
+                },
+                initial: gait.toe_off_state(),
+                t_end: SWING_END,
+                step: 1e-3,
+                control: None,
+                spencer: (model == "spencer").then_some(spencer),
+            };
+            let (via_fmu, runs) = time_per(repeats, batch, || {
+                for _ in 0..batch {
+                    std::hint::black_box(instance.run(&case).expect("the FMU swing runs"));
+                }
+            });
+            emit("spencer_fmu", via_fmu, &runs, &extra);
+        }
+    }
+
     // 2. The fixed-budget MR fit through the FMU, on 1 and 2 threads, and
     // 4. its time against the budget.
     let study = Study::new(None, DEFAULT_WINDOW).expect("the study");

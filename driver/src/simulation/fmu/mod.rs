@@ -21,7 +21,9 @@ use controller::ControllerInstance;
 use interface::{Required, Vrs, REQUIRED, SPENCER_PARAMETERS};
 
 pub mod controller;
+pub mod gait_source;
 mod interface;
+mod system;
 mod v2;
 mod v3;
 
@@ -254,18 +256,9 @@ impl FmuInstance {
         let key = case.key();
         match &self.configured {
             Some((k, true)) if *k == key && start_command.is_none() => self.inner.restore()?,
-            _ => self.initialise(case, start_command)?,
+            _ => self.initialise(case, start_command, None)?,
         }
-        let names = case.damper.kind().parameter_names();
-        let refs = names.map(|n| self.vrs.of(n));
-        self.inner.set_reals(&refs, &case.damper.values())?;
-        if let Some(d) = &case.spencer {
-            let refs = SPENCER_PARAMETERS.map(|n| self.vrs.of(n));
-            let values = [
-                d.c0, d.k0, d.c1, d.k1, d.x0, d.alpha, d.gamma, d.beta, d.a, d.n,
-            ];
-            self.inner.set_reals(&refs, &values)?;
-        }
+        self.set_damper(case)?;
 
         let n = ((case.t_end / case.step) * (1.0 - 1e-12)).ceil() as usize;
         let mut samples = Vec::with_capacity(n + 1);
@@ -303,13 +296,32 @@ impl FmuInstance {
         Ok(Trajectory::from_samples(samples))
     }
 
+    /// Sets the case's damper parameters (tunable: after initialisation
+    /// too), and the Spencer damper's when it acts.
+    fn set_damper(&mut self, case: &SwingCase) -> Result<(), DriverError> {
+        let names = case.damper.kind().parameter_names();
+        let refs = names.map(|n| self.vrs.of(n));
+        self.inner.set_reals(&refs, &case.damper.values())?;
+        if let Some(d) = &case.spencer {
+            let refs = SPENCER_PARAMETERS.map(|n| self.vrs.of(n));
+            let values = [
+                d.c0, d.k0, d.c1, d.k1, d.x0, d.alpha, d.gamma, d.beta, d.a, d.n,
+            ];
+            self.inner.set_reals(&refs, &values)?;
+        }
+        Ok(())
+    }
+
     /// Resets and initialises the instance for `case`; with a controller,
     /// its field and `start_command`, the command the field starts settled
-    /// at (then no state is saved: the field's start level is in it).
+    /// at (then no state is saved: the field's start level is in it); with
+    /// `thigh`, the thigh from the inputs (`thigh_source` = 1, their
+    /// derivatives given), set to those values: the coupled system's knee.
     fn initialise(
         &mut self,
         case: &SwingCase,
         start_command: Option<f64>,
+        thigh: Option<[f64; 5]>,
     ) -> Result<(), DriverError> {
         self.configured = None;
         self.inner.reset()?;
@@ -353,7 +365,11 @@ impl FmuInstance {
                     selectors::damper(case.damper.kind())
                 },
                 selectors::convention(case.convention),
-                selectors::thigh_source(&case.thigh),
+                if thigh.is_some() {
+                    selectors::THIGH_INPUTS
+                } else {
+                    selectors::thigh_source(&case.thigh)
+                },
                 1,
             ],
         )?;
@@ -372,6 +388,10 @@ impl FmuInstance {
                 case.initial.shank_angular_velocity,
             ],
         )?;
+        if let Some(values) = thigh {
+            self.inner
+                .set_reals(&INPUTS.map(|n| self.vrs.of(n)), &values)?;
+        }
         self.inner.initialize()?;
         if start_command.is_none() {
             let saved = self.inner.save()?;
