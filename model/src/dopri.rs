@@ -71,20 +71,23 @@ pub(crate) const STATES: usize = 4;
 
 /// One Dormand-Prince step of length `h` from `(t, y)` of `y' = f(t, y)`,
 /// `k1 = f(t, y)`: the 5th-order solution and the seven stages (the last
-/// is `f` at the solution, the next step's first).
+/// is `f` at the solution, the next step's first). Only the first `active`
+/// states are advanced: the others (a damper without a state) have no rate
+/// and keep their values.
 pub(crate) fn dp_step(
     mut f: impl FnMut(f64, State) -> State,
     t: f64,
     y: State,
     k1: State,
     h: f64,
+    active: usize,
 ) -> (State, [State; 7]) {
     let mut k = [k1; 7];
     let mut z = y;
     for s in 0..6 {
         z = y;
         for (j, kj) in k.iter().enumerate().take(s + 1) {
-            for i in 0..STATES {
+            for i in 0..active {
                 z[i] += h * A[s][j] * kj[i];
             }
         }

@@ -12,7 +12,7 @@ fn the_step_and_its_dense_output_have_their_orders() {
     let f = |_: f64, y: State| [y[1], -y[0], 0.0, 0.0];
     let mut ratios = Vec::new();
     for h in [0.2, 0.1, 0.05] {
-        let (y1, k) = dp_step(f, 0.0, [1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], h);
+        let (y1, k) = dp_step(f, 0.0, [1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], h, 2);
         let step_error = (y1[0] - h.cos()).abs();
         let mid = dense([1.0, 0.0, 0.0, 0.0], y1, &k, h, 0.5);
         let dense_error = (mid[0] - (0.5 * h).cos()).abs();

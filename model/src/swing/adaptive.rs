@@ -171,7 +171,8 @@ impl<M: ThighMotion> Run<'_, M> {
             // Step onto the knot or the limit rather than just short of it.
             let cut = stop - t <= 1.01 * h;
             let step = if cut { stop - t } else { h };
-            let (z, k) = dopri::dp_step(|s, v| self.f(phase, s, v), t, y, k1v, step);
+            let active = self.active;
+            let (z, k) = dopri::dp_step(|s, v| self.f(phase, s, v), t, y, k1v, step, active);
             let err = dopri::error_norm(y, z, &k, step, self.tolerance, NOMINAL, self.active);
             if !(err <= 1.0 && z.iter().all(|v| v.is_finite())) {
                 // Too large an error, or a blow-up of too long a step.
@@ -213,7 +214,8 @@ impl<M: ThighMotion> Run<'_, M> {
                     (g0 > 0.0).then(|| dopri::illinois(g, (0.0, g0), (1.0, g(1.0)), 1e-13, 60));
                 self.work.events += 1;
                 if let Some(s) = crossing {
-                    let (zc, kc) = dopri::dp_step(|s, v| self.f(phase, s, v), t, y, k1v, s * step);
+                    let (zc, kc) =
+                        dopri::dp_step(|s, v| self.f(phase, s, v), t, y, k1v, s * step, active);
                     AcceptedStep {
                         t1: t + s * step,
                         h: s * step,
