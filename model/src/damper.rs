@@ -251,8 +251,9 @@ impl SpencerDamper {
             k0: shape.k0 * scale,
             c1: shape.c1 * scale,
             k1,
+            // (No offset: the accumulator relaxed at `x`, whatever k1.)
             x0: if bingham.f_o == 0.0 {
-                shape.x0
+                x
             } else {
                 x - bingham.f_o / k1
             },

@@ -296,6 +296,21 @@ mod tests {
         ] {
             assert!((a - b).abs() <= 1e-13 * b.abs(), "{a} against {b}");
         }
+        // Without an offset the accumulator is relaxed at the length, also
+        // with no accumulator spring at all.
+        for k1 in [SpencerDamper::SPENCER_1997.k1, 0.0] {
+            let shape = SpencerDamper {
+                k1,
+                ..SpencerDamper::SPENCER_1997
+            };
+            let none = crate::MrDamper {
+                f_o: 0.0,
+                ..bingham
+            };
+            let d = SpencerDamper::matching(&shape, &none, 0.21);
+            assert_eq!(d.asymptote(0.21).f_o, 0.0, "k1 = {k1}");
+            assert!(d.validate().is_ok());
+        }
         // Spencer's own damper: z_max = sqrt(301 / 7.26e6 m^-2) = 6.44 mm.
         assert!((SpencerDamper::SPENCER_1997.z_max() - 6.4390e-3).abs() < 1e-6);
     }

@@ -16,7 +16,11 @@
 //! - the Spencer damper fitted to normal gait itself: its asymptote found by
 //!   DE (the control budget's population, generations and seeds, each run
 //!   polished) within Table 1's bounds (c_o from 1 N s/m: Spencer's dashpots
-//!   must be > 0), and that asymptote as a Bingham damper.
+//!   must be > 0), and that asymptote as a Bingham damper. A candidate
+//!   whose offset would need the accumulator's free length beyond the
+//!   model's 100 m ceiling (a large f_o on a damper of a few N s/m, whose
+//!   k1 is then well under 10 N/m) is refused by the FMU and scores
+//!   infinity, DE's worst.
 
 use swingknee_model::geometry::damper_length;
 use swingknee_model::{
