@@ -333,6 +333,131 @@ mod tests {
         assert!((d.force(x, v, s).tension - bingham).abs() < 1e-6 * bingham.abs());
     }
 
+    /// z' for exponents other than Spencer's 2 (which takes a shortcut),
+    /// against Bouc-Wen's law written out: at a reversal-free point (d' > 0,
+    /// z > 0) and one after a reversal (d' < 0, z > 0).
+    #[test]
+    fn the_hysteresis_rate_follows_bouc_wen_s_law_for_any_exponent() {
+        for n in [1.0, 1.5, 3.0] {
+            let d = SpencerDamper {
+                n,
+                ..SpencerDamper::SPENCER_1997
+            };
+            for (x_dot, z) in [(0.1, 2e-3), (-0.1, 2e-3), (0.05, -4e-3)] {
+                let s = DamperState {
+                    deflection: 1e-3,
+                    hysteresis: z,
+                };
+                let f = d.force(0.2, x_dot, s);
+                let v = f.rate.deflection;
+                let expected = -d.gamma * v.abs() * z * z.abs().powf(n - 1.0)
+                    - d.beta * v * z.abs().powf(n)
+                    + d.a * v;
+                assert!(
+                    (f.rate.hysteresis - expected).abs() <= 1e-12 * expected.abs(),
+                    "n = {n}, x' = {x_dot}, z = {z}: {} against {expected}",
+                    f.rate.hysteresis
+                );
+                // d' = x' - y', y' = (alpha z + c0 x' + k0 d) / (c0 + c1).
+                let y_dot = (d.alpha * z + d.c0 * x_dot + d.k0 * 1e-3) / (d.c0 + d.c1);
+                assert!((v - (x_dot - y_dot)).abs() < 1e-15);
+            }
+        }
+    }
+
+    /// The tension's partials against central differences of the tension
+    /// (linear in each argument: exact to rounding), and the springs'
+    /// energy at a point.
+    #[test]
+    fn the_tension_gradient_and_the_stored_energy_are_the_force_s() {
+        let d = SpencerDamper::KNEE;
+        let (x, v) = (0.19, 0.08);
+        let s = DamperState {
+            deflection: 2e-3,
+            hysteresis: -1e-3,
+        };
+        let t = |x: f64, v: f64, dd: f64, z: f64| {
+            d.force(
+                x,
+                v,
+                DamperState {
+                    deflection: dd,
+                    hysteresis: z,
+                },
+            )
+            .tension
+        };
+        let h = 1e-4;
+        let (dd, z) = (s.deflection, s.hysteresis);
+        let differences = [
+            (t(x + h, v, dd, z) - t(x - h, v, dd, z)) / (2.0 * h),
+            (t(x, v + h, dd, z) - t(x, v - h, dd, z)) / (2.0 * h),
+            (t(x, v, dd + h, z) - t(x, v, dd - h, z)) / (2.0 * h),
+            (t(x, v, dd, z + h) - t(x, v, dd, z - h)) / (2.0 * h),
+        ];
+        for (i, (g, diff)) in d.tension_gradient().iter().zip(differences).enumerate() {
+            assert!(
+                (g - diff).abs() <= 1e-7 * diff.abs().max(1.0),
+                "{i}: {g} against {diff}"
+            );
+        }
+        let e = x - d.x0;
+        let expected = 0.5 * d.k0 * 4e-6 + 0.5 * d.k1 * e * e;
+        assert!((d.stored_energy(x, s) - expected).abs() <= 1e-12 * expected);
+    }
+
+    /// The internal modes' rate bound, and the fixed-step RK4 substep it
+    /// sets: 2.5 over the shank's damping rate plus the internal rate at
+    /// the stroke rate of a 20 rad/s knee at the largest moment arm.
+    #[test]
+    fn the_internal_rate_bounds_the_rk4_substep() {
+        let d = SpencerDamper::SPENCER_1997;
+        let z_max = (301.0f64 / 7.26e6).sqrt();
+        let by_hand = 2.0 * 7.26e6 * 0.1 * z_max + (301.0 * 14000.0 + 4690.0) / 30400.0;
+        assert!((d.internal_rate(0.1) - by_hand).abs() <= 1e-9 * by_hand);
+        let leg = crate::LegParams::PAPER;
+        let config = crate::SwingConfig {
+            damper: crate::Damper::Spencer(d),
+            stop: crate::ExtensionStop {
+                enabled: false,
+                ..crate::ExtensionStop::DEFAULT
+            },
+            ..crate::SwingConfig::default()
+        };
+        let r = leg.s * leg.b / (leg.b - leg.s);
+        let c_inf = d.c0 * d.c1 / (d.c0 + d.c1);
+        let lambda = c_inf * r * r / leg.inertia_about_knee() + d.internal_rate(20.0 * r);
+        let expected = 2.5 / lambda;
+        let got = config.effective_substep();
+        assert!(
+            (got - expected).abs() <= 1e-12 * expected,
+            "{got} against {expected}"
+        );
+    }
+
+    #[test]
+    fn a_state_that_is_not_finite_is_refused_by_name() {
+        let bad = [
+            (f64::NAN, 0.0, "damper_deflection"),
+            (0.0, f64::INFINITY, "damper_hysteresis"),
+        ];
+        for (deflection, hysteresis, name) in bad {
+            let start = crate::ShankState {
+                damper: DamperState {
+                    deflection,
+                    hysteresis,
+                },
+                ..crate::GaitTable::winter().toe_off_state()
+            };
+            let config = crate::SwingConfig {
+                damper: crate::Damper::Spencer(SpencerDamper::KNEE),
+                ..crate::SwingConfig::default()
+            };
+            let message = crate::Swing::new(config, start).unwrap_err().to_string();
+            assert!(message.starts_with(name), "{message}");
+        }
+    }
+
     #[test]
     fn bad_parameters_are_refused_by_name() {
         let good = SpencerDamper::SPENCER_1997;

@@ -61,7 +61,7 @@ impl Exchange {
 /// Refuses what Model Exchange cannot do: estimating the thigh's velocity
 /// and acceleration from past angles, which in ME are the trial points of
 /// the importer's integrator, not a sampled history; and the commanded MR
-/// damper's field, whose lag would be a third continuous state (not yet).
+/// damper's field, whose lag would be a fifth continuous state (not yet).
 pub fn check_settings(settings: &Settings) -> Result<(), String> {
     if settings.source == ThighSource::Inputs && settings.derivatives == DerivativeMode::Estimated {
         return Err("thigh_derivatives = 2 (estimate the thigh's velocity and acceleration from past angles) has no meaning in Model Exchange, where thigh_angle is set at the integrator's trial points: set thigh_derivatives = 1 and give thigh_angular_velocity and thigh_angular_acceleration as inputs, or use a built-in source (thigh_source = 2 or 3)".into());
