@@ -254,3 +254,24 @@ fn fixed_rk4_copes_by_shortening_its_substep() {
     fmu.init(None);
     assert_eq!(fmu.step(0.0, 1e3), DISCARD);
 }
+
+/// `J seed` is linear in the seed: a seed of 1e4 gives 1e4 times a unit
+/// seed's directional derivative, for the outputs the FMU differences (the
+/// difference step scales with the seed, so that it moves each argument by
+/// the same small amount whatever the seed's size).
+#[test]
+fn a_directional_derivative_is_linear_in_its_seed() {
+    let me = Me::start(|f| set_damper(f, &damper()));
+    me.set_states([-0.6, -1.5, 2e-3, 3e-3]);
+    assert_eq!(me.0.set_real("thigh_angle", 0.2), OK);
+    for known in ["shank_angle", "damper_hysteresis"] {
+        for unknown in ["damper_force", "der(damper_hysteresis)"] {
+            let unit = me.jacobian_times(&[unknown], &[known], &[1.0])[0];
+            let big = me.jacobian_times(&[unknown], &[known], &[1e4])[0];
+            assert!(
+                (big - 1e4 * unit).abs() <= 1e-6 * (1e4 * unit).abs().max(1e-6),
+                "d {unknown} / d {known}: {big} against 1e4 x {unit}"
+            );
+        }
+    }
+}
