@@ -206,3 +206,79 @@ fn stiff_dampers_stay_stable() {
         assert_eq!(config.effective_substep(), config.max_substep);
     }
 }
+
+/// `stable_step` is `2.5 / (lambda + omega)` with the modes written out by
+/// hand: lambda = (c r^2 + c_stop r_b^2) / I and omega = sqrt((k r^2 +
+/// k_stop r_b^2) / I), r = s b / |b - s| bounding the damper's moment arm
+/// (r_b the stop's). Every term is made to matter: a hydraulic damper with
+/// both c and K against an acting stop with its own lever arm, an MR damper
+/// whose friction slope f_c / v_f dominates c_o, and pins that coincide
+/// (s = b), where r is capped at s b / (1e-6 b).
+#[test]
+fn the_stable_step_is_rk4_s_bound_written_out() {
+    let leg = swingknee_model::LegParams::default();
+    let inertia = leg.i2 + leg.m2 * leg.a2 * leg.a2;
+    let stop = ExtensionStop {
+        enabled: true,
+        stiffness: 3.0e5,
+        damping: 700.0,
+        lever_arm: 0.03,
+    };
+    let hydraulic = SwingConfig {
+        damper: Damper::Hydraulic(swingknee_model::HydraulicDamper {
+            k: 4.0e4,
+            l_o: 0.2,
+            c: 900.0,
+        }),
+        stop,
+        ..SwingConfig::default()
+    };
+    let r = leg.s * leg.b / (leg.b - leg.s);
+    let lambda = (900.0 * r * r + 700.0 * 0.03 * 0.03) / inertia;
+    let omega = ((4.0e4 * r * r + 3.0e5 * 0.03 * 0.03) / inertia).sqrt();
+    let expected = 2.5 / (lambda + omega);
+    assert!(
+        (hydraulic.stable_step() - expected).abs() < 1e-12 * expected,
+        "{} s against {expected} s",
+        hydraulic.stable_step()
+    );
+
+    let mr = SwingConfig {
+        damper: Damper::Mr(MrDamper {
+            c_o: 50.0,
+            f_c: 300.0,
+            f_o: 0.0,
+        }),
+        friction_velocity: 2e-3,
+        stop: ExtensionStop {
+            enabled: false,
+            ..stop
+        },
+        ..SwingConfig::default()
+    };
+    let expected = 2.5 * inertia / ((50.0 + 300.0 / 2e-3) * r * r);
+    assert!(
+        (mr.stable_step() - expected).abs() < 1e-12 * expected,
+        "{} s against {expected} s",
+        mr.stable_step()
+    );
+
+    let coincident = SwingConfig {
+        leg: swingknee_model::LegParams { b: leg.s, ..leg },
+        ..mr
+    };
+    let r = leg.s * leg.s / (1e-6 * leg.s);
+    let expected = 2.5 * inertia / ((50.0 + 300.0 / 2e-3) * r * r);
+    assert!(
+        (coincident.stable_step() - expected).abs() < 1e-12 * expected,
+        "{} s against {expected} s",
+        coincident.stable_step()
+    );
+
+    let free = SwingConfig {
+        damper: Damper::None,
+        ..mr
+    };
+    assert_eq!(free.stable_step(), f64::INFINITY);
+    assert_eq!(free.effective_substep(), free.max_substep);
+}
