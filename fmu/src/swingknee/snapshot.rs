@@ -298,6 +298,8 @@ pub fn read(r: &mut Reader, values: &Values, experiment: &Experiment) -> Result<
 
 #[cfg(test)]
 mod tests {
+    use swingknee_model::{AcceptedStep, Continuation, StopPhase};
+
     use crate::instance::Data;
     use crate::lifecycle::Interface;
     use crate::snapshot::{frame, unframe};
@@ -324,6 +326,34 @@ mod tests {
         d
     }
 
+    /// The sample with the adaptive integrator's continuation replaced.
+    fn continuing(continuation: Continuation) -> Data<SwingKnee> {
+        let mut d = sample();
+        let swing = d.model.swing.as_mut().unwrap();
+        let (state, events, work) = (swing.state(), swing.events(), swing.work());
+        swing.restore(state, events, continuation, work);
+        d
+    }
+
+    /// An accepted step inside the stop, ending at an event, with distinct
+    /// values in every field (so a field read into another's place shows).
+    fn accepted_step() -> AcceptedStep {
+        let mut k = [[0.0; 4]; 7];
+        for (i, v) in k.iter_mut().flatten().enumerate() {
+            *v = 0.5 + i as f64;
+        }
+        AcceptedStep {
+            t0: 0.099,
+            t1: 0.1,
+            h: 1e-3,
+            y0: [0.1, 0.2, 0.3, 0.4],
+            y1: [0.11, 0.21, 0.31, 0.41],
+            k,
+            phase: StopPhase::Contact,
+            ends_at_event: true,
+        }
+    }
+
     /// (Damaged, foreign and future blobs are refused by the frame: see
     /// `crate::snapshot`'s tests.)
     #[test]
@@ -331,6 +361,72 @@ mod tests {
         let d = sample();
         let bytes = serialize(&d, "{guid}");
         assert_eq!(deserialize(&bytes, "{guid}").unwrap(), d);
+    }
+
+    /// Each held phase of the adaptive integrator (none, free, in contact)
+    /// and an accepted step come back as saved.
+    #[test]
+    fn the_integrator_s_continuation_round_trips() {
+        let held = [None, Some(StopPhase::Free), Some(StopPhase::Contact)];
+        for phase in held {
+            let c = Continuation {
+                step: None,
+                next_h: 2e-3,
+                phase,
+            };
+            let d = continuing(c);
+            let back = deserialize(&serialize(&d, "{guid}"), "{guid}").unwrap();
+            assert_eq!(back.model.swing.unwrap().continuation(), c, "{phase:?}");
+        }
+        let c = Continuation {
+            step: Some(accepted_step()),
+            next_h: 2e-3,
+            phase: None,
+        };
+        let back = deserialize(&serialize(&continuing(c), "{guid}"), "{guid}").unwrap();
+        assert_eq!(back.model.swing.unwrap().continuation(), c);
+    }
+
+    /// A continuation no integrator can be in is refused: a negative or
+    /// non-finite step size, an accepted step of zero or negative length,
+    /// one that ends before it starts, or one with a non-finite stage.
+    #[test]
+    fn an_impossible_continuation_is_refused() {
+        let with_step = |spoil: fn(&mut AcceptedStep)| {
+            let mut s = accepted_step();
+            spoil(&mut s);
+            Continuation {
+                step: Some(s),
+                next_h: 2e-3,
+                phase: None,
+            }
+        };
+        let bare = |next_h| Continuation {
+            step: None,
+            next_h,
+            phase: None,
+        };
+        let cases = [
+            ("bad integrator step size -0.001", bare(-1e-3)),
+            ("bad integrator step size inf", bare(f64::INFINITY)),
+            ("bad integrator step", with_step(|s| s.h = 0.0)),
+            ("bad integrator step", with_step(|s| s.h = -1e-3)),
+            ("bad integrator step", with_step(|s| s.t1 = s.t0 - 1e-3)),
+            ("bad integrator step", with_step(|s| s.k[6][3] = f64::NAN)),
+            (
+                "bad integrator step",
+                with_step(|s| s.t0 = f64::NEG_INFINITY),
+            ),
+        ];
+        for (expected, c) in cases {
+            let err = deserialize(&serialize(&continuing(c), "{guid}"), "{guid}").unwrap_err();
+            assert!(err.contains(expected), "{c:?}: {err}");
+        }
+        // The edges that are states: a first step to come (0), a step
+        // that lands where it starts (t0 = t1 after rounding).
+        for c in [bare(0.0), with_step(|s| s.t1 = s.t0)] {
+            assert!(deserialize(&serialize(&continuing(c), "{guid}"), "{guid}").is_ok());
+        }
     }
 
     #[test]
