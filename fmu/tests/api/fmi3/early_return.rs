@@ -310,3 +310,48 @@ fn the_intermediate_update_reports_the_contact_and_the_importer_decides() {
         assert_eq!(early, expected, "allowed {allowed}, ask {ask}");
     }
 }
+
+/// GaitSource and SwingController have no events a step could stop at: with
+/// early return allowed, every step runs to its end, also steps across
+/// t = -1 s and t = 0 s from a negative start time (the layer keeps only an
+/// event strictly inside the step, so a model that named one of those
+/// instants would end the step there).
+#[test]
+fn models_without_events_never_return_early() {
+    use swingknee_fmu::{gaitsource, swingcontroller};
+    for spec in [
+        &gaitsource::variables::MODEL,
+        &swingcontroller::variables::MODEL,
+    ] {
+        let (name, token) = (CString::new("eventless").unwrap(), token(spec));
+        // SAFETY: valid strings and callback.
+        let c = unsafe { cs(&name, &token, 1, 0, 1, &[]) };
+        assert!(!c.is_null(), "{}: {:?}", spec.model_name, messages());
+        let fmu = Fmu3(c);
+        let start = -1.55;
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!(fmi3EnterInitializationMode(c, 0, 0.0, start, 0, 0.0), OK);
+            assert_eq!(fmi3ExitInitializationMode(c), OK, "{:?}", messages());
+        }
+        let mut t = start;
+        for _ in 0..6 {
+            let (status, [handling, terminate, returned], last) = fmu.step(t, 0.3);
+            assert_eq!(
+                status,
+                OK,
+                "{} at t = {t}: {:?}",
+                spec.model_name,
+                messages()
+            );
+            assert!(
+                !handling && !terminate && !returned,
+                "{} at t = {t}",
+                spec.model_name
+            );
+            assert_eq!(last, t + 0.3, "{}", spec.model_name);
+            t += 0.3;
+        }
+        assert!(t > 0.2, "the steps passed t = 0");
+    }
+}
