@@ -184,6 +184,8 @@ mod tests {
         assert!((w.end_time() - 0.3861).abs() < 1e-9);
         assert_eq!(w.toe_off_state().shank_angle, -0.876155);
         assert_eq!(w.toe_off_state().shank_angular_velocity, -2.41);
+        // The splines span the samples, toe-off to the last frame.
+        assert_eq!(w.normal().unwrap().domain(), (0.0, w.end_time()));
     }
 
     #[test]

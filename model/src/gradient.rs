@@ -295,6 +295,59 @@ mod tests {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+        /// With Spencer's damper the shank's acceleration also depends on the
+        /// damper's two states, linearly (through the tension): the
+        /// gradient's partials in them are central differences of the
+        /// acceleration; the other dampers have none (0).
+        #[test]
+        fn the_damper_state_partials_match_central_differences(
+            shank in -1.6f64..0.6,
+            shank_velocity in -12.0f64..12.0,
+            knee in 0.05f64..1.3,
+            deflection in -0.01f64..0.01,
+            hysteresis in -0.01f64..0.01,
+        ) {
+            let thigh = ThighInputs {
+                angle: shank + knee,
+                angular_velocity: 1.0,
+                angular_acceleration: 3.0,
+                hip_acceleration_x: 0.5,
+                hip_acceleration_y: -1.0,
+            };
+            let spencer = SwingConfig {
+                damper: Damper::Spencer(crate::SpencerDamper::KNEE),
+                ..SwingConfig::default()
+            };
+            let state = DamperState { deflection, hysteresis };
+            let f = |s: DamperState| {
+                knee_loads(&spencer, &thigh, shank, shank_velocity, s).shank_angular_acceleration
+            };
+            let g = acceleration_gradient(&spencer, &thigh, shank, shank_velocity, state);
+            let h = 1e-6;
+            let by_deflection = (f(DamperState { deflection: deflection + h, ..state })
+                - f(DamperState { deflection: deflection - h, ..state }))
+                / (2.0 * h);
+            let by_hysteresis = (f(DamperState { hysteresis: hysteresis + h, ..state })
+                - f(DamperState { hysteresis: hysteresis - h, ..state }))
+                / (2.0 * h);
+            for (i, fd) in [by_deflection, by_hysteresis].into_iter().enumerate() {
+                let analytic = g.damper_state[i];
+                prop_assert!(fd.abs() > 1.0, "state {i}: the acceleration depends on it ({fd})");
+                prop_assert!(
+                    (analytic - fd).abs() <= 1e-6 * fd.abs(),
+                    "state {i}: analytic {analytic} vs difference {fd}"
+                );
+            }
+            for which in 0u8..5 {
+                let g = acceleration_gradient(&config(which), &thigh, shank, shank_velocity, state);
+                prop_assert_eq!(g.damper_state, [0.0, 0.0]);
+            }
+        }
+    }
+
     #[test]
     fn a_held_phase_continues_the_force_across_contact() {
         let stop = crate::ExtensionStop::default();

@@ -104,4 +104,19 @@ mod tests {
         let dd = (f.evaluate(0.1 + h)[1] - f.evaluate(0.1 - h)[1]) / (2.0 * h);
         assert!((dd - f.evaluate(0.1)[2]).abs() < 1e-7);
     }
+
+    /// Three samples determine the three coefficients; fewer, or times and
+    /// angles of different lengths, are refused by name.
+    #[test]
+    fn three_samples_at_least_and_as_many_angles_as_times() {
+        let w = 6.0f64;
+        let t = [0.0, 0.1, 0.2, 0.3];
+        let y: Vec<f64> = t.iter().map(|&t| 0.1 + 0.2 * (w * t).cos()).collect();
+        let three = HarmonicFit::fit(&t[..3], &y[..3], w).unwrap();
+        assert!((three.p1 - 0.1).abs() < 1e-12 && (three.p3 - 0.2).abs() < 1e-12);
+        for (times, angles) in [(&t[..2], &y[..2]), (&t[..], &y[..3]), (&t[..3], &y[..])] {
+            let err = HarmonicFit::fit(times, angles, w).unwrap_err().to_string();
+            assert!(err.contains("at least 3 (time, angle) pairs"), "{err}");
+        }
+    }
 }
