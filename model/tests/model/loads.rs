@@ -201,3 +201,33 @@ fn hip_torque_and_shank_dynamics_satisfy_euler_lagrange() {
         }
     }
 }
+
+/// The limb loads carry the knee loads of the same instant, the extension
+/// stop's phase included: inside the stop (the knee 10 mrad hyperextended)
+/// the pad pushes, 10 mrad before it nothing does.
+#[test]
+fn the_limb_loads_carry_the_stop_s_phase() {
+    let config = SwingConfig {
+        damper: Damper::Mr(MrDamper::TABLE_2),
+        ..SwingConfig::default()
+    };
+    let u = Analytic.at(0.07);
+    for (knee, pushes) in [(-0.01, true), (0.01, false)] {
+        let theta_s = u.angle - knee;
+        let relaxed = swingknee_model::DamperState::RELAXED;
+        // The knee extending at 1 rad/s.
+        let omega_s = u.angular_velocity + 1.0;
+        let l = limb_loads(&config, &ThighParams::PAPER, &u, theta_s, omega_s, relaxed);
+        assert_eq!(
+            l.knee,
+            knee_loads(&config, &u, theta_s, omega_s, relaxed),
+            "knee {knee}"
+        );
+        assert_eq!(
+            l.knee.stop_force > 0.0,
+            pushes,
+            "knee {knee}: {}",
+            l.knee.stop_force
+        );
+    }
+}
