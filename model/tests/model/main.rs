@@ -10,6 +10,7 @@ mod convergence;
 mod energy;
 mod field;
 mod loads;
+mod metrics;
 mod physics;
 mod reference;
 mod spencer;
