@@ -117,87 +117,109 @@ fn lagrangian(config: &SwingConfig, p: &ThighParams, t: f64, q: [f64; 2], qd: [f
     kinetic - leg.g * (p.m1 * y1 + leg.m2 * y2)
 }
 
+/// The hip torque's and the shank row's residuals of the Euler-Lagrange
+/// equations at output point `i` of a run of `config` from `start` (1e-6 s
+/// RK4 substeps, points every 0.1 ms), each relative to its size, and the
+/// stop's force there.
+fn euler_lagrange_residuals(config: &SwingConfig, start: ShankState, i: usize) -> (f64, f64, f64) {
+    let p = ThighParams::PAPER;
+    let fine = SwingConfig {
+        max_substep: 1e-6,
+        integrator: Integrator::FixedRk4,
+        ..*config
+    };
+    let dt = 1e-4;
+    let traj = simulate(&fine, &Analytic, start, (i + 2) as f64 * dt, dt).unwrap();
+    let state = |j: usize| {
+        let s = &traj.samples[j];
+        let u = Analytic.at(s.state.t);
+        (
+            [u.angle, s.state.shank_angle],
+            [u.angular_velocity, s.state.shank_angular_velocity],
+            s.state.t,
+        )
+    };
+    let (q, qd, t) = state(i);
+    // d/dt of dL/dqd_k along the trajectory, minus dL/dq_k.
+    let eps = 1e-6;
+    let dl_dqd = |k: usize, (q, qd, t): ([f64; 2], [f64; 2], f64)| {
+        let (mut up, mut down) = (qd, qd);
+        up[k] += eps;
+        down[k] -= eps;
+        (lagrangian(config, &p, t, q, up) - lagrangian(config, &p, t, q, down)) / (2.0 * eps)
+    };
+    let dl_dq = |k: usize| {
+        let (mut up, mut down) = (q, q);
+        up[k] += eps;
+        down[k] -= eps;
+        (lagrangian(config, &p, t, up, qd) - lagrangian(config, &p, t, down, qd)) / (2.0 * eps)
+    };
+    let euler_lagrange =
+        |k: usize| (dl_dqd(k, state(i + 1)) - dl_dqd(k, state(i - 1))) / (2.0 * dt) - dl_dq(k);
+    let u = Analytic.at(t);
+    let relaxed = swingknee_model::DamperState::RELAXED;
+    let knee = knee_loads(config, &u, q[1], qd[1], relaxed);
+    let flexion = knee.knee_torque + knee.stop_force * config.stop.lever_arm;
+    // Generalised forces: the flexion torque acts +1 on theta_t and -1 on
+    // theta_s (theta_k = theta_t - theta_s); the hip torque on theta_t.
+    let l = limb_loads(config, &p, &u, q[1], qd[1], relaxed);
+    let (thigh, shank) = (euler_lagrange(0), euler_lagrange(1));
+    println!(
+        "t = {t:.4}: hip torque {:.6} vs Euler-Lagrange {:.6} N m; shank residual {:.2e}; stop {:.1} N",
+        l.hip_torque,
+        thigh - flexion,
+        shank + flexion,
+        knee.stop_force
+    );
+    // The moment of the damper and the stop on the thigh is the flexion
+    // torque (the damper's pull on the two pins has no net moment).
+    assert!(
+        (l.knee_moment_on_thigh - flexion).abs() < 1e-9 * (1.0 + flexion.abs()),
+        "{} vs {flexion}",
+        l.knee_moment_on_thigh
+    );
+    (
+        (l.hip_torque - (thigh - flexion)).abs() / (1.0 + l.hip_torque.abs()),
+        (shank + flexion).abs() / (1.0 + flexion.abs()),
+        knee.stop_force,
+    )
+}
+
 #[test]
 fn hip_torque_and_shank_dynamics_satisfy_euler_lagrange() {
-    let p = ThighParams::PAPER;
+    let start = ShankState {
+        t: 0.0,
+        shank_angle: -0.8,
+        shank_angular_velocity: -2.0,
+        damper: Default::default(),
+    };
     for config in configs() {
-        let fine = SwingConfig {
-            max_substep: 1e-6,
-            integrator: Integrator::FixedRk4,
-            ..config
-        };
-        let dt = 1e-4;
-        let start = ShankState {
-            t: 0.0,
-            shank_angle: -0.8,
-            shank_angular_velocity: -2.0,
-            damper: Default::default(),
-        };
-        let traj = simulate(&fine, &Analytic, start, 0.25, dt).unwrap();
         for i in [500usize, 1200, 2000] {
-            let state = |j: usize| {
-                let s = &traj.samples[j];
-                let u = Analytic.at(s.state.t);
-                (
-                    [u.angle, s.state.shank_angle],
-                    [u.angular_velocity, s.state.shank_angular_velocity],
-                    s.state.t,
-                )
-            };
-            let (q, qd, t) = state(i);
-            // d/dt of dL/dqd_k along the trajectory, minus dL/dq_k.
-            let eps = 1e-6;
-            let dl_dqd = |k: usize, (q, qd, t): ([f64; 2], [f64; 2], f64)| {
-                let (mut up, mut down) = (qd, qd);
-                up[k] += eps;
-                down[k] -= eps;
-                (lagrangian(&config, &p, t, q, up) - lagrangian(&config, &p, t, q, down))
-                    / (2.0 * eps)
-            };
-            let dl_dq = |k: usize| {
-                let (mut up, mut down) = (q, q);
-                up[k] += eps;
-                down[k] -= eps;
-                (lagrangian(&config, &p, t, up, qd) - lagrangian(&config, &p, t, down, qd))
-                    / (2.0 * eps)
-            };
-            let euler_lagrange = |k: usize| {
-                (dl_dqd(k, state(i + 1)) - dl_dqd(k, state(i - 1))) / (2.0 * dt) - dl_dq(k)
-            };
-            let u = Analytic.at(t);
-            let knee = knee_loads(
-                &config,
-                &u,
-                q[1],
-                qd[1],
-                swingknee_model::DamperState::RELAXED,
-            );
-            let flexion = knee.knee_torque + knee.stop_force * config.stop.lever_arm;
-            // Generalised forces: the flexion torque acts +1 on theta_t and
-            // -1 on theta_s (theta_k = theta_t - theta_s); the hip torque on theta_t.
-            let l = limb_loads(
-                &config,
-                &p,
-                &u,
-                q[1],
-                qd[1],
-                swingknee_model::DamperState::RELAXED,
-            );
-            let (thigh, shank) = (euler_lagrange(0), euler_lagrange(1));
-            println!(
-                "t = {t:.3}: hip torque {:.6} vs Euler-Lagrange {:.6} N m; shank residual {:.2e}",
-                l.hip_torque,
-                thigh - flexion,
-                shank + flexion
-            );
-            assert!(
-                (l.hip_torque - (thigh - flexion)).abs() < 1e-4 * (1.0 + l.hip_torque.abs()),
-                "hip torque"
-            );
-            assert!(
-                (shank + flexion).abs() < 1e-4 * (1.0 + flexion.abs()),
-                "shank row"
-            );
+            let (hip, shank, _) = euler_lagrange_residuals(&config, start, i);
+            assert!(hip < 1e-4, "hip torque: {hip}");
+            assert!(shank < 1e-4, "shank row: {shank}");
+        }
+    }
+}
+
+/// Inside the extension stop (the knee starting 5 mrad hyperextended and
+/// extending at 0.5 rad/s), where the pad's couple acts between thigh and
+/// shank, the same equations hold.
+#[test]
+fn inside_the_stop_the_hip_torque_satisfies_euler_lagrange() {
+    let thigh = Analytic.at(0.0);
+    let start = ShankState {
+        t: 0.0,
+        shank_angle: thigh.angle + 0.005,
+        shank_angular_velocity: thigh.angular_velocity + 0.5,
+        damper: Default::default(),
+    };
+    for config in configs() {
+        for i in [5usize, 10, 20] {
+            let (hip, shank, stop) = euler_lagrange_residuals(&config, start, i);
+            assert!(stop > 50.0, "in contact: {stop} N");
+            assert!(hip < 1e-4, "hip torque: {hip}");
+            assert!(shank < 1e-4, "shank row: {shank}");
         }
     }
 }
