@@ -3,7 +3,7 @@
 //! by straight lines in time, sampled on an uneven grid, so that every
 //! integral over a window has an exact value.
 
-use swingknee_model::metrics::{swing_metrics, Window, SHANK_VELOCITY_TIME};
+use swingknee_model::metrics::{normal_metrics, swing_metrics, Window, SHANK_VELOCITY_TIME};
 use swingknee_model::simulate::{Observed, Trajectory};
 use swingknee_model::{GaitTable, NormalGait};
 
@@ -177,4 +177,53 @@ fn the_velocity_at_0_3_s_is_a_point_s_or_interpolated() {
     // Not simulated.
     assert_eq!(at(&[0.1, 0.2, 0.29], &[1.0, 2.0, 3.0]), None);
     assert_eq!(at(&[0.31, 0.32, 0.34], &[1.0, 2.0, 3.0]), None);
+}
+
+/// Winter's own Table 3 figures: the peak is where flexion stops rising (on
+/// the 10 us search grid), the swing ends where the knee angle is 0 after
+/// it, the first such time; and the same trial 50 ms later gives the same
+/// figures 50 ms later (the search spans the samples, wherever they start).
+#[test]
+fn the_normal_gait_s_peak_and_return_to_extension() {
+    let normal = normal();
+    let m = normal_metrics(&normal);
+    let [peak, rate] = normal.knee(m.time_of_max_flexion);
+    assert_eq!(peak, m.max_flexion);
+    // |knee''| < 200 rad/s^2 near the peak: within 10 us, |rate| < 2e-3.
+    assert!(rate.abs() < 2e-3, "rate at the peak {rate}");
+    let (t0, t1) = normal.domain();
+    let fine = |i: usize| t0 + i as f64 * 1e-4;
+    let highest = (0..)
+        .map(fine)
+        .take_while(|&t| t <= t1)
+        .map(|t| normal.knee(t)[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(peak >= highest, "{peak} below a 0.1 ms grid's {highest}");
+    let end = m.swing_duration.expect("Winter's knee extends");
+    let [at_end, rate_at_end] = normal.knee(end);
+    assert!(
+        at_end.abs() < 1e-12 && rate_at_end < 0.0,
+        "{at_end} {rate_at_end}"
+    );
+    let flexed = (0..)
+        .map(fine)
+        .take_while(|&t| t < end - 1e-4)
+        .filter(|&t| t > m.time_of_max_flexion)
+        .all(|t| normal.knee(t)[0] > 0.0);
+    assert!(flexed, "an earlier return to extension");
+    assert_eq!(m.shank_velocity_at_0_3_s, normal.shank(0.3)[1]);
+
+    let mut later = GaitTable::winter();
+    later.time.iter_mut().for_each(|t| *t += 0.05);
+    let later_normal = later.normal().unwrap();
+    let shifted = normal_metrics(&later_normal);
+    assert!((shifted.max_flexion - m.max_flexion).abs() < 1e-12);
+    assert!((shifted.time_of_max_flexion - (m.time_of_max_flexion + 0.05)).abs() < 1e-9);
+    let shifted_end = shifted.swing_duration.unwrap();
+    assert!(
+        (shifted_end - (end + 0.05)).abs() < 1e-9,
+        "{shifted_end} vs {end} + 0.05"
+    );
+    assert!(later_normal.knee(shifted_end)[0].abs() < 1e-12);
+    assert_eq!(shifted.shank_velocity_at_0_3_s, later_normal.shank(0.3)[1]);
 }
