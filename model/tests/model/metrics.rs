@@ -5,7 +5,7 @@
 
 use swingknee_model::metrics::{normal_metrics, swing_metrics, Window, SHANK_VELOCITY_TIME};
 use swingknee_model::simulate::{Observed, Trajectory};
-use swingknee_model::{GaitTable, NormalGait};
+use swingknee_model::{simulate, GaitTable, NormalGait, SwingConfig};
 
 /// One output point of a synthetic swing (SI units).
 #[derive(Debug, Clone, Copy)]
@@ -226,4 +226,53 @@ fn the_normal_gait_s_peak_and_return_to_extension() {
     );
     assert!(later_normal.knee(shifted_end)[0].abs() < 1e-12);
     assert_eq!(shifted.shank_velocity_at_0_3_s, later_normal.shank(0.3)[1]);
+}
+
+/// A simulated swing's metrics are those of the same points read through
+/// another [`Observed`] (the fields by their meaning): the samples hand out
+/// their knee angle, shank angle and shank velocity.
+#[test]
+fn a_simulated_swing_s_points_are_read_by_their_meaning() {
+    let gait = GaitTable::winter();
+    let normal = gait.normal().unwrap();
+    let swing = simulate(
+        &SwingConfig::default(),
+        &gait.thigh().unwrap(),
+        gait.toe_off_state(),
+        gait.end_time(),
+        1e-3,
+    )
+    .unwrap();
+    let points = Trajectory::from_samples(
+        swing
+            .samples
+            .iter()
+            .map(|s| Point {
+                t: s.state.t,
+                knee: s.loads.knee_angle,
+                shank: s.state.shank_angle,
+                shank_velocity: s.state.shank_angular_velocity,
+            })
+            .collect(),
+    );
+    let window = swingknee_model::metrics::DEFAULT_WINDOW;
+    let (a, b) = (
+        swing_metrics(&swing, &normal, window).unwrap(),
+        swing_metrics(&points, &normal, window).unwrap(),
+    );
+    assert_eq!(
+        (
+            a.rms_error,
+            a.mean_abs_error,
+            a.objective,
+            a.shank_velocity_at_0_3_s
+        ),
+        (
+            b.rms_error,
+            b.mean_abs_error,
+            b.objective,
+            b.shank_velocity_at_0_3_s
+        )
+    );
+    assert!(a.objective > 0.0 && a.shank_velocity_at_0_3_s.unwrap() != 0.0);
 }

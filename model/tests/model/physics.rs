@@ -201,7 +201,36 @@ fn events_from_samples_agree_with_the_integrators_events() {
         from.full_extension.unwrap(),
     );
     assert!((a.t - b.t).abs() < 1e-5, "{} vs {}", a.t, b.t);
+    // Rates at the crossing, interpolated linearly between 1 ms points
+    // where the knee decelerates hard into the stop: within a few %.
+    for (what, exact, sampled) in [
+        ("knee rate", a.knee_rate, b.knee_rate),
+        (
+            "shank velocity",
+            a.shank_angular_velocity,
+            b.shank_angular_velocity,
+        ),
+    ] {
+        assert!(
+            (exact - sampled).abs() < 0.05 * exact.abs(),
+            "{what}: {exact} located, {sampled} from the samples"
+        );
+    }
     assert!((t.events.max_flexion.0 - from.max_flexion.0).abs() < 1e-5);
+    assert!((t.events.max_flexion.1 - from.max_flexion.1).abs() <= 1e-3);
     assert!(from.peak_stop_force <= t.events.peak_stop_force);
     assert!(from.peak_stop_force > 0.9 * t.events.peak_stop_force);
+    // A stretch that never flexes: its peak is its largest sampled angle.
+    let straight: Vec<_> = t
+        .samples
+        .iter()
+        .filter(|s| s.loads.knee_angle < 0.0)
+        .copied()
+        .collect();
+    let peak = straight
+        .iter()
+        .max_by(|x, y| x.loads.knee_angle.total_cmp(&y.loads.knee_angle))
+        .unwrap();
+    let events = swingknee_model::Trajectory::from_samples(straight.clone()).events;
+    assert_eq!(events.max_flexion, (peak.loads.knee_angle, peak.state.t));
 }
