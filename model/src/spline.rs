@@ -236,7 +236,9 @@ mod tests {
     fn the_interval_guess_is_the_search() {
         let uniform: Vec<f64> = (0..28).map(|i| f64::from(i) / 70.0).collect();
         let uneven = vec![0.0, 1e-3, 2e-3, 0.5, 0.51, 3.0, 3.2, 10.0];
-        for x in [uniform, uneven] {
+        // Knots crowded at the end: the guess overshoots the piece.
+        let late = vec![0.0, 7.0, 8.0, 9.0, 9.5, 9.9, 10.0];
+        for x in [uniform, uneven, late] {
             let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
             let s = CubicSpline::not_a_knot(&x, &y).unwrap();
             let last = x.len() - 2;
@@ -250,6 +252,26 @@ mod tests {
             for t in probes {
                 assert_eq!(s.interval(t), search(t), "x = {t}");
             }
+        }
+    }
+
+    /// The interior knots after a time, the ends excluded.
+    #[test]
+    fn the_next_interior_knot_is_after_x_and_before_the_end() {
+        let x = [0.0, 0.1, 0.25, 0.3, 0.5];
+        let s = CubicSpline::not_a_knot(&x, &[0.0, 1.0, 0.5, 0.2, 0.0]).unwrap();
+        for (at, next) in [
+            (-1.0, Some(0.1)),
+            (0.0, Some(0.1)),
+            (0.1, Some(0.25)),
+            (0.2, Some(0.25)),
+            (0.29, Some(0.3)),
+            (0.3, None),
+            (0.4, None),
+            (0.5, None),
+            (2.0, None),
+        ] {
+            assert_eq!(s.next_interior_knot(at), next, "after {at}");
         }
     }
 
