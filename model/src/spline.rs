@@ -162,11 +162,6 @@ impl CubicSpline {
         a + u * (b + u * (c + u * d))
     }
 
-    /// Whether `other` has the same knots (bit for bit).
-    pub fn same_knots(&self, other: &Self) -> bool {
-        self.knots == other.knots
-    }
-
     /// The first and last knot.
     pub fn domain(&self) -> (f64, f64) {
         (self.knots[0], self.knots[self.knots.len() - 1])
