@@ -369,6 +369,61 @@ mod tests {
         assert!(Scaled::new(Quadratic, 1.0, f64::NAN).is_err());
     }
 
+    /// The first input that is not finite is named by its FMU variable;
+    /// finite inputs have none.
+    #[test]
+    fn the_first_non_finite_input_is_named() {
+        let names = [
+            "thigh_angle",
+            "thigh_angular_velocity",
+            "thigh_angular_acceleration",
+            "hip_acceleration_x",
+            "hip_acceleration_y",
+        ];
+        let u = Quadratic.at(0.3);
+        assert_eq!(u.first_non_finite(), None);
+        for (k, name) in names.iter().enumerate() {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                // This field and every later one spoilt: this one is named.
+                let mut v = fields(u);
+                v[k..].fill(bad);
+                let [angle, angular_velocity, angular_acceleration, hip_acceleration_x, hip_acceleration_y] =
+                    v;
+                let spoilt = ThighInputs {
+                    angle,
+                    angular_velocity,
+                    angular_acceleration,
+                    hip_acceleration_x,
+                    hip_acceleration_y,
+                };
+                let (named, value) = spoilt.first_non_finite().expect("a non-finite input");
+                assert_eq!(named, *name);
+                assert!(value.is_nan() == bad.is_nan() && (bad.is_nan() || value == bad));
+            }
+        }
+    }
+
+    /// What a motion says about itself, as an integrator reads it through
+    /// a reference: a smooth one has no knots and may be looked ahead on;
+    /// Winter's splines have their interior knots; inputs extrapolated
+    /// about one communication point hold for that step only.
+    #[test]
+    fn knots_and_look_ahead_as_an_integrator_reads_them() {
+        fn read<M: ThighMotion>(m: M, t: f64) -> (Option<f64>, bool) {
+            (m.next_knot(t), m.looks_ahead())
+        }
+        assert_eq!(read(&Quadratic, 0.1), (None, true));
+        let gait = crate::GaitTable::winter();
+        let winter = gait.thigh().unwrap();
+        let after = |t: f64| gait.time.iter().copied().find(|&k| k > t);
+        assert_eq!(read(&winter, 0.1), (after(0.1), true));
+        assert_eq!(read(&winter, 0.0), (Some(gait.time[1]), true));
+        let last_interior = gait.time[gait.time.len() - 2];
+        assert_eq!(read(&winter, last_interior).0, None);
+        assert_eq!(winter.domain(), (0.0, gait.end_time()));
+        assert_eq!(read(&ExtrapolatedInputs::default(), 0.1), (None, false));
+    }
+
     /// The fields of `u` as an array, for comparisons.
     fn fields(u: ThighInputs) -> [f64; 5] {
         [

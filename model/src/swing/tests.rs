@@ -126,3 +126,95 @@ fn step_from_takes_the_callers_clock_and_keeps_its_own_on_error() {
         assert_eq!(s, before);
     }
 }
+
+#[test]
+fn a_step_of_zero_or_negative_length_is_refused() {
+    for integrator in [Integrator::FixedRk4, Integrator::default()] {
+        let mut s = swing_with(integrator);
+        let before = s.clone();
+        for dt in [0.0, -1e-3] {
+            assert!(matches!(s.step(dt, &Still), Err(ModelError::InvalidStep(v)) if v == dt));
+        }
+        assert_eq!(s, before);
+    }
+}
+
+/// Under the adaptive integrator a step is refused up front when its
+/// stiff parts, should they act throughout, would need more than
+/// [`MAX_SUBSTEPS_PER_STEP`] stable steps; a step of exactly that many
+/// runs. (A stop damped so hard that its stable step is 0.6 ns: the bound
+/// is 6 ms, which the knee, 0.5 rad flexed, spends far from the stop.)
+#[test]
+fn an_adaptive_step_past_the_stable_steps_bound_is_refused_up_front() {
+    let base = swing_with(Integrator::default());
+    let mut config = *base.config();
+    config.stop.damping = 1e12;
+    let mut s = Swing::new(config, base.state()).unwrap();
+    let stable = s.config().stable_step();
+    assert!(stable < 1e-9, "{stable}");
+    let at_limit = MAX_SUBSTEPS_PER_STEP as f64 * stable;
+    assert_eq!(substep_count(at_limit, stable), MAX_SUBSTEPS_PER_STEP);
+    let before = s.clone();
+    let past = (MAX_SUBSTEPS_PER_STEP + 1) as f64 * stable;
+    let e = s.step(past, &Still).unwrap_err();
+    assert!(
+        matches!(e, ModelError::TooManySubsteps { substeps, limit, .. } if substeps == limit + 1),
+        "{e}"
+    );
+    assert_eq!(s, before);
+    s.step(at_limit, &Still).unwrap();
+    assert_eq!(s.state().t, at_limit);
+}
+
+/// A swing given another's state, events, continuation and work goes on
+/// as that one does, bit for bit (an FMU state restored).
+#[test]
+fn a_restored_swing_continues_bit_for_bit() {
+    let mut a = swing_with(Integrator::default());
+    a.step(0.05, &Still).unwrap();
+    assert!(a.continuation().step.is_some(), "a step to continue from");
+    let mut b = swing_with(Integrator::default());
+    b.restore(a.state(), a.events(), a.continuation(), a.work());
+    assert_eq!(b, a);
+    for _ in 0..3 {
+        a.step(0.01, &Still).unwrap();
+        b.step(0.01, &Still).unwrap();
+    }
+    assert_eq!(b, a);
+}
+
+/// Model Exchange: the importer's accepted step updates the events, the
+/// full extension interpolated where the knee angle crossed 0.
+#[test]
+fn an_accepted_exchange_step_records_the_events() {
+    let mut s = swing();
+    let from = s.state();
+    let knee_from = Still.at(0.0).angle - from.shank_angle;
+    // The importer's integrator puts the knee 10 mrad past full extension
+    // 1 ms later, still extending at 2 rad/s.
+    let now = ShankState {
+        t: 1e-3,
+        shank_angle: Still.at(1e-3).angle + 0.01,
+        shank_angular_velocity: 2.0,
+        ..from
+    };
+    s.set_state(now);
+    s.record(&from, &Still.at(0.0), &Still.at(1e-3));
+    let e = s.events();
+    assert_eq!(e.max_flexion, (knee_from, 0.0));
+    let f = e.full_extension.expect("the knee crossed 0");
+    let share = knee_from / (knee_from + 0.01);
+    assert!((f.t - 1e-3 * share).abs() < 1e-18, "{}", f.t);
+    let rate = |s: &ShankState| -s.shank_angular_velocity;
+    let rate_at = rate(&from) + share * (rate(&now) - rate(&from));
+    assert!((f.knee_rate - rate_at).abs() < 1e-12, "{}", f.knee_rate);
+    let stop = s
+        .config()
+        .stop
+        .force(Still.at(1e-3).angle - now.shank_angle, -2.0);
+    assert!(
+        stop > 0.0 && e.peak_stop_force == stop,
+        "{stop} {}",
+        e.peak_stop_force
+    );
+}

@@ -276,3 +276,28 @@ fn a_simulated_swing_s_points_are_read_by_their_meaning() {
     );
     assert!(a.objective > 0.0 && a.shank_velocity_at_0_3_s.unwrap() != 0.0);
 }
+
+/// The events read from points: the peak is where the flexion first
+/// reaches its largest value; a knee that starts at full extension and
+/// stays in the stop has not returned to it; one that falls from flexion
+/// onto 0 has, at that point.
+#[test]
+fn events_from_points_take_the_first_peak_and_a_return_from_flexion() {
+    let events = |knees: &[f64]| {
+        let points = knees
+            .iter()
+            .enumerate()
+            .map(|(i, &knee)| Point {
+                t: 0.01 * i as f64,
+                knee,
+                shank: 0.0,
+                shank_velocity: -1.0 - i as f64,
+            })
+            .collect();
+        Trajectory::from_samples(points).events
+    };
+    assert_eq!(events(&[0.1, 0.5, 0.5, 0.2]).max_flexion, (0.5, 0.01));
+    assert_eq!(events(&[0.0, -0.01, -0.02]).full_extension, None);
+    let back = events(&[0.3, 0.0, -0.1]).full_extension.unwrap();
+    assert_eq!((back.t, back.shank_angular_velocity), (0.01, -2.0));
+}
