@@ -422,6 +422,28 @@ mod tests {
         assert_eq!(read(&winter, last_interior).0, None);
         assert_eq!(winter.domain(), (0.0, gait.end_time()));
         assert_eq!(read(&ExtrapolatedInputs::default(), 0.1), (None, false));
+        // Eq. (7)'s angle is smooth: the knots are the hip data's.
+        let fit = crate::HarmonicFit {
+            p1: 0.1,
+            p2: 0.3,
+            p3: -0.2,
+            w: 6.0,
+            rms_residual: 0.0,
+        };
+        let measured = HarmonicThigh { fit, hip: &winter };
+        assert_eq!(read(&measured, 0.1), (after(0.1), true));
+        let held = HarmonicThigh {
+            fit,
+            hip: ExtrapolatedInputs::default(),
+        };
+        assert_eq!(read(&held, 0.1), (None, false));
+        // Replayed 1.25 times faster: the knots come 1.25 times sooner.
+        let faster = Scaled::new(&winter, 0.9, 1.25).unwrap();
+        let (knot, ahead) = read(&faster, 0.1);
+        assert_eq!(knot, after(0.125).map(|k| k / 1.25));
+        assert!(ahead);
+        let held = Scaled::new(ExtrapolatedInputs::default(), 0.9, 1.25).unwrap();
+        assert_eq!(read(&held, 0.1), (None, false));
     }
 
     /// The fields of `u` as an array, for comparisons.
