@@ -218,3 +218,45 @@ fn an_accepted_exchange_step_records_the_events() {
         e.peak_stop_force
     );
 }
+
+/// A fixed-RK4 step counts one step and four evaluations per substep.
+#[test]
+fn fixed_rk4_counts_its_work() {
+    let mut s = swing();
+    let mut substeps = 0;
+    for dt in [1e-3, 2.5e-3] {
+        substeps += s.step(dt, &Still).unwrap().substeps;
+    }
+    let work = s.work();
+    assert_eq!((work.steps, work.evaluations), (substeps, 4 * substeps));
+    assert!(substeps > 2);
+}
+
+/// A fixed-RK4 substep that carries the knee into the extension stop is
+/// redone in two pieces at the located contact, so that the stop's force
+/// jump falls between RK4 steps: 4 ms from the knee 5 mrad flexed and
+/// extending at 2 rad/s (contact inside a substep) end 2.3e-8 rad from a
+/// tight adaptive run; stepping across the jump instead misses by 2.6e-4.
+#[test]
+fn a_substep_into_the_stop_is_split_at_the_contact() {
+    let initial = ShankState {
+        t: 0.0,
+        shank_angle: Still.at(0.0).angle - 0.005,
+        shank_angular_velocity: 2.0,
+        damper: Default::default(),
+    };
+    let run = |integrator| {
+        let config = SwingConfig {
+            integrator,
+            ..SwingConfig::default()
+        };
+        let mut s = Swing::new(config, initial).unwrap();
+        s.step(4e-3, &Still).unwrap();
+        assert!(s.events().full_extension.is_some());
+        s.state()
+    };
+    let exact = run(Integrator::Adaptive { tolerance: 1e-12 });
+    let rk4 = run(Integrator::FixedRk4);
+    let error = (rk4.shank_angle - exact.shank_angle).abs();
+    assert!(error < 1e-7, "{error:e} rad");
+}
