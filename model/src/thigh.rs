@@ -421,7 +421,12 @@ mod tests {
         let last_interior = gait.time[gait.time.len() - 2];
         assert_eq!(read(&winter, last_interior).0, None);
         assert_eq!(winter.domain(), (0.0, gait.end_time()));
-        assert_eq!(read(&ExtrapolatedInputs::default(), 0.1), (None, false));
+        // (Through a reference: the forwarding is what is read.)
+        let extrapolated = ExtrapolatedInputs::default();
+        assert_eq!(
+            read::<&ExtrapolatedInputs>(&extrapolated, 0.1),
+            (None, false)
+        );
         // Eq. (7)'s angle is smooth: the knots are the hip data's.
         let fit = crate::HarmonicFit {
             p1: 0.1,
