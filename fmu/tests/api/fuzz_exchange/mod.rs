@@ -131,6 +131,10 @@ pub struct Target {
     pub outputs: &'static [u32],
     /// Whether fmi2ExitInitializationMode refuses these selectors.
     pub refuses: fn(&[i32; 5]) -> bool,
+    /// Whether explicit Euler steps of up to 1 ms are a plausible
+    /// importer's integrator under these selectors (the FMU then owes
+    /// fmi2OK along them).
+    pub euler_plausible: fn(&[i32; 5]) -> bool,
     pub directional: bool,
 }
 
@@ -166,6 +170,12 @@ pub static SWINGKNEE: Target = Target {
     // thigh_source = inputs with estimated thigh derivatives has no
     // meaning in ME (documented in swingknee/exchange.rs).
     refuses: |s| s[2] == 1 && s[3] == 2,
+    // Not with Spencer's damper (damper = 3): its Bouc-Wen variable is a
+    // stiff, nonlinear mode that explicit Euler at 1 ms can blow up within
+    // a few steps (a hysteresis rate of NaN after 7 steps with gamma at
+    // half its default, found by a long run); the FMU then reports the
+    // non-finite output, which is right, but owes no fmi2OK.
+    euler_plausible: |s| s[0] != 3,
     directional: true,
 };
 
@@ -180,6 +190,7 @@ pub static GAITSOURCE: Target = Target {
     ni: 0,
     outputs: &[2, 3, 4, 5, 6],
     refuses: |_| false,
+    euler_plausible: |_| true,
     directional: false,
 };
 
@@ -192,7 +203,8 @@ pub struct Model {
     pub selectors: [i32; 5],
     /// Every value and state set since fmi2Instantiate or fmi2Reset was
     /// plausible (parameters scaled by 0.5 .. 2, inputs in a swing's range,
-    /// states moved by Euler steps of at most 1 ms): the FMU owes fmi2OK.
+    /// states moved by Euler steps of at most 1 ms where the target finds
+    /// them plausible): the FMU owes fmi2OK.
     pub sane: bool,
     /// Harness bookkeeping, not the standard's: the event iteration is
     /// done (fmi2NewDiscreteStates asked for no other), the last event

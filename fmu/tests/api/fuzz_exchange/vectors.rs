@@ -64,7 +64,8 @@ impl Harness {
                 prop_assert!(dx.iter().all(|v| v.is_finite()), "derivatives {:?}", dx);
                 self.coverage.derivatives += 1;
                 let next = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
-                (next, (0.0..=1e-3).contains(&h))
+                let plausible = (0.0..=1e-3).contains(&h) && (self.t.euler_plausible)(&m.selectors);
+                (next, plausible)
             }
             States::Euler(_) => (vec![0.0; len], nx == 0),
             States::Raw(v) => (vec![v; len], nx == 0),
