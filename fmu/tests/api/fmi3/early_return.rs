@@ -313,7 +313,7 @@ fn the_intermediate_update_reports_the_contact_and_the_importer_decides() {
 
 /// GaitSource and SwingController have no events a step could stop at: with
 /// early return allowed, every step runs to its end, also steps across
-/// t = -1 s and t = 0 s from a negative start time (the layer keeps only an
+/// t = -1, 0 and 1 s from a negative start time (the layer keeps only an
 /// event strictly inside the step, so a model that named one of those
 /// instants would end the step there).
 #[test]
@@ -335,7 +335,7 @@ fn models_without_events_never_return_early() {
             assert_eq!(fmi3ExitInitializationMode(c), OK, "{:?}", messages());
         }
         let mut t = start;
-        for _ in 0..6 {
+        for _ in 0..10 {
             let (status, [handling, terminate, returned], last) = fmu.step(t, 0.3);
             assert_eq!(
                 status,
@@ -352,6 +352,6 @@ fn models_without_events_never_return_early() {
             assert_eq!(last, t + 0.3, "{}", spec.model_name);
             t += 0.3;
         }
-        assert!(t > 0.2, "the steps passed t = 0");
+        assert!(t > 1.2, "the steps passed t = 1 s");
     }
 }
