@@ -67,3 +67,36 @@ fn illinois_finds_the_sign_change_from_above() {
     let x = illinois(|_| f64::NAN, (0.0, f64::NAN), (1.0, f64::NAN), 1e-6, 60);
     assert!((0.0..=1.0).contains(&x));
 }
+
+/// On a strongly convex function plain regula falsi keeps one end of the
+/// bracket and crawls; Illinois' halving of the kept end's value converges
+/// in a few iterations: 1/(1 + x)^10 - 0.1 on [0, 10] to 1e-12 in 30.
+#[test]
+fn illinois_does_not_stall_on_a_convex_function() {
+    let g = |x: f64| (1.0 + x).powi(-10) - 0.1;
+    let root = 0.1f64.powf(-0.1) - 1.0;
+    let x = illinois(g, (0.0, g(0.0)), (10.0, g(10.0)), 1e-12, 30);
+    assert!((x - root).abs() < 1e-11, "{x} vs {root}");
+    assert!(g(x) <= 0.0);
+}
+
+/// Values that are not numbers bisect the bracket, and `g` is never asked
+/// outside it: NaN counts as the zero-or-below side, so the bracket closes
+/// on its lower end.
+#[test]
+fn illinois_bisects_inside_the_bracket_on_nan() {
+    let mut calls = 0;
+    let x = illinois(
+        |x| {
+            calls += 1;
+            assert!((0.0..=1.0).contains(&x), "asked at {x}");
+            f64::NAN
+        },
+        (0.0, 1.0),
+        (1.0, f64::NAN),
+        1e-6,
+        60,
+    );
+    assert!((0.0..=1e-6).contains(&x), "{x}");
+    assert_eq!(calls, 20, "bisection halves 1 to below 1e-6 in 20 steps");
+}
