@@ -451,6 +451,43 @@ mod tests {
         assert_eq!(read(&held, 0.1), (None, false));
     }
 
+    /// Inputs extrapolated from one instant are each field's Taylor
+    /// polynomial `v + r dt + r2 dt^2 / 2` about it.
+    #[test]
+    fn extrapolated_inputs_are_second_order_polynomials() {
+        let at_t0 = Quadratic.at(0.3);
+        let inputs = |scale: f64| {
+            let v = fields(at_t0).map(|x| scale * (x + 1.0));
+            let [angle, angular_velocity, angular_acceleration, hip_acceleration_x, hip_acceleration_y] =
+                v;
+            ThighInputs {
+                angle,
+                angular_velocity,
+                angular_acceleration,
+                hip_acceleration_x,
+                hip_acceleration_y,
+            }
+        };
+        let m = ExtrapolatedInputs {
+            at_t0,
+            rate: inputs(3.0),
+            rate2: inputs(-7.0),
+            t0: 0.3,
+        };
+        for dt in [0.0, 1e-3, -2e-3, 0.05] {
+            let got = fields(m.at(0.3 + dt));
+            for k in 0..5 {
+                let (v, r, r2) = (fields(m.at_t0)[k], fields(m.rate)[k], fields(m.rate2)[k]);
+                let want = v + r * dt + r2 * dt * dt / 2.0;
+                assert!(
+                    (got[k] - want).abs() < 1e-14,
+                    "dt {dt}, field {k}: {} vs {want}",
+                    got[k]
+                );
+            }
+        }
+    }
+
     /// The fields of `u` as an array, for comparisons.
     fn fields(u: ThighInputs) -> [f64; 5] {
         [

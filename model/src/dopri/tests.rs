@@ -100,3 +100,24 @@ fn illinois_bisects_inside_the_bracket_on_nan() {
     assert!((0.0..=1e-6).contains(&x), "{x}");
     assert_eq!(calls, 20, "bisection halves 1 to below 1e-6 in 20 steps");
 }
+
+/// The error norm is the root mean square over the active states of the
+/// embedded error estimate `h sum_j E_j k_j` scaled by
+/// `tolerance (nominal + max(|y|, |z|))`; the inactive states do not count.
+#[test]
+fn the_error_norm_is_the_scaled_rms_of_the_active_states() {
+    let mut k = [[0.0; 4]; 7];
+    k[0] = [2.0, -3.0, 5.0, 7.0];
+    let (h, tolerance) = (1e-3, 1e-6);
+    let (y, z) = ([0.5, -2.0, 0.0, 0.0], [0.7, -1.0, 0.0, 0.0]);
+    let nominal = [1.0, 0.1, 1.0, 1.0];
+    let scaled = |i: usize, size: f64| E[0] * k[0][i] * h / (tolerance * (nominal[i] + size));
+    let (a, b) = (scaled(0, 0.7), scaled(1, 2.0));
+    let expected = ((a * a + b * b) / 2.0).sqrt();
+    let norm = error_norm(y, z, &k, h, tolerance, nominal, 2);
+    assert!(
+        (norm - expected).abs() <= 1e-14 * expected,
+        "{norm} vs {expected}"
+    );
+    assert!(expected > 0.1, "{expected}");
+}

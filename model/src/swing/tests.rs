@@ -237,26 +237,39 @@ fn fixed_rk4_counts_its_work() {
 /// jump falls between RK4 steps: 4 ms from the knee 5 mrad flexed and
 /// extending at 2 rad/s (contact inside a substep) end 2.3e-8 rad from a
 /// tight adaptive run; stepping across the jump instead misses by 2.6e-4.
+/// With the thigh held at 0.3 rad and at -0.3 rad (behind the vertical:
+/// the knee angle, not the segments', says where the stop is).
 #[test]
 fn a_substep_into_the_stop_is_split_at_the_contact() {
-    let initial = ShankState {
-        t: 0.0,
-        shank_angle: Still.at(0.0).angle - 0.005,
-        shank_angular_velocity: 2.0,
-        damper: Default::default(),
-    };
-    let run = |integrator| {
-        let config = SwingConfig {
-            integrator,
-            ..SwingConfig::default()
+    struct Held(f64);
+    impl ThighMotion for Held {
+        fn at(&self, _t: f64) -> ThighInputs {
+            ThighInputs {
+                angle: self.0,
+                ..ThighInputs::default()
+            }
+        }
+    }
+    for thigh in [Held(0.3), Held(-0.3)] {
+        let initial = ShankState {
+            t: 0.0,
+            shank_angle: thigh.0 - 0.005,
+            shank_angular_velocity: 2.0,
+            damper: Default::default(),
         };
-        let mut s = Swing::new(config, initial).unwrap();
-        s.step(4e-3, &Still).unwrap();
-        assert!(s.events().full_extension.is_some());
-        s.state()
-    };
-    let exact = run(Integrator::Adaptive { tolerance: 1e-12 });
-    let rk4 = run(Integrator::FixedRk4);
-    let error = (rk4.shank_angle - exact.shank_angle).abs();
-    assert!(error < 1e-7, "{error:e} rad");
+        let run = |integrator| {
+            let config = SwingConfig {
+                integrator,
+                ..SwingConfig::default()
+            };
+            let mut s = Swing::new(config, initial).unwrap();
+            s.step(4e-3, &thigh).unwrap();
+            assert!(s.events().full_extension.is_some());
+            s.state()
+        };
+        let exact = run(Integrator::Adaptive { tolerance: 1e-12 });
+        let rk4 = run(Integrator::FixedRk4);
+        let error = (rk4.shank_angle - exact.shank_angle).abs();
+        assert!(error < 1e-7, "thigh at {} rad: {error:e} rad", thigh.0);
+    }
 }
