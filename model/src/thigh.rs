@@ -476,13 +476,12 @@ mod tests {
         };
         for dt in [0.0, 1e-3, -2e-3, 0.05] {
             let got = fields(m.at(0.3 + dt));
-            for k in 0..5 {
+            for (k, got) in got.iter().enumerate() {
                 let (v, r, r2) = (fields(m.at_t0)[k], fields(m.rate)[k], fields(m.rate2)[k]);
                 let want = v + r * dt + r2 * dt * dt / 2.0;
                 assert!(
-                    (got[k] - want).abs() < 1e-14,
-                    "dt {dt}, field {k}: {} vs {want}",
-                    got[k]
+                    (got - want).abs() < 1e-14,
+                    "dt {dt}, field {k}: {got} vs {want}"
                 );
             }
         }
