@@ -142,8 +142,9 @@ fn a_step_of_zero_or_negative_length_is_refused() {
 /// Under the adaptive integrator a step is refused up front when its
 /// stiff parts, should they act throughout, would need more than
 /// [`MAX_SUBSTEPS_PER_STEP`] stable steps; a step of exactly that many
-/// runs. (A stop damped so hard that its stable step is 0.6 ns: the bound
-/// is 6 ms, which the knee, 0.5 rad flexed, spends far from the stop.)
+/// runs. (A stop damped so hard that its stable step is under 1 ns: the
+/// bound is under 10 ms, which the knee, 0.5 rad flexed, spends far from
+/// the stop.)
 #[test]
 fn an_adaptive_step_past_the_stable_steps_bound_is_refused_up_front() {
     let base = swing_with(Integrator::default());
