@@ -80,3 +80,42 @@ fn kind_helpers() {
     assert!(!kind("at_stop").has_start());
     assert!(matches!(kind("inertia"), VariableKind::Real { min: Some(m), .. } if m == 1e-9));
 }
+
+/// The `const` helpers the FMU's compile-time lookups are built from,
+/// against the same answers found by iterating the test table.
+#[test]
+fn the_const_lookups_agree_with_a_search() {
+    use fmi_description::lookup::{count, real_rows, vr_in};
+    use fmi_description::str_eq;
+    for (a, b, equal) in [
+        ("knee", "knee", true),
+        ("knee", "knees", false),
+        ("knees", "knee", false),
+        ("knee", "kneE", false),
+        ("", "", true),
+        ("a", "", false),
+    ] {
+        assert_eq!(str_eq(a, b), equal, "{a:?} vs {b:?}");
+    }
+    let table = SPEC.variables;
+    for v in table {
+        assert_eq!(vr_in(table, v.name), v.value_reference, "{}", v.name);
+    }
+    for base in [
+        BaseType::Real,
+        BaseType::Integer,
+        BaseType::Boolean,
+        BaseType::String,
+    ] {
+        let by_search = table.iter().filter(|v| v.kind.base_type() == base).count();
+        assert_eq!(count(table, base), by_search, "{base:?}");
+    }
+    let rows: [usize; 16] = real_rows(table);
+    for (vr, &row) in rows.iter().enumerate() {
+        let by_search = table
+            .iter()
+            .position(|v| v.kind.base_type() == BaseType::Real && v.value_reference as usize == vr);
+        assert_eq!(by_search.unwrap_or(usize::MAX), row, "Real {vr}");
+    }
+    assert!(rows.iter().filter(|&&r| r != usize::MAX).count() > 3);
+}
