@@ -231,3 +231,28 @@ fn bad_states_explain_themselves() {
     let text = err.to_string();
     assert!(text.starts_with("continuous state \"x\": "), "{text}");
 }
+
+/// An event indicator names a continuous Real the model computes (an output
+/// or a local), each once: a duplicate, the independent variable, an input,
+/// a parameter, an Integer or an unknown name is refused by name.
+#[test]
+fn event_indicators_are_computed_continuous_reals_named_once() {
+    let with = |names: &'static [&'static str]| ModelSpec {
+        event_indicators: names,
+        ..*ME_SPEC
+    };
+    assert!(with(&["x"]).validate().is_ok());
+    for (names, bad) in [
+        (&["x", "x"][..], "x"),
+        (&["time"], "time"),
+        (&["thigh_angle"], "thigh_angle"),
+        (&["damping"], "damping"),
+        (&["damper_mode"], "damper_mode"),
+        (&["x", "no_such_variable"], "no_such_variable"),
+    ] {
+        match with(names).validate() {
+            Err(SpecError::BadEventIndicator(name)) => assert_eq!(name, bad, "{names:?}"),
+            other => panic!("{names:?}: expected BadEventIndicator({bad}), got {other:?}"),
+        }
+    }
+}
