@@ -236,8 +236,9 @@ fn fixed_rk4_counts_its_work() {
 /// A fixed-RK4 substep that carries the knee into the extension stop is
 /// redone in two pieces at the located contact, so that the stop's force
 /// jump falls between RK4 steps: 4 ms from the knee 5 mrad flexed and
-/// extending at 2 rad/s (contact inside a substep) end 2.3e-8 rad from a
-/// tight adaptive run; stepping across the jump instead misses by 2.6e-4.
+/// extending at 2 rad/s (contact inside a substep) end 2.8e-10 rad from a
+/// tight adaptive run (printed); with the contact left unlocated (the
+/// knee angle in the search made a sum, applied by hand) 1.3e-5.
 /// With the thigh held at 0.3 rad and at -0.3 rad (behind the vertical:
 /// the knee angle, not the segments', says where the stop is).
 #[test]
@@ -271,6 +272,7 @@ fn a_substep_into_the_stop_is_split_at_the_contact() {
         let exact = run(Integrator::Adaptive { tolerance: 1e-12 });
         let rk4 = run(Integrator::FixedRk4);
         let error = (rk4.shank_angle - exact.shank_angle).abs();
-        assert!(error < 1e-7, "thigh at {} rad: {error:e} rad", thigh.0);
+        println!("thigh at {} rad: {error:e} rad from the tight run", thigh.0);
+        assert!(error < 3e-9, "thigh at {} rad: {error:e} rad", thigh.0);
     }
 }
