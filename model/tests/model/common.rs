@@ -1,4 +1,5 @@
-//! Helpers shared by the integration tests: reading the reference CSVs.
+//! Helpers shared by the integration tests: reading the reference CSVs,
+//! Winter's swing.
 
 use std::collections::HashMap;
 
@@ -15,4 +16,18 @@ pub fn table(name: &str) -> HashMap<String, Vec<f64>> {
         }
     }
     columns
+}
+
+/// Winter's swing under `config`, from toe-off to the table's last frame,
+/// an output point every 1 ms.
+pub fn winter_swing(config: &swingknee_model::SwingConfig) -> swingknee_model::Trajectory {
+    let gait = swingknee_model::GaitTable::winter();
+    swingknee_model::simulate(
+        config,
+        &gait.thigh().unwrap(),
+        gait.toe_off_state(),
+        gait.end_time(),
+        1e-3,
+    )
+    .unwrap()
 }

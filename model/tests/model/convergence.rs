@@ -236,12 +236,14 @@ fn the_stable_step_is_rk4_s_bound_written_out() {
     let r = leg.s * leg.b / (leg.b - leg.s);
     let lambda = (900.0 * r * r + 700.0 * 0.03 * 0.03) / inertia;
     let omega = ((4.0e4 * r * r + 3.0e5 * 0.03 * 0.03) / inertia).sqrt();
-    let expected = 2.5 / (lambda + omega);
-    assert!(
-        (hydraulic.stable_step() - expected).abs() < 1e-12 * expected,
-        "{} s against {expected} s",
-        hydraulic.stable_step()
-    );
+    let agrees = |config: &SwingConfig, expected: f64| {
+        assert!(
+            (config.stable_step() - expected).abs() < 1e-12 * expected,
+            "{} s against {expected} s",
+            config.stable_step()
+        );
+    };
+    agrees(&hydraulic, 2.5 / (lambda + omega));
 
     let mr = SwingConfig {
         damper: Damper::Mr(MrDamper {
@@ -256,24 +258,15 @@ fn the_stable_step_is_rk4_s_bound_written_out() {
         },
         ..SwingConfig::default()
     };
-    let expected = 2.5 * inertia / ((50.0 + 300.0 / 2e-3) * r * r);
-    assert!(
-        (mr.stable_step() - expected).abs() < 1e-12 * expected,
-        "{} s against {expected} s",
-        mr.stable_step()
-    );
+    // The friction's rate f_c / friction_velocity adds to c_o.
+    let mr_bound = |r: f64| 2.5 * inertia / ((50.0 + 300.0 / 2e-3) * r * r);
+    agrees(&mr, mr_bound(r));
 
     let coincident = SwingConfig {
         leg: swingknee_model::LegParams { b: leg.s, ..leg },
         ..mr
     };
-    let r = leg.s * leg.s / (1e-6 * leg.s);
-    let expected = 2.5 * inertia / ((50.0 + 300.0 / 2e-3) * r * r);
-    assert!(
-        (coincident.stable_step() - expected).abs() < 1e-12 * expected,
-        "{} s against {expected} s",
-        coincident.stable_step()
-    );
+    agrees(&coincident, mr_bound(leg.s * leg.s / (1e-6 * leg.s)));
 
     let free = SwingConfig {
         damper: Damper::None,

@@ -5,7 +5,7 @@
 
 use swingknee_model::metrics::{normal_metrics, swing_metrics, Window, SHANK_VELOCITY_TIME};
 use swingknee_model::simulate::{Observed, Trajectory};
-use swingknee_model::{simulate, GaitTable, NormalGait, SwingConfig};
+use swingknee_model::{GaitTable, NormalGait, SwingConfig};
 
 /// One output point of a synthetic swing (SI units).
 #[derive(Debug, Clone, Copy)]
@@ -235,14 +235,7 @@ fn the_normal_gait_s_peak_and_return_to_extension() {
 fn a_simulated_swing_s_points_are_read_by_their_meaning() {
     let gait = GaitTable::winter();
     let normal = gait.normal().unwrap();
-    let swing = simulate(
-        &SwingConfig::default(),
-        &gait.thigh().unwrap(),
-        gait.toe_off_state(),
-        gait.end_time(),
-        1e-3,
-    )
-    .unwrap();
+    let swing = crate::common::winter_swing(&SwingConfig::default());
     let points = Trajectory::from_samples(
         swing
             .samples

@@ -186,15 +186,7 @@ fn the_stop_keeps_the_knee_from_hyperextending() {
 
 #[test]
 fn events_from_samples_agree_with_the_integrators_events() {
-    let gait = GaitTable::winter();
-    let t = simulate(
-        &SwingConfig::default(),
-        &gait.thigh().unwrap(),
-        gait.toe_off_state(),
-        gait.end_time(),
-        1e-3,
-    )
-    .unwrap();
+    let t = crate::common::winter_swing(&SwingConfig::default());
     let from = swingknee_model::Trajectory::from_samples(t.samples.clone()).events;
     let (a, b) = (
         t.events.full_extension.unwrap(),
