@@ -11,4 +11,5 @@ mod round_trip;
 mod support;
 mod table;
 mod text;
+mod units;
 mod validate;

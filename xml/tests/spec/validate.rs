@@ -331,6 +331,18 @@ fn start_must_lie_within_min_and_max() {
     );
 }
 
+/// The bounds are inclusive (FMI 2.0 section 2.2.7: max >= start >= min): a start on
+/// either bound, and a range of one value, are valid.
+#[test]
+fn a_start_on_a_bound_and_a_one_value_range_are_valid() {
+    for (start, min, max) in [(0.0, 0.0, 10.0), (10.0, 0.0, 10.0), (3.0, 3.0, 3.0)] {
+        let spec = with_variable("damping", |v| {
+            v.kind = real(Some(start), Some(min), Some(max))
+        });
+        assert_eq!(spec.validate(), Ok(()), "start {start} in [{min}, {max}]");
+    }
+}
+
 #[test]
 fn units_must_be_defined_once_and_exist() {
     check(
