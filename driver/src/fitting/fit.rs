@@ -187,3 +187,6 @@ fn on_bounds(options: &FitOptions, point: &[f64]) -> Vec<&'static str> {
         .map(|(name, _)| *name)
         .collect()
 }
+
+#[cfg(test)]
+mod tests;
