@@ -198,6 +198,17 @@ fn the_level_follows_the_lag_and_the_damper_the_level() {
         panic!("an MR damper")
     };
     assert!(last.c_o < s.damper_now().c_o && last.c_o > MrDamper::TABLE_2.c_o);
+    // The configuration now: the damper at the level now, the rest the
+    // swing's.
+    let now = s.config_now();
+    assert_eq!(now.damper, Damper::Mr(s.damper_now()));
+    assert_eq!(
+        SwingConfig {
+            damper: Damper::Mr(last),
+            ..now
+        },
+        *s.swing().config()
+    );
 }
 
 #[test]
