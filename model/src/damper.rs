@@ -302,6 +302,20 @@ mod tests {
         }
     }
 
+    /// Only Spencer's damper has states of its own; for the others the
+    /// adaptive integrator's error norm must cover the knee's two states
+    /// alone (two constant zeros more would shrink it by sqrt 2).
+    #[test]
+    fn only_the_spencer_damper_has_a_state() {
+        let stateless = [
+            Damper::None,
+            Damper::Mr(MrDamper::TABLE_2),
+            Damper::Hydraulic(HydraulicDamper::TABLE_2),
+        ];
+        assert!(stateless.iter().all(|d| !d.has_state()));
+        assert!(Damper::Spencer(crate::SpencerDamper::SPENCER_1997).has_state());
+    }
+
     #[test]
     fn physical_mr_dissipates_and_literal_mr_injects() {
         let d = Damper::Mr(MrDamper::TABLE_2);
