@@ -12,16 +12,19 @@ fn substep_count_forgives_rounding() {
     assert_eq!(substep_count(1e-9, 0.00025), 1);
 }
 
-/// The thigh held at 0.3 rad.
-struct Still;
-impl ThighMotion for Still {
+/// The thigh held at an angle, rad.
+struct Held(f64);
+impl ThighMotion for Held {
     fn at(&self, _t: f64) -> ThighInputs {
         ThighInputs {
-            angle: 0.3,
+            angle: self.0,
             ..ThighInputs::default()
         }
     }
 }
+
+/// The thigh held at 0.3 rad.
+const STILL: Held = Held(0.3);
 
 fn swing_with(integrator: Integrator) -> Swing {
     let initial = ShankState {
@@ -45,12 +48,12 @@ fn swing() -> Swing {
 #[test]
 fn a_step_reports_its_substeps_and_the_loads_it_ends_with() {
     let mut s = swing();
-    let report = s.step(1e-3, &Still).unwrap();
+    let report = s.step(1e-3, &STILL).unwrap();
     let substeps = substep_count(1e-3, SwingConfig::default().effective_substep());
     assert_eq!(report.substeps, substeps);
     assert!(substeps >= 1);
-    assert_eq!(report.thigh, Still.at(1e-3));
-    assert_eq!(report.loads(s.config()), s.loads(&Still));
+    assert_eq!(report.thigh, STILL.at(1e-3));
+    assert_eq!(report.loads(s.config()), s.loads(&STILL));
     assert_eq!(report.state, s.state());
 }
 
@@ -59,7 +62,7 @@ fn a_step_over_the_substep_limit_is_refused_and_changes_nothing() {
     let mut s = swing();
     let before = s.clone();
     let dt = 1.01 * MAX_SUBSTEPS_PER_STEP as f64 * s.config().effective_substep();
-    let e = s.step(dt, &Still).unwrap_err();
+    let e = s.step(dt, &STILL).unwrap_err();
     assert!(
         matches!(e, ModelError::TooManySubsteps { substeps, limit, .. } if substeps > limit),
         "{e}"
@@ -88,7 +91,7 @@ fn a_blow_up_into_the_stop_is_an_error_not_a_panic() {
             damper: Default::default(),
         };
         let mut s = Swing::new(config, initial).unwrap();
-        let result = std::panic::catch_unwind(move || s.step(1e-3, &Still).map(|_| s));
+        let result = std::panic::catch_unwind(move || s.step(1e-3, &STILL).map(|_| s));
         let e = result.expect("no panic").unwrap_err();
         assert!(
             matches!(
@@ -105,11 +108,11 @@ fn a_blow_up_into_the_stop_is_an_error_not_a_panic() {
 #[test]
 fn a_long_adaptive_step_settles_on_the_stop() {
     let mut s = swing_with(Integrator::default());
-    let report = s.step(100.0, &Still).unwrap();
+    let report = s.step(100.0, &STILL).unwrap();
     println!("{report:?} {:?}", s.work());
     assert_eq!(report.state.t, 100.0);
     assert!(report.state.shank_angular_velocity.abs() < 1e-4);
-    let knee = Still.at(100.0).angle - report.state.shank_angle;
+    let knee = STILL.at(100.0).angle - report.state.shank_angle;
     assert!(knee.abs() < 0.01, "{knee}");
 }
 
@@ -117,12 +120,12 @@ fn a_long_adaptive_step_settles_on_the_stop() {
 fn step_from_takes_the_callers_clock_and_keeps_its_own_on_error() {
     for integrator in [Integrator::FixedRk4, Integrator::default()] {
         let mut s = swing_with(integrator);
-        s.step(1e-3, &Still).unwrap();
+        s.step(1e-3, &STILL).unwrap();
         let clock = 1e-3 * (1.0 + 1e-12);
-        s.step_from(clock, 1e-3, &Still).unwrap();
+        s.step_from(clock, 1e-3, &STILL).unwrap();
         assert_eq!(s.state().t, clock + 1e-3);
         let before = s.clone();
-        assert!(s.step_from(0.5, f64::NAN, &Still).is_err());
+        assert!(s.step_from(0.5, f64::NAN, &STILL).is_err());
         assert_eq!(s, before);
     }
 }
@@ -133,7 +136,7 @@ fn a_step_of_zero_or_negative_length_is_refused() {
         let mut s = swing_with(integrator);
         let before = s.clone();
         for dt in [0.0, -1e-3] {
-            assert!(matches!(s.step(dt, &Still), Err(ModelError::InvalidStep(v)) if v == dt));
+            assert!(matches!(s.step(dt, &STILL), Err(ModelError::InvalidStep(v)) if v == dt));
         }
         assert_eq!(s, before);
     }
@@ -157,13 +160,13 @@ fn an_adaptive_step_past_the_stable_steps_bound_is_refused_up_front() {
     assert_eq!(substep_count(at_limit, stable), MAX_SUBSTEPS_PER_STEP);
     let before = s.clone();
     let past = (MAX_SUBSTEPS_PER_STEP + 1) as f64 * stable;
-    let e = s.step(past, &Still).unwrap_err();
+    let e = s.step(past, &STILL).unwrap_err();
     assert!(
         matches!(e, ModelError::TooManySubsteps { substeps, limit, .. } if substeps == limit + 1),
         "{e}"
     );
     assert_eq!(s, before);
-    s.step(at_limit, &Still).unwrap();
+    s.step(at_limit, &STILL).unwrap();
     assert_eq!(s.state().t, at_limit);
 }
 
@@ -172,14 +175,14 @@ fn an_adaptive_step_past_the_stable_steps_bound_is_refused_up_front() {
 #[test]
 fn a_restored_swing_continues_bit_for_bit() {
     let mut a = swing_with(Integrator::default());
-    a.step(0.05, &Still).unwrap();
+    a.step(0.05, &STILL).unwrap();
     assert!(a.continuation().step.is_some(), "a step to continue from");
     let mut b = swing_with(Integrator::default());
     b.restore(a.state(), a.events(), a.continuation(), a.work());
     assert_eq!(b, a);
     for _ in 0..3 {
-        a.step(0.01, &Still).unwrap();
-        b.step(0.01, &Still).unwrap();
+        a.step(0.01, &STILL).unwrap();
+        b.step(0.01, &STILL).unwrap();
     }
     assert_eq!(b, a);
 }
@@ -190,17 +193,17 @@ fn a_restored_swing_continues_bit_for_bit() {
 fn an_accepted_exchange_step_records_the_events() {
     let mut s = swing();
     let from = s.state();
-    let knee_from = Still.at(0.0).angle - from.shank_angle;
+    let knee_from = STILL.at(0.0).angle - from.shank_angle;
     // The importer's integrator puts the knee 10 mrad past full extension
     // 1 ms later, still extending at 2 rad/s.
     let now = ShankState {
         t: 1e-3,
-        shank_angle: Still.at(1e-3).angle + 0.01,
+        shank_angle: STILL.at(1e-3).angle + 0.01,
         shank_angular_velocity: 2.0,
         ..from
     };
     s.set_state(now);
-    s.record(&from, &Still.at(0.0), &Still.at(1e-3));
+    s.record(&from, &STILL.at(0.0), &STILL.at(1e-3));
     let e = s.events();
     assert_eq!(e.max_flexion, (knee_from, 0.0));
     let f = e.full_extension.expect("the knee crossed 0");
@@ -212,7 +215,7 @@ fn an_accepted_exchange_step_records_the_events() {
     let stop = s
         .config()
         .stop
-        .force(Still.at(1e-3).angle - now.shank_angle, -2.0);
+        .force(STILL.at(1e-3).angle - now.shank_angle, -2.0);
     assert!(
         stop > 0.0 && e.peak_stop_force == stop,
         "{stop} {}",
@@ -226,7 +229,7 @@ fn fixed_rk4_counts_its_work() {
     let mut s = swing();
     let mut substeps = 0;
     for dt in [1e-3, 2.5e-3] {
-        substeps += s.step(dt, &Still).unwrap().substeps;
+        substeps += s.step(dt, &STILL).unwrap().substeps;
     }
     let work = s.work();
     assert_eq!((work.steps, work.evaluations), (substeps, 4 * substeps));
@@ -243,15 +246,6 @@ fn fixed_rk4_counts_its_work() {
 /// the knee angle, not the segments', says where the stop is).
 #[test]
 fn a_substep_into_the_stop_is_split_at_the_contact() {
-    struct Held(f64);
-    impl ThighMotion for Held {
-        fn at(&self, _t: f64) -> ThighInputs {
-            ThighInputs {
-                angle: self.0,
-                ..ThighInputs::default()
-            }
-        }
-    }
     for thigh in [Held(0.3), Held(-0.3)] {
         let initial = ShankState {
             t: 0.0,
