@@ -2,7 +2,9 @@
 //! robustness grid (`robustness`), the identifiability of its optimum
 //! (`identifiability`), the error budget (`budget`), how the robustness
 //! verdict moves with its thresholds (`thresholds`), the verdict itself
-//! (`verdict`), and `analysis`, which runs them all for the study.
+//! (`verdict`), the multi-start searches the Spencer damper and the
+//! controllers are fitted by (`seeded`), and `analysis`, which runs them all
+//! for the study.
 //!
 //! Imports `simulation`, `fitting`, `context` and `request`; never `report`,
 //! `explore` or `commands`, which render and serve what it finds.
@@ -12,6 +14,7 @@ pub mod budget;
 pub mod control;
 pub mod identifiability;
 pub mod robustness;
+pub mod seeded;
 pub mod spencer;
 pub mod thresholds;
 pub mod verdict;

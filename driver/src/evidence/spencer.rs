@@ -29,7 +29,8 @@ use swingknee_model::{
 
 use crate::context::Context;
 use crate::evidence::robustness::{grid_of, Acceptance, Grid, Scales};
-use crate::fitting::de::{minimize, polish, Bounds, DeConfig};
+use crate::evidence::seeded::{seeded_searches, SearchPlan};
+use crate::fitting::de::{Bounds, DeConfig};
 use crate::request::{ControlBudget, GridRequest};
 use crate::simulation::case::{DamperParams, Knee};
 use crate::simulation::study::{Scored, STEP};
@@ -220,62 +221,49 @@ fn fit_spencer(
     length: f64,
     budget: &ControlBudget,
 ) -> Result<Vec<FitRun>, DriverError> {
-    let usage = |e: crate::fitting::de::DeError| DriverError::Usage(e.to_string());
-    let bounds = Bounds::new(FIT_BOUNDS.to_vec()).map_err(usage)?;
-    let mut runs = Vec::new();
-    for &seed in &budget.seeds {
-        let config = DeConfig {
-            seed,
-            population: budget.population,
-            generations: budget.generations,
-            ..DeConfig::for_dim(3)
-        };
-        let bar = context.progress(
-            ((config.generations + 1) * config.population) as u64,
-            &format!("Spencer damper, seed {seed}"),
-        );
-        let evaluate = |candidates: &[Vec<f64>]| -> Vec<f64> {
-            let knees: Vec<Knee> = candidates
-                .iter()
-                .map(|x| {
-                    let b = DamperParams::Mr {
-                        c_o: x[0],
-                        f_c: x[1],
-                        f_o: x[2],
-                    };
-                    Knee {
-                        spencer: Some(matched(b, length)),
-                        ..Knee::passive(b)
-                    }
-                })
-                .collect();
-            bar.inc(candidates.len() as u64);
-            normal_scores(context, &knees)
-                .into_iter()
-                .map(|s| s.map_or(f64::NAN, |s| s.metrics.objective))
-                .collect()
-        };
-        let found = minimize(&bounds, &config, evaluate, |_, best| {
-            bar.set_message(format!("best {best:.4e}"))
+    let bounds = Bounds::new(FIT_BOUNDS.to_vec()).map_err(|e| DriverError::Usage(e.to_string()))?;
+    let de = DeConfig {
+        population: budget.population,
+        generations: budget.generations,
+        ..DeConfig::for_dim(3)
+    };
+    let plan = SearchPlan {
+        what: "Spencer damper",
+        bounds: &bounds,
+        de: &de,
+        seeds: &budget.seeds,
+        polish: POLISH,
+        swings_per_candidate: 1,
+    };
+    let evaluate = |candidates: &[Vec<f64>]| -> Vec<f64> {
+        let knees: Vec<Knee> = candidates
+            .iter()
+            .map(|x| {
+                let b = DamperParams::Mr {
+                    c_o: x[0],
+                    f_c: x[1],
+                    f_o: x[2],
+                };
+                Knee {
+                    spencer: Some(matched(b, length)),
+                    ..Knee::passive(b)
+                }
+            })
+            .collect();
+        normal_scores(context, &knees)
+            .into_iter()
+            .map(|s| s.map_or(f64::NAN, |s| s.metrics.objective))
+            .collect()
+    };
+    let mut runs: Vec<FitRun> = seeded_searches(context, &plan, evaluate)?
+        .into_iter()
+        .map(|s| FitRun {
+            seed: s.seed,
+            asymptote: [s.polished.best[0], s.polished.best[1], s.polished.best[2]],
+            objective: (s.found.best_value, s.polished.best_value),
+            swings: s.found.evaluations + s.polished.evaluations,
         })
-        .map_err(usage)?;
-        let polished = polish(
-            &bounds,
-            &found.best,
-            found.best_value,
-            POLISH.0,
-            POLISH.1,
-            evaluate,
-        )
-        .map_err(usage)?;
-        bar.finish_and_clear();
-        runs.push(FitRun {
-            seed,
-            asymptote: [polished.best[0], polished.best[1], polished.best[2]],
-            objective: (found.best_value, polished.best_value),
-            swings: found.evaluations + polished.evaluations,
-        });
-    }
+        .collect();
     runs.sort_by(|a, b| a.objective.1.total_cmp(&b.objective.1));
     Ok(runs)
 }

@@ -19,7 +19,8 @@ use super::objective::shortfall;
 use super::Commanded;
 use crate::context::Context;
 use crate::evidence::robustness::{grid_case, Acceptance};
-use crate::fitting::de::{minimize, polish, Bounds, DeConfig};
+use crate::evidence::seeded::{seeded_searches, SearchPlan};
+use crate::fitting::de::{Bounds, DeConfig};
 use crate::simulation::case::{Knee, SwingCase};
 use crate::DriverError;
 
@@ -197,47 +198,35 @@ pub fn fit_phase(
     de: &DeConfig,
     seeds: &[u64],
 ) -> Result<Vec<PhaseRun>, DriverError> {
-    let usage = |e: crate::fitting::de::DeError| DriverError::Usage(e.to_string());
-    let bounds = Bounds::new(PHASE_BOUNDS.to_vec()).map_err(usage)?;
-    let mut runs = Vec::new();
-    for &seed in seeds {
-        let config = DeConfig { seed, ..de.clone() };
-        let bar = context.progress(
-            ((config.generations + 1) * config.population * points.len()) as u64,
-            &format!("phase law, seed {seed}"),
-        );
-        let evaluate = |candidates: &[Vec<f64>]| {
-            let laws: Vec<Controller> = candidates
-                .iter()
-                .map(|x| Controller::Phase(phase_gains(x)))
-                .collect();
-            bar.inc((candidates.len() * points.len()) as u64);
-            mean_shortfalls(context, commanded, &laws, points)
-        };
-        let found = minimize(&bounds, &config, evaluate, |_, best| {
-            bar.set_message(format!("best {best:.4}"))
+    let bounds =
+        Bounds::new(PHASE_BOUNDS.to_vec()).map_err(|e| DriverError::Usage(e.to_string()))?;
+    let plan = SearchPlan {
+        what: "phase law",
+        bounds: &bounds,
+        de,
+        seeds,
+        polish: POLISH,
+        swings_per_candidate: points.len(),
+    };
+    let evaluate = |candidates: &[Vec<f64>]| {
+        let laws: Vec<Controller> = candidates
+            .iter()
+            .map(|x| Controller::Phase(phase_gains(x)))
+            .collect();
+        mean_shortfalls(context, commanded, &laws, points)
+    };
+    let mut runs: Vec<PhaseRun> = seeded_searches(context, &plan, evaluate)?
+        .into_iter()
+        .map(|s| PhaseRun {
+            seed: s.seed,
+            gains: phase_gains(&s.polished.best),
+            shortfall: s.polished.best_value,
+            de_shortfall: s.found.best_value,
+            on_bounds: on_bounds(&s.polished.best),
+            swings: (s.found.evaluations + s.polished.evaluations) * points.len(),
+            generations: s.found.generations,
         })
-        .map_err(usage)?;
-        let polished = polish(
-            &bounds,
-            &found.best,
-            found.best_value,
-            POLISH.0,
-            POLISH.1,
-            evaluate,
-        )
-        .map_err(usage)?;
-        bar.finish_and_clear();
-        runs.push(PhaseRun {
-            seed,
-            gains: phase_gains(&polished.best),
-            shortfall: polished.best_value,
-            de_shortfall: found.best_value,
-            on_bounds: on_bounds(&polished.best),
-            swings: (found.evaluations + polished.evaluations) * points.len(),
-            generations: found.generations,
-        });
-    }
+        .collect();
     runs.sort_by(|a, b| a.shortfall.total_cmp(&b.shortfall));
     Ok(runs)
 }
