@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use swingknee_model::DEFAULT_WINDOW;
+use swingknee_model::{CadenceSchedule, MrField, PhaseGains, DEFAULT_WINDOW};
 
 use crate::simulation::sample::SwingTrajectory;
 
@@ -312,6 +312,57 @@ fn a_failed_or_missing_simulation_is_never_acceptable() {
     assert!(unanswered.scored.is_none());
     assert_eq!(unanswered.verdict, err("not simulated"));
     assert_eq!(crate::evidence::thresholds::count(&g, &lax), 1);
+    assert_eq!(g.acceptable(), 1);
+    let all = Grid {
+        cells: vec![vec![simulated.clone(); 2]; 3],
+        ..g.clone()
+    };
+    assert_eq!(all.acceptable(), 6);
+}
+
+/// An empty grid of `damper` with `control` and `spencer`.
+fn empty(damper: DamperParams, control: Option<Controller>, spencer: bool) -> Grid {
+    Grid {
+        damper,
+        control: control.map(|law| Control {
+            field: MrField::default(),
+            law,
+        }),
+        spencer: spencer.then_some(SpencerDamper::SPENCER_1997),
+        amplitudes: Vec::new(),
+        frequencies: Vec::new(),
+        cells: Vec::new(),
+    }
+}
+
+#[test]
+fn a_grid_is_labelled_by_its_damper_model_and_controller() {
+    let mr = DamperParams::new(DamperKind::Mr, [923.0, 0.0, -97.0]);
+    let hydraulic = DamperParams::new(DamperKind::Hydraulic, [500.0, 0.1, 10.0]);
+    let schedule = Controller::Scheduled {
+        schedule: CadenceSchedule {
+            cadences: [0.8, 0.9, 1.1, 1.2],
+            commands: [0.0; 4],
+        },
+        cadence: 1.0,
+    };
+    let labels = [
+        (empty(mr, None, false), "MR"),
+        (empty(hydraulic, None, false), "hydraulic"),
+        (empty(mr, None, true), "MR, Spencer model"),
+        (
+            empty(mr, Some(Controller::Passive(0.5)), false),
+            "MR, passive command",
+        ),
+        (empty(mr, Some(schedule), false), "MR, cadence-scheduled"),
+        (
+            empty(mr, Some(Controller::Phase(PhaseGains::OFF)), false),
+            "MR, phase-controlled",
+        ),
+    ];
+    for (grid, label) in labels {
+        assert_eq!(grid.label(), label);
+    }
 }
 
 #[test]
