@@ -255,13 +255,18 @@ mod tests {
             time_constant: 0.0,
             ..FIELD
         };
-        assert_eq!(
-            (
-                instant.level_after(z0, u, 1e-3),
-                instant.mean_level(z0, u, 1e-3)
-            ),
-            (u, u)
-        );
+        // ... even over no time at all (not 0 / 0).
+        for h in [1e-3, 0.0] {
+            assert_eq!(
+                (instant.level_after(z0, u, h), instant.mean_level(z0, u, h)),
+                (u, u),
+                "h = {h}"
+            );
+        }
+        // With a lag, over no time: where it was (to rounding: u + (z0 - u)).
+        for level in [FIELD.level_after(z0, u, 0.0), FIELD.mean_level(z0, u, 0.0)] {
+            assert!((level - z0).abs() < 1e-15, "{level}");
+        }
     }
 
     #[test]

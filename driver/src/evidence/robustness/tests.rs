@@ -335,6 +335,57 @@ fn empty(damper: DamperParams, control: Option<Controller>, spencer: bool) -> Gr
     }
 }
 
+/// A grid whose verdicts are `ok(amplitude, frequency)` (no swings).
+fn judged(amplitudes: &[f64], frequencies: &[f64], ok: impl Fn(f64, f64) -> bool) -> Grid {
+    let mr = DamperParams::new(DamperKind::Mr, [923.0, 0.0, -97.0]);
+    let cells = amplitudes
+        .iter()
+        .map(|&a| {
+            frequencies
+                .iter()
+                .map(|&f| Cell {
+                    amplitude: a,
+                    frequency: f,
+                    heel_contact: WINTER_HEEL_CONTACT / f,
+                    scored: None,
+                    verdict: if ok(a, f) { Ok(()) } else { err("refused") },
+                })
+                .collect()
+        })
+        .collect();
+    Grid {
+        amplitudes: amplitudes.to_vec(),
+        frequencies: frequencies.to_vec(),
+        cells,
+        ..empty(mr, None, false)
+    }
+}
+
+/// The paper's "acceptable at 70 % or more": the run of acceptable scales
+/// down from 1 along each axis (the other at 1) ends at the first refusal;
+/// an acceptable scale below that gap, and any scale above 1, do not count.
+#[test]
+fn acceptable_from_is_the_unbroken_run_down_from_normal_along_each_axis() {
+    let amplitudes = [0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1];
+    let frequencies = [0.8, 0.9, 1.0, 1.2];
+    let g = judged(&amplitudes, &frequencies, |a, f| {
+        let on_normal_frequency = (f - 1.0).abs() < 1e-9;
+        let on_normal_amplitude = (a - 1.0).abs() < 1e-9;
+        (on_normal_frequency && a != 0.6 && a != 1.1) || (on_normal_amplitude && f != 1.2)
+    });
+    assert_eq!(g.acceptable(), 5 + 2);
+    assert_eq!(g.acceptable_from(), (Some(0.7), Some(0.8)));
+    // Only normal gait acceptable: 1 on both axes.
+    let g = judged(&amplitudes, &frequencies, |a, f| a == 1.0 && f == 1.0);
+    assert_eq!(g.acceptable_from(), (Some(1.0), Some(1.0)));
+    // Normal gait refused: no run at all, whatever else is acceptable.
+    let g = judged(&amplitudes, &frequencies, |a, f| a != 1.0 || f != 1.0);
+    assert_eq!(g.acceptable_from(), (None, None));
+    // A grid without the normal scales: nothing to start from.
+    let g = judged(&[0.8, 0.9], &[0.8, 0.9], |_, _| true);
+    assert_eq!(g.acceptable_from(), (None, None));
+}
+
 #[test]
 fn a_grid_is_labelled_by_its_damper_model_and_controller() {
     let mr = DamperParams::new(DamperKind::Mr, [923.0, 0.0, -97.0]);
