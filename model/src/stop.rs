@@ -82,16 +82,12 @@ impl ExtensionStop {
         (self.stiffness * delta + self.damping * delta_rate).max(0.0)
     }
 
-    /// The partial derivatives of [`ExtensionStop::force`] with respect to the
-    /// knee angle (N/rad) and the knee rate (N s/rad), on the side of the
-    /// contact the arguments are on (0 off contact or while the pad would pull;
-    /// the force has a kink where those begin).
-    pub fn force_gradient(&self, knee_angle: f64, knee_rate: f64) -> (f64, f64) {
-        self.force_gradient_in(self.phase(knee_angle), knee_angle, knee_rate)
-    }
-
-    /// [`ExtensionStop::force_gradient`] in the phase `phase`
-    /// ([`ExtensionStop::force_in`]).
+    /// The partial derivatives of [`ExtensionStop::force_in`] in the phase
+    /// `phase` with respect to the knee angle (N/rad) and the knee rate
+    /// (N s/rad), on the side of the contact the arguments are on (0 off
+    /// contact or while the pad would pull; the force has a kink where those
+    /// begin). The caller gives the phase: the integrator's, which holds
+    /// through a located contact.
     pub fn force_gradient_in(
         &self,
         phase: StopPhase,
