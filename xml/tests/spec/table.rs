@@ -119,3 +119,11 @@ fn the_const_lookups_agree_with_a_search() {
     }
     assert!(rows.iter().filter(|&&r| r != usize::MAX).count() > 3);
 }
+
+/// An unknown name fails a `const` lookup with a message that says so (the
+/// build error a table's user sees), not by reading past the table.
+#[test]
+#[should_panic(expected = "no variable of that name in the table")]
+fn an_unknown_name_fails_the_const_lookup_by_name() {
+    fmi_description::lookup::vr_in(SPEC.variables, "no_such_variable");
+}
