@@ -424,4 +424,61 @@ fn scales_include_both_ends() {
     assert_eq!(s[14], 1.2);
     assert!(scales(0.0, 1.0, 0.1).is_err());
     assert!(scales(1.0, 0.5, 0.1).is_err());
+    assert_eq!(scales(0.7, 0.7, 0.1).unwrap(), [0.7]);
+    for step in [0.0, -0.1, f64::NAN] {
+        assert!(scales(0.5, 1.0, step).is_err(), "step {step}");
+    }
+}
+
+/// A grid point's swing: Eq. (7) scaled by (a, f) from Winter's toe-off to
+/// the heel contact 1/f as late (but at least to the metric window's end),
+/// a scheduled law at cadence f, the Spencer damper passed on.
+#[test]
+fn a_grid_case_scales_the_swing_and_the_cadence() {
+    let study = Study::new(None, DEFAULT_WINDOW).unwrap();
+    let schedule = CadenceSchedule {
+        cadences: [0.8, 0.9, 1.1, 1.2],
+        commands: [0.9, 0.6, 0.3, 0.1],
+    };
+    let knee = Knee {
+        damper: DamperParams::new(DamperKind::Mr, [923.0, 0.0, -97.0]),
+        control: Some(Control {
+            field: MrField::default(),
+            law: Controller::Scheduled {
+                schedule,
+                cadence: 1.0,
+            },
+        }),
+        spencer: Some(SpencerDamper::SPENCER_1997),
+    };
+    for (f, t_end) in [
+        (0.8, WINTER_HEEL_CONTACT / 0.8),
+        (1.0, WINTER_HEEL_CONTACT),
+        // 0.3861 / 1.25 = 0.309 s is before the window's end, 0.344 s.
+        (1.25, DEFAULT_WINDOW.end),
+    ] {
+        let case = grid_case(&study, knee, ForceConvention::Physical, 1.1, f);
+        assert!(
+            (case.t_end - t_end).abs() < 1e-12,
+            "f = {f}: {}",
+            case.t_end
+        );
+        assert!(matches!(
+            case.thigh,
+            ThighChoice::Harmonic { amplitude, frequency } if amplitude == 1.1 && frequency == f
+        ));
+        assert_eq!(case.initial, study.gait.toe_off_state());
+        assert_eq!(case.step, STEP);
+        assert_eq!(case.damper, knee.damper);
+        assert_eq!(case.spencer, knee.spencer);
+        let control = case.control.unwrap();
+        assert_eq!(
+            control.law,
+            Controller::Scheduled {
+                schedule,
+                cadence: f
+            }
+        );
+        assert_eq!(control.field, MrField::default());
+    }
 }
