@@ -605,3 +605,24 @@ fn polish_respects_its_budget_and_never_gets_worse() {
     // 0.1 halved to below 1e-3 takes 7 failed rounds of 6 polls.
     assert_eq!(p.evaluations, 7 * 6);
 }
+
+/// `contains`, the tests' check that every point stays in the box: one
+/// component per dimension, each within its closed interval.
+#[test]
+fn a_box_contains_exactly_the_points_within_every_interval() {
+    let bounds = Bounds(vec![(0.0, 1.0), (-2.0, 3.0)]);
+    for inside in [[0.5, 0.0], [0.0, -2.0], [1.0, 3.0]] {
+        assert!(bounds.contains(&inside), "{inside:?}");
+    }
+    for outside in [
+        [-0.1, 0.0],
+        [1.1, 0.0],
+        [0.5, -2.1],
+        [0.5, 3.1],
+        [f64::NAN, 0.0],
+    ] {
+        assert!(!bounds.contains(&outside), "{outside:?}");
+    }
+    assert!(!bounds.contains(&[0.5]));
+    assert!(!bounds.contains(&[0.5, 0.0, 0.0]));
+}
