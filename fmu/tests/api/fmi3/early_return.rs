@@ -80,6 +80,51 @@ fn with_early_return_the_step_ends_at_the_first_full_extension() {
     }
 }
 
+/// The first full extension of Winter's swing as an early-returning
+/// instance finds it (steps of 10 ms from 0).
+fn early_return_time() -> f64 {
+    let fmu = early_returning();
+    assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
+    fmu.init();
+    let mut t = 0.0;
+    loop {
+        let (s, [_, _, returned], last) = fmu.step(t, 0.01);
+        assert_eq!(s, OK);
+        if returned {
+            return last;
+        }
+        t = last;
+    }
+}
+
+/// An event within a nanosecond (1e-9 max(|t|, 1) s) of a step's start or
+/// end is taken as at that point, not as an early return: a step that ends
+/// on the event, and one that starts a tenth of the margin before it, run
+/// whole (the knee then crosses in the first, or at the start of the second).
+#[test]
+fn an_event_at_a_step_s_end_or_start_is_no_early_return() {
+    let at = early_return_time();
+    let inside = |t0: f64, first: f64| {
+        let fmu = early_returning();
+        assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
+        fmu.init();
+        let (s, flags, last) = fmu.step(t0, first - t0);
+        assert_eq!((s, flags, last), (OK, [false; 3], first), "to {first}");
+        let (s, flags, last) = fmu.step(first, 0.01);
+        (s, flags, last)
+    };
+    // Ends on the event: the step runs whole; the next finds no other.
+    let (s, flags, last) = inside(0.0, at);
+    assert_eq!((s, flags, last), (OK, [false; 3], at + 0.01));
+    // Starts 1e-10 s before it: the event counts as at the start.
+    let (s, flags, last) = inside(0.0, at - 1e-10);
+    assert_eq!((s, flags, last), (OK, [false; 3], at - 1e-10 + 0.01));
+    // Starts 1e-6 s before it: an early return at the event.
+    let (s, [handling, terminate, returned], last) = inside(0.0, at - 1e-6);
+    assert_eq!((s, handling, terminate, returned), (OK, false, false, true));
+    assert!((last - at).abs() < 1e-9, "{last} vs {at}");
+}
+
 /// A Co-Simulation instance with Event Mode and early return, on Winter's
 /// thigh, initialised (so in Event Mode).
 fn with_event_mode() -> Fmu3 {
