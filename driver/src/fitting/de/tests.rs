@@ -626,3 +626,12 @@ fn a_box_contains_exactly_the_points_within_every_interval() {
     assert!(!bounds.contains(&[0.5]));
     assert!(!bounds.contains(&[0.5, 0.0, 0.0]));
 }
+
+/// The best member is the first of equal values (documented: ties, such as
+/// a population of failed swings at +inf, keep the lowest index).
+#[test]
+fn the_best_member_is_the_first_of_equal_values() {
+    assert_eq!(index_of_min(&[2.0, 1.0, 3.0, 1.0]), 1);
+    assert_eq!(index_of_min(&[f64::INFINITY; 4]), 0);
+    assert_eq!(index_of_min(&[3.0, 2.0, 1.0]), 2);
+}
