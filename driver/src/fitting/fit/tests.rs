@@ -191,6 +191,11 @@ fn a_parameter_is_on_its_bound_strictly_within_a_thousandth_of_its_range() {
     );
     assert_eq!(on_bounds(&options, &[0.999, 100.0, 0.0]), vec!["c_o"]);
     assert_eq!(on_bounds(&options, &[1.0, 199.7, 0.0]), Vec::<&str>::new());
+    // Exactly a margin from either bound is off it.
+    assert_eq!(
+        on_bounds(&options, &[999.0, 100.0, 0.0]),
+        Vec::<&str>::new()
+    );
     assert_eq!(
         on_bounds(&options, &[999.5, 199.9, -299.5]),
         vec!["c_o", "f_c", "f_o"]
