@@ -144,7 +144,7 @@ fn pick_distinct(rng: &mut ChaCha8Rng, n: usize, exclude: usize, out: &mut [usiz
 
 /// scipy's stopping rule with `atol = 0`: all values finite and
 /// `std(values) <= tol * |mean(values)|`.
-fn population_converged(values: &[f64], tol: f64) -> bool {
+pub(super) fn population_converged(values: &[f64], tol: f64) -> bool {
     if !values.iter().all(|v| v.is_finite()) {
         return false;
     }

@@ -6,7 +6,7 @@ use std::cell::Cell;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::minimize::make_trial;
+use super::minimize::{make_trial, population_converged};
 use super::*;
 
 /// Evaluates a batch with a point-wise function.
@@ -634,4 +634,70 @@ fn the_best_member_is_the_first_of_equal_values() {
     assert_eq!(index_of_min(&[2.0, 1.0, 3.0, 1.0]), 1);
     assert_eq!(index_of_min(&[f64::INFINITY; 4]), 0);
     assert_eq!(index_of_min(&[3.0, 2.0, 1.0]), 2);
+}
+
+/// Best1Bin's difference vector joins two distinct members other than the
+/// target, crossed component by component with probability CR (one
+/// component forced): with five distinct members in one dimension, the
+/// best at 0.5 and F = 0.5, a trial is 0.5 + 0.5 (x_r1 - x_r2) for
+/// r1 != r2 among the four members that are not the target.
+#[test]
+fn a_trial_joins_two_distinct_other_members_and_crosses_with_probability_cr() {
+    let population: Vec<Vec<f64>> = [0.1, 0.2, 0.3, 0.4, 0.5].iter().map(|&x| vec![x]).collect();
+    let config = DeConfig {
+        crossover: 1.0,
+        ..DeConfig::for_dim(1)
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let allowed = [0.35, 0.4, 0.45, 0.55, 0.6, 0.65];
+    let mut seen = [false; 6];
+    for _ in 0..500 {
+        let x = make_trial(0, 4, &population, 0.5, &config, &mut rng)[0];
+        let i = allowed.iter().position(|a| (a - x).abs() < 1e-12);
+        seen[i.unwrap_or_else(|| panic!("trial {x}: not from two distinct others"))] = true;
+    }
+    assert!(seen.iter().all(|&s| s), "{seen:?}");
+
+    // Four dimensions, every member distinct in each: a crossed component
+    // moves off the target's, one that is not crossed keeps it. CR = 0
+    // crosses only the forced one, CR = 0.5 about half.
+    let population: Vec<Vec<f64>> = (0..6).map(|i| vec![0.1 + 0.1 * i as f64; 4]).collect();
+    let changed = |crossover: f64| {
+        let config = DeConfig {
+            crossover,
+            ..DeConfig::for_dim(4)
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let trials = 1000;
+        let mut moved = 0;
+        for _ in 0..trials {
+            let trial = make_trial(2, 5, &population, 0.5, &config, &mut rng);
+            let n = trial
+                .iter()
+                .zip(&population[2])
+                .filter(|(t, p)| t != p)
+                .count();
+            assert!(n >= 1, "the forced component always crosses");
+            moved += n;
+        }
+        moved as f64 / (4 * trials) as f64
+    };
+    assert_eq!(changed(0.0), 0.25);
+    let half = changed(0.5);
+    // Forced 1/4, else crossed with probability 1/2: 1/4 + 3/4 * 1/2.
+    assert!((half - 0.625).abs() < 0.03, "{half}");
+}
+
+/// scipy's rule: converged when all values are finite and their standard
+/// deviation is at most `tol` times the mean's magnitude.
+#[test]
+fn the_population_converges_when_its_spread_is_within_tol_of_its_mean() {
+    // Mean 1, standard deviation sqrt(0.02 / 3) = 0.0816.
+    let values = [1.0, 1.1, 0.9];
+    assert!(population_converged(&values, 0.09));
+    assert!(!population_converged(&values, 0.08));
+    assert!(population_converged(&[2.0; 4], 0.0));
+    assert!(!population_converged(&[1.0, f64::INFINITY], 1e9));
+    // The magnitude of a negative mean.
+    assert!(population_converged(&[-1.0, -1.1, -0.9], 0.09));
 }
