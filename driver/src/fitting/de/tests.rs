@@ -701,3 +701,26 @@ fn the_population_converges_when_its_spread_is_within_tol_of_its_mean() {
     // The magnitude of a negative mean.
     assert!(population_converged(&[-1.0, -1.1, -0.9], 0.09));
 }
+
+/// The polish stops once its step is below `min_step`, not at it: from the
+/// minimum itself, with `min_step` equal to the first step, it polls one
+/// round (2 per dimension), finds nothing better, halves the step and stops,
+/// converged.
+#[test]
+fn a_polish_whose_min_step_is_its_first_step_polls_once() {
+    let bounds = Bounds(vec![(0.0, 1.0), (0.0, 1.0)]);
+    let centre = [0.3, 0.8];
+    let f = |xs: &[Vec<f64>]| xs.iter().map(|x| sphere(x, &centre)).collect::<Vec<f64>>();
+    let start = centre;
+    let p = polish(
+        &bounds,
+        &start,
+        sphere(&start, &centre),
+        POLISH_INITIAL_STEP,
+        100,
+        f,
+    )
+    .unwrap();
+    assert_eq!((p.evaluations, p.converged), (4, true), "{p:?}");
+    assert_eq!(p.best, centre);
+}
