@@ -724,3 +724,17 @@ fn a_polish_whose_min_step_is_its_first_step_polls_once() {
     assert_eq!((p.evaluations, p.converged), (4, true), "{p:?}");
     assert_eq!(p.best, centre);
 }
+
+/// At a bound, a step below the coordinate's resolution polls nothing
+/// (1 - step rounds to 1): the step keeps halving to `min_step` without
+/// evaluating, and the polish ends converged, not by its budget.
+#[test]
+fn a_step_below_the_resolution_halves_without_polling() {
+    let bounds = Bounds(vec![(0.0, 1.0)]);
+    let f = |xs: &[Vec<f64>]| xs.iter().map(|x| -x[0]).collect::<Vec<f64>>();
+    let p = polish(&bounds, &[1.0], -1.0, 1e-300, 10_000, f).unwrap();
+    assert!(p.converged, "{p:?}");
+    assert_eq!(p.best, [1.0]);
+    // One poll (1 - step) per halving from 0.1 to the resolution, 2^-53.
+    assert!((45..=60).contains(&p.evaluations), "{p:?}");
+}
