@@ -721,7 +721,11 @@ fn a_polish_whose_min_step_is_its_first_step_polls_once() {
         f,
     )
     .unwrap();
-    assert_eq!((p.evaluations, p.converged), (4, true), "{p:?}");
+    assert_eq!(
+        (p.evaluations, p.generations, p.converged),
+        (4, 1, true),
+        "{p:?}"
+    );
     assert_eq!(p.best, centre);
 }
 
@@ -737,4 +741,5 @@ fn a_step_below_the_resolution_halves_without_polling() {
     assert_eq!(p.best, [1.0]);
     // One poll (1 - step) per halving from 0.1 to the resolution, 2^-53.
     assert!((45..=60).contains(&p.evaluations), "{p:?}");
+    assert_eq!(p.generations, p.evaluations, "one poll per round");
 }
