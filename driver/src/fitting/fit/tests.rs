@@ -36,17 +36,11 @@ impl Recording {
 }
 
 impl Runner for Recording {
-    fn run_all(
-        &self,
-        cases: &[SwingCase],
-    ) -> Vec<Result<crate::simulation::sample::SwingTrajectory, DriverError>> {
+    fn run_all(&self, cases: &[SwingCase]) -> Vec<Result<SwingTrajectory, DriverError>> {
         let mut seen = self.seen.lock().unwrap();
-        seen.extend(cases.iter().map(|c| {
-            let v = c.damper.values();
-            [v[0], v[1], v[2]]
-        }));
+        seen.extend(cases.iter().map(|c| c.damper.values()));
         drop(seen);
-        let mut all: Vec<Result<SwingTrajectory, DriverError>> = self.model.run_all(cases);
+        let mut all = self.model.run_all(cases);
         for (result, case) in all.iter_mut().zip(cases) {
             if case.damper.values()[0] > self.refuse_above {
                 *result = Err(DriverError::Usage("refused by the test".into()));
@@ -106,8 +100,8 @@ fn the_fit_is_the_best_swing_simulated_and_every_swing_is_counted() {
     assert_eq!(fit.evaluations, seen.len());
     assert_eq!(fit.generations, 3);
     // The final swing is the best point's, simulated once more.
-    let best = fit.best.case.damper.values().to_vec();
-    assert_eq!(seen.last().unwrap().to_vec(), best);
+    let best = fit.best.case.damper.values();
+    assert_eq!(*seen.last().unwrap(), best);
     // Re-scored one by one, no candidate the search saw beats the fit.
     let objectives: Vec<f64> = seen[..seen.len() - 1]
         .iter()
@@ -122,7 +116,7 @@ fn the_fit_is_the_best_swing_simulated_and_every_swing_is_counted() {
     let least = objectives.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(least.is_finite());
     assert_eq!(fit.best.metrics.objective, least);
-    assert_eq!(objective_of(&study, [best[0], best[1], best[2]]), least);
+    assert_eq!(objective_of(&study, best), least);
     assert!(best[0] <= 700.0);
     assert!(seen.iter().any(|p| p[0] > 700.0), "no refused candidate");
     // Progress: the evaluations after each generation, then after the final
@@ -147,10 +141,7 @@ fn polishing_never_worsens_and_polish_after_a_fit_equals_a_polished_fit() {
     assert!(polished.best.metrics.objective < plain.best.metrics.objective);
     assert_eq!(polished.evaluations, runner.seen().len());
     assert!(polished.evaluations <= POLISH_EVALUATIONS + 1);
-    let rescored = objective_of(&study, {
-        let v = polished.best.case.damper.values();
-        [v[0], v[1], v[2]]
-    });
+    let rescored = objective_of(&study, polished.best.case.damper.values());
     assert_eq!(polished.best.metrics.objective, rescored);
     // The same search polished inside `fit`: the same point.
     let in_fit = fit(

@@ -80,12 +80,18 @@ fn with_early_return_the_step_ends_at_the_first_full_extension() {
     }
 }
 
-/// The first full extension of Winter's swing as an early-returning
-/// instance finds it (steps of 10 ms from 0).
-fn early_return_time() -> f64 {
+/// [`early_returning`] on Winter's thigh, initialised.
+fn early_returning_on_winter() -> Fmu3 {
     let fmu = early_returning();
     assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
     fmu.init();
+    fmu
+}
+
+/// The first full extension of Winter's swing as an early-returning
+/// instance finds it (steps of 10 ms from 0).
+fn early_return_time() -> f64 {
+    let fmu = early_returning_on_winter();
     let mut t = 0.0;
     loop {
         let (s, [_, _, returned], last) = fmu.step(t, 0.01);
@@ -105,9 +111,7 @@ fn early_return_time() -> f64 {
 fn an_event_at_a_step_s_end_or_start_is_no_early_return() {
     let at = early_return_time();
     let inside = |t0: f64, first: f64| {
-        let fmu = early_returning();
-        assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
-        fmu.init();
+        let fmu = early_returning_on_winter();
         let (s, flags, last) = fmu.step(t0, first - t0);
         assert_eq!((s, flags, last), (OK, [false; 3], first), "to {first}");
         let (s, flags, last) = fmu.step(first, 0.01);
