@@ -6,7 +6,9 @@
 use crate::common::*;
 use swingknee_fmu::exports::*;
 use swingknee_fmu::ffi::*;
-use swingknee_model::{Integrator, SwingConfig, DEFAULT_TOLERANCE};
+use swingknee_model::{
+    knee_loads, DamperState, GaitTable, Integrator, SwingConfig, ThighMotion, DEFAULT_TOLERANCE,
+};
 
 /// Winter's swing through the FMU (built-in Winter thigh) at communication
 /// step `h` to 0.344 s: the knee angle at every step's end.
@@ -148,6 +150,65 @@ fn the_tolerance_and_the_integrator_are_wired() {
         assert!((f.1 - m.loads.knee_angle).abs() < 1e-14, "{f:?}");
     }
     assert!(error(&rk4) > 0.0);
+}
+
+/// Fixed RK4 in twelve substeps of h/12, which add up to h only to
+/// rounding (at h = 6.75 ms on some of the first 41 steps, counted below):
+/// the outputs at a communication point are still those of the thigh at
+/// the master's time t + h, bit for bit, not at the swing's own clock (the
+/// model's loads of the FMU's shank state under Winter's thigh at t + h).
+#[test]
+fn fixed_rk4_outputs_take_the_thigh_at_the_master_s_time() {
+    let h = 6.75e-3;
+    let config = SwingConfig {
+        integrator: Integrator::FixedRk4,
+        max_substep: 0.6e-3,
+        ..SwingConfig::default()
+    };
+    let f = Fmu::new(true);
+    assert_eq!(f.set_int("thigh_source", 2), OK);
+    assert_eq!(f.set_int("integrator", 2), OK);
+    assert_eq!(f.set_real("max_substep", config.max_substep), OK);
+    f.init(None);
+    let thigh = GaitTable::winter().thigh().unwrap();
+    let loads_at = |t: f64, shank: [f64; 2]| {
+        let l = knee_loads(
+            &config,
+            &thigh.at(t),
+            shank[0],
+            shank[1],
+            DamperState::default(),
+        );
+        [
+            l.knee_angle,
+            l.damper_velocity,
+            l.damper_force,
+            l.knee_torque,
+            l.stop_force,
+        ]
+    };
+    // Steps whose swing clock (t + 12 (h/12), the substeps' sum) would give
+    // other outputs: the test sees the difference on these.
+    let mut telling = 0;
+    for k in 0..41 {
+        let t = k as f64 * h;
+        assert_eq!(f.step(t, h), OK);
+        let shank = [
+            f.get_real("shank_angle").1,
+            f.get_real("shank_angular_velocity").1,
+        ];
+        let got = [
+            "knee_angle",
+            "damper_velocity",
+            "damper_force",
+            "knee_torque",
+            "stop_force",
+        ]
+        .map(|name| f.get_real(name).1);
+        assert_eq!(got, loads_at(t + h, shank), "t = {}", t + h);
+        telling += (loads_at(t + 12.0 * (h / 12.0), shank) != got) as usize;
+    }
+    assert!(telling >= 4, "{telling} of 41 steps tell the clocks apart");
 }
 
 /// An FMU state saved between two communication points that lie inside one
