@@ -11,7 +11,7 @@ a mutant whose line moved since it was tested counts as untested.
 
 Prints per file and in total: caught, timeout, missed, unviable, untested,
 and the share of viable mutants (caught, timeout, missed) caught or timed
-out; then the missed ones.
+out; then the missed ones and the untested ones.
 """
 
 import json
@@ -48,12 +48,14 @@ def main():
     names = [line.strip() for line in sys.stdin if line.strip()]
     latest = latest_outcomes(sys.argv[1:])
     per_file = defaultdict(Counter)
-    missed = []
+    missed, untested = [], []
     for name in names:
         word = latest.get(name, "untested")
         per_file[name.split(":", 1)[0]][word] += 1
         if word == "missed":
             missed.append(name)
+        elif word == "untested":
+            untested.append(name)
     total = sum(per_file.values(), Counter())
     width = max(len(f) for f in list(per_file) + ["total"])
 
@@ -69,6 +71,8 @@ def main():
     row("total", total)
     for name in missed:
         print(f"missed: {name}")
+    for name in untested:
+        print(f"untested: {name}")
 
 
 if __name__ == "__main__":
