@@ -80,27 +80,40 @@ fn with_early_return_the_step_ends_at_the_first_full_extension() {
     }
 }
 
-/// [`early_returning`] on Winter's thigh, initialised.
-fn early_returning_on_winter() -> Fmu3 {
+/// [`early_returning`] with thigh_source `source`, initialised at `start`
+/// (s). With 2, Winter's thigh (from 0); with 1, the thigh held at its
+/// inputs' start values (vertical, still), the shank released from
+/// Winter's toe-off state.
+fn early_returning_on(source: i32, start: f64) -> Fmu3 {
     let fmu = early_returning();
-    assert_eq!(fmu.set_int(1000 + vr("thigh_source"), 2), OK);
-    fmu.init();
+    assert_eq!(fmu.set_int(1000 + vr("thigh_source"), source), OK);
+    fmu.init_at(start);
     fmu
 }
 
-/// The first full extension of Winter's swing as an early-returning
-/// instance finds it (steps of 10 ms from 0).
-fn early_return_time() -> f64 {
-    let fmu = early_returning_on_winter();
-    let mut t = 0.0;
+/// The first full extension as an early-returning instance with
+/// thigh_source `source` from `start` finds it in steps of `h` (s).
+fn early_return_time(source: i32, start: f64, h: f64) -> f64 {
+    let fmu = early_returning_on(source, start);
+    let mut t = start;
     loop {
-        let (s, [_, _, returned], last) = fmu.step(t, 0.01);
+        let (s, [_, _, returned], last) = fmu.step(t, h);
         assert_eq!(s, OK);
         if returned {
             return last;
         }
+        assert!(t < start + 1.0, "no full extension in a second");
         t = last;
     }
+}
+
+/// As [`early_return_time`]'s instance: the step from `start` to `first`,
+/// which must run whole, then the next 10 ms step's status, flags and end.
+fn step_after(source: i32, start: f64, first: f64) -> (i32, [bool; 3], f64) {
+    let fmu = early_returning_on(source, start);
+    let (s, flags, last) = fmu.step(start, first - start);
+    assert_eq!((s, flags, last), (OK, [false; 3], first), "to {first}");
+    fmu.step(first, 0.01)
 }
 
 /// An event within a nanosecond (1e-9 max(|t|, 1) s) of a step's start or
@@ -109,24 +122,35 @@ fn early_return_time() -> f64 {
 /// whole (the knee then crosses in the first, or at the start of the second).
 #[test]
 fn an_event_at_a_step_s_end_or_start_is_no_early_return() {
-    let at = early_return_time();
-    let inside = |t0: f64, first: f64| {
-        let fmu = early_returning_on_winter();
-        let (s, flags, last) = fmu.step(t0, first - t0);
-        assert_eq!((s, flags, last), (OK, [false; 3], first), "to {first}");
-        let (s, flags, last) = fmu.step(first, 0.01);
-        (s, flags, last)
-    };
+    let at = early_return_time(2, 0.0, 0.01);
+    let after = |first: f64| step_after(2, 0.0, first);
     // Ends on the event: the step runs whole; the next finds no other.
-    let (s, flags, last) = inside(0.0, at);
-    assert_eq!((s, flags, last), (OK, [false; 3], at + 0.01));
+    assert_eq!(after(at), (OK, [false; 3], at + 0.01));
     // Starts 1e-10 s before it: the event counts as at the start.
-    let (s, flags, last) = inside(0.0, at - 1e-10);
-    assert_eq!((s, flags, last), (OK, [false; 3], at - 1e-10 + 0.01));
+    assert_eq!(after(at - 1e-10), (OK, [false; 3], at - 1e-10 + 0.01));
     // Starts 1e-6 s before it: an early return at the event.
-    let (s, [handling, terminate, returned], last) = inside(0.0, at - 1e-6);
+    let (s, [handling, terminate, returned], last) = after(at - 1e-6);
     assert_eq!((s, handling, terminate, returned), (OK, false, false, true));
     assert!((last - at).abs() < 1e-9, "{last} vs {at}");
+}
+
+/// Past 1 s the margin grows with the time, 1e-9 |t|: from a start at
+/// 1e5 s (the thigh held, so the swing does not depend on the clock), a
+/// step that starts a third of the margin (33 us) before the event runs
+/// whole and one that starts three margins before it returns at it. (The
+/// event is found by a step from the start, as the steps to it are taken:
+/// the integrator's path to it, and so the event, depend on the steps
+/// within its tolerance.)
+#[test]
+fn past_a_second_the_margin_grows_with_the_time() {
+    let start = 1e5;
+    let at = early_return_time(1, start, 1.0);
+    let margin = 1e-9 * at;
+    let first = at - margin / 3.0;
+    assert_eq!(step_after(1, start, first), (OK, [false; 3], first + 0.01));
+    let (s, [_, _, returned], last) = step_after(1, start, at - 3.0 * margin);
+    assert_eq!((s, returned), (OK, true));
+    assert!((last - at).abs() < margin / 10.0, "{last} vs {at}");
 }
 
 /// A Co-Simulation instance with Event Mode and early return, on Winter's

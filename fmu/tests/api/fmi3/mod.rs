@@ -121,9 +121,17 @@ impl Fmu3 {
     }
 
     pub fn init(&self) {
+        self.init_at(0.0);
+    }
+
+    /// Initialises with the start time `start` (s).
+    pub fn init_at(&self, start: f64) {
         // SAFETY: a live instance.
         unsafe {
-            assert_eq!(fmi3EnterInitializationMode(self.0, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(
+                fmi3EnterInitializationMode(self.0, 0, 0.0, start, 0, 0.0),
+                OK
+            );
             assert_eq!(fmi3ExitInitializationMode(self.0), OK);
         }
     }
@@ -141,6 +149,11 @@ impl Fmu3 {
             )
         };
         (s, out)
+    }
+
+    pub fn set_float(&self, vr3: u32, value: f64) -> i32 {
+        // SAFETY: one reference, one value.
+        unsafe { fmi3SetFloat64(self.0, &vr3, 1, &value, 1) }
     }
 
     pub fn set_int(&self, vr3: u32, value: i32) -> i32 {
