@@ -151,11 +151,6 @@ impl Fmu3 {
         (s, out)
     }
 
-    pub fn set_float(&self, vr3: u32, value: f64) -> i32 {
-        // SAFETY: one reference, one value.
-        unsafe { fmi3SetFloat64(self.0, &vr3, 1, &value, 1) }
-    }
-
     pub fn set_int(&self, vr3: u32, value: i32) -> i32 {
         // SAFETY: one reference, one value.
         unsafe { fmi3SetInt32(self.0, &vr3, 1, &value, 1) }
