@@ -245,6 +245,7 @@ fn a_state_saved_in_event_mode_restores_only_where_event_mode_is_used() {
     unsafe { assert_eq!(fmi3EnterStepMode(fmu.0), OK) };
     let mut t = 0.0;
     loop {
+        assert!(t < 1.0, "no full extension in a second");
         let (s, [handling, ..], last) = fmu.step(t, 0.01);
         assert_eq!(s, OK);
         t = last;
