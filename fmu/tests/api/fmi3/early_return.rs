@@ -138,9 +138,9 @@ fn an_event_at_a_step_s_end_or_start_is_no_early_return() {
 /// 1e5 s (the thigh held, so the swing does not depend on the clock), a
 /// step that starts a third of the margin (33 us) before the event runs
 /// whole and one that starts three margins before it returns at it. (The
-/// event is found by a step from the start, as the steps to it are taken:
-/// the integrator's path to it, and so the event, depend on the steps
-/// within its tolerance.)
+/// event's time comes from one step from the start, as each case's first
+/// step does: where the integrator finds the event depends, within its
+/// tolerance, on the steps that led there.)
 #[test]
 fn past_a_second_the_margin_grows_with_the_time() {
     let start = 1e5;
