@@ -332,7 +332,7 @@ fn unknowns_at(me: &Me, p: &[f64; 7]) -> [f64; 14] {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(150), ..ProptestConfig::default() })]
 
     /// Every column of the Jacobian (unit seeds) against central
     /// differences of what the FMU gives, in free flight and inside the
